@@ -28,7 +28,7 @@ fn bench(c: &mut Criterion) {
     );
     let slow = Robot::parse(
         "slow wrist",
-        &pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 250.0", "max_speed_deg_s = 60.0"),
+        &pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0"),
     )
     .expect("robot");
     let mut group = c.benchmark_group("auto re-orientation");

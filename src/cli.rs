@@ -94,6 +94,10 @@ pub struct PlanArgs {
     /// Optional zero-phase low-pass of the arc-length abscissa, span in s (0..2, 0 = off).
     #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub abscissa_smoothing: f64,
+    /// Tool acceleration limit of the start, stop and zone ramps, m/s^2 (0.05..50).
+    #[arg(long, value_name = "M_S2", allow_negative_numbers = true,
+          default_value_t = planner::params::DEFAULT_MAX_TOOL_ACCEL_M_S2)]
+    pub max_tool_accel: f64,
     /// Robot description (TOML) for the joint-space figures (default: the NJ130-2.6).
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
@@ -119,6 +123,7 @@ impl PlanArgs {
             ts_s: self.ts,
             raw: self.raw,
             abscissa_smoothing_s: self.abscissa_smoothing,
+            max_tool_accel_m_s2: self.max_tool_accel,
             ..Params::default()
         }
     }
@@ -143,21 +148,36 @@ pub struct PlanCmd {
     /// Write the trajectory, one row a sample.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Write the joint path, one row a sample: t_s,a1_deg..a6_deg (the controller's axes).
+    #[arg(long, value_name = "FILE.csv")]
+    pub joints: Option<PathBuf>,
     /// Write the C5G moni log the controller replays.
     #[arg(long, value_name = "FILE.log")]
     pub moni: Option<PathBuf>,
     /// Write the PDL2 program that replays the moni log (needs --moni).
     #[arg(long, value_name = "FILE.pdl")]
     pub pdl: Option<PathBuf>,
-    /// Replace existing --moni, --pdl and --csv files.
+    /// Replace existing --moni, --pdl, --csv and --joints files.
     #[arg(long)]
     pub force: bool,
     /// Choose each re-orientation zone's frequency: the highest at which no joint exceeds
     /// its speed or acceleration limit in the zone.
     #[arg(long)]
     pub auto_reorient: bool,
+    /// `auto`: search a placement of the part (its [uframe]) where the whole path is
+    /// reachable, away from the wrist singularity, with the most joint-speed margin; print
+    /// it as a TOML block and plan with it.
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub place: Option<PlaceMode>,
     #[command(flatten)]
     pub export: ExportArgs,
+}
+
+/// How `--place` chooses the part's placement.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaceMode {
+    /// Search it (robot::placement).
+    Auto,
 }
 
 /// The export's options (seed listing 4.1 values by default).
@@ -257,16 +277,35 @@ pub fn plan_part(part: &LoadedPoints, params: &Params) -> Result<Plan, Failure> 
 
 fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     let part = cmd.plan.load()?;
-    let robot = cmd.plan.load_robot()?;
+    let mut robot = cmd.plan.load_robot()?;
     let mut params = cmd.plan.params();
     let mut auto_note = None;
+    let mut place_note = None;
+    if cmd.place == Some(PlaceMode::Auto) {
+        let first = plan_part(&part, &params)?;
+        let placed = robot::placement::search(&first, &robot).ok_or_else(|| {
+            Failure::Input(format!(
+                "{}: no placement within the robot's reach makes the whole path reachable",
+                part.name
+            ))
+        })?;
+        place_note = Some(format!(
+            "Placement found ({} candidates): largest joint speed {:.0} % of its limit, axis 5 \
+             at least {:.1} deg from its singularity. Paste into the robot file:\n{}",
+            placed.candidates,
+            100.0 * placed.max_joint_speed_ratio,
+            placed.min_wrist_deg,
+            placed.toml()
+        ));
+        robot.uframe = placed.uframe;
+    }
     if cmd.auto_reorient {
         params
             .validate()
             .map_err(|e| Failure::Input(e.to_string()))?;
         let auto = robot::auto_reorient::search(&part.via, &params, &robot)
             .map_err(|e| Failure::Input(part.describe(&e)))?;
-        auto_note = Some(auto.describe());
+        auto_note = Some(auto.describe(&|i| part.lines.get(i).copied().unwrap_or(0)));
         params = auto.params;
     }
     let plan = plan_part(&part, &params)?;
@@ -276,13 +315,14 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         moni: cmd.moni.clone(),
         pdl: cmd.pdl.clone(),
         csv: cmd.csv.clone(),
+        joints: cmd.joints.clone(),
     };
-    let mut files = export::render(&plan, &cmd.export.options(), export::now(), &targets).map_err(
-        |e| match e {
+    let options = cmd.export.options();
+    let mut files = export::render(&plan, Some(&joints), &options, export::now(), &targets)
+        .map_err(|e| match e {
             export::ExportError::Options(m) => Failure::Input(m),
             other => Failure::Other(other.to_string()),
-        },
-    )?;
+        })?;
     if !cmd.force
         && let Some((p, _)) = files.iter().find(|(p, _)| p.exists())
     {
@@ -309,8 +349,48 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         if let Some(note) = auto_note {
             print!("{note}");
         }
+        if let Some(note) = place_note {
+            print!("{note}");
+        }
+        if joints.metrics.unreachable_samples > 0 {
+            print!("{}", unreachable_note(&part, &plan, &joints));
+        }
     }
     Ok(())
+}
+
+/// Which via-point lines the unreachable samples lie between, and what to do.
+fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath) -> String {
+    let line = |i: usize| part.lines.get(i).copied().unwrap_or(0);
+    let mut runs = Vec::new();
+    let mut k = 0;
+    let n = joints.reachable.len();
+    while k < n {
+        if joints.reachable[k] {
+            k += 1;
+            continue;
+        }
+        let first = k;
+        while k + 1 < n && !joints.reachable[k + 1] {
+            k += 1;
+        }
+        let (a, b) = plan.via_span(first, k);
+        runs.push(format!(
+            "{:.3}-{:.3} s (via-point lines {}-{})",
+            plan.samples[first].t_s,
+            plan.samples[k].t_s,
+            line(a),
+            line(b)
+        ));
+        k += 1;
+    }
+    let shown = runs.len().min(8);
+    format!(
+        "{} samples are out of the robot's reach: {}{}. The part must move: try --place auto.\n",
+        joints.metrics.unreachable_samples,
+        runs[..shown].join(", "),
+        if runs.len() > shown { ", ..." } else { "" }
+    )
 }
 
 /// Checks the parameters before a window or render starts, so a bad one is exit 2.

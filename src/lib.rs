@@ -9,6 +9,7 @@ pub mod euler;
 pub mod export;
 pub mod headless;
 pub mod hood;
+pub mod joint_csv;
 pub mod planner;
 pub mod points_csv;
 pub mod render;

@@ -214,8 +214,8 @@ fn cli_exports_and_moni_info_decodes() {
     assert_eq!(o.status.code(), Some(0));
     let out = String::from_utf8_lossy(&o.stdout);
     for needle in [
-        "records: 14423",
-        "duration 28.846 s",
+        "records: 14463",
+        "duration 28.926 s",
         "matches pathtune's checksum",
         "TOOL     x 0.000 y 0.000 z 210.000",
         "first pose",
@@ -315,8 +315,17 @@ fn export_into_a_read_only_folder_fails_cleanly() {
         moni: Some(ro.join("m.log")),
         pdl: Some(ro.join("m.pdl")),
         csv: Some(ok_csv.clone()),
+        joints: None,
     };
-    let err = export::export(&plan, &ExportOptions::default(), STAMP, &targets, false).unwrap_err();
+    let err = export::export(
+        &plan,
+        None,
+        &ExportOptions::default(),
+        STAMP,
+        &targets,
+        false,
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("m.log"), "{err}");
     assert!(
         !ok_csv.exists(),

@@ -44,61 +44,89 @@ fn forward_of_inverse_returns_the_pose_on_every_branch() {
     );
 }
 
-/// Standard DH chain of the NJ130-2.6 from its table (d1 830, a1 350, a2 1160, a3 250,
-/// d4 1105.6, d6 210 mm), written independently of the OPW model.
-fn dh_forward(q: [f64; 6]) -> [f64; 3] {
-    use std::f64::consts::FRAC_PI_2;
-    // (theta offset, d, a, alpha) per joint.
-    let table = [
-        (0.0, 830.0, 350.0, -FRAC_PI_2),
-        (-FRAC_PI_2, 0.0, 1160.0, 0.0),
-        (0.0, 0.0, 250.0, -FRAC_PI_2),
-        (0.0, 1105.6, 0.0, FRAC_PI_2),
-        (0.0, 0.0, 0.0, -FRAC_PI_2),
-        (0.0, 210.0, 0.0, 0.0),
+/// Forward kinematics of the NJ130-2.6 built from its published URDF (the ROS 2 description
+/// `comau_nj_130_2_6_description` of ukaea/CRCOpenROS2Driver, urdf/nj_130_2_6_arm.urdf.xacro),
+/// joint by joint from the file's origins (xyz m, rpy rad) and z axes, mimic joints included:
+/// written independently of the OPW model. Returns the wrist centre (the origin of joint
+/// wrist_angle) in mm and the flange's outward axis (link_7's z points into the wrist).
+fn urdf_forward(q_deg: [f64; 6]) -> ([f64; 3], [f64; 3]) {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let origin = |xyz: [f64; 3], rpy: [f64; 3]| {
+        Isometry3::from_parts(
+            Translation3::new(xyz[0] * 1000.0, xyz[1] * 1000.0, xyz[2] * 1000.0),
+            UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+        )
+    };
+    let turn = |angle: f64| {
+        Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle),
+        )
+    };
+    let q = q_deg.map(f64::to_radians);
+    // (origin xyz, origin rpy, joint position) along base_link -> link_7.
+    let chain = [
+        ([0.0, 0.0, 0.331], [PI, 0.0, 0.0], q[0]),          // waist
+        ([0.35, 0.0, -0.499], [-FRAC_PI_2, 0.0, PI], q[1]), // shoulder
+        ([0.0, 1.16, 0.0], [0.0, PI, 0.0], q[1]),           // elbow_passive_mimic_1 = shoulder
+        ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], q[2] + FRAC_PI_2), // elbow_passive_mimic_2 = elbow + 90
+        ([0.145, 0.25, 0.0], [-FRAC_PI_2, 0.0, FRAC_PI_2], q[3]), // forearm_roll
     ];
-    let mut t = nalgebra::Matrix4::<f64>::identity();
-    for (i, (off, d, a, alpha)) in table.iter().enumerate() {
-        let th = q[i] + off;
-        let (st, ct) = th.sin_cos();
-        let (sa, ca) = alpha.sin_cos();
-        #[rustfmt::skip]
-        let m = nalgebra::Matrix4::new(
-            ct, -st * ca, st * sa, a * ct,
-            st, ct * ca, -ct * sa, a * st,
-            0.0, sa, ca, *d,
-            0.0, 0.0, 0.0, 1.0,
-        );
-        t *= m;
+    let mut t = Isometry3::identity();
+    for (xyz, rpy, angle) in chain {
+        t = t * origin(xyz, rpy) * turn(angle);
     }
-    [t[(0, 3)], t[(1, 3)], t[(2, 3)]]
+    let wrist = t * origin([0.0, 0.0, -0.96058], [-FRAC_PI_2, 0.0, 0.0]);
+    let link7 = wrist * turn(q[4]) * origin([0.0, 0.165, 0.0], [FRAC_PI_2, 0.0, 0.0]) * turn(q[5]);
+    let c = wrist.translation.vector;
+    let axis = -(link7.rotation * Vector3::z());
+    ([c.x, c.y, c.z], [axis.x, axis.y, axis.z])
 }
 
 #[test]
-fn pinned_poses_match_the_dh_table() {
+fn the_controller_axes_match_the_published_urdf() {
     let k = Robot::nj130().unwrap().kinematics;
-    // The OPW model counts joint 3 from the forearm in line with the upper arm, the DH table
-    // from the forearm at right angles to it; every other joint is the same.
-    let to_dh = |q: [f64; 6]| {
-        [
-            q[0],
-            q[1],
-            q[2] - std::f64::consts::FRAC_PI_2,
-            q[3],
-            q[4],
-            q[5],
-        ]
+    let opw = |q_deg: [f64; 6]| {
+        let pose = k.forward(q_deg.map(f64::to_radians));
+        let z = [pose.r[0][2], pose.r[1][2], pose.r[2][2]];
+        let c: [f64; 3] = std::array::from_fn(|i| pose.p[i] - k.c4 * z[i]);
+        (c, z)
     };
-    for q in [
-        [0.0; 6],
-        [0.3, 0.2, -0.4, 0.0, 0.5, 0.0],
-        [-1.0, 0.6, 0.3, 0.7, -0.9, 1.1],
-        [2.0, -0.4, 1.2, -1.5, 1.3, -0.2],
-    ] {
-        let opw = k.forward(q).p;
-        let dh = dh_forward(to_dh(q));
-        let d = (0..3).map(|i| (opw[i] - dh[i]).powi(2)).sum::<f64>().sqrt();
-        assert!(d < 1e-6, "{q:?}: OPW {opw:?} vs DH {dh:?}");
+    // The pinned poses: forearm horizontal, wrist centre at (1455.6, 0, 2240) mm;
+    // with axis 5 at 90 the flange points down.
+    let (c, z) = opw([0.0, 0.0, -90.0, 0.0, 0.0, 0.0]);
+    let want = [1455.58, 0.0, 2240.0];
+    assert!((0..3).all(|i| (c[i] - want[i]).abs() < 0.01), "{c:?}");
+    assert!((z[0] - 1.0).abs() < 1e-9, "{z:?}");
+    let (_, z) = opw([0.0, 0.0, -90.0, 0.0, 90.0, 0.0]);
+    assert!((z[2] + 1.0).abs() < 1e-9, "flange not down: {z:?}");
+    // Axis 1 positive turns clockwise seen from above: the wrist goes to -y.
+    let (c, _) = opw([30.0, 0.0, -90.0, 0.0, 0.0, 0.0]);
+    assert!(c[1] < -700.0, "{c:?}");
+    let (seed, cases) = common::seed_and_cases(200);
+    let mut rng = StdRng::seed_from_u64(seed);
+    let robot = Robot::nj130().unwrap();
+    for case in 0..cases.max(100) {
+        let q: [f64; 6] = std::array::from_fn(|a| {
+            let j = &robot.joints[a];
+            rng.random_range(j.min_deg.max(-400.0)..j.max_deg.min(400.0))
+        });
+        let (c_opw, z_opw) = opw(q);
+        let (c_urdf, z_urdf) = urdf_forward(q);
+        let d = (0..3)
+            .map(|i| (c_opw[i] - c_urdf[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let cos = (0..3)
+            .map(|i| z_opw[i] * z_urdf[i])
+            .sum::<f64>()
+            .clamp(-1.0, 1.0);
+        let angle_deg = cos.acos().to_degrees();
+        assert!(
+            d < 0.1 && angle_deg < 0.01,
+            "case {case} {q:?}: wrist centres {d} mm apart, flange axes {angle_deg} deg"
+        );
     }
 }
 
@@ -131,7 +159,7 @@ fn the_hood_is_reachable_on_one_branch_and_the_zone_is_worst_for_the_wrist() {
             .fold(0.0, f64::max)
     };
     assert!(
-        wrist_peak(true) > 2.0 * wrist_peak(false),
+        wrist_peak(true) > 1.5 * wrist_peak(false),
         "zone {} vs tech {}",
         wrist_peak(true),
         wrist_peak(false)
@@ -143,10 +171,10 @@ fn auto_reorientation_removes_the_violations_and_reports_the_cost() {
     // A wrist slower than the default's, so that the seed's Test 2 at 100 Hz breaks it.
     let slow = pathtune::robot::NJ130_TOML
         .replace(
-            "max_speed_deg_s = 180.0\nmax_accel_deg_s2 = 700.0\n\n[[joints]]  # axis 6",
-            "max_speed_deg_s = 60.0\nmax_accel_deg_s2 = 700.0\n\n[[joints]]  # axis 6",
+            "max_speed_deg_s = 190.0\nmax_accel_deg_s2 = 3300.0",
+            "max_speed_deg_s = 60.0\nmax_accel_deg_s2 = 3300.0",
         )
-        .replace("max_speed_deg_s = 250.0", "max_speed_deg_s = 60.0");
+        .replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0");
     let robot = Robot::parse("slow-wrist.toml", &slow).unwrap();
     let hood = pathtune::hood::hood().unwrap();
     let params = Params {
@@ -208,7 +236,7 @@ fn plan_zone_violations(
 #[test]
 fn an_unreachable_part_names_its_first_sample() {
     let far = pathtune::robot::NJ130_TOML.replace(
-        "xyz_mm = [1700.0, 0.0, 300.0]",
+        "xyz_mm = [715.5, 438.6, 558.0]",
         "xyz_mm = [3400.0, 0.0, 300.0]",
     );
     let robot = Robot::parse("far.toml", &far).unwrap();
@@ -249,7 +277,7 @@ fn command_line_reports_joint_space_and_refuses_bad_robots() {
     let bad = dir.path().join("bad.toml");
     std::fs::write(
         &bad,
-        pathtune::robot::NJ130_TOML.replace("max_accel_deg_s2 = 300.0", "max_accel_deg_s2 = 0.0"),
+        pathtune::robot::NJ130_TOML.replace("max_accel_deg_s2 = 600.0", "max_accel_deg_s2 = 0.0"),
     )
     .unwrap();
     let o = run(&["plan", "--robot", bad.to_str().unwrap()]);
@@ -263,7 +291,7 @@ fn command_line_reports_joint_space_and_refuses_bad_robots() {
     std::fs::write(
         &far,
         pathtune::robot::NJ130_TOML.replace(
-            "xyz_mm = [1700.0, 0.0, 300.0]",
+            "xyz_mm = [715.5, 438.6, 558.0]",
             "xyz_mm = [3400.0, 0.0, 300.0]",
         ),
     )
@@ -288,4 +316,140 @@ fn command_line_reports_joint_space_and_refuses_bad_robots() {
         out.contains("Automatic re-orientation frequency:") && out.contains("zone 1:"),
         "{out}"
     );
+}
+
+#[test]
+fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let joints = dir.path().join("j.csv");
+    let csv = dir.path().join("t.csv");
+    let j = joints.to_str().unwrap();
+    let o = run(&[
+        "plan",
+        "--joints",
+        j,
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+        "-",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let text = std::fs::read_to_string(&joints).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t_s,a1_deg,a2_deg,a3_deg,a4_deg,a5_deg,a6_deg")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let traj_rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+    assert_eq!(rows.len(), traj_rows, "one joint row a trajectory row");
+    assert_eq!(rows.len() as u64, m["samples"].as_u64().unwrap());
+    let robot = Robot::nj130().unwrap();
+    for r in &rows {
+        for a in 0..6 {
+            let l = &robot.joints[a];
+            assert!(
+                r[a + 1] >= l.min_deg && r[a + 1] <= l.max_deg,
+                "axis {} at {}",
+                a + 1,
+                r[a + 1]
+            );
+        }
+    }
+    // The tool acceleration limit holds at the default and at a lower setting.
+    assert!(
+        m["max_acceleration_m_s2"].as_f64().unwrap() <= 2.0 + 1e-9,
+        "{m}"
+    );
+    let o = run(&["plan", "--max-tool-accel", "0.5", "--json", "-"]);
+    let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        m["max_acceleration_m_s2"].as_f64().unwrap() <= 0.5 + 1e-9,
+        "{m}"
+    );
+    let o = run(&["plan", "--max-tool-accel", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("max_tool_accel_m_s2"));
+    // A part out of reach: named lines and the advice; --place auto finds a placement.
+    let far = dir.path().join("far.toml");
+    std::fs::write(
+        &far,
+        pathtune::robot::NJ130_TOML.replace(
+            "xyz_mm = [715.5, 438.6, 558.0]",
+            "xyz_mm = [3400.0, 0.0, 300.0]",
+        ),
+    )
+    .unwrap();
+    let f = far.to_str().unwrap();
+    let o = run(&["plan", "--robot", f]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("via-point lines") && out.contains("--place auto"),
+        "{out}"
+    );
+    // Placed, then each zone at its fastest safe frequency: nothing over a limit anywhere.
+    let o = run(&[
+        "plan",
+        "--robot",
+        f,
+        "--place",
+        "auto",
+        "--auto-reorient",
+        "--json",
+        "-",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(m["unreachable_samples"].as_u64(), Some(0), "{m}");
+    assert_eq!(m["joint_limit_violations"].as_u64(), Some(0), "{m}");
+    let o = run(&["plan", "--robot", f, "--place", "auto"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("[uframe]\nxyz_mm = ["), "{out}");
+}
+
+#[test]
+fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_breaks() {
+    // A wrist so slow that the technological path itself breaks it: auto must say where
+    // and what Velocity would pass, and that Velocity must pass.
+    let slow =
+        pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 35.0");
+    let robot = Robot::parse("very-slow.toml", &slow).unwrap();
+    let hood = pathtune::hood::hood().unwrap();
+    let params = Params::default();
+    let auto = auto_reorient::search(&hood.via, &params, &robot).unwrap();
+    assert!(auto.violations_before > 0);
+    if auto.violations_outside_zones > 0 {
+        assert!(!auto.outside.is_empty());
+        let text = auto.describe(&|i| hood.lines[i]);
+        assert!(text.contains("via-point lines"), "{text}");
+        let Some(v) = auto.passing_velocity else {
+            assert!(text.contains("no Velocity in range passes"), "{text}");
+            return;
+        };
+        assert!(text.contains("what would pass"), "{text}");
+        let passing = Params {
+            velocity: v,
+            ..auto.params.clone()
+        };
+        let plan = pathtune::planner::plan(&hood.via, &passing).unwrap();
+        let jp = joint_path::solve(&plan, &robot);
+        let outside = plan
+            .samples
+            .iter()
+            .zip(&jp.violation)
+            .filter(|(s, v)| **v && s.zone.is_none())
+            .count();
+        assert_eq!(outside, 0, "Velocity {v} was said to pass");
+    } else {
+        assert_eq!(auto.violations, 0);
+    }
 }

@@ -204,7 +204,7 @@ fn export_dialog_writes_the_files_and_asks_before_replacing() {
 fn joint_speeds_plot_and_auto_reorientation_button() {
     let rs = headless::render_state().unwrap();
     let slow =
-        pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 250.0", "max_speed_deg_s = 60.0");
+        pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0");
     let robot = pathtune::robot::Robot::parse("slow.toml", &slow).unwrap();
     let start = StartOptions {
         robot: Some(robot),
@@ -220,6 +220,19 @@ fn joint_speeds_plot_and_auto_reorientation_button() {
     assert!(h.state().joints().unwrap().metrics.max_joint_speed_ratio > 1.0);
     h.get_by_label("axis 6");
     h.get_by_label("Auto re-orientation").click();
+    h.run_steps(2);
+    // The search runs on a worker thread: the window keeps drawing meanwhile.
+    for _ in 0..600 {
+        if !h.state().auto_reorient_pending() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    assert!(
+        !h.state().auto_reorient_pending(),
+        "the search did not finish"
+    );
     h.run();
     let f = h.state().settings.params.reorient_freq_hz.clone();
     assert!(f.len() == 1 && f[0] < 100.0, "{f:?}");
@@ -262,6 +275,7 @@ fn no_slider_combination_makes_the_window_panic() {
             curvature_oversampling: r(2.0, 100.0, (0.0, 150.0)) as usize,
             tolerance_mm: r(0.01, 100.0, (0.0, 200.0)),
             abscissa_smoothing_s: r(0.0, 2.0, (0.0, 3.0)),
+            max_tool_accel_m_s2: r(0.05, 50.0, (-1.0, 80.0)),
         };
         h.state_mut().settings.params = p.clone();
         h.run_steps(2);

@@ -6,7 +6,7 @@ use egui::Slider;
 use super::settings::Settings;
 use crate::planner::params::{
     ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, FREQ_RANGE_HZ, OVERSAMPLING_RANGE,
-    TOLERANCE_RANGE_MM, TS_RANGE_S, VELOCITY_RANGE,
+    TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S, VELOCITY_RANGE,
 };
 use crate::planner::{Params, ZoneInfo};
 
@@ -64,6 +64,7 @@ pub fn controls_ui(
         curvature_oversampling,
         tolerance_mm,
         abscissa_smoothing_s,
+        max_tool_accel_m_s2,
     } = &mut settings.params;
     let slider = |ui: &mut egui::Ui, v: &mut f64, (lo, hi): (f64, f64), text: &str, tip: &str| {
         ui.add(Slider::new(v, lo..=hi).text(text))
@@ -148,6 +149,17 @@ pub fn controls_ui(
                 .text("tolerance"),
         )
         .on_hover_text("Via-points farther than this from the path are marked red");
+        let (lo, hi) = TOOL_ACCEL_RANGE_M_S2;
+        ui.add(
+            Slider::new(max_tool_accel_m_s2, lo..=hi)
+                .logarithmic(true)
+                .suffix(" m/s²")
+                .text("max tool acceleration"),
+        )
+        .on_hover_text(
+            "Tool acceleration limit of the start and stop ramps and of the speed changes into \
+             and out of re-orientation zones",
+        );
         let (lo, hi) = ABSCISSA_SMOOTHING_RANGE_S;
         ui.add(Slider::new(abscissa_smoothing_s, lo..=hi).suffix(" s").text("abscissa low-pass"))
             .on_hover_text("Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 filtfilt); 0 = off");

@@ -7,6 +7,7 @@ use egui::{Color32, DragValue, RichText};
 
 use crate::export::{self, AngleUnit, ExportOptions, Pos};
 use crate::planner::Plan;
+use crate::robot::JointPath;
 
 /// The dialog's state (options persist with the settings).
 #[derive(Clone, Debug, Default)]
@@ -54,7 +55,13 @@ impl ExportDialog {
     }
 
     /// Shows the dialog when open; writes the files on request.
-    pub fn show(&mut self, ctx: &egui::Context, opts: &mut ExportOptions, plan: Option<&Plan>) {
+    pub fn show(
+        &mut self,
+        ctx: &egui::Context,
+        opts: &mut ExportOptions,
+        plan: Option<&Plan>,
+        joints: Option<&JointPath>,
+    ) {
         let mut open = self.open;
         egui::Window::new("Export for the C5G")
             .open(&mut open)
@@ -76,7 +83,10 @@ impl ExportDialog {
                         let l = ui.label("Base name");
                         ui.text_edit_singleline(&mut self.base)
                             .labelled_by(l.id)
-                            .on_hover_text("Writes BASE.log, BASE.pdl and BASE.csv");
+                            .on_hover_text(
+                                "Writes BASE.log, BASE.pdl, BASE.csv and, with a robot, \
+                                 BASE_joints.csv",
+                            );
                         ui.end_row();
                         let l = ui.label("Program name");
                         ui.text_edit_singleline(&mut opts.program).labelled_by(l.id);
@@ -109,12 +119,17 @@ impl ExportDialog {
                     }
                 });
                 ui.separator();
-                let targets = export::targets_in(std::path::Path::new(&self.folder), &self.base);
-                let paths: Vec<PathBuf> = [&targets.moni, &targets.pdl, &targets.csv]
-                    .into_iter()
-                    .flatten()
-                    .cloned()
-                    .collect();
+                let targets = export::targets_in(
+                    std::path::Path::new(&self.folder),
+                    &self.base,
+                    joints.is_some(),
+                );
+                let paths: Vec<PathBuf> =
+                    [&targets.moni, &targets.pdl, &targets.csv, &targets.joints]
+                        .into_iter()
+                        .flatten()
+                        .cloned()
+                        .collect();
                 if let Some(existing) = self.confirm.clone() {
                     let names: Vec<String> =
                         existing.iter().map(|p| p.display().to_string()).collect();
@@ -125,7 +140,7 @@ impl ExportDialog {
                     ui.horizontal(|ui| {
                         if ui.button("Replace").clicked() {
                             self.confirm = None;
-                            self.message = Some(Self::write(plan, opts, &targets, true));
+                            self.message = Some(Self::write(plan, joints, opts, &targets, true));
                         }
                         if ui.button("Cancel").clicked() {
                             self.confirm = None;
@@ -141,7 +156,7 @@ impl ExportDialog {
                     let existing: Vec<PathBuf> =
                         paths.iter().filter(|p| p.exists()).cloned().collect();
                     if existing.is_empty() {
-                        self.message = Some(Self::write(plan, opts, &targets, false));
+                        self.message = Some(Self::write(plan, joints, opts, &targets, false));
                     } else {
                         self.confirm = Some(existing);
                     }
@@ -164,12 +179,13 @@ impl ExportDialog {
 
     fn write(
         plan: Option<&Plan>,
+        joints: Option<&JointPath>,
         opts: &ExportOptions,
         targets: &export::Targets,
         overwrite: bool,
     ) -> Result<String, String> {
         let plan = plan.ok_or("no plan to export")?;
-        let written = export::export(plan, opts, export::now(), targets, overwrite)
+        let written = export::export(plan, joints, opts, export::now(), targets, overwrite)
             .map_err(|e| e.to_string())?;
         Ok(written
             .iter()

@@ -13,12 +13,14 @@ pub mod view3d;
 
 use std::path::Path;
 use std::sync::Arc;
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 use egui::{Color32, RichText};
 
-use crate::planner::{Params, Plan, ViaPoints};
+use crate::planner::{Params, Plan, PlanError, ViaPoints};
 use crate::points_csv::{self, LoadedPoints};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
+use crate::robot::auto_reorient::AutoReorient;
 use crate::robot::{self, JointPath, Robot};
 use controls::Command;
 use replanner::{Outcome, Replanner};
@@ -59,6 +61,8 @@ pub struct App {
     scene_key: Option<SceneKey>,
     hover: Option<usize>,
     export: export_dialog::ExportDialog,
+    /// The automatic re-orientation search under way on its worker thread.
+    auto_job: Option<Receiver<Result<AutoReorient, PlanError>>>,
 }
 
 /// What the scene was built from; a change rebuilds it.
@@ -117,6 +121,7 @@ impl App {
             scene_key: None,
             hover: None,
             export: export_dialog::ExportDialog::new(),
+            auto_job: None,
         };
         app.replan_if_needed();
         app.camera = app.settings.camera.unwrap_or_else(|| app.framing_camera());
@@ -176,6 +181,7 @@ impl App {
     }
 
     fn replan_if_needed(&mut self) {
+        self.poll_auto_reorient();
         if let Some(out) = self.replanner.poll() {
             self.accept(out);
         }
@@ -225,15 +231,54 @@ impl App {
         }
     }
 
-    /// Sets each zone's frequency to the fastest at which the robot keeps its limits.
+    /// Starts the search for each zone's fastest frequency at which the robot keeps its
+    /// limits, on a worker thread ([`App::poll_auto_reorient`] applies it).
     pub fn auto_reorient(&mut self) {
-        let Some(robot) = &self.robot else {
+        let Some(robot) = self.robot.clone() else {
             self.error = Some("no robot loaded: open a robot description first".into());
             return;
         };
-        match robot::auto_reorient::search(&self.via, &self.settings.params, robot) {
+        if self.auto_job.is_some() {
+            return;
+        }
+        let (tx, rx) = channel();
+        let (via, params) = (self.via.clone(), self.settings.params.clone());
+        let spawned = std::thread::Builder::new()
+            .name("pathtune-auto-reorient".into())
+            .spawn(move || {
+                let _ = tx.send(robot::auto_reorient::search(&via, &params, &robot));
+            });
+        match spawned {
+            Ok(_) => self.auto_job = Some(rx),
+            Err(e) => self.error = Some(format!("cannot start the search: {e}")),
+        }
+    }
+
+    /// Whether the automatic re-orientation search is still running.
+    pub fn auto_reorient_pending(&self) -> bool {
+        self.auto_job.is_some()
+    }
+
+    /// Applies the automatic re-orientation search's result once it is there.
+    fn poll_auto_reorient(&mut self) {
+        let Some(rx) = &self.auto_job else {
+            return;
+        };
+        let result = match rx.try_recv() {
+            Ok(r) => r,
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => {
+                self.auto_job = None;
+                self.error = Some("the re-orientation search stopped without a result".into());
+                return;
+            }
+        };
+        self.auto_job = None;
+        match result {
             Ok(a) => {
-                self.notice = Some(a.describe().replace('\n', " ").replace("  ", " "));
+                let lines = &self.part.lines;
+                let text = a.describe(&|i| lines.get(i).copied().unwrap_or(0));
+                self.notice = Some(text.replace('\n', " ").replace("  ", " "));
                 self.settings.params = a.params;
             }
             Err(e) => self.error = Some(self.part.describe(&e)),
@@ -333,6 +378,12 @@ impl App {
                     if self.replanner.pending() {
                         ui.spinner();
                         ui.label("planning...");
+                    }
+                    if self.auto_job.is_some() {
+                        ui.spinner();
+                        ui.label("searching the zones' frequencies...");
+                        ui.ctx()
+                            .request_repaint_after(std::time::Duration::from_millis(50));
                     }
                     if let Some(e) = &self.error {
                         // Truncated to the window (the full text on hover), so a long message
@@ -439,8 +490,12 @@ impl App {
             };
             view3d::view_ui(ui, &mut self.camera, &input);
         });
-        self.export
-            .show(ui.ctx(), &mut self.settings.export, self.plan.as_deref());
+        self.export.show(
+            ui.ctx(),
+            &mut self.settings.export,
+            self.plan.as_deref(),
+            self.joints.as_deref(),
+        );
         if self.replanner.pending() {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(16));

@@ -1,5 +1,5 @@
-//! What the robot replays: the C5G moni log, its PDL2 program, the trajectory CSV, written
-//! together, whole or not at all.
+//! What the robot replays: the C5G moni log, its PDL2 program, the trajectory CSV and the
+//! joint CSV, written together, whole or not at all.
 
 pub mod info;
 pub mod moni;
@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use crate::atomic_write::{self, WriteError};
 use crate::planner::Plan;
+use crate::robot::JointPath;
 pub use moni::{AngleUnit, MoniLog, Stamp};
 pub use pose::{JointPose, Pos};
 
@@ -193,11 +194,14 @@ pub struct Targets {
     pub moni: Option<PathBuf>,
     pub pdl: Option<PathBuf>,
     pub csv: Option<PathBuf>,
+    /// The joint CSV (needs the plan's joint path).
+    pub joints: Option<PathBuf>,
 }
 
-/// The bytes of every target.
+/// The bytes of every target; `joints` is the plan's joint path, needed for the joint CSV.
 pub fn render(
     plan: &Plan,
+    joints: Option<&JointPath>,
     opts: &ExportOptions,
     stamp: Stamp,
     targets: &Targets,
@@ -232,6 +236,16 @@ pub fn render(
         })?;
         files.push((p.clone(), bytes));
     }
+    if let Some(p) = &targets.joints {
+        let jp = joints.ok_or_else(|| {
+            ExportError::Options("the joint CSV needs the plan's joint path (a robot)".into())
+        })?;
+        let bytes = crate::joint_csv::to_bytes(plan, jp).map_err(|e| ExportError::Encode {
+            path: p.clone(),
+            message: e.to_string(),
+        })?;
+        files.push((p.clone(), bytes));
+    }
     Ok(files)
 }
 
@@ -239,12 +253,13 @@ pub fn render(
 /// `overwrite`. Returns each file with its size in bytes.
 pub fn export(
     plan: &Plan,
+    joints: Option<&JointPath>,
     opts: &ExportOptions,
     stamp: Stamp,
     targets: &Targets,
     overwrite: bool,
 ) -> Result<Vec<(PathBuf, u64)>, ExportError> {
-    let files = render(plan, opts, stamp, targets)?;
+    let files = render(plan, joints, opts, stamp, targets)?;
     atomic_write::write_all(&files, overwrite)?;
     Ok(files
         .iter()
@@ -260,11 +275,13 @@ pub fn now() -> Stamp {
     Stamp::from_unix(secs)
 }
 
-/// The three target paths in `dir` for a base name.
-pub fn targets_in(dir: &Path, base: &str) -> Targets {
+/// The target paths in `dir` for a base name: BASE.log, BASE.pdl, BASE.csv and, with
+/// `joints`, BASE_joints.csv.
+pub fn targets_in(dir: &Path, base: &str, joints: bool) -> Targets {
     Targets {
         moni: Some(dir.join(format!("{base}.log"))),
         pdl: Some(dir.join(format!("{base}.pdl"))),
         csv: Some(dir.join(format!("{base}.csv"))),
+        joints: joints.then(|| dir.join(format!("{base}_joints.csv"))),
     }
 }

@@ -6,17 +6,19 @@
 
 pub mod abscissa_lowpass;
 pub mod curvature;
+pub mod filters;
 pub mod fir_cascade;
 pub mod hemisphere;
+pub mod knots;
 pub mod metrics;
 pub mod nurbs;
 pub mod orientation_smoothing;
 pub mod params;
 pub mod redistribution;
-pub mod region_timing;
 pub mod reshaping;
 pub mod sequencer;
 pub mod solver;
+pub mod time_law;
 pub mod via_points;
 
 pub use metrics::Metrics;
@@ -46,11 +48,15 @@ pub enum PlanError {
     )]
     TooManySamples { resampled: usize, max: usize },
     #[error(
-        "the plan would have {samples} samples (more than {max}, {} minutes at this Ts): raise \
-         the frequency or Velocity, or thin the via-points",
-        max / 30_000
+        "the plan would have {samples} samples (more than {max}, {:.1} minutes at Ts = {ts_s} s): \
+         raise the frequency or Velocity, or thin the via-points",
+        *max as f64 * ts_s / 60.0
     )]
-    TooLong { samples: usize, max: usize },
+    TooLong {
+        samples: usize,
+        max: usize,
+        ts_s: f64,
+    },
     #[error("the plan produced a non-finite value at sample {sample}")]
     NotFinite { sample: usize },
 }
@@ -102,84 +108,219 @@ pub struct Plan {
     pub resampled_quat_taught: Vec<[f64; 4]>,
     pub resampled_quat: Vec<[f64; 4]>,
     pub zones: Vec<ZoneInfo>,
+    /// Duration of the start ramp, and of the stop ramp, s (0 with `raw`).
+    pub end_ramp_s: f64,
     pub metrics: Metrics,
 }
 
+impl Plan {
+    /// The via-points (0-based, first and last) around samples `first..=last`: the last
+    /// via-point at or before the first sample's arc and the first at or after the last's.
+    pub fn via_span(&self, first: usize, last: usize) -> (usize, usize) {
+        let n = self.via_arc_mm.len();
+        if n == 0 || self.arc_mm.is_empty() {
+            return (0, 0);
+        }
+        let arc = |k: usize| self.arc_mm[k.min(self.arc_mm.len() - 1)];
+        let (a, b) = (arc(first), arc(last));
+        let before = self
+            .via_arc_mm
+            .partition_point(|s| *s <= a)
+            .saturating_sub(1);
+        let after = self.via_arc_mm.partition_point(|s| *s < b).min(n - 1);
+        (before, after.max(before))
+    }
+}
+
 /// Runs every stage: pre-pass, reshaping, redistribution, orientation smoothing, solver,
-/// sequencer, cascade, per-region timing, metrics. `--raw` skips the pre-elaboration.
+/// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     params.validate()?;
-    let pts = via.points();
-    let pos: Vec<[f64; 3]> = pts.iter().map(|p| p.pos_mm).collect();
-    let quats = same_hemisphere(&pts.iter().map(|p| p.quat).collect::<Vec<_>>());
-    let regions: Vec<Region> = pts.iter().map(|p| p.region).collect();
-    let zones: Vec<ZoneInfo> = via
-        .zones()
-        .iter()
-        .enumerate()
-        .map(|(z, Zone { first, last })| ZoneInfo {
-            first: *first,
-            last: *last,
-            freq_hz: if params.raw {
-                params.freq_hz
-            } else {
-                params.zone_freq_hz(z)
-            },
-        })
-        .collect();
-    let poly_arc = redistribution::polygonal_arc(&pos);
-    let n_samp = redistribution::n_samp(&poly_arc);
-
-    // Pre-elaboration (or not): the points fed to the solver, with their curve parameter u.
-    let (resampled, res_quat, res_quat_taught, res_arc, u, via_arc_mm, shaped);
-    if params.raw {
-        resampled = pos.clone();
-        res_quat = quats.clone();
-        res_quat_taught = quats.clone();
-        res_arc = poly_arc.clone();
-        u = (0..pos.len()).map(|i| i as f64).collect::<Vec<_>>();
-        via_arc_mm = poly_arc.clone();
-        // Unreshaped (Acc_pos = 1), for the curvature the window shows.
-        shaped = reshaping::reshape(&pos, 1.0, params.curvature_oversampling);
-    } else {
-        shaped = reshaping::reshape(&pos, params.acc_pos, params.curvature_oversampling);
-        let count = (n_samp as f64 / params.velocity).round() as usize;
-        let r = redistribution::resample(&shaped.curve(), &pos, count)?;
-        let m = r.points.len();
-        res_arc = (0..m)
-            .map(|k| r.length_mm * k as f64 / (m - 1) as f64)
-            .collect::<Vec<_>>();
-        let orient = orientation_smoothing::smooth(
-            &quats,
-            &poly_arc,
-            &r.via_arc_mm,
-            &r.u,
-            &res_arc,
-            params.acc_or,
-        );
-        res_quat = orient.smoothed;
-        res_quat_taught = orient.taught;
-        resampled = r.points;
-        u = r.u;
-        via_arc_mm = r.via_arc_mm;
+    let input = Input::of(via, params);
+    let pre = pre_elaborate(&input, params)?;
+    let point_zone = zone_of_points(&pre.u, &input.zones);
+    let timed = filter_and_time(&pre, &point_zone, &input.zones, params)?;
+    let (mut samples, max_quat_norm_error) = make_samples(&timed, &point_zone, params.ts_s)?;
+    let ts = params.ts_s;
+    if params.abscissa_smoothing_s > 0.0 && !params.raw {
+        let arc = metrics::arc_of(&samples, ts);
+        samples = abscissa_lowpass::smooth(&samples, &arc, params.abscissa_smoothing_s, ts);
     }
-    // Zone of each resampled point: inside [first, last] of a zone in curve parameter. u grows
-    // along the points and the zones are in path order, so one pointer walks both.
+    let derived = metrics::derive(&samples, ts, &input.pos, &pre.via_arc_mm);
+    let metrics = metrics::compute(
+        &samples,
+        &derived,
+        &metrics::Context {
+            ts,
+            via_regions: &input.regions,
+            tolerance_mm: params.tolerance_mm,
+            max_quat_norm_error,
+            n_samp: input.n_samp,
+            resampled_points: pre.points.len(),
+        },
+    );
+    Ok(Plan {
+        params: params.clone(),
+        samples,
+        accel_m_s2: derived.accel_m_s2,
+        angular_velocity_deg_s: derived.angular_velocity_deg_s,
+        arc_mm: derived.arc_mm,
+        via_pos_mm: input.pos,
+        via_region: input.regions,
+        via_arc_mm: pre.via_arc_mm,
+        via_error_mm: derived.via_error_mm,
+        curvature_per_mm: pre.shaped.curvature_per_mm,
+        curvature_dir: pre.shaped.curvature_dir,
+        resampled_arc_mm: pre.arc_mm,
+        resampled_quat_taught: pre.quat_taught,
+        resampled_quat: pre.quat,
+        zones: input.zones,
+        end_ramp_s: timed.end_ramp_s,
+        metrics,
+    })
+}
+
+/// The via-points as the stages read them: positions, quaternions on one hemisphere
+/// (2.5.4), regions, zones with their frequencies, polygonal arc (A.2) and n_samp (A.3).
+struct Input {
+    pos: Vec<[f64; 3]>,
+    quats: Vec<[f64; 4]>,
+    regions: Vec<Region>,
+    zones: Vec<ZoneInfo>,
+    poly_arc: Vec<f64>,
+    n_samp: usize,
+}
+
+impl Input {
+    fn of(via: &ViaPoints, params: &Params) -> Self {
+        let pts = via.points();
+        let pos: Vec<[f64; 3]> = pts.iter().map(|p| p.pos_mm).collect();
+        let zones = via
+            .zones()
+            .iter()
+            .enumerate()
+            .map(|(z, Zone { first, last })| ZoneInfo {
+                first: *first,
+                last: *last,
+                freq_hz: if params.raw {
+                    params.freq_hz
+                } else {
+                    params.zone_freq_hz(z)
+                },
+            })
+            .collect();
+        let poly_arc = redistribution::polygonal_arc(&pos);
+        Self {
+            quats: same_hemisphere(&pts.iter().map(|p| p.quat).collect::<Vec<_>>()),
+            regions: pts.iter().map(|p| p.region).collect(),
+            n_samp: redistribution::n_samp(&poly_arc),
+            poly_arc,
+            pos,
+            zones,
+        }
+    }
+}
+
+/// The points fed to the solver, with their curve parameter u and what led to them.
+struct PreElaborated {
+    points: Vec<[f64; 3]>,
+    quat: Vec<[f64; 4]>,
+    quat_taught: Vec<[f64; 4]>,
+    /// Arc length of each point along the curve, mm.
+    arc_mm: Vec<f64>,
+    /// Curve parameter of each point (u = i at via-point i).
+    u: Vec<f64>,
+    via_arc_mm: Vec<f64>,
+    shaped: reshaping::Reshaped,
+}
+
+/// Reshaping (Acc_pos), redistribution (Velocity) and orientation smoothing (Acc_or); with
+/// `raw`, the via-points themselves.
+fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanError> {
+    let Input {
+        pos,
+        quats,
+        poly_arc,
+        n_samp,
+        ..
+    } = input;
+    if params.raw {
+        return Ok(PreElaborated {
+            points: pos.clone(),
+            quat: quats.clone(),
+            quat_taught: quats.clone(),
+            arc_mm: poly_arc.clone(),
+            u: (0..pos.len()).map(|i| i as f64).collect(),
+            via_arc_mm: poly_arc.clone(),
+            // Unreshaped (Acc_pos = 1), for the curvature the window shows.
+            shaped: reshaping::reshape(pos, 1.0, params.curvature_oversampling),
+        });
+    }
+    let shaped = reshaping::reshape(pos, params.acc_pos, params.curvature_oversampling);
+    let count = (*n_samp as f64 / params.velocity).round() as usize;
+    let r = redistribution::resample(&shaped.curve(), &shaped.knots, count)?;
+    let m = r.points.len();
+    let arc_mm: Vec<f64> = (0..m)
+        .map(|k| r.length_mm * k as f64 / (m - 1) as f64)
+        .collect();
+    let knot_quats = shaped.knots.quaternions(quats);
+    let orient = orientation_smoothing::smooth(
+        quats,
+        &knot_quats,
+        poly_arc,
+        &r.via_arc_mm,
+        &r.u_knot,
+        &arc_mm,
+        params.acc_or,
+    );
+    Ok(PreElaborated {
+        points: r.points,
+        quat: orient.smoothed,
+        quat_taught: orient.taught,
+        arc_mm,
+        u: r.u,
+        via_arc_mm: r.via_arc_mm,
+        shaped,
+    })
+}
+
+/// Zone of each resampled point: inside [first, last] of a zone in curve parameter. u grows
+/// along the points and the zones are in path order, so one pointer walks both.
+fn zone_of_points(u: &[f64], zones: &[ZoneInfo]) -> Vec<Option<usize>> {
     let mut zi = 0;
-    let res_zone: Vec<Option<usize>> = u
-        .iter()
+    u.iter()
         .map(|u| {
             while zi < zones.len() && *u > zones[zi].last as f64 {
                 zi += 1;
             }
             zones.get(zi).filter(|z| *u >= z.first as f64).map(|_| zi)
         })
-        .collect();
+        .collect()
+}
 
-    // Solver, sequencer, cascade: all seven channels at once.
-    let q7: Vec<[f64; 7]> = resampled
+/// The filtered trajectory before normalisation: each output value with its (fractional)
+/// position in the base cascade, and how the base maps to the resampled points.
+struct Timed {
+    out: Vec<[f64; 7]>,
+    /// Position of each output sample in the base, in base samples.
+    at: Vec<f64>,
+    /// Samples the base holds each control point.
+    n_base: usize,
+    end_ramp_s: f64,
+}
+
+/// Solver (3.23), sequencer (3.17) and cascade (3.16) on all seven channels at once, at the
+/// slowest frequency of the plan, then the time law along that geometry ([`time_law`]).
+fn filter_and_time(
+    pre: &PreElaborated,
+    point_zone: &[Option<usize>],
+    zones: &[ZoneInfo],
+    params: &Params,
+) -> Result<Timed, PlanError> {
+    let q7: Vec<[f64; 7]> = pre
+        .points
         .iter()
-        .zip(&res_quat)
+        .zip(&pre.quat)
         .map(|(p, q)| [p[0], p[1], p[2], q[0], q[1], q[2], q[3]])
         .collect();
     let ctrl = solver::control_points(&q7);
@@ -190,46 +331,127 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         .map(|z| samples_per_knot(z.freq_hz, ts))
         .collect();
     let n_base = n_zone.iter().copied().fold(n_tech, usize::max);
-    let n_min = n_zone.iter().copied().fold(n_tech, usize::min);
     let expected = (ctrl.len() + 3) * n_base;
     if expected > MAX_SAMPLES {
         return Err(PlanError::TooLong {
             samples: expected,
             max: MAX_SAMPLES,
+            ts_s: ts,
         });
     }
-    let held = sequencer::hold(&ctrl, n_base);
-    let base = fir_cascade::cascade(held, n_base);
+    let mut base = fir_cascade::cascade(sequencer::hold(&ctrl, n_base), n_base);
     // The first N - 1 samples repeat the first point at rest; keep one of them.
-    let base = &base[n_base - 1..];
-    let knot_of = |j: f64| -> usize {
-        // Non-negative, so adding 0.5 and truncating rounds (no libm call in the hot loop).
-        let s = ((j - (n_base - 1) as f64) / n_base as f64).max(0.0) + 0.5;
-        (s as usize).min(res_zone.len() - 1)
-    };
-    // `warped`: the output and each sample's position in the base (None: the base itself).
-    let warped = if n_min == n_base {
-        None
-    } else {
-        let rate: Vec<f64> = (0..base.len())
-            .map(|j| {
-                let n = res_zone[knot_of(j as f64)].map_or(n_tech, |z| n_zone[z]);
-                n_base as f64 / n as f64
+    base.drain(..n_base - 1);
+    if params.raw {
+        let at = (0..base.len()).map(|k| k as f64).collect();
+        return Ok(Timed {
+            out: base,
+            at,
+            n_base,
+            end_ramp_s: 0.0,
+        });
+    }
+    let arc =
+        redistribution::polygonal_arc(&base.iter().map(|v| [v[0], v[1], v[2]]).collect::<Vec<_>>());
+    let spans = zone_spans(&arc, point_zone, n_base, zones.len());
+    let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
+    let cruise_mm_s = spacing / (n_tech as f64 * ts);
+    let zone_spans: Vec<time_law::ZoneSpan> = spans
+        .iter()
+        .enumerate()
+        .filter_map(|(z, span)| {
+            let (from_mm, to_mm) = (*span)?;
+            Some(time_law::ZoneSpan {
+                from_mm,
+                to_mm,
+                speed_mm_s: cruise_mm_s * n_tech as f64 / n_zone[z] as f64,
+                min_ramp_s: n_tech.max(n_zone[z]) as f64 * ts,
             })
-            .collect();
-        let window = (n_base * n_base).div_ceil(n_min);
-        Some(region_timing::warp(base, &rate, window))
-    };
-    let (out, at): (&[[f64; 7]], Option<&[f64]>) = match &warped {
-        Some((o, a)) => (o, Some(a)),
-        None => (base, None),
-    };
+        })
+        .collect();
+    let timing = time_law::solve(&time_law::Law {
+        arc_mm: &arc,
+        cruise_mm_s,
+        zones: &zone_spans,
+        max_accel_mm_s2: params.max_tool_accel_m_s2 * 1000.0,
+        min_end_ramp_s: (fir_cascade::DEGREE * n_tech) as f64 * ts,
+        ts_s: ts,
+    });
+    let mut out = Vec::with_capacity(timing.s_mm.len());
+    let mut at = Vec::with_capacity(timing.s_mm.len());
+    let mut j = 0;
+    for s in &timing.s_mm {
+        let t;
+        (j, t) = redistribution::seek(&arc, j, *s);
+        out.push(between_base_samples(&base, j, t));
+        at.push(j as f64 + t);
+    }
+    Ok(Timed {
+        out,
+        at,
+        n_base,
+        end_ramp_s: timing.end_ramp_s,
+    })
+}
 
-    let mut samples = Vec::with_capacity(out.len());
+/// The base at fraction `t` from sample `j` to `j + 1`: the position linearly, so that the
+/// chord of a step is the arc the time law asked for; the quaternion by Catmull-Rom (end
+/// samples repeated), so that the angular velocity has no kink at each base sample.
+fn between_base_samples(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 7] {
+    let last = base.len() - 1;
+    let (p0, p1, p2, p3) = (
+        base[j.saturating_sub(1)],
+        base[j],
+        base[(j + 1).min(last)],
+        base[(j + 2).min(last)],
+    );
+    let (t2, t3) = (t * t, t * t * t);
+    std::array::from_fn(|c| {
+        if c < 3 {
+            p1[c] + t * (p2[c] - p1[c])
+        } else {
+            0.5 * (2.0 * p1[c]
+                + (p2[c] - p0[c]) * t
+                + (2.0 * p0[c] - 5.0 * p1[c] + 4.0 * p2[c] - p3[c]) * t2
+                + (3.0 * p1[c] - p0[c] - 3.0 * p2[c] + p3[c]) * t3)
+        }
+    })
+}
+
+/// Resampled point (knot) of base sample `j` of a cascade at `n_base` samples a knot.
+fn knot_of(j: f64, n_base: usize, points: usize) -> usize {
+    // Non-negative, so adding 0.5 and truncating rounds (no libm call in the hot loop).
+    let s = ((j - (n_base - 1) as f64) / n_base as f64).max(0.0) + 0.5;
+    (s as usize).min(points - 1)
+}
+
+/// Arc span (mm) of each zone along the base: from its first base sample to its last.
+fn zone_spans(
+    arc: &[f64],
+    point_zone: &[Option<usize>],
+    n_base: usize,
+    zones: usize,
+) -> Vec<Option<(f64, f64)>> {
+    let mut spans: Vec<Option<(f64, f64)>> = vec![None; zones];
+    for (j, s) in arc.iter().enumerate() {
+        if let Some(z) = point_zone[knot_of(j as f64, n_base, point_zone.len())] {
+            let span = spans[z].get_or_insert((*s, *s));
+            span.1 = *s;
+        }
+    }
+    spans
+}
+
+/// Unit, hemisphere-continuous samples with their speed and region.
+fn make_samples(
+    timed: &Timed,
+    point_zone: &[Option<usize>],
+    ts: f64,
+) -> Result<(Vec<Sample>, f64), PlanError> {
+    let mut samples = Vec::with_capacity(timed.out.len());
     let mut max_quat_norm_error: f64 = 0.0;
     let mut prev_q: Option<[f64; 4]> = None;
-    for (k, v) in out.iter().enumerate() {
-        let j = at.map_or(k as f64, |a| a[k]);
+    for (k, (v, j)) in timed.out.iter().zip(&timed.at).enumerate() {
         if v.iter().any(|x| !x.is_finite()) {
             return Err(PlanError::NotFinite { sample: k });
         }
@@ -247,7 +469,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         let speed_m_s = samples.last().map_or(0.0, |s: &Sample| {
             via_points::dist(s.pos_mm, pos_mm) / ts / 1000.0
         });
-        let zone = res_zone[knot_of(j)];
+        let zone = point_zone[knot_of(*j, timed.n_base, point_zone.len())];
         samples.push(Sample {
             t_s: k as f64 * ts,
             pos_mm,
@@ -261,40 +483,5 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
             zone,
         });
     }
-
-    if params.abscissa_smoothing_s > 0.0 && !params.raw {
-        let arc = metrics::arc_of(&samples, ts);
-        samples = abscissa_lowpass::smooth(&samples, &arc, params.abscissa_smoothing_s, ts);
-    }
-    let derived = metrics::derive(&samples, ts, &pos, &via_arc_mm);
-    let metrics = metrics::compute(
-        &samples,
-        &derived,
-        &metrics::Context {
-            ts,
-            via_regions: &regions,
-            tolerance_mm: params.tolerance_mm,
-            max_quat_norm_error,
-            n_samp,
-            resampled_points: resampled.len(),
-        },
-    );
-    Ok(Plan {
-        params: params.clone(),
-        samples,
-        accel_m_s2: derived.accel_m_s2,
-        angular_velocity_deg_s: derived.angular_velocity_deg_s,
-        arc_mm: derived.arc_mm,
-        via_pos_mm: pos,
-        via_region: regions,
-        via_arc_mm,
-        via_error_mm: derived.via_error_mm,
-        curvature_per_mm: shaped.curvature_per_mm,
-        curvature_dir: shaped.curvature_dir,
-        resampled_arc_mm: res_arc,
-        resampled_quat_taught: res_quat_taught,
-        resampled_quat: res_quat,
-        zones,
-        metrics,
-    })
+    Ok((samples, max_quat_norm_error))
 }

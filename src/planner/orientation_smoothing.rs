@@ -23,9 +23,9 @@
 //!   smoothed the same way, so the blend has no edge), kept at rest at both ends of the path,
 //!   then normalised.
 
+use super::filters::centred_average;
 use super::hemisphere::{normalised, same_hemisphere};
 use super::nurbs::Nurbs;
-use super::region_timing::centred_average;
 use super::solver::control_points;
 
 /// Angles between quaternion-channel segments at which smoothing is at full strength, deg.
@@ -69,10 +69,14 @@ pub fn segment_angles(quats: &[[f64; 4]], arc_mm: &[f64]) -> Vec<f64> {
 }
 
 /// Smooths the (normalised, one-hemisphere) via quaternions `quats`, taught at polygonal
-/// arc `via_arc_mm`, onto the resampled points at curve parameters `u` and arc positions
-/// `res_arc_mm` along the planned curve (whose via-points lie at `via_curve_arc_mm`).
+/// arc `via_arc_mm`, onto the resampled points at arc positions `res_arc_mm` along the
+/// planned curve (whose via-points lie at `via_curve_arc_mm`). The taught orientation is the
+/// uniform spline through `knot_quats`, the quaternions at the geometric curve's knots,
+/// evaluated at the points' knot parameters `u`: orientation and position share one
+/// parameter, so the orientation is as smooth in arc length as the path.
 pub fn smooth(
     quats: &[[f64; 4]],
+    knot_quats: &[[f64; 4]],
     via_arc_mm: &[f64],
     via_curve_arc_mm: &[f64],
     u: &[f64],
@@ -80,8 +84,8 @@ pub fn smooth(
     acc_or: f64,
 ) -> SmoothedOrientation {
     let angle_deg = segment_angles(quats, via_arc_mm);
-    let ones = vec![1.0; quats.len()];
-    let ctrl = control_points(quats);
+    let ones = vec![1.0; knot_quats.len()];
+    let ctrl = control_points(knot_quats);
     let curve = Nurbs::new(&ctrl, &ones);
     let taught = same_hemisphere(
         &u.iter()
@@ -174,7 +178,7 @@ mod tests {
     fn run(acc: f64) -> SmoothedOrientation {
         let (q, arc) = ramp();
         let u: Vec<f64> = (0..q.len()).map(|i| i as f64).collect();
-        smooth(&q, &arc, &arc, &u, &arc, acc)
+        smooth(&q, &q, &arc, &arc, &u, &arc, acc)
     }
 
     fn peak_rate(q: &[[f64; 4]]) -> f64 {

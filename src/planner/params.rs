@@ -27,6 +27,10 @@ pub const TS_RANGE_S: (f64, f64) = (0.0005, 0.02);
 pub const OVERSAMPLING_RANGE: (usize, usize) = (2, 100);
 /// Valid range of the abscissa smoothing span, s.
 pub const ABSCISSA_SMOOTHING_RANGE_S: (f64, f64) = (0.0, 2.0);
+/// Default tool acceleration limit of the start, stop and zone ramps, m/s^2.
+pub const DEFAULT_MAX_TOOL_ACCEL_M_S2: f64 = 2.0;
+/// Valid range of the tool acceleration limit, m/s^2.
+pub const TOOL_ACCEL_RANGE_M_S2: (f64, f64) = (0.05, 50.0);
 /// Valid range of the tolerance, mm.
 pub const TOLERANCE_RANGE_MM: (f64, f64) = (0.01, 100.0);
 
@@ -63,6 +67,10 @@ pub struct Params {
     /// Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 `filtfilt`),
     /// as the span of its smoothing kernel, s. 0 turns it off (the default); range 0..2.
     pub abscissa_smoothing_s: f64,
+    /// Tool acceleration limit along the path, m/s^2: the start and stop ramps and the
+    /// speed changes into and out of re-orientation zones never exceed it. Range 0.05..50,
+    /// default 2.
+    pub max_tool_accel_m_s2: f64,
 }
 
 impl Default for Params {
@@ -78,6 +86,7 @@ impl Default for Params {
             curvature_oversampling: DEFAULT_CURVATURE_OVERSAMPLING,
             tolerance_mm: DEFAULT_TOLERANCE_MM,
             abscissa_smoothing_s: 0.0,
+            max_tool_accel_m_s2: DEFAULT_MAX_TOOL_ACCEL_M_S2,
         }
     }
 }
@@ -107,6 +116,7 @@ impl Params {
             curvature_oversampling,
             tolerance_mm,
             abscissa_smoothing_s,
+            max_tool_accel_m_s2,
         } = self;
         check_range("velocity", *velocity, VELOCITY_RANGE)?;
         check_range("acc_pos", *acc_pos, ACCURACY_RANGE)?;
@@ -121,6 +131,11 @@ impl Params {
             "abscissa_smoothing_s",
             *abscissa_smoothing_s,
             ABSCISSA_SMOOTHING_RANGE_S,
+        )?;
+        check_range(
+            "max_tool_accel_m_s2",
+            *max_tool_accel_m_s2,
+            TOOL_ACCEL_RANGE_M_S2,
         )?;
         let (lo, hi) = OVERSAMPLING_RANGE;
         if !(lo..=hi).contains(curvature_oversampling) {

@@ -7,6 +7,7 @@
 //! which places the points equally along the curve within the chord's sagitta.
 
 use super::PlanError;
+use super::knots::Graded;
 use super::nurbs::Nurbs;
 use super::via_points::dist;
 
@@ -59,20 +60,25 @@ pub fn seek(arc: &[f64], from: usize, s: f64) -> (usize, f64) {
 #[derive(Clone, Debug)]
 pub struct Resampled {
     pub points: Vec<[f64; 3]>,
-    /// NURBS parameter u of each point (u = i at via-point i for the unit-weight curve).
+    /// Via-point parameter u of each point (u = i at via-point i, linear between).
     pub u: Vec<f64>,
+    /// Knot parameter of each point (u = k at knot k of the graded curve).
+    pub u_knot: Vec<f64>,
     /// Arc length of the curve at each via-point parameter u = i, mm.
     pub via_arc_mm: Vec<f64>,
     /// Arc length of the whole curve, mm.
     pub length_mm: f64,
 }
 
-/// Resamples `curve` to `count` (>= 2) points equally spaced in arc length.
+/// Resamples `curve`, the curve through `knots` (parameter u = k at knot k), to `count`
+/// (>= 2) points equally spaced in arc length; `u` and `via_arc_mm` come back in the
+/// via-points' own parameter (u = i at via-point i).
 pub fn resample(
     curve: &Nurbs<'_, 3>,
-    via: &[[f64; 3]],
+    knots: &Graded,
     count: usize,
 ) -> Result<Resampled, PlanError> {
+    let via = &knots.points;
     if count > MAX_RESAMPLED_POINTS {
         return Err(PlanError::TooManySamples {
             resampled: count,
@@ -91,12 +97,13 @@ pub fn resample(
     let dense: Vec<[f64; 3]> = dense_u.iter().map(|u| curve.eval(*u)).collect();
     let arc = polygonal_arc(&dense);
     let length_mm = arc[arc.len() - 1];
-    let mut via_arc_mm = Vec::with_capacity(via.len());
+    let mut knot_arc = Vec::with_capacity(via.len());
     for (j, u) in dense_u.iter().enumerate() {
-        if (u - u.round()).abs() < 1e-12 && (u.round() as usize) == via_arc_mm.len() {
-            via_arc_mm.push(arc[j]);
+        if (u - u.round()).abs() < 1e-12 && (u.round() as usize) == knot_arc.len() {
+            knot_arc.push(arc[j]);
         }
     }
+    let via_arc_mm = knots.via_knot.iter().map(|k| knot_arc[*k]).collect();
     let mut points = Vec::with_capacity(count);
     let mut us = Vec::with_capacity(count);
     let mut j = 0;
@@ -108,9 +115,15 @@ pub fn resample(
         points.push(std::array::from_fn(|c| a[c] + t * (b[c] - a[c])));
         us.push(dense_u[j] + t * (dense_u[j + 1] - dense_u[j]));
     }
+    let u_knot = us.clone();
+    let mut from = 0;
+    for u in &mut us {
+        *u = knots.via_u(*u, &mut from);
+    }
     Ok(Resampled {
         points,
         u: us,
+        u_knot,
         via_arc_mm,
         length_mm,
     })
@@ -143,7 +156,11 @@ mod tests {
             .collect();
         let ctrl = control_points(&via);
         let w = vec![1.0; ctrl.len()];
-        let res = resample(&Nurbs::new(&ctrl, &w), &via, 200).unwrap();
+        let knots = Graded {
+            points: via.clone(),
+            via_knot: (0..via.len()).collect(),
+        };
+        let res = resample(&Nurbs::new(&ctrl, &w), &knots, 200).unwrap();
         let d: Vec<f64> = res.points.windows(2).map(|p| dist(p[0], p[1])).collect();
         let mean = d.iter().sum::<f64>() / d.len() as f64;
         assert!(

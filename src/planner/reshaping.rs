@@ -1,8 +1,10 @@
 //! Geometric reshaping (seed 3.3.2-3.3.3, listings 3.5, A.8-A.10): a cubic NURBS over the
 //! via-points whose weights fall where the curvature is high, scaled by `Acc_pos`.
 //!
+//! 0. Knots: the via-points, with long spans beside short ones cut on a centripetal
+//!    Catmull-Rom curve ([`super::knots`]), so that the uniform spline cannot loop.
 //! 1. Control points from the interpolation solver (3.23), so the unit-weight curve passes
-//!    through every via-point (see [`super::nurbs`]).
+//!    through every knot, hence every via-point (see [`super::nurbs`]).
 //! 2. Curvature at each via-point (3.26) from the unit-weight curve sampled `multi` times a
 //!    span, the largest in each point's buffer (A.9).
 //! 3. Weights by [`smoothing_weight`] with saliency c_i = kappa_i * R_ref: the seed's
@@ -14,6 +16,7 @@
 //!    sliders act continuously.
 
 use super::curvature;
+use super::knots::{Graded, grade};
 use super::nurbs::Nurbs;
 use super::solver::control_points;
 
@@ -22,7 +25,7 @@ use super::solver::control_points;
 pub const CURVATURE_RADIUS_REF_MM: f64 = 250.0;
 
 /// Weight for a saliency `c` (>= 0, 1 = threshold) at accuracy `acc` in (0, 1]:
-/// 1 for c <= 1, else acc + (1 - acc) / c. Shared by position and orientation smoothing.
+/// 1 for c <= 1, else acc + (1 - acc) / c.
 pub fn smoothing_weight(c: f64, acc: f64) -> f64 {
     if c <= 1.0 { 1.0 } else { acc + (1.0 - acc) / c }
 }
@@ -30,9 +33,11 @@ pub fn smoothing_weight(c: f64, acc: f64) -> f64 {
 /// The reshaped geometric curve and what led to it.
 #[derive(Clone, Debug)]
 pub struct Reshaped {
-    /// NURBS control points, one per via-point.
+    /// The knots the curve interpolates: the via-points and the graded points between.
+    pub knots: Graded,
+    /// NURBS control points, one per knot.
     pub ctrl: Vec<[f64; 3]>,
-    /// NURBS weights, one per via-point.
+    /// NURBS weights, one per knot.
     pub weights: Vec<f64>,
     /// Curvature of the unit-weight curve at each via-point, 1/mm.
     pub curvature_per_mm: Vec<f64>,
@@ -48,11 +53,12 @@ impl Reshaped {
 
 /// Reshapes the curve through `points` at accuracy `acc_pos`, curvature oversampling `multi`.
 pub fn reshape(points: &[[f64; 3]], acc_pos: f64, multi: usize) -> Reshaped {
-    let ctrl = control_points(points);
+    let knots = grade(points);
+    let ctrl = control_points(&knots.points);
     let ones = vec![1.0; ctrl.len()];
     let dense = Nurbs::new(&ctrl, &ones).sample(multi);
-    let curv = curvature::at_via_points(&dense, multi, points.len());
-    let n = points.len();
+    let n = knots.points.len();
+    let curv = curvature::at_via_points(&dense, multi, n);
     let weights = curv
         .iter()
         .enumerate()
@@ -65,10 +71,11 @@ pub fn reshape(points: &[[f64; 3]], acc_pos: f64, multi: usize) -> Reshaped {
         })
         .collect();
     Reshaped {
+        curvature_per_mm: knots.via_knot.iter().map(|k| curv[*k].0).collect(),
+        curvature_dir: knots.via_knot.iter().map(|k| curv[*k].1).collect(),
+        knots,
         ctrl,
         weights,
-        curvature_per_mm: curv.iter().map(|c| c.0).collect(),
-        curvature_dir: curv.iter().map(|c| c.1).collect(),
     }
 }
 

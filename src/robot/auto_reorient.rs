@@ -1,8 +1,18 @@
 //! The fastest safe re-orientation: for each zone, the highest filter frequency at which no
-//! joint exceeds its speed or acceleration limit inside that zone, found by bisection over
-//! N = round(1 / (F Ts)) (fewer samples a knot is faster), zone by zone in path order.
+//! joint exceeds its speed, acceleration or range limit inside that zone, found by bisection
+//! over N = round(1 / (F Ts)) (fewer samples a knot is faster).
+//!
+//! The time law ([`crate::planner::time_law`]) keeps every speed change of a zone inside the
+//! zone, on one geometry, so the samples of zone r depend on zone r's frequency alone. The
+//! zones are therefore bisected all at once: each round plans the part once with every
+//! undecided zone at the middle of its own bracket and narrows each bracket by its own
+//! violations. The cost is about log2(N_floor - N_tech) + 3 plans whatever the number of
+//! zones, linear in the part. A last plan checks every sample; violations on the
+//! technological path, which no zone frequency changes, are reported with their time and
+//! via-points, together with the highest Velocity and technological frequency that pass.
 
 use super::{Robot, joint_path};
+use crate::planner::params::VELOCITY_RANGE;
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
 
 /// The slowest zone frequency considered, Hz (the seed's own re-orientation setting).
@@ -17,6 +27,20 @@ pub struct ZoneChoice {
     pub safe: bool,
 }
 
+/// A run of consecutive samples over a joint limit outside every zone.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Stretch {
+    pub first_sample: usize,
+    pub last_sample: usize,
+    pub from_s: f64,
+    pub to_s: f64,
+    /// Via-points (0-based) around the stretch.
+    pub first_via: usize,
+    pub last_via: usize,
+    /// The first limit broken there, in words ("axis 5 speed").
+    pub limit: String,
+}
+
 /// The search's result.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct AutoReorient {
@@ -25,14 +49,25 @@ pub struct AutoReorient {
     pub total_time_s: f64,
     /// Total time with every zone at the floor frequency, s.
     pub floor_total_time_s: f64,
+    /// Samples over a limit in the final plan, anywhere.
+    pub violations: usize,
+    /// Samples over a limit with every zone at the technological frequency (before).
+    pub violations_before: usize,
     /// Violations left outside the zones (the zone frequency cannot remove them).
     pub violations_outside_zones: usize,
+    pub outside: Vec<Stretch>,
+    /// The highest Velocity at which the technological path passes, at the chosen
+    /// frequencies (None: even the lowest does not, or nothing to fix).
+    pub passing_velocity: Option<f64>,
+    /// The highest technological frequency that passes at the given Velocity, Hz.
+    pub passing_freq_hz: Option<f64>,
     pub plans_evaluated: usize,
 }
 
 impl AutoReorient {
-    /// What the search chose, in words (the command line's table, the window's status).
-    pub fn describe(&self) -> String {
+    /// What the search chose, in words (the command line's table, the window's status);
+    /// `line_of` turns a via-point index into its line in the part's file.
+    pub fn describe(&self, line_of: &dyn Fn(usize) -> usize) -> String {
         let a = self;
         let mut out = String::from("Automatic re-orientation frequency:\n");
         for z in &a.zones {
@@ -55,90 +90,249 @@ impl AutoReorient {
             a.floor_total_time_s,
             a.plans_evaluated
         );
+        out += &format!(
+            "  samples over a joint limit: {} before, {} after\n",
+            a.violations_before, a.violations
+        );
         if a.violations_outside_zones > 0 {
             out += &format!(
-                "  {} samples over a joint limit remain on the technological path (no zone frequency changes them)\n",
+                "  {} samples over a joint limit remain on the technological path (no zone frequency changes them):\n",
                 a.violations_outside_zones
             );
+            for s in a.outside.iter().take(8) {
+                out += &format!(
+                    "    {:.3}-{:.3} s, via-point lines {}-{}: {}\n",
+                    s.from_s,
+                    s.to_s,
+                    line_of(s.first_via),
+                    line_of(s.last_via),
+                    s.limit
+                );
+            }
+            if a.outside.len() > 8 {
+                out += &format!("    ... and {} more stretches\n", a.outside.len() - 8);
+            }
+            match a.passing_velocity {
+                Some(v) => out += &format!("  what would pass: Velocity {v:.2} or lower\n"),
+                None => out += "  no Velocity in range passes at this frequency\n",
+            }
+            match a.passing_freq_hz {
+                Some(f) => {
+                    out += &format!("  or: the technological frequency at {f:.1} Hz or lower\n")
+                }
+                None => out += "  no technological frequency down to the floor passes\n",
+            }
         }
         out
     }
-}
-
-fn zone_violations(plan: &Plan, robot: &Robot, zone: usize) -> usize {
-    let jp = joint_path::solve(plan, robot);
-    plan.samples
-        .iter()
-        .zip(&jp.violation)
-        .filter(|(s, v)| **v && s.zone == Some(zone))
-        .count()
 }
 
 fn freq_of(n: usize, ts: f64) -> f64 {
     1.0 / (n as f64 * ts)
 }
 
+/// Violating samples per zone (index zones.len(): outside every zone).
+fn violations_by_zone(plan: &Plan, jp: &joint_path::JointPath) -> Vec<usize> {
+    let mut by = vec![0; plan.zones.len() + 1];
+    for (s, v) in plan.samples.iter().zip(&jp.violation) {
+        if *v {
+            by[s.zone.unwrap_or(plan.zones.len())] += 1;
+        }
+    }
+    by
+}
+
+/// Plans and solves the joint path; the violations per zone.
+fn evaluate(via: &ViaPoints, p: &Params, robot: &Robot) -> Result<Vec<usize>, PlanError> {
+    let plan = planner::plan(via, p)?;
+    Ok(violations_by_zone(&plan, &joint_path::solve(&plan, robot)))
+}
+
 /// Searches every zone's frequency, starting from `params` (its technological frequency is
 /// the ceiling).
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let mut p = params.clone();
-    let first = planner::plan(via, &p)?;
-    let zones = first.zones.len();
-    p.reorient_freq_hz = (0..zones).map(|z| params.zone_freq_hz(z)).collect();
+    let zones = via.zones().len();
     let ts = p.ts_s;
     let n_fast = planner::samples_per_knot(p.freq_hz, ts).max(1);
     let n_floor = planner::samples_per_knot(FLOOR_HZ.min(p.freq_hz), ts).max(n_fast);
-    let mut evaluated = 1;
-    let mut choices = Vec::with_capacity(zones);
+    let mut evaluated = 0;
+    let mut eval = |n: &[usize], p: &mut Params| -> Result<Vec<usize>, PlanError> {
+        p.reorient_freq_hz = n.iter().map(|n| freq_of(*n, ts)).collect();
+        evaluated += 1;
+        evaluate(via, p, robot)
+    };
+    // Brackets: lo violates (or is the fastest), hi is safe (or the floor).
+    let mut lo = vec![n_fast; zones];
+    let mut hi = vec![n_floor; zones];
+    let fast = eval(&lo, &mut p)?;
+    let violations_before = fast.iter().sum();
+    let mut open: Vec<bool> = (0..zones).map(|z| fast[z] > 0).collect();
     for z in 0..zones {
-        let mut eval = |n: usize, p: &mut Params| -> Result<usize, PlanError> {
-            p.reorient_freq_hz[z] = freq_of(n, ts);
-            evaluated += 1;
-            Ok(zone_violations(&planner::plan(via, p)?, robot, z))
-        };
-        // Smallest N (fastest) with no violation in the zone: bisection on [n_fast, n_floor].
-        let chosen = if eval(n_fast, &mut p)? == 0 {
-            (n_fast, true)
-        } else if eval(n_floor, &mut p)? > 0 {
-            (n_floor, false)
-        } else {
-            let (mut lo, mut hi) = (n_fast, n_floor); // lo violates, hi is safe
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if eval(mid, &mut p)? == 0 {
-                    hi = mid
+        if !open[z] {
+            hi[z] = n_fast;
+        }
+    }
+    let mut safe = vec![true; zones];
+    if open.iter().any(|o| *o) {
+        let slow = eval(&hi, &mut p)?;
+        for z in 0..zones {
+            if open[z] && slow[z] > 0 {
+                open[z] = false;
+                safe[z] = false;
+            }
+        }
+    }
+    while (0..zones).any(|z| open[z] && hi[z] - lo[z] > 1) {
+        let mid: Vec<usize> = (0..zones)
+            .map(|z| {
+                if open[z] && hi[z] - lo[z] > 1 {
+                    (lo[z] + hi[z]) / 2
                 } else {
-                    lo = mid
+                    hi[z]
+                }
+            })
+            .collect();
+        let v = eval(&mid, &mut p)?;
+        for z in 0..zones {
+            if open[z] && hi[z] - lo[z] > 1 {
+                if v[z] == 0 {
+                    hi[z] = mid[z];
+                } else {
+                    lo[z] = mid[z];
                 }
             }
-            (hi, true)
-        };
-        p.reorient_freq_hz[z] = freq_of(chosen.0, ts);
-        choices.push(ZoneChoice {
-            zone: z,
-            freq_hz: p.reorient_freq_hz[z],
-            safe: chosen.1,
-        });
+        }
     }
+    p.reorient_freq_hz = hi.iter().map(|n| freq_of(*n, ts)).collect();
     let plan = planner::plan(via, &p)?;
     let jp = joint_path::solve(&plan, robot);
-    let outside = plan
-        .samples
-        .iter()
-        .zip(&jp.violation)
-        .filter(|(s, v)| **v && s.zone.is_none())
-        .count();
+    let by = violations_by_zone(&plan, &jp);
+    let outside = stretches(&plan, &jp, robot);
     let floor = Params {
         reorient_freq_hz: vec![freq_of(n_floor, ts); zones],
         ..p.clone()
     };
     let floor_total_time_s = planner::plan(via, &floor)?.metrics.total_time_s;
+    let mut plans = evaluated + 2;
+    let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
+        let (v, f, n) = what_passes(via, &p, robot, n_floor)?;
+        plans += n;
+        (v, f)
+    } else {
+        (None, None)
+    };
     Ok(AutoReorient {
-        zones: choices,
+        zones: (0..zones)
+            .map(|z| ZoneChoice {
+                zone: z,
+                freq_hz: p.reorient_freq_hz[z],
+                safe: safe[z] && by[z] == 0,
+            })
+            .collect(),
         total_time_s: plan.metrics.total_time_s,
         params: p,
         floor_total_time_s,
-        violations_outside_zones: outside,
-        plans_evaluated: evaluated + 2,
+        violations: by.iter().sum(),
+        violations_before,
+        violations_outside_zones: by[zones],
+        outside,
+        passing_velocity,
+        passing_freq_hz,
+        plans_evaluated: plans,
     })
+}
+
+/// Runs of violating samples outside the zones, with their via-points and first limit.
+fn stretches(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<Stretch> {
+    let mut out: Vec<Stretch> = Vec::new();
+    let n = plan.samples.len();
+    let mut k = 0;
+    while k < n {
+        if !(jp.violation[k] && plan.samples[k].zone.is_none()) {
+            k += 1;
+            continue;
+        }
+        let first = k;
+        while k + 1 < n && jp.violation[k + 1] && plan.samples[k + 1].zone.is_none() {
+            k += 1;
+        }
+        let (first_via, last_via) = plan.via_span(first, k);
+        out.push(Stretch {
+            first_sample: first,
+            last_sample: k,
+            from_s: plan.samples[first].t_s,
+            to_s: plan.samples[k].t_s,
+            first_via,
+            last_via,
+            limit: (first..=k)
+                .find_map(|i| jp.broken_limit(robot, i))
+                .unwrap_or_else(|| "unreachable".into()),
+        });
+        k += 1;
+    }
+    out
+}
+
+/// The highest Velocity (at the chosen frequencies) and the highest technological frequency
+/// (at the given Velocity, zones no faster than it) with no violation outside the zones;
+/// bisection, with the number of plans it took.
+fn what_passes(
+    via: &ViaPoints,
+    p: &Params,
+    robot: &Robot,
+    n_floor: usize,
+) -> Result<(Option<f64>, Option<f64>, usize), PlanError> {
+    let mut plans = 0;
+    let mut outside = |q: &Params| -> Result<bool, PlanError> {
+        plans += 1;
+        let v = evaluate(via, q, robot)?;
+        Ok(v[v.len() - 1] == 0)
+    };
+    let velocity = {
+        let (mut bad, mut good) = (p.velocity, VELOCITY_RANGE.0);
+        let at = |v: f64| Params {
+            velocity: v,
+            ..p.clone()
+        };
+        if outside(&at(good))? {
+            for _ in 0..8 {
+                let mid = 0.5 * (bad + good);
+                if outside(&at(mid))? {
+                    good = mid
+                } else {
+                    bad = mid
+                }
+            }
+            Some(good)
+        } else {
+            None
+        }
+    };
+    let ts = p.ts_s;
+    let n_tech = planner::samples_per_knot(p.freq_hz, ts);
+    let at = |n: usize| Params {
+        freq_hz: freq_of(n, ts),
+        reorient_freq_hz: p
+            .reorient_freq_hz
+            .iter()
+            .map(|f| f.min(freq_of(n, ts)))
+            .collect(),
+        ..p.clone()
+    };
+    let freq = if outside(&at(n_floor))? {
+        let (mut bad, mut good) = (n_tech, n_floor);
+        while good - bad > 1 {
+            let mid = (bad + good) / 2;
+            if outside(&at(mid))? {
+                good = mid
+            } else {
+                bad = mid
+            }
+        }
+        Some(freq_of(good, ts))
+    } else {
+        None
+    };
+    Ok((velocity, freq, plans))
 }

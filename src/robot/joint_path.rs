@@ -225,14 +225,59 @@ fn walk_parallel(
     })
 }
 
+impl JointPath {
+    /// The first limit sample `i` breaks, in words ("axis 5 speed 130 % of 190 deg/s"), or
+    /// None when it breaks none (or is unreachable).
+    pub fn broken_limit(&self, robot: &Robot, i: usize) -> Option<String> {
+        if !self.reachable[i] {
+            return None;
+        }
+        for (a, l) in robot.joints.iter().enumerate() {
+            let deg = self.q[i][a].to_degrees();
+            if deg < l.min_deg || deg > l.max_deg {
+                return Some(format!(
+                    "axis {} at {deg:.1} deg, outside its range {}..{} deg",
+                    a + 1,
+                    l.min_deg,
+                    l.max_deg
+                ));
+            }
+            let v = self.speed[i][a].abs().to_degrees();
+            if v > l.max_speed_deg_s {
+                return Some(format!(
+                    "axis {} speed {:.0} % of {} deg/s",
+                    a + 1,
+                    100.0 * v / l.max_speed_deg_s,
+                    l.max_speed_deg_s
+                ));
+            }
+            let acc = self.accel[i][a].abs().to_degrees();
+            if acc > l.max_accel_deg_s2 {
+                return Some(format!(
+                    "axis {} acceleration {:.0} % of {} deg/s^2",
+                    a + 1,
+                    100.0 * acc / l.max_accel_deg_s2,
+                    l.max_accel_deg_s2
+                ));
+            }
+        }
+        None
+    }
+}
+
 /// The joint path of `plan` on `robot`.
 pub fn solve(plan: &Plan, robot: &Robot) -> JointPath {
-    let n = plan.samples.len();
+    solve_samples(&plan.samples, plan.params.ts_s, robot)
+}
+
+/// The joint path of `samples`, `ts` s apart, on `robot`.
+pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot) -> JointPath {
+    let n = samples.len();
     let home = robot.home_deg.map(f64::to_radians);
     let w = (n >= PARALLEL_MIN_SAMPLES)
-        .then(|| walk_parallel(&plan.samples, robot, home))
+        .then(|| walk_parallel(samples, robot, home))
         .flatten()
-        .unwrap_or_else(|| walk(&plan.samples, robot, home, None, 0));
+        .unwrap_or_else(|| walk(samples, robot, home, None, 0));
     let mut metrics = JointMetrics {
         wrist_singular_samples: w.wrist_singular,
         unreachable_samples: w.unreachable,
@@ -241,7 +286,6 @@ pub fn solve(plan: &Plan, robot: &Robot) -> JointPath {
         ..JointMetrics::default()
     };
     let (q, reachable) = (w.q, w.reachable);
-    let ts = plan.params.ts_s;
     let mut speed = vec![[0.0; 6]; n];
     let mut accel = vec![[0.0; 6]; n];
     for i in 1..n {

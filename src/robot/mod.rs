@@ -8,6 +8,7 @@
 pub mod auto_reorient;
 pub mod joint_path;
 pub mod opw;
+pub mod placement;
 
 use serde::{Deserialize, Serialize};
 
@@ -18,7 +19,7 @@ pub use opw::Opw;
 /// The default robot description, compiled in.
 pub const NJ130_TOML: &str = include_str!("../../assets/nj130-2.6.toml");
 
-/// One axis: range, speed and acceleration limits (degrees).
+/// One axis: range, speed, acceleration and jerk limits (degrees).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointLimits {
@@ -26,6 +27,8 @@ pub struct JointLimits {
     pub max_deg: f64,
     pub max_speed_deg_s: f64,
     pub max_accel_deg_s2: f64,
+    /// Reported against, not enforced: finite differences of jerk at 2 ms are noisy.
+    pub max_jerk_deg_s3: f64,
 }
 
 /// A robot description file.
@@ -120,6 +123,9 @@ impl Robot {
             if !(j.max_accel_deg_s2.is_finite() && j.max_accel_deg_s2 > 0.0) {
                 return Err(format!("{}: must be > 0", at("max_accel_deg_s2")));
             }
+            if !(j.max_jerk_deg_s3.is_finite() && j.max_jerk_deg_s3 > 0.0) {
+                return Err(format!("{}: must be > 0", at("max_jerk_deg_s3")));
+            }
         }
         let finite = |p: &Pos| p.values().iter().all(|v| v.is_finite());
         if !finite(&self.uframe)
@@ -140,12 +146,12 @@ mod tests {
     fn the_default_robot_parses() {
         let r = Robot::nj130().unwrap();
         assert_eq!(r.joints.len(), 6);
-        assert_eq!(r.kinematics.c3, 1105.6);
+        assert_eq!(r.kinematics.c3, 1105.58);
     }
 
     #[test]
     fn bad_files_name_the_field() {
-        let bad = NJ130_TOML.replace("max_speed_deg_s = 250.0", "max_speed_deg_s = -1.0");
+        let bad = NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = -1.0");
         let e = Robot::parse("r.toml", &bad).unwrap_err().to_string();
         assert!(
             e.contains("r.toml: joints[6].max_speed_deg_s: must be > 0"),
@@ -154,7 +160,7 @@ mod tests {
         let bad = NJ130_TOML.replace("c2 = 1160.0", "c2 = \"long\"");
         let e = Robot::parse("r.toml", &bad).unwrap_err().to_string();
         assert!(e.contains("c2") && e.contains("r.toml"), "{e}");
-        let bad = NJ130_TOML.replace("c4 = 210.0", "c4 = 210.0\nc5 = 3.0");
+        let bad = NJ130_TOML.replace("c4 = 165.0", "c4 = 165.0\nc5 = 3.0");
         assert!(
             Robot::parse("r.toml", &bad)
                 .unwrap_err()

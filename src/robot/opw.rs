@@ -11,7 +11,8 @@
 //! Model (all joints zero: every link straight up): wrist centre
 //! c = Rz(t1) [c2 sin t2 + k sin(t2 + t3 + psi3) + a1, b, c2 cos t2 + k cos(t2 + t3 + psi3)] + [0, 0, c1],
 //! k = sqrt(a2^2 + c3^2), psi3 = atan2(a2, c3); orientation R = Rz(t1) Ry(t2 + t3) Rz(t4) Ry(t5) Rz(t6);
-//! flange p = c + c4 R e_z. Joint values of the robot: q = sign * t - offset.
+//! flange p = c + c4 R e_z. Joint values of the robot: q = sign * t - offset, except that a
+//! parallelogram-driven axis 3 ([`Opw::forearm_absolute`]) reads q3 = sign3 (t2 + t3) - offset3.
 
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +29,10 @@ pub struct Opw {
     pub c4: f64,
     pub offsets_deg: [f64; 6],
     pub signs: [i8; 6],
+    /// Axis 3 is driven through a parallelogram, so the controller reads the forearm's own
+    /// angle: q3 = sign3 (t2 + t3) - offset3 instead of sign3 t3 - offset3.
+    #[serde(default)]
+    pub forearm_absolute: bool,
 }
 
 /// A rigid pose: rotation (row-major) and translation, mm.
@@ -101,14 +106,22 @@ impl Opw {
 
     /// Robot joint values (rad) from model angles.
     fn joints_of(&self, t: [f64; 6]) -> [f64; 6] {
-        std::array::from_fn(|i| f64::from(self.signs[i]) * t[i] - self.offsets_deg[i].to_radians())
+        let mut m = t;
+        if self.forearm_absolute {
+            m[2] += t[1];
+        }
+        std::array::from_fn(|i| f64::from(self.signs[i]) * m[i] - self.offsets_deg[i].to_radians())
     }
 
     /// Model angles from robot joint values (rad).
     fn model_of(&self, q: [f64; 6]) -> [f64; 6] {
-        std::array::from_fn(|i| {
+        let mut t: [f64; 6] = std::array::from_fn(|i| {
             f64::from(self.signs[i]) * (q[i] + self.offsets_deg[i].to_radians())
-        })
+        });
+        if self.forearm_absolute {
+            t[2] -= t[1];
+        }
+        t
     }
 
     /// Flange pose for robot joint values `q` (rad).

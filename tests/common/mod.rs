@@ -40,3 +40,4 @@ pub fn seed_and_cases(default_cases: usize) -> (u64, usize) {
         .unwrap_or(default_cases);
     (seed, cases)
 }
+pub mod seal;

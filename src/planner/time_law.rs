@@ -1,0 +1,408 @@
+//! Time law: how fast the tool runs along the planned geometry (seed 3.4 and 4.3, extended).
+//!
+//! The FIR cascade (3.16)-(3.18) gives the geometry, a uniform cubic B-spline of the control
+//! points (Biagiotti and Melchiorri), and, with it, a timing: N samples a knot, which starts
+//! and stops with the cascade's velocity step (13.7 m/s^2 on the hood) and, where the seed
+//! splices two frequencies (A.12), changes speed on the technological path itself. Here the
+//! geometry is kept and the timing is replaced by a speed profile v(s) along its arc length s,
+//! the lowest of a few envelopes:
+//!
+//! - the cruise speed v_c on the technological path, the B-spline's speed at N_tech samples a
+//!   knot over equally spaced points (3.28): the resampled spacing over N_tech Ts;
+//! - in re-orientation zone r, the zone's speed v_r = v_c N_tech / N_r (the seed's slower
+//!   filter frequency, 4.3), reached by a ramp that starts where the zone starts and left by
+//!   the same ramp mirrored to end where the zone ends, so that every change of speed happens
+//!   inside the zone (a zone too short for both turns where the two ramps cross);
+//! - at the two ends, a ramp from rest to v_c and back to rest.
+//!
+//! Every ramp is a smoothstep in time, v(tau) = v1 + (v2 - v1)(3 tau^2 - 2 tau^3), tau = t / T:
+//! speed and acceleration continuous, peak acceleration 1.5 |v2 - v1| / T, bounded jerk
+//! 6 |v2 - v1| / T^2. T = max(1.5 |v2 - v1| / a_max, T_min), T_min one period of the slower
+//! filter (a speed change at least as gentle as the cascade's own). A lower envelope of
+//! such ramps never accelerates faster than a_max, since at each s one of them is followed.
+//!
+//! What is exact, and why: the samples are placed at the arc length s(k Ts) of this profile,
+//! from t(s) = integral ds / v(s) (Simpson on the base samples; in closed form on the end
+//! ramps, where v = 0) inverted by cubic Hermite interpolation with s' = v. The tool speed
+//! on the technological path is then v_c at every sample, whatever the B-spline's own speed
+//! does at corners, and the speed change between two samples is a triangle-weighted mean of
+//! the acceleration over 2 Ts, so it never exceeds a_max Ts. Exactness in arc length rather
+//! than in the cascade's sample times is what a sealing bead needs: its cross-section
+//! follows the speed. Positions between base samples are interpolated linearly along the
+//! base polyline (its samples lie 0.01-0.3 mm apart), so the chord of a step equals the arc
+//! the law asked for.
+
+/// A re-orientation zone along the base: its arc span (mm) and its plateau speed (mm/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZoneSpan {
+    pub from_mm: f64,
+    pub to_mm: f64,
+    pub speed_mm_s: f64,
+    /// Shortest ramp into and out of the zone, s.
+    pub min_ramp_s: f64,
+}
+
+/// The inputs of [`solve`].
+#[derive(Clone, Copy, Debug)]
+pub struct Law<'a> {
+    /// Arc length at each base sample, non-decreasing from 0, mm.
+    pub arc_mm: &'a [f64],
+    pub cruise_mm_s: f64,
+    pub zones: &'a [ZoneSpan],
+    pub max_accel_mm_s2: f64,
+    /// Shortest start and stop ramp, s.
+    pub min_end_ramp_s: f64,
+    pub ts_s: f64,
+}
+
+/// The time law sampled every Ts: arc length of each sample and what the ramps took.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Timing {
+    /// Arc length along the base at each output sample, mm: 0 first, the base's length last.
+    pub s_mm: Vec<f64>,
+    /// Duration of the start ramp and of the stop ramp, s (each the same: rest to cruise).
+    pub end_ramp_s: f64,
+    pub cruise_mm_s: f64,
+}
+
+/// A smoothstep speed ramp from `v1` to `v2` (mm/s, both >= 0) lasting `t` s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Ramp {
+    v1: f64,
+    v2: f64,
+    t: f64,
+}
+
+/// Fraction of the acceleration limit the ramps are designed for: the sampled law's second
+/// differences (Hermite inversion, base chords) may exceed the continuous peak by a few
+/// parts in a million, and the limit is a promise.
+pub const ACCEL_MARGIN: f64 = 0.999;
+
+impl Ramp {
+    fn new(v1: f64, v2: f64, a_max: f64, t_min: f64) -> Self {
+        Self {
+            v1,
+            v2,
+            t: (1.5 * (v2 - v1).abs() / (a_max * ACCEL_MARGIN)).max(t_min),
+        }
+    }
+
+    /// Distance covered by the whole ramp, mm.
+    fn length(&self) -> f64 {
+        0.5 * self.t * (self.v1 + self.v2)
+    }
+
+    fn speed(&self, tau: f64) -> f64 {
+        self.v1 + (self.v2 - self.v1) * tau * tau * (3.0 - 2.0 * tau)
+    }
+
+    /// Distance at fraction `tau` of the ramp: T (v1 tau + dv (tau^3 - tau^4 / 2)).
+    fn distance(&self, tau: f64) -> f64 {
+        let t3 = tau * tau * tau;
+        self.t * (self.v1 * tau + (self.v2 - self.v1) * (t3 - 0.5 * t3 * tau))
+    }
+
+    /// The fraction tau at which the ramp has covered `d` mm (0 <= d <= length): Newton's
+    /// method on the monotone distance, kept inside a bisection bracket where v is near 0.
+    fn tau_at(&self, d: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        let mut tau = (d / self.length()).clamp(0.0, 1.0);
+        for _ in 0..60 {
+            let f = self.distance(tau) - d;
+            if f.abs() <= 1e-13 * self.length().max(1.0) {
+                break;
+            }
+            if f > 0.0 {
+                hi = tau;
+            } else {
+                lo = tau;
+            }
+            let slope = self.t * self.speed(tau);
+            let next = tau - f / slope;
+            tau = if slope > 0.0 && next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        tau
+    }
+
+    /// Speed after `d` mm of the ramp: v1 before it, v2 after it.
+    fn speed_after(&self, d: f64) -> f64 {
+        if d <= 0.0 {
+            self.v1
+        } else if d >= self.length() {
+            self.v2
+        } else {
+            self.speed(self.tau_at(d))
+        }
+    }
+}
+
+/// The lower envelope v(s) of the cruise, zone and end ramps.
+struct Profile<'a> {
+    law: &'a Law<'a>,
+    length_mm: f64,
+    end: Ramp,
+    zone_ramps: Vec<Ramp>,
+}
+
+impl Profile<'_> {
+    /// Speed at arc `s`, with `zi` the zone pointer of a forward walk.
+    fn speed(&self, s: f64, zi: &mut usize) -> f64 {
+        let zones = self.law.zones;
+        while *zi < zones.len() && s > zones[*zi].to_mm {
+            *zi += 1;
+        }
+        let mut v = match zones.get(*zi) {
+            Some(z) if s >= z.from_mm => {
+                // The ramp in from the zone's start and the ramp out to its end (the first
+                // mirrored): whichever is nearer the cruise speed holds.
+                let r = &self.zone_ramps[*zi];
+                let (into, out) = (r.speed_after(s - z.from_mm), r.speed_after(z.to_mm - s));
+                if r.v2 <= r.v1 {
+                    into.max(out)
+                } else {
+                    into.min(out)
+                }
+            }
+            _ => self.law.cruise_mm_s,
+        };
+        let (from_start, to_stop) = (s, self.length_mm - s);
+        if from_start < self.end.length() {
+            v = v.min(self.end.speed_after(from_start));
+        }
+        if to_stop < self.end.length() {
+            v = v.min(self.end.speed_after(to_stop));
+        }
+        v
+    }
+
+    /// Time the end ramp takes to cover `d` mm from rest (or to come to rest), s.
+    fn end_time(&self, d: f64) -> f64 {
+        self.end.t * self.end.tau_at(d.min(self.end.length()))
+    }
+}
+
+/// Samples the time law every Ts. `law.arc_mm` must start at 0 and not decrease.
+pub fn solve(law: &Law<'_>) -> Timing {
+    let arc = law.arc_mm;
+    let length_mm = arc.last().copied().unwrap_or(0.0);
+    let vc = law.cruise_mm_s;
+    let profile = Profile {
+        law,
+        length_mm,
+        end: Ramp::new(0.0, vc, law.max_accel_mm_s2, law.min_end_ramp_s),
+        zone_ramps: law
+            .zones
+            .iter()
+            .map(|z| Ramp::new(vc, z.speed_mm_s, law.max_accel_mm_s2, z.min_ramp_s))
+            .collect(),
+    };
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if !positive(length_mm) || !positive(vc) {
+        return Timing {
+            s_mm: vec![0.0],
+            end_ramp_s: 0.0,
+            cruise_mm_s: vc,
+        };
+    }
+    let (s, v, t) = time_table(&profile, arc);
+    let total = t[t.len() - 1];
+    let count = (total / law.ts_s).ceil() as usize;
+    let mut s_mm = Vec::with_capacity(count + 1);
+    let mut j = 0;
+    for k in 0..=count {
+        let tk = k as f64 * law.ts_s;
+        if tk >= total {
+            s_mm.push(length_mm);
+            continue;
+        }
+        while j + 2 < t.len() && t[j + 1] <= tk {
+            j += 1;
+        }
+        s_mm.push(hermite(&s, &v, &t, j, tk).clamp(s[j], s[j + 1]));
+    }
+    Timing {
+        s_mm,
+        end_ramp_s: profile.end.t,
+        cruise_mm_s: vc,
+    }
+}
+
+/// Nodes (s, v, t) of the law on the distinct arc positions of the base: t by Simpson's rule
+/// on 1 / v between nodes, and in closed form where an end ramp alone sets the speed.
+fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mut s: Vec<f64> = Vec::with_capacity(arc.len());
+    for &x in arc {
+        if s.last().is_none_or(|l| x > *l) {
+            s.push(x);
+        }
+    }
+    let n = s.len();
+    let mut zi = 0;
+    let v: Vec<f64> = s.iter().map(|x| profile.speed(*x, &mut zi)).collect();
+    let end_speed = |x: f64| profile.end.speed_after(x);
+    // Leading nodes on the start ramp alone, trailing nodes on the stop ramp alone.
+    let head = s
+        .iter()
+        .zip(&v)
+        .take_while(|(x, vx)| **x < profile.end.length() && **vx >= end_speed(**x))
+        .count()
+        .max(1);
+    let length = s[n - 1];
+    let tail_from = (0..n)
+        .rev()
+        .take_while(|&i| {
+            let d = length - s[i];
+            d < profile.end.length() && v[i] >= end_speed(d)
+        })
+        .last()
+        .unwrap_or(n - 1)
+        .max(head - 1);
+    let mut t = vec![0.0; n];
+    for i in 1..head.min(tail_from + 1) {
+        t[i] = profile.end_time(s[i]);
+    }
+    let mut zi = 0;
+    for i in head.min(tail_from + 1).max(1)..=tail_from {
+        let mid = 0.5 * (s[i - 1] + s[i]);
+        let vm = profile.speed(mid, &mut zi);
+        let inv = |x: f64| if x > 0.0 { 1.0 / x } else { 0.0 };
+        t[i] = t[i - 1] + (s[i] - s[i - 1]) / 6.0 * (inv(v[i - 1]) + 4.0 * inv(vm) + inv(v[i]));
+    }
+    let total = t[tail_from] + profile.end_time(length - s[tail_from]);
+    for i in tail_from + 1..n {
+        t[i] = total - profile.end_time(length - s[i]);
+    }
+    (s, v, t)
+}
+
+/// Cubic Hermite interpolation of s(t) on node interval `j`, with slopes v.
+fn hermite(s: &[f64], v: &[f64], t: &[f64], j: usize, tk: f64) -> f64 {
+    let h = t[j + 1] - t[j];
+    if h <= 0.0 {
+        return s[j];
+    }
+    let x = (tk - t[j]) / h;
+    let (x2, x3) = (x * x, x * x * x);
+    (2.0 * x3 - 3.0 * x2 + 1.0) * s[j]
+        + (x3 - 2.0 * x2 + x) * h * v[j]
+        + (-2.0 * x3 + 3.0 * x2) * s[j + 1]
+        + (x3 - x2) * h * v[j + 1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn uniform_arc(len: f64, n: usize) -> Vec<f64> {
+        (0..n).map(|i| len * i as f64 / (n - 1) as f64).collect()
+    }
+
+    fn speeds(t: &Timing, ts: f64) -> Vec<f64> {
+        t.s_mm.windows(2).map(|w| (w[1] - w[0]) / ts).collect()
+    }
+
+    #[test]
+    fn ramp_distance_inverts() {
+        let r = Ramp::new(0.0, 136.6, 2000.0, 0.01);
+        for d in [0.0, 1e-6, 0.3, 3.0, r.length() * 0.999] {
+            let tau = r.tau_at(d);
+            assert!((r.distance(tau) - d).abs() < 1e-9, "{d}");
+        }
+        assert!((r.t - 1.5 * 136.6 / (2000.0 * ACCEL_MARGIN)).abs() < 1e-12);
+        assert!((r.length() - 0.5 * r.t * 136.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cruise_between_end_ramps_within_the_acceleration_limit() {
+        let arc = uniform_arc(1000.0, 4001);
+        let law = Law {
+            arc_mm: &arc,
+            cruise_mm_s: 136.6,
+            zones: &[],
+            max_accel_mm_s2: 2000.0,
+            min_end_ramp_s: 0.03,
+            ts_s: 0.002,
+        };
+        let t = solve(&law);
+        let v = speeds(&t, 0.002);
+        assert_eq!(t.s_mm[0], 0.0);
+        assert_eq!(*t.s_mm.last().unwrap(), 1000.0);
+        let ramp = (t.end_ramp_s / 0.002).ceil() as usize + 1;
+        for x in &v[ramp..v.len() - ramp] {
+            assert!((x - 136.6).abs() < 1e-6, "{x}");
+        }
+        let step = v
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(step <= 2000.0 * 0.002 * (1.0 + 1e-6), "{step}");
+        assert!(
+            v[0] < 1.0 && v[v.len() - 1] < 1.0,
+            "{} {}",
+            v[0],
+            v[v.len() - 1]
+        );
+        // Duration: the length at cruise plus half of each ramp.
+        let expected = 1000.0 / 136.6 + t.end_ramp_s;
+        let got = (t.s_mm.len() - 1) as f64 * 0.002;
+        assert!((got - expected).abs() < 0.003, "{got} {expected}");
+    }
+
+    #[test]
+    fn zones_slow_down_inside_their_span_only() {
+        let arc = uniform_arc(600.0, 20001);
+        let zones = [
+            ZoneSpan {
+                from_mm: 200.0,
+                to_mm: 300.0,
+                speed_mm_s: 13.66,
+                min_ramp_s: 0.1,
+            },
+            // Too short to reach its speed: turns at the lowest the ramps reach.
+            ZoneSpan {
+                from_mm: 400.0,
+                to_mm: 404.0,
+                speed_mm_s: 13.66,
+                min_ramp_s: 0.1,
+            },
+        ];
+        let law = Law {
+            arc_mm: &arc,
+            cruise_mm_s: 136.6,
+            zones: &zones,
+            max_accel_mm_s2: 2000.0,
+            min_end_ramp_s: 0.03,
+            ts_s: 0.002,
+        };
+        let t = solve(&law);
+        let v = speeds(&t, 0.002);
+        let mut lowest = [f64::INFINITY; 2];
+        for (k, x) in v.iter().enumerate() {
+            let (a, b) = (t.s_mm[k], t.s_mm[k + 1]);
+            let in_zone = |z: &ZoneSpan| b > z.from_mm && a < z.to_mm;
+            if a > 20.0 && b < 580.0 && !zones.iter().any(in_zone) {
+                assert!(
+                    (x - 136.6).abs() < 1e-6,
+                    "tech speed {x} at {a} mm: {:?}",
+                    &v[k.saturating_sub(3)..k + 3]
+                );
+            }
+            for (i, z) in zones.iter().enumerate() {
+                if in_zone(z) {
+                    lowest[i] = lowest[i].min(*x);
+                }
+            }
+        }
+        assert!((lowest[0] / 13.66 - 1.0).abs() < 1e-3, "{lowest:?}");
+        assert!(lowest[1] > 13.66 && lowest[1] < 136.6 * 0.99, "{lowest:?}");
+        let step = v
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(step <= 2000.0 * 0.002 * (1.0 + 1e-6), "{step}");
+    }
+}
