@@ -362,28 +362,20 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
 /// Which via-point lines the unreachable samples lie between, and what to do.
 fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath) -> String {
     let line = |i: usize| part.lines.get(i).copied().unwrap_or(0);
-    let mut runs = Vec::new();
-    let mut k = 0;
-    let n = joints.reachable.len();
-    while k < n {
-        if joints.reachable[k] {
-            k += 1;
-            continue;
-        }
-        let first = k;
-        while k + 1 < n && !joints.reachable[k + 1] {
-            k += 1;
-        }
-        let (a, b) = plan.via_span(first, k);
-        runs.push(format!(
-            "{:.3}-{:.3} s (via-point lines {}-{})",
-            plan.samples[first].t_s,
-            plan.samples[k].t_s,
-            line(a),
-            line(b)
-        ));
-        k += 1;
-    }
+    let runs: Vec<String> =
+        robot::joint_path::runs(joints.reachable.len(), |k| !joints.reachable[k])
+            .into_iter()
+            .map(|(first, last)| {
+                let (a, b) = plan.via_span(first, last);
+                format!(
+                    "{:.3}-{:.3} s (via-point lines {}-{})",
+                    plan.samples[first].t_s,
+                    plan.samples[last].t_s,
+                    line(a),
+                    line(b)
+                )
+            })
+            .collect();
     let shown = runs.len().min(8);
     format!(
         "{} samples are out of the robot's reach: {}{}. The part must move: try --place auto.\n",

@@ -1,14 +1,11 @@
 //! The command line: exit codes, error messages, atomic outputs.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
-fn pathtune(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pathtune"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::pathtune;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

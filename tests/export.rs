@@ -5,7 +5,6 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
 use pathtune::euler::{matrix_from_quat, matrix_from_zyz, zyz_sequence};
 use pathtune::export::{self, AngleUnit, ExportOptions, JointPose, Pos, Stamp, Targets, moni};
@@ -13,12 +12,7 @@ use pathtune::planner::Params;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
-fn pathtune(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_pathtune"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::pathtune;
 
 const STAMP: Stamp = Stamp {
     date: [14, 12, 26],

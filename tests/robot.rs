@@ -249,12 +249,7 @@ fn an_unreachable_part_names_its_first_sample() {
 
 #[test]
 fn command_line_reports_joint_space_and_refuses_bad_robots() {
-    let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
-            .args(args)
-            .output()
-            .unwrap()
-    };
+    let run = common::pathtune;
     let o = run(&["plan", "--acc-pos", "0.4", "--acc-or", "0.6", "--json", "-"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -320,12 +315,7 @@ fn command_line_reports_joint_space_and_refuses_bad_robots() {
 
 #[test]
 fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line() {
-    let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
-            .args(args)
-            .output()
-            .unwrap()
-    };
+    let run = common::pathtune;
     let dir = tempfile::tempdir().unwrap();
     let joints = dir.path().join("j.csv");
     let csv = dir.path().join("t.csv");

@@ -16,6 +16,8 @@
 //! or self-intersection within a span. Every via-point stays a knot, so Acc = 1 still
 //! interpolates each of them, and evenly spaced parts are left as they were.
 
+use super::via_points::dist;
+
 /// Largest ratio of neighbouring piece lengths the grading aims at.
 pub const GRADING: f64 = 1.3;
 
@@ -58,10 +60,6 @@ impl Graded {
             *from as f64
         }
     }
-}
-
-fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    super::via_points::dist(a, b)
 }
 
 /// Graded knots through `via` (at least two points, none coincident).

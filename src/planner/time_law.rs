@@ -62,7 +62,6 @@ pub struct Timing {
     pub s_mm: Vec<f64>,
     /// Duration of the start ramp and of the stop ramp, s (each the same: rest to cruise).
     pub end_ramp_s: f64,
-    pub cruise_mm_s: f64,
 }
 
 /// A smoothstep speed ramp from `v1` to `v2` (mm/s, both >= 0) lasting `t` s.
@@ -205,7 +204,6 @@ pub fn solve(law: &Law<'_>) -> Timing {
         return Timing {
             s_mm: vec![0.0],
             end_ramp_s: 0.0,
-            cruise_mm_s: vc,
         };
     }
     let (s, v, t) = time_table(&profile, arc);
@@ -227,7 +225,6 @@ pub fn solve(law: &Law<'_>) -> Timing {
     Timing {
         s_mm,
         end_ramp_s: profile.end.t,
-        cruise_mm_s: vc,
     }
 }
 
@@ -261,16 +258,20 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
         .last()
         .unwrap_or(n - 1)
         .max(head - 1);
+    // tail_from >= head - 1: the two closed-form runs may meet but not overlap.
     let mut t = vec![0.0; n];
-    for i in 1..head.min(tail_from + 1) {
+    for i in 1..head {
         t[i] = profile.end_time(s[i]);
     }
     let mut zi = 0;
-    for i in head.min(tail_from + 1).max(1)..=tail_from {
+    for i in head.max(1)..=tail_from {
         let mid = 0.5 * (s[i - 1] + s[i]);
         let vm = profile.speed(mid, &mut zi);
         let inv = |x: f64| if x > 0.0 { 1.0 / x } else { 0.0 };
-        t[i] = t[i - 1] + (s[i] - s[i - 1]) / 6.0 * (inv(v[i - 1]) + 4.0 * inv(vm) + inv(v[i]));
+        let simpson = (s[i] - s[i - 1]) / 6.0 * (inv(v[i - 1]) + 4.0 * inv(vm) + inv(v[i]));
+        // From rest (v = 0 at s = 0) Simpson's rule misses the singular start: the end ramp
+        // alone is then a lower bound on the time.
+        t[i] = (t[i - 1] + simpson).max(if i == 1 { profile.end_time(s[1]) } else { 0.0 });
     }
     let total = t[tail_from] + profile.end_time(length - s[tail_from]);
     for i in tail_from + 1..n {

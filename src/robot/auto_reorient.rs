@@ -245,33 +245,24 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
 
 /// Runs of violating samples outside the zones, with their via-points and first limit.
 fn stretches(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<Stretch> {
-    let mut out: Vec<Stretch> = Vec::new();
-    let n = plan.samples.len();
-    let mut k = 0;
-    while k < n {
-        if !(jp.violation[k] && plan.samples[k].zone.is_none()) {
-            k += 1;
-            continue;
-        }
-        let first = k;
-        while k + 1 < n && jp.violation[k + 1] && plan.samples[k + 1].zone.is_none() {
-            k += 1;
-        }
-        let (first_via, last_via) = plan.via_span(first, k);
-        out.push(Stretch {
-            first_sample: first,
-            last_sample: k,
-            from_s: plan.samples[first].t_s,
-            to_s: plan.samples[k].t_s,
-            first_via,
-            last_via,
-            limit: (first..=k)
-                .find_map(|i| jp.broken_limit(robot, i))
-                .unwrap_or_else(|| "unreachable".into()),
-        });
-        k += 1;
-    }
-    out
+    let outside = |k: usize| jp.violation[k] && plan.samples[k].zone.is_none();
+    joint_path::runs(plan.samples.len(), outside)
+        .into_iter()
+        .map(|(first, last)| {
+            let (first_via, last_via) = plan.via_span(first, last);
+            Stretch {
+                first_sample: first,
+                last_sample: last,
+                from_s: plan.samples[first].t_s,
+                to_s: plan.samples[last].t_s,
+                first_via,
+                last_via,
+                limit: (first..=last)
+                    .find_map(|i| jp.broken_limit(robot, i))
+                    .unwrap_or_else(|| "unreachable".into()),
+            }
+        })
+        .collect()
 }
 
 /// The highest Velocity (at the chosen frequencies) and the highest technological frequency

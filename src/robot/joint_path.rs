@@ -225,6 +225,25 @@ fn walk_parallel(
     })
 }
 
+/// Maximal runs `(first, last)` of consecutive indices below `n` where `flag` holds.
+pub fn runs(n: usize, flag: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < n {
+        if !flag(k) {
+            k += 1;
+            continue;
+        }
+        let first = k;
+        while k + 1 < n && flag(k + 1) {
+            k += 1;
+        }
+        out.push((first, k));
+        k += 1;
+    }
+    out
+}
+
 impl JointPath {
     /// The first limit sample `i` breaks, in words ("axis 5 speed 130 % of 190 deg/s"), or
     /// None when it breaks none (or is unreachable).
@@ -242,23 +261,23 @@ impl JointPath {
                     l.max_deg
                 ));
             }
-            let v = self.speed[i][a].abs().to_degrees();
-            if v > l.max_speed_deg_s {
-                return Some(format!(
-                    "axis {} speed {:.0} % of {} deg/s",
-                    a + 1,
-                    100.0 * v / l.max_speed_deg_s,
-                    l.max_speed_deg_s
-                ));
-            }
-            let acc = self.accel[i][a].abs().to_degrees();
-            if acc > l.max_accel_deg_s2 {
-                return Some(format!(
-                    "axis {} acceleration {:.0} % of {} deg/s^2",
-                    a + 1,
-                    100.0 * acc / l.max_accel_deg_s2,
-                    l.max_accel_deg_s2
-                ));
+            for (value, limit, what, unit) in [
+                (self.speed[i][a], l.max_speed_deg_s, "speed", "deg/s"),
+                (
+                    self.accel[i][a],
+                    l.max_accel_deg_s2,
+                    "acceleration",
+                    "deg/s^2",
+                ),
+            ] {
+                let v = value.abs().to_degrees();
+                if v > limit {
+                    let pct = 100.0 * v / limit;
+                    return Some(format!(
+                        "axis {} {what} {pct:.0} % of {limit} {unit}",
+                        a + 1
+                    ));
+                }
             }
         }
         None

@@ -3,6 +3,15 @@
 
 use pathtune::planner::{Params, Plan, plan};
 
+/// Runs the `pathtune` binary with `args`, no standard input.
+pub fn pathtune(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("the pathtune binary runs")
+}
+
 /// The embedded hood planned with `params`.
 pub fn hood_plan(params: &Params) -> Plan {
     let hood = pathtune::hood::hood().expect("the embedded hood parses");
