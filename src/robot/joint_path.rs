@@ -17,6 +17,9 @@ use crate::planner::Plan;
 
 /// A step larger than this on one axis between two samples counts as a branch jump, rad.
 pub const BRANCH_JUMP_RAD: f64 = 0.5;
+/// A limit broken with axis 5 closer than this to 0 degrees is blamed on the wrist
+/// singularity: the placement, not the timing, must change.
+pub const NEAR_SINGULAR_DEG: f64 = 10.0;
 /// Axis 5 closer than this to 0 (or 180) degrees is a wrist singularity.
 pub const WRIST_SINGULAR_DEG: f64 = 2.0;
 
@@ -273,8 +276,17 @@ impl JointPath {
                 let v = value.abs().to_degrees();
                 if v > limit {
                     let pct = 100.0 * v / limit;
+                    let t5 = robot.kinematics.model_t5(self.q[i]).to_degrees();
+                    let hint = if t5.abs() < NEAR_SINGULAR_DEG {
+                        format!(
+                            " near the wrist singularity (axis 5 {t5:.1} deg from it): \
+                             no speed fixes that, the part must move (--place auto)"
+                        )
+                    } else {
+                        String::new()
+                    };
                     return Some(format!(
-                        "axis {} {what} {pct:.0} % of {limit} {unit}",
+                        "axis {} {what} {pct:.0} % of {limit} {unit}{hint}",
                         a + 1
                     ));
                 }

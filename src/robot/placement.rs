@@ -16,7 +16,7 @@ use crate::export::Pos;
 use crate::planner::{Plan, Sample};
 
 /// Axis 5 must stay this far from 0 deg (the wrist singularity), degrees.
-pub const WRIST_MARGIN_DEG: f64 = 10.0;
+pub const WRIST_MARGIN_DEG: f64 = joint_path::NEAR_SINGULAR_DEG;
 /// Samples each coarse candidate is scored on.
 const COARSE_SAMPLES: usize = 60;
 /// Samples the refined candidates are scored on.

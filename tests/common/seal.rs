@@ -1,7 +1,8 @@
 //! Seeded parts that look like real seals, in the robot's base frame: straight legs joined by
 //! corners, 1-3 of the sharp corners re-orientation zones where the tool turns with the seam,
 //! via-points crowded down to 0.3 mm inside and around the zones, unevenly spaced
-//! technological stretches between, and quaternions given as q or -q at random.
+//! technological stretches between (the nozzle held at a constant angle there, as a seal
+//! program holds it), and quaternions given as q or -q at random.
 
 use pathtune::planner::{Region, ViaPoint, ViaPoints};
 use rand::rngs::StdRng;
@@ -69,7 +70,7 @@ impl Builder<'_> {
             }
             s += ds;
             self.step(ds);
-            let tilt = self.rng.random_range(-0.02..0.02);
+            let tilt = 0.0;
             self.push(Region::Tech, tilt);
         }
     }
@@ -84,7 +85,7 @@ impl Builder<'_> {
             for _ in 0..pieces {
                 self.heading += turn / pieces as f64;
                 self.step(arc / pieces as f64);
-                let tilt = self.rng.random_range(-0.02..0.02);
+                let tilt = 0.0;
                 self.push(Region::Tech, tilt);
             }
             return;
