@@ -140,7 +140,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     let pre = pre_elaborate(&input, params)?;
     let point_zone = zone_of_points(&pre.u, &input.zones);
     let timed = filter_and_time(&pre, &point_zone, &input.zones, params)?;
-    let (mut samples, max_quat_norm_error) = make_samples(&timed, &point_zone, params.ts_s)?;
+    let (mut samples, max_quat_norm_error) = make_samples(&timed, params.ts_s)?;
     let ts = params.ts_s;
     if params.abscissa_smoothing_s > 0.0 && !params.raw {
         let arc = metrics::arc_of(&samples, ts);
@@ -304,8 +304,8 @@ struct Timed {
     out: Vec<[f64; 7]>,
     /// Position of each output sample in the base, in base samples.
     at: Vec<f64>,
-    /// Samples the base holds each control point.
-    n_base: usize,
+    /// Zone of each base sample.
+    base_zone: Vec<Option<usize>>,
     end_ramp_s: f64,
 }
 
@@ -342,18 +342,22 @@ fn filter_and_time(
     let mut base = fir_cascade::cascade(sequencer::hold(&ctrl, n_base), n_base);
     // The first N - 1 samples repeat the first point at rest; keep one of them.
     base.drain(..n_base - 1);
+    let mut base_zone: Vec<Option<usize>> = (0..base.len())
+        .map(|j| point_zone[knot_of(j as f64, n_base, point_zone.len())])
+        .collect();
     if params.raw {
         let at = (0..base.len()).map(|k| k as f64).collect();
         return Ok(Timed {
             out: base,
             at,
-            n_base,
+            base_zone,
             end_ramp_s: 0.0,
         });
     }
     let arc =
         redistribution::polygonal_arc(&base.iter().map(|v| [v[0], v[1], v[2]]).collect::<Vec<_>>());
-    let spans = zone_spans(&arc, point_zone, n_base, zones.len());
+    widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
+    let spans = zone_spans(&arc, &base_zone, zones.len());
     let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
     let cruise_mm_s = spacing / (n_tech as f64 * ts);
     let zone_spans: Vec<time_law::ZoneSpan> = spans
@@ -389,7 +393,7 @@ fn filter_and_time(
     Ok(Timed {
         out,
         at,
-        n_base,
+        base_zone,
         end_ramp_s: timing.end_ramp_s,
     })
 }
@@ -425,17 +429,70 @@ fn knot_of(j: f64, n_base: usize, points: usize) -> usize {
     (s as usize).min(points - 1)
 }
 
-/// Arc span (mm) of each zone along the base: from its first base sample to its last.
-fn zone_spans(
+/// A zone's turn ends where the base turns slower than this fraction of the zone's peak
+/// rate (rad/mm).
+pub const TURN_TAIL_FRACTION: f64 = 0.1;
+/// The most knots a zone is widened by on either side: the reach of the quaternion spline's
+/// and the cascade's smoothing past the zone's last via-point.
+pub const TURN_TAIL_KNOTS: usize = 4;
+
+/// Widens each zone over the base samples next to it where the tool still turns (rate above
+/// [`TURN_TAIL_FRACTION`] of the zone's peak), at most `max_samples` on either side. The
+/// interpolating quaternion spline and the cascade carry a zone's turn past its last
+/// via-point; at cruise speed that tail turns the tool ten times faster than inside the
+/// zone (the arm's accelerations after a zone, on crowded parts), so it belongs to the zone.
+fn widen_zones_to_the_turn(
+    base: &[[f64; 7]],
     arc: &[f64],
-    point_zone: &[Option<usize>],
-    n_base: usize,
-    zones: usize,
-) -> Vec<Option<(f64, f64)>> {
+    zone: &mut [Option<usize>],
+    max_samples: usize,
+) {
+    let n = base.len();
+    let unit = |v: &[f64; 7]| normalised([v[3], v[4], v[5], v[6]]);
+    // Turning rate of step j -> j + 1: the chord of unit quaternions, 2|dq|, over the arc.
+    let rate: Vec<f64> = (0..n)
+        .map(|j| {
+            let ds = if j + 1 < n { arc[j + 1] - arc[j] } else { 0.0 };
+            if ds <= 0.0 {
+                return 0.0;
+            }
+            let (a, b) = (unit(&base[j]), unit(&base[j + 1]));
+            let sign = if hemisphere::dot(a, b) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            let d2: f64 = (0..4).map(|c| (b[c] - sign * a[c]).powi(2)).sum();
+            2.0 * d2.sqrt() / ds
+        })
+        .collect();
+    let zones = zone.iter().flatten().max().map_or(0, |z| z + 1);
+    for z in 0..zones {
+        let (Some(mut a), Some(mut b)) = (
+            zone.iter().position(|x| *x == Some(z)),
+            zone.iter().rposition(|x| *x == Some(z)),
+        ) else {
+            continue;
+        };
+        let limit = TURN_TAIL_FRACTION * rate[a..=b].iter().copied().fold(0.0, f64::max);
+        let (a0, b0) = (a, b);
+        while b + 1 < n && b + 1 - b0 <= max_samples && zone[b + 1].is_none() && rate[b] > limit {
+            b += 1;
+            zone[b] = Some(z);
+        }
+        while a > 0 && a0 - (a - 1) <= max_samples && zone[a - 1].is_none() && rate[a - 1] > limit {
+            a -= 1;
+            zone[a] = Some(z);
+        }
+    }
+}
+
+/// Arc span (mm) of each zone along the base: from its first base sample to its last.
+fn zone_spans(arc: &[f64], base_zone: &[Option<usize>], zones: usize) -> Vec<Option<(f64, f64)>> {
     let mut spans: Vec<Option<(f64, f64)>> = vec![None; zones];
-    for (j, s) in arc.iter().enumerate() {
-        if let Some(z) = point_zone[knot_of(j as f64, n_base, point_zone.len())] {
-            let span = spans[z].get_or_insert((*s, *s));
+    for (s, z) in arc.iter().zip(base_zone) {
+        if let Some(z) = z {
+            let span = spans[*z].get_or_insert((*s, *s));
             span.1 = *s;
         }
     }
@@ -443,11 +500,7 @@ fn zone_spans(
 }
 
 /// Unit, hemisphere-continuous samples with their speed and region.
-fn make_samples(
-    timed: &Timed,
-    point_zone: &[Option<usize>],
-    ts: f64,
-) -> Result<(Vec<Sample>, f64), PlanError> {
+fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError> {
     let mut samples = Vec::with_capacity(timed.out.len());
     let mut max_quat_norm_error: f64 = 0.0;
     let mut prev_q: Option<[f64; 4]> = None;
@@ -469,7 +522,7 @@ fn make_samples(
         let speed_m_s = samples.last().map_or(0.0, |s: &Sample| {
             via_points::dist(s.pos_mm, pos_mm) / ts / 1000.0
         });
-        let zone = point_zone[knot_of(*j, timed.n_base, point_zone.len())];
+        let zone = timed.base_zone[((*j + 0.5) as usize).min(timed.base_zone.len() - 1)];
         samples.push(Sample {
             t_s: k as f64 * ts,
             pos_mm,
