@@ -59,6 +59,29 @@ pub fn harness(
         .build_eframe(move |cc| App::new(cc, start))
 }
 
+/// Runs the window until it is idle: background work (a slow plan, the automatic
+/// re-orientation search) has reported and the frame has settled. Fails after `limit`.
+///
+/// [`Harness::run`] alone is not enough: once a plan took longer than a frame, later plans
+/// run on a worker thread and the window repaints (a spinner) until they report, so how many
+/// frames it takes depends on the machine's load.
+pub fn settle(h: &mut Harness<'_, App>, limit: std::time::Duration) -> Result<(), HeadlessError> {
+    let deadline = std::time::Instant::now() + limit;
+    h.run_steps(2);
+    while h.state().planning() || h.state().auto_reorient_pending() {
+        if std::time::Instant::now() > deadline {
+            return Err(HeadlessError::Render(format!(
+                "the window was still busy after {limit:?}"
+            )));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+    h.try_run()
+        .map(|_| ())
+        .map_err(|e| HeadlessError::Render(e.to_string()))
+}
+
 /// The window as an image: the harness's render (cleared to transparent) laid over the
 /// panel colour, as the window clears its frame.
 pub fn image(h: &mut Harness<'_, App>) -> Result<image::RgbaImage, HeadlessError> {
@@ -80,7 +103,7 @@ pub fn render_png(start: StartOptions, width: u32, height: u32) -> Result<Vec<u8
     let rs = render_state()?;
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {
         let mut h = harness(start, width, height, rs);
-        h.run();
+        settle(&mut h, std::time::Duration::from_secs(120))?;
         image(&mut h)
     }));
     let image = match result {

@@ -30,10 +30,16 @@ fn options() -> SnapshotOptions {
         .output_path("tests/snapshots")
 }
 
+/// Runs the window until background plans and searches have reported (see
+/// [`headless::settle`]).
+fn settle(h: &mut egui_kittest::Harness<'_, pathtune::app::App>) {
+    headless::settle(h, std::time::Duration::from_secs(120)).unwrap();
+}
+
 fn snapshot(name: &str, params: Params) {
     let rs = headless::render_state().expect("a software adapter (lavapipe or llvmpipe)");
     let mut h = headless::harness(start(params), W, H, rs);
-    h.run();
+    settle(&mut h);
     assert!(h.state().plan().is_some());
     let img = headless::image(&mut h).unwrap();
     egui_kittest::image_snapshot_options(&img, name, &options());
@@ -73,13 +79,13 @@ fn snapshot_second_reorientation_frequency() {
 fn moving_a_slider_replans_and_changes_the_picture() {
     let rs = headless::render_state().unwrap();
     let mut h = headless::harness(start(Params::default()), W, H, rs);
-    h.run();
+    settle(&mut h);
     let before_img = headless::image(&mut h).unwrap();
     let before = h.state().plan().unwrap().metrics.clone();
     // Move the Velocity slider to its top, as a screen reader or the keyboard would.
     h.get_by_role_and_label(egui::accesskit::Role::Slider, "Velocity")
         .set_value_accesskit(5.0);
-    h.run();
+    settle(&mut h);
     let after = h.state().plan().unwrap().metrics.clone();
     assert_eq!(h.state().settings.params.velocity, 5.0);
     assert!(
@@ -108,10 +114,10 @@ fn a_bad_file_shows_its_error_and_keeps_the_last_good_plan() {
     .unwrap();
     let rs = headless::render_state().unwrap();
     let mut h = headless::harness(start(Params::default()), W, H, rs);
-    h.run();
+    settle(&mut h);
     let samples = h.state().plan().unwrap().samples.len();
     h.state_mut().load(&bad);
-    h.run();
+    settle(&mut h);
     let err = h.state().error().unwrap().to_string();
     assert!(err.contains("bad.csv:3: column z"), "{err}");
     assert_eq!(h.state().plan().unwrap().samples.len(), samples);
@@ -160,17 +166,17 @@ fn export_dialog_writes_the_files_and_asks_before_replacing() {
         H,
         rs,
     );
-    h.run();
+    settle(&mut h);
     h.get_by_label("Export...").click();
-    h.run();
+    settle(&mut h);
     {
         let d = h.state_mut().export_dialog();
         d.folder = dir.path().display().to_string();
         d.base = "hood".into();
     }
-    h.run();
+    settle(&mut h);
     h.get_by_label("Export").click();
-    h.run();
+    settle(&mut h);
     for ext in ["log", "pdl", "csv"] {
         assert!(
             dir.path().join(format!("hood.{ext}")).exists(),
@@ -181,7 +187,7 @@ fn export_dialog_writes_the_files_and_asks_before_replacing() {
     let pdl = dir.path().join("hood.pdl");
     std::fs::write(&pdl, "edited by hand").unwrap();
     h.get_by_label("Export").click();
-    h.run();
+    settle(&mut h);
     h.get_by_label_contains("Replace /");
     assert_eq!(
         std::fs::read_to_string(&pdl).unwrap(),
@@ -189,7 +195,7 @@ fn export_dialog_writes_the_files_and_asks_before_replacing() {
         "nothing replaced before the confirmation"
     );
     h.get_by_label("Replace").click();
-    h.run();
+    settle(&mut h);
     assert!(
         std::fs::read_to_string(&pdl)
             .unwrap()
@@ -216,29 +222,17 @@ fn joint_speeds_plot_and_auto_reorientation_button() {
         })
     };
     let mut h = headless::harness(start, W, H, rs);
-    h.run();
+    settle(&mut h);
     assert!(h.state().joints().unwrap().metrics.max_joint_speed_ratio > 1.0);
     h.get_by_label("axis 6");
     h.get_by_label("Auto re-orientation").click();
-    h.run_steps(2);
     // The search runs on a worker thread: the window keeps drawing meanwhile.
-    for _ in 0..600 {
-        if !h.state().auto_reorient_pending() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        h.step();
-    }
-    assert!(
-        !h.state().auto_reorient_pending(),
-        "the search did not finish"
-    );
-    h.run();
+    settle(&mut h);
     let f = h.state().settings.params.reorient_freq_hz.clone();
     assert!(f.len() == 1 && f[0] < 100.0, "{f:?}");
     h.get_by_label_contains("Automatic re-orientation frequency");
     h.get_by_label("Colour path by joint-speed use").click();
-    h.run();
+    settle(&mut h);
     headless::image(&mut h)
         .unwrap()
         .save(std::env::temp_dir().join("pathtune_joints.png"))
@@ -251,7 +245,7 @@ fn no_slider_combination_makes_the_window_panic() {
     use rand::{RngExt, SeedableRng};
     let rs = headless::render_state().unwrap();
     let mut h = headless::harness(start(Params::default()), W, H, rs);
-    h.run();
+    settle(&mut h);
     let mut rng = StdRng::seed_from_u64(7);
     let mut valid_cases = 0;
     for case in 0..24 {
@@ -278,14 +272,8 @@ fn no_slider_combination_makes_the_window_panic() {
             max_tool_accel_m_s2: r(0.05, 50.0, (-1.0, 80.0)),
         };
         h.state_mut().settings.params = p.clone();
-        h.run_steps(2);
         // A slow plan runs on the worker (the window shows a spinner meanwhile): wait for it.
-        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-        while h.state().planning() && std::time::Instant::now() < deadline {
-            std::thread::sleep(std::time::Duration::from_millis(5));
-            h.step();
-        }
-        h.run_steps(2);
+        settle(&mut h);
         // The sliders clamp what they can; what is left invalid must show its error.
         let now = h.state().settings.params.clone();
         let valid = now.validate().is_ok();
@@ -311,11 +299,11 @@ fn no_slider_combination_makes_the_window_panic() {
 fn hovering_a_plot_marks_the_instant_on_the_path() {
     let rs = headless::render_state().unwrap();
     let mut h = headless::harness(start(Params::default()), W, H, rs);
-    h.run();
+    settle(&mut h);
     let before = headless::image(&mut h).unwrap();
     // The middle of the speed plot (bottom panel, between the side panels): about t = 14 s.
     h.hover_at(egui::Pos2::new(645.0, 680.0));
-    h.run();
+    settle(&mut h);
     let k = h.state().hovered_sample().expect("a hovered sample");
     let t = h.state().plan().unwrap().samples[k].t_s;
     assert!((8.0..20.0).contains(&t), "hovered t = {t} s");
