@@ -1,13 +1,16 @@
 //! The constant-speed promise on seeded seal parts of our own making (tests/common/seal.rs):
 //! crowded via-points down to 0.3 mm in and around 1-3 re-orientation zones, unevenly
 //! spaced technological stretches, q/-q flips, in the robot's base frame; at several
-//! Acc_pos, Acc_or and zone frequencies. `PATHTUNE_SEED` / `PATHTUNE_CASES` (default 40
+//! Acc_pos, Acc_or and zone frequencies; and the automatic re-orientation on the NJ130-2.6
+//! with the parts in its base frame. `PATHTUNE_SEED` / `PATHTUNE_CASES` (default 40 and 8
 //! parts) choose the parts.
 
 mod common;
 
 use common::seal::seal_part;
+use pathtune::export::Pos;
 use pathtune::planner::{Params, Plan, Region, plan};
+use pathtune::robot::{JointPath, Robot, auto_reorient, joint_path, placement};
 
 /// Largest |v / cruise - 1| over the technological samples past the start and stop ramps,
 /// with the time it happens.
@@ -82,4 +85,97 @@ fn seal_parts_keep_cruise_on_the_technological_path_within_the_tool_acceleration
             );
         }
     }
+}
+
+/// The first sample of `jp` that is unreachable, outside a joint range or within
+/// `wrist_deg` of the wrist singularity, in words: None for a part the arm can follow at
+/// some speed.
+fn out_of_reach(jp: &JointPath, robot: &Robot, wrist_deg: f64) -> Option<String> {
+    jp.q.iter()
+        .zip(&jp.reachable)
+        .enumerate()
+        .find_map(|(k, (q, ok))| {
+            let t5 = robot.kinematics.model_t5(*q).to_degrees();
+            let out = q.iter().zip(&robot.joints).position(|(a, l)| {
+                let d = a.to_degrees();
+                d < l.min_deg || d > l.max_deg
+            });
+            match (ok, out) {
+                (false, _) => Some(format!("sample {k} unreachable")),
+                (_, Some(a)) => Some(format!("sample {k}: axis {} out of range", a + 1)),
+                _ if t5.abs() < wrist_deg => Some(format!("sample {k}: axis 5 at {t5:.1} deg")),
+                _ => None,
+            }
+        })
+}
+
+#[test]
+fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
+    // The parts come in the robot's base frame; many lie where the arm cannot follow them
+    // (axis 2's range, the wrist singularity), so each is placed first, as `--place auto`.
+    let mut robot = Robot::nj130().unwrap();
+    robot.uframe = Pos::default();
+    let (seed, cases) = common::seed_and_cases(8);
+    let (mut unplaced, mut fixed) = (0, 0);
+    for case in 0..cases as u64 {
+        let part = seal_part(seed.wrapping_add(case));
+        let ctx = format!("PATHTUNE_SEED={}", seed.wrapping_add(case));
+        let first = plan(&part.via, &Params::default()).unwrap();
+        let Some(placed) = placement::search(&first, &robot) else {
+            unplaced += 1;
+            continue;
+        };
+        let robot = Robot {
+            uframe: placed.uframe,
+            ..robot.clone()
+        };
+        let auto = auto_reorient::search(&part.via, &Params::default(), &robot).unwrap();
+        let p = plan(&part.via, &auto.params).unwrap();
+        let jp = joint_path::solve(&p, &robot);
+        // Placement keeps the wrist 10 deg off on the first plan; the slowed zones' turns
+        // may take it a little nearer.
+        if let Some(why) = out_of_reach(&jp, &robot, 0.5 * placement::WRIST_MARGIN_DEG) {
+            panic!("{ctx}: placed out of reach: {why}");
+        }
+        let left = jp.violation.iter().filter(|v| **v).count();
+        assert_eq!(left, auto.violations, "{ctx}: the search miscounted");
+        fixed += usize::from(auto.violations_before > 0);
+        let text = auto.describe(&|i| i + 2);
+        if auto.violations_outside_zones == 0 {
+            let first = jp.violation.iter().position(|v| *v);
+            assert_eq!(
+                left,
+                0,
+                "{ctx}: {text}first: {:?}",
+                first.map(|k| jp.broken_limit(&robot, k))
+            );
+            continue;
+        }
+        // What remains is on the technological path: said where, and what would pass.
+        assert!(text.contains("via-point lines"), "{ctx}: {text}");
+        if let Some(v) = auto.passing_velocity {
+            let slower = Params {
+                velocity: v,
+                ..auto.params.clone()
+            };
+            let q = plan(&part.via, &slower).unwrap();
+            let jq = joint_path::solve(&q, &robot);
+            let outside = q
+                .samples
+                .iter()
+                .zip(&jq.violation)
+                .filter(|(s, v)| **v && s.zone.is_none())
+                .count();
+            assert_eq!(outside, 0, "{ctx}: Velocity {v} was said to pass");
+        }
+    }
+    // Some parts may be too big to place whole; most are not, and most need the search.
+    assert!(
+        unplaced * 4 <= cases,
+        "{unplaced} of {cases} parts found no placement"
+    );
+    assert!(
+        fixed * 2 >= cases,
+        "only {fixed} of {cases} parts broke a limit before"
+    );
 }

@@ -30,6 +30,13 @@ use hemisphere::{normalised, same_hemisphere};
 /// Most samples a plan may have before per-region timing (memory: about 150 bytes each).
 pub const MAX_SAMPLES: usize = 3_000_000;
 
+/// The most samples a knot the base cascade is run at outside `raw` (the seed's 10 Hz at
+/// 2 ms). The cascade of a held sequence is
+/// the uniform cubic B-spline of the control points whatever N, so N only sets how densely
+/// the base samples that one geometry; a region slower than this is sampled between base
+/// samples by [`between_base_samples`], and its cost stays that of the base.
+pub const BASE_SAMPLES_PER_KNOT: usize = 50;
+
 /// Why a plan could not be made. Via-point indices are 0-based; messages count from 1.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
@@ -330,7 +337,12 @@ fn filter_and_time(
         .iter()
         .map(|z| samples_per_knot(z.freq_hz, ts))
         .collect();
-    let n_base = n_zone.iter().copied().fold(n_tech, usize::max);
+    let n_slowest = n_zone.iter().copied().fold(n_tech, usize::max);
+    let n_base = if params.raw {
+        n_slowest
+    } else {
+        n_slowest.min(BASE_SAMPLES_PER_KNOT)
+    };
     let expected = (ctrl.len() + 3) * n_base;
     if expected > MAX_SAMPLES {
         return Err(PlanError::TooLong {
@@ -360,7 +372,8 @@ fn filter_and_time(
     let spans = zone_spans(&arc, &base_zone, zones.len());
     let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
     let cruise_mm_s = spacing / (n_tech as f64 * ts);
-    let zone_spans: Vec<time_law::ZoneSpan> = spans
+    let hold_mm = TURN_HOLD_KNOTS as f64 * spacing;
+    let mut zone_spans: Vec<time_law::ZoneSpan> = spans
         .iter()
         .enumerate()
         .filter_map(|(z, span)| {
@@ -369,25 +382,48 @@ fn filter_and_time(
                 from_mm,
                 to_mm,
                 speed_mm_s: cruise_mm_s * n_tech as f64 / n_zone[z] as f64,
-                min_ramp_s: n_tech.max(n_zone[z]) as f64 * ts,
+                min_ramp_s: n_tech as f64 * ts,
+                turn_from_mm: (from_mm - hold_mm).max(0.0),
+                turn_to_mm: (to_mm + hold_mm).min(arc[arc.len() - 1]),
             })
         })
         .collect();
+    // Neighbouring zones share the technological stretch between them.
+    for z in 1..zone_spans.len() {
+        let (before, after) = zone_spans.split_at_mut(z);
+        let (a, b) = (&mut before[z - 1], &mut after[0]);
+        if a.turn_to_mm > b.turn_from_mm {
+            let mid = (0.5 * (a.to_mm + b.from_mm)).clamp(a.to_mm, b.from_mm);
+            (a.turn_to_mm, b.turn_from_mm) = (mid, mid);
+        }
+    }
     let timing = time_law::solve(&time_law::Law {
+        max_samples: MAX_SAMPLES,
         arc_mm: &arc,
         cruise_mm_s,
         zones: &zone_spans,
         max_accel_mm_s2: params.max_tool_accel_m_s2 * 1000.0,
         min_end_ramp_s: (fir_cascade::DEGREE * n_tech) as f64 * ts,
         ts_s: ts,
-    });
+    })
+    .map_err(|samples| PlanError::TooLong {
+        samples,
+        max: MAX_SAMPLES,
+        ts_s: ts,
+    })?;
     let mut out = Vec::with_capacity(timing.s_mm.len());
     let mut at = Vec::with_capacity(timing.s_mm.len());
-    let mut j = 0;
-    for s in &timing.s_mm {
+    let (mut j, mut jq) = (0, 0);
+    for (s, turn) in timing.s_mm.iter().zip(&timing.turn_mm) {
         let t;
         (j, t) = redistribution::seek(&arc, j, *s);
-        out.push(between_base_samples(&base, j, t));
+        let mut v = between_base_samples(&base, &arc, j, t);
+        if turn != s {
+            let tq;
+            (jq, tq) = redistribution::seek(&arc, jq, *turn);
+            v[3..].copy_from_slice(&between_base_samples(&base, &arc, jq, tq)[3..]);
+        }
+        out.push(v);
         at.push(j as f64 + t);
     }
     Ok(Timed {
@@ -398,27 +434,44 @@ fn filter_and_time(
     })
 }
 
-/// The base at fraction `t` from sample `j` to `j + 1`: the position linearly, so that the
-/// chord of a step is the arc the time law asked for; the quaternion by Catmull-Rom (end
-/// samples repeated), so that the angular velocity has no kink at each base sample.
-fn between_base_samples(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 7] {
+/// The base at fraction `t` of the arc from sample `j` to `j + 1` (end samples repeated):
+/// the position by a cubic Hermite in arc length whose tangents are the arc-weighted mean
+/// of the neighbouring chords' directions (non-uniform Catmull-Rom), the quaternion by
+/// uniform Catmull-Rom. Both are C1, so velocity and angular velocity have no kink at a
+/// base sample where a slow zone puts several output samples between two base samples;
+/// and the position is exact for a curve quadratic in arc, so the chord of a step is the
+/// arc the time law asked for to about (kappa h)^2 / 24 of it (h the base spacing).
+fn between_base_samples(base: &[[f64; 7]], arc: &[f64], j: usize, t: f64) -> [f64; 7] {
     let last = base.len() - 1;
-    let (p0, p1, p2, p3) = (
-        base[j.saturating_sub(1)],
-        base[j],
-        base[(j + 1).min(last)],
-        base[(j + 2).min(last)],
-    );
+    let (i0, i2, i3) = (j.saturating_sub(1), (j + 1).min(last), (j + 2).min(last));
+    let (p0, p1, p2, p3) = (base[i0], base[j], base[i2], base[i3]);
+    let (d01, d12, d23) = (arc[j] - arc[i0], arc[i2] - arc[j], arc[i3] - arc[i2]);
     let (t2, t3) = (t * t, t * t * t);
+    let (h00, h10, h01, h11) = (
+        2.0 * t3 - 3.0 * t2 + 1.0,
+        t3 - 2.0 * t2 + t,
+        3.0 * t2 - 2.0 * t3,
+        t3 - t2,
+    );
+    // Tangent dP/ds at the middle sample of (a, b, c), times the segment's arc `d12`.
+    let tangent = |a: f64, b: f64, c: f64, dab: f64, dbc: f64| -> f64 {
+        match (dab > 0.0, dbc > 0.0) {
+            (true, true) => ((c - b) / dbc * dab + (b - a) / dab * dbc) / (dab + dbc) * d12,
+            (false, true) => (c - b) / dbc * d12,
+            (true, false) => (b - a) / dab * d12,
+            (false, false) => 0.0,
+        }
+    };
     std::array::from_fn(|c| {
         if c < 3 {
-            p1[c] + t * (p2[c] - p1[c])
-        } else {
-            0.5 * (2.0 * p1[c]
-                + (p2[c] - p0[c]) * t
-                + (2.0 * p0[c] - 5.0 * p1[c] + 4.0 * p2[c] - p3[c]) * t2
-                + (3.0 * p1[c] - p0[c] - 3.0 * p2[c] + p3[c]) * t3)
+            let m1 = tangent(p0[c], p1[c], p2[c], d01, d12);
+            let m2 = tangent(p1[c], p2[c], p3[c], d12, d23);
+            return h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2;
         }
+        0.5 * (2.0 * p1[c]
+            + (p2[c] - p0[c]) * t
+            + (2.0 * p0[c] - 5.0 * p1[c] + 4.0 * p2[c] - p3[c]) * t2
+            + (3.0 * p1[c] - p0[c] - 3.0 * p2[c] + p3[c]) * t3)
     })
 }
 
@@ -431,10 +484,17 @@ fn knot_of(j: f64, n_base: usize, points: usize) -> usize {
 
 /// A zone's turn ends where the base turns slower than this fraction of the zone's peak
 /// rate (rad/mm).
-pub const TURN_TAIL_FRACTION: f64 = 0.1;
+pub const TURN_TAIL_FRACTION: f64 = 0.01;
 /// The most knots a zone is widened by on either side: the reach of the quaternion spline's
 /// and the cascade's smoothing past the zone's last via-point.
 pub const TURN_TAIL_KNOTS: usize = 4;
+
+/// Technological knots on either side of a slow zone over which the orientation's progress
+/// comes to a stop before it and resumes after it ([`time_law::ZoneSpan::turn_from_mm`]):
+/// the interpolating spline's ringing after a sharp turn falls by 2 - sqrt(3) a knot, to
+/// 3e-5 of the turn's rate after eight, where it no longer shakes the arm at cruise speed
+/// (four knots left seal parts at 170 % of axis 2's acceleration limit).
+pub const TURN_HOLD_KNOTS: usize = 8;
 
 /// Widens each zone over the base samples next to it where the tool still turns (rate above
 /// [`TURN_TAIL_FRACTION`] of the zone's peak), at most `max_samples` on either side. The

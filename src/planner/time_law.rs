@@ -28,9 +28,9 @@
 //! does at corners, and the speed change between two samples is a triangle-weighted mean of
 //! the acceleration over 2 Ts, so it never exceeds a_max Ts. Exactness in arc length rather
 //! than in the cascade's sample times is what a sealing bead needs: its cross-section
-//! follows the speed. Positions between base samples are interpolated linearly along the
-//! base polyline (its samples lie 0.01-0.3 mm apart), so the chord of a step equals the arc
-//! the law asked for.
+//! follows the speed. Positions between base samples are interpolated along the
+//! base by a cubic (its samples lie 0.01-0.3 mm apart), so the chord of a step equals the
+//! arc the law asked for to parts per million.
 
 /// A re-orientation zone along the base: its arc span (mm) and its plateau speed (mm/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +40,10 @@ pub struct ZoneSpan {
     pub speed_mm_s: f64,
     /// Shortest ramp into and out of the zone, s.
     pub min_ramp_s: f64,
+    /// Arc a few technological knots before and after the zone, mm (outside
+    /// `from_mm..=to_mm`): the orientation there is held up to the zone ([`turn_arc`]).
+    pub turn_from_mm: f64,
+    pub turn_to_mm: f64,
 }
 
 /// The inputs of [`solve`].
@@ -53,6 +57,8 @@ pub struct Law<'a> {
     /// Shortest start and stop ramp, s.
     pub min_end_ramp_s: f64,
     pub ts_s: f64,
+    /// The most samples [`solve`] may return.
+    pub max_samples: usize,
 }
 
 /// The time law sampled every Ts: arc length of each sample and what the ramps took.
@@ -60,6 +66,10 @@ pub struct Law<'a> {
 pub struct Timing {
     /// Arc length along the base at each output sample, mm: 0 first, the base's length last.
     pub s_mm: Vec<f64>,
+    /// Arc along the base at which each output sample takes its orientation, mm: its own
+    /// arc, except in a zone slower than cruise, where the zone's turn is moved off its
+    /// speed ramps ([`turn_arc`]).
+    pub turn_mm: Vec<f64>,
     /// Duration of the start ramp and of the stop ramp, s (each the same: rest to cruise).
     pub end_ramp_s: f64,
 }
@@ -184,8 +194,9 @@ impl Profile<'_> {
     }
 }
 
-/// Samples the time law every Ts. `law.arc_mm` must start at 0 and not decrease.
-pub fn solve(law: &Law<'_>) -> Timing {
+/// Samples the time law every Ts. `law.arc_mm` must start at 0 and not decrease. Fails
+/// with the sample count, before sampling, when it would exceed `law.max_samples`.
+pub fn solve(law: &Law<'_>) -> Result<Timing, usize> {
     let arc = law.arc_mm;
     let length_mm = arc.last().copied().unwrap_or(0.0);
     let vc = law.cruise_mm_s;
@@ -201,14 +212,24 @@ pub fn solve(law: &Law<'_>) -> Timing {
     };
     let positive = |x: f64| x.is_finite() && x > 0.0;
     if !positive(length_mm) || !positive(vc) {
-        return Timing {
+        return Ok(Timing {
             s_mm: vec![0.0],
+            turn_mm: vec![0.0],
             end_ramp_s: 0.0,
-        };
+        });
     }
     let (s, v, t) = time_table(&profile, arc);
     let total = t[t.len() - 1];
-    let count = (total / law.ts_s).ceil() as usize;
+    let count = (total / law.ts_s).ceil();
+    // NaN or too many: refuse before allocating.
+    if count.is_nan() || count >= law.max_samples as f64 {
+        return Err(if count.is_finite() {
+            count as usize
+        } else {
+            usize::MAX
+        });
+    }
+    let count = count as usize;
     let mut s_mm = Vec::with_capacity(count + 1);
     let mut j = 0;
     for k in 0..=count {
@@ -222,10 +243,103 @@ pub fn solve(law: &Law<'_>) -> Timing {
         }
         s_mm.push(hermite(&s, &v, &t, j, tk).clamp(s[j], s[j + 1]));
     }
-    Timing {
+    let turn_mm = turn_arc(law, &s, &v, &s_mm);
+    Ok(Timing {
         s_mm,
+        turn_mm,
         end_ramp_s: profile.end.t,
+    })
+}
+
+/// Where the samples take their orientation: sigma(s) = s outside the zones slower than
+/// cruise. For zone [a, b] of plateau speed v_z, with A <= a and B >= b a few knots before
+/// and after it, sigma' is
+///
+///   1 - smoothstep((s - A) / (a - A)) on [A, a),   mirrored on (b, B],
+///   g w(s) on [a, b],   w = clamp((v_c - v) / (v_c - v_z), 0, 1)^2,
+///
+/// with g such that sigma(B) = B. The taught turn of a zone starts before its first
+/// via-point (the interpolating spline and the cascade carry it a few knots out), where the
+/// tool runs at cruise and then brakes: there the joints would turn the wrist at the cruise
+/// speed squared times the turn's curvature (10x their acceleration limits on crowded seal
+/// corners). With sigma the orientation's progress slows to a stop over the technological
+/// knots before the zone, stays while the tool brakes, turns where it is slow, and has
+/// finished the turn before the tool speeds up again. sigma' is continuous (1 at A and B,
+/// 0 where the ramps start), so the angular velocity has no step. Positions keep their own
+/// arc: the path is untouched. A zone too short for a plateau turns around its slowest
+/// point.
+fn turn_arc(law: &Law<'_>, s: &[f64], v: &[f64], s_mm: &[f64]) -> Vec<f64> {
+    let mut turn = s_mm.to_vec();
+    let vc = law.cruise_mm_s;
+    // W on the nodes, trapezoidal, restarted at each zone's start.
+    let mut big_w = vec![0.0; s.len()];
+    let (mut i, mut k) = (0, 0);
+    for z in law.zones {
+        if !(z.speed_mm_s < vc && z.to_mm > z.from_mm) {
+            continue;
+        }
+        let weight = |x: f64| ((vc - x) / (vc - z.speed_mm_s)).clamp(0.0, 1.0).powi(2);
+        while i + 1 < s.len() && s[i + 1] <= z.from_mm {
+            i += 1;
+        }
+        let first = i;
+        big_w[first] = 0.0;
+        while i + 1 < s.len() && s[i] < z.to_mm {
+            big_w[i + 1] = big_w[i] + 0.5 * (weight(v[i]) + weight(v[i + 1])) * (s[i + 1] - s[i]);
+            i += 1;
+        }
+        let nodes = first..i + 1;
+        if nodes.len() < 2 {
+            continue;
+        }
+        let (s_z, w_z) = (&s[nodes.clone()], &big_w[nodes]);
+        let w_a = lerp_at(s_z, w_z, z.from_mm, &mut 0);
+        let w_b = lerp_at(s_z, w_z, z.to_mm, &mut 0);
+        if w_b <= w_a || w_b.is_nan() {
+            continue;
+        }
+        while k < s_mm.len() && s_mm[k] < z.turn_from_mm {
+            k += 1;
+        }
+        let (a, b) = (z.turn_from_mm, z.turn_to_mm);
+        let (l_in, l_out) = (z.from_mm - a, b - z.to_mm);
+        let gain = ((b - a) - 0.5 * (l_in + l_out)) / (w_b - w_a);
+        let mut j = 0;
+        while k < s_mm.len() && s_mm[k] <= b {
+            let x = s_mm[k];
+            turn[k] = if x < z.from_mm {
+                a + l_in * slowing((x - a) / l_in)
+            } else if x > z.to_mm {
+                b - l_out * slowing((b - x) / l_out)
+            } else {
+                a + 0.5 * l_in + gain * (lerp_at(s_z, w_z, x, &mut j) - w_a)
+            };
+            k += 1;
+        }
     }
+    turn
+}
+
+/// G(u) = integral_0^u (1 - smoothstep): the arc the orientation covers over a fraction u
+/// of a hold while its rate falls smoothly from 1 to 0; G(1) = 1/2.
+fn slowing(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u - u * u * u + 0.5 * u * u * u * u
+}
+
+/// y(x) by linear interpolation on increasing nodes `xs` (at least two), clamped at both
+/// ends; `j` is the node pointer of a forward walk.
+fn lerp_at(xs: &[f64], ys: &[f64], x: f64, j: &mut usize) -> f64 {
+    while *j + 2 < xs.len() && xs[*j + 1] <= x {
+        *j += 1;
+    }
+    let h = xs[*j + 1] - xs[*j];
+    let f = if h > 0.0 {
+        ((x - xs[*j]) / h).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    ys[*j] + f * (ys[*j + 1] - ys[*j])
 }
 
 /// Nodes (s, v, t) of the law on the distinct arc positions of the base: t by Simpson's rule
@@ -327,8 +441,9 @@ mod tests {
             max_accel_mm_s2: 2000.0,
             min_end_ramp_s: 0.03,
             ts_s: 0.002,
+            max_samples: 1_000_000,
         };
-        let t = solve(&law);
+        let t = solve(&law).unwrap();
         let v = speeds(&t, 0.002);
         assert_eq!(t.s_mm[0], 0.0);
         assert_eq!(*t.s_mm.last().unwrap(), 1000.0);
@@ -362,6 +477,8 @@ mod tests {
                 to_mm: 300.0,
                 speed_mm_s: 13.66,
                 min_ramp_s: 0.1,
+                turn_from_mm: 190.0,
+                turn_to_mm: 310.0,
             },
             // Too short to reach its speed: turns at the lowest the ramps reach.
             ZoneSpan {
@@ -369,6 +486,8 @@ mod tests {
                 to_mm: 404.0,
                 speed_mm_s: 13.66,
                 min_ramp_s: 0.1,
+                turn_from_mm: 398.0,
+                turn_to_mm: 406.0,
             },
         ];
         let law = Law {
@@ -378,8 +497,9 @@ mod tests {
             max_accel_mm_s2: 2000.0,
             min_end_ramp_s: 0.03,
             ts_s: 0.002,
+            max_samples: 1_000_000,
         };
-        let t = solve(&law);
+        let t = solve(&law).unwrap();
         let v = speeds(&t, 0.002);
         let mut lowest = [f64::INFINITY; 2];
         for (k, x) in v.iter().enumerate() {
@@ -405,5 +525,32 @@ mod tests {
             .map(|w| (w[1] - w[0]).abs())
             .fold(0.0, f64::max);
         assert!(step <= 2000.0 * 0.002 * (1.0 + 1e-6), "{step}");
+        // The orientation: its own arc outside [A, B], never backwards, stopped while the
+        // tool brakes and speeds up, and all of the turn done on the slow part.
+        let mut prev = 0.0;
+        for (k, (x, sigma)) in t.s_mm.iter().zip(&t.turn_mm).enumerate() {
+            assert!(*sigma >= prev - 1e-12, "sigma goes back at {x} mm");
+            prev = *sigma;
+            match zones
+                .iter()
+                .find(|z| *x >= z.turn_from_mm && *x <= z.turn_to_mm)
+            {
+                None => assert_eq!(sigma, x),
+                Some(z)
+                    if *x >= z.from_mm && *x <= z.to_mm && v[k.min(v.len() - 1)] > 0.99 * 136.6 =>
+                {
+                    let (held_in, held_out) = (
+                        z.turn_from_mm + 0.5 * (z.from_mm - z.turn_from_mm),
+                        z.turn_to_mm - 0.5 * (z.turn_to_mm - z.to_mm),
+                    );
+                    let near = |h: f64| (sigma - h).abs() < 0.02 * (z.turn_to_mm - z.turn_from_mm);
+                    assert!(
+                        near(held_in) || near(held_out),
+                        "turning at cruise at {x} mm: {sigma}"
+                    );
+                }
+                Some(_) => {}
+            }
+        }
     }
 }

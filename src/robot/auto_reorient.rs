@@ -15,8 +15,18 @@ use super::{Robot, joint_path};
 use crate::planner::params::VELOCITY_RANGE;
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
 
-/// The slowest zone frequency considered, Hz (the seed's own re-orientation setting).
-pub const FLOOR_HZ: f64 = 10.0;
+/// The slowest zone frequency considered, Hz: the bottom of the parameter's range. Below the
+/// technological frequency a zone runs slower than cruise by F_tech / F_zone, and its joint
+/// accelerations fall with the square of that; a tight seal corner can need 10x.
+pub const FLOOR_HZ: f64 = 1.0;
+
+/// The most rounds of slowing a zone that the joint bisection left a sample over a limit.
+const REPAIR_ROUNDS: usize = 6;
+
+/// The slowest technological frequency suggested when the technological path itself breaks
+/// a limit, Hz (the seed's own re-orientation setting): below it the bead would be laid at
+/// a crawl, and a part must be re-taught instead.
+pub const TECH_FLOOR_HZ: f64 = 10.0;
 
 /// What the search chose for one zone.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -78,7 +88,7 @@ impl AutoReorient {
                 if z.safe {
                     ""
                 } else {
-                    " (still over a limit at the slowest setting considered)"
+                    " (still over a limit: no frequency tried clears it)"
                 }
             );
         }
@@ -178,8 +188,13 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         let slow = eval(&hi, &mut p)?;
         for z in 0..zones {
             if open[z] && slow[z] > 0 {
+                // No frequency clears it (a joint range or reach, which slowing only
+                // prolongs): keep whichever end leaves fewer samples over a limit.
                 open[z] = false;
                 safe[z] = false;
+                if fast[z] <= slow[z] {
+                    hi[z] = n_fast;
+                }
             }
         }
     }
@@ -204,19 +219,35 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
             }
         }
     }
-    p.reorient_freq_hz = hi.iter().map(|n| freq_of(*n, ts)).collect();
-    let plan = planner::plan(via, &p)?;
-    let jp = joint_path::solve(&plan, robot);
-    let by = violations_by_zone(&plan, &jp);
+    // The zones were bisected together; a neighbour's choice can still tip a sample at a
+    // zone's edge over a limit. Slow such a zone down by a tenth until it holds.
+    let mut repairs = 0;
+    let (plan, jp, by) = loop {
+        p.reorient_freq_hz = hi.iter().map(|n| freq_of(*n, ts)).collect();
+        let plan = planner::plan(via, &p)?;
+        let jp = joint_path::solve(&plan, robot);
+        let by = violations_by_zone(&plan, &jp);
+        let tipped: Vec<usize> = (0..zones)
+            .filter(|z| safe[*z] && by[*z] > 0 && hi[*z] < n_floor)
+            .collect();
+        if tipped.is_empty() || repairs == REPAIR_ROUNDS {
+            break (plan, jp, by);
+        }
+        repairs += 1;
+        for z in tipped {
+            hi[z] = (hi[z] + hi[z].div_ceil(10)).min(n_floor);
+        }
+    };
     let outside = stretches(&plan, &jp, robot);
     let floor = Params {
         reorient_freq_hz: vec![freq_of(n_floor, ts); zones],
         ..p.clone()
     };
     let floor_total_time_s = planner::plan(via, &floor)?.metrics.total_time_s;
-    let mut plans = evaluated + 2;
+    let mut plans = evaluated + 2 + repairs;
     let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
-        let (v, f, n) = what_passes(via, &p, robot, n_floor)?;
+        let n_tech_floor = planner::samples_per_knot(TECH_FLOOR_HZ.min(p.freq_hz), ts);
+        let (v, f, n) = what_passes(via, &p, robot, n_tech_floor)?;
         plans += n;
         (v, f)
     } else {
@@ -272,7 +303,7 @@ fn what_passes(
     via: &ViaPoints,
     p: &Params,
     robot: &Robot,
-    n_floor: usize,
+    n_tech_floor: usize,
 ) -> Result<(Option<f64>, Option<f64>, usize), PlanError> {
     let mut plans = 0;
     let mut outside = |q: &Params| -> Result<bool, PlanError> {
@@ -311,8 +342,8 @@ fn what_passes(
             .collect(),
         ..p.clone()
     };
-    let freq = if outside(&at(n_floor))? {
-        let (mut bad, mut good) = (n_tech, n_floor);
+    let freq = if outside(&at(n_tech_floor))? {
+        let (mut bad, mut good) = (n_tech, n_tech_floor);
         while good - bad > 1 {
             let mid = (bad + good) / 2;
             if outside(&at(mid))? {
