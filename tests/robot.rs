@@ -203,9 +203,17 @@ fn auto_reorientation_removes_the_violations_and_reports_the_cost() {
     );
     let in_zone = plan_zone_violations(&hood.via, &auto.params, &after);
     assert_eq!(in_zone, 0);
+    let floor = Params {
+        reorient_freq_hz: vec![auto_reorient::FLOOR_HZ],
+        ..auto.params.clone()
+    };
+    let floor_time = pathtune::planner::plan(&hood.via, &floor)
+        .unwrap()
+        .metrics
+        .total_time_s;
     assert!(
-        auto.total_time_s < auto.floor_total_time_s,
-        "faster than the slowest safe setting"
+        auto.total_time_s < floor_time,
+        "faster than the slowest setting"
     );
     // One frequency step faster breaks a limit again: the search found the edge.
     let n = pathtune::planner::samples_per_knot(auto.zones[0].freq_hz, params.ts_s);

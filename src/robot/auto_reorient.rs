@@ -1,13 +1,15 @@
 //! The fastest safe re-orientation: for each zone, the highest filter frequency at which no
-//! joint exceeds its speed, acceleration or range limit inside that zone, found by bisection
-//! over N = round(1 / (F Ts)) (fewer samples a knot is faster).
+//! joint exceeds its speed, acceleration or range limit inside that zone, found over
+//! N = round(1 / (F Ts)) (fewer samples a knot is faster) by galloping (N doubles from the
+//! technological N until the zone is safe) and then bisection; a slow zone has many
+//! samples, so the slowest setting is only planned for a zone that needs it.
 //!
 //! The time law ([`crate::planner::time_law`]) keeps every speed change of a zone inside the
 //! zone, on one geometry, so the samples of zone r depend on zone r's frequency alone. The
-//! zones are therefore bisected all at once: each round plans the part once with every
-//! undecided zone at the middle of its own bracket and narrows each bracket by its own
-//! violations. The cost is about log2(N_floor - N_tech) + 3 plans whatever the number of
-//! zones, linear in the part. A last plan checks every sample; violations on the
+//! zones are therefore searched all at once: each round plans the part once with every
+//! undecided zone at its own next trial and narrows each bracket by its own violations. The
+//! cost is about 2 log2(N_safe / N_tech) + 3 plans whatever the number of zones, linear in
+//! the part (not yet local to each zone). A last plan checks every sample; violations on the
 //! technological path, which no zone frequency changes, are reported with their time and
 //! via-points, together with the highest Velocity and technological frequency that pass.
 
@@ -57,8 +59,9 @@ pub struct AutoReorient {
     pub zones: Vec<ZoneChoice>,
     pub params: Params,
     pub total_time_s: f64,
-    /// Total time with every zone at the floor frequency, s.
-    pub floor_total_time_s: f64,
+    /// Total time with every zone at [`TECH_FLOOR_HZ`] (the seed's re-orientation
+    /// setting; the technological frequency if that is lower), s.
+    pub seed_setting_total_time_s: f64,
     /// Samples over a limit in the final plan, anywhere.
     pub violations: usize,
     /// Samples over a limit with every zone at the technological frequency (before).
@@ -95,9 +98,9 @@ impl AutoReorient {
         out += &format!(
             "  cycle time {:.2} s, {:.2} s shorter than with every zone at {} Hz ({:.2} s); {} plans tried\n",
             a.total_time_s,
-            a.floor_total_time_s - a.total_time_s,
-            FLOOR_HZ,
-            a.floor_total_time_s,
+            a.seed_setting_total_time_s - a.total_time_s,
+            TECH_FLOOR_HZ,
+            a.seed_setting_total_time_s,
             a.plans_evaluated
         );
         out += &format!(
@@ -172,50 +175,45 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         evaluated += 1;
         evaluate(via, p, robot)
     };
-    // Brackets: lo violates (or is the fastest), hi is safe (or the floor).
+    // Brackets: lo violates (or is the fastest), hi is safe (or the floor). Each open zone
+    // first gallops (N doubles) until it is safe, then bisects; a slow plan has many
+    // samples, so the floor is only tried by a zone that needs it.
     let mut lo = vec![n_fast; zones];
     let mut hi = vec![n_floor; zones];
     let fast = eval(&lo, &mut p)?;
     let violations_before = fast.iter().sum();
     let mut open: Vec<bool> = (0..zones).map(|z| fast[z] > 0).collect();
+    let mut galloping = open.clone();
+    let mut safe = vec![true; zones];
     for z in 0..zones {
         if !open[z] {
             hi[z] = n_fast;
         }
     }
-    let mut safe = vec![true; zones];
-    if open.iter().any(|o| *o) {
-        let slow = eval(&hi, &mut p)?;
+    while (0..zones).any(|z| open[z] && hi[z] - lo[z] > 1) {
+        let try_n: Vec<usize> = (0..zones)
+            .map(|z| match (open[z] && hi[z] - lo[z] > 1, galloping[z]) {
+                (true, true) => (2 * lo[z]).min(n_floor),
+                (true, false) => (lo[z] + hi[z]) / 2,
+                (false, _) => hi[z],
+            })
+            .collect();
+        let v = eval(&try_n, &mut p)?;
         for z in 0..zones {
-            if open[z] && slow[z] > 0 {
+            if !(open[z] && hi[z] - lo[z] > 1) {
+                continue;
+            }
+            if v[z] == 0 {
+                hi[z] = try_n[z];
+                galloping[z] = false;
+            } else if try_n[z] == n_floor {
                 // No frequency clears it (a joint range or reach, which slowing only
                 // prolongs): keep whichever end leaves fewer samples over a limit.
                 open[z] = false;
                 safe[z] = false;
-                if fast[z] <= slow[z] {
-                    hi[z] = n_fast;
-                }
-            }
-        }
-    }
-    while (0..zones).any(|z| open[z] && hi[z] - lo[z] > 1) {
-        let mid: Vec<usize> = (0..zones)
-            .map(|z| {
-                if open[z] && hi[z] - lo[z] > 1 {
-                    (lo[z] + hi[z]) / 2
-                } else {
-                    hi[z]
-                }
-            })
-            .collect();
-        let v = eval(&mid, &mut p)?;
-        for z in 0..zones {
-            if open[z] && hi[z] - lo[z] > 1 {
-                if v[z] == 0 {
-                    hi[z] = mid[z];
-                } else {
-                    lo[z] = mid[z];
-                }
+                hi[z] = if fast[z] <= v[z] { n_fast } else { n_floor };
+            } else {
+                lo[z] = try_n[z];
             }
         }
     }
@@ -239,14 +237,14 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         }
     };
     let outside = stretches(&plan, &jp, robot);
-    let floor = Params {
-        reorient_freq_hz: vec![freq_of(n_floor, ts); zones],
+    let n_tech_floor = planner::samples_per_knot(TECH_FLOOR_HZ.min(p.freq_hz), ts);
+    let seed_setting = Params {
+        reorient_freq_hz: vec![freq_of(n_tech_floor, ts); zones],
         ..p.clone()
     };
-    let floor_total_time_s = planner::plan(via, &floor)?.metrics.total_time_s;
+    let seed_setting_total_time_s = planner::plan(via, &seed_setting)?.metrics.total_time_s;
     let mut plans = evaluated + 2 + repairs;
     let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
-        let n_tech_floor = planner::samples_per_knot(TECH_FLOOR_HZ.min(p.freq_hz), ts);
         let (v, f, n) = what_passes(via, &p, robot, n_tech_floor)?;
         plans += n;
         (v, f)
@@ -263,7 +261,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
             .collect(),
         total_time_s: plan.metrics.total_time_s,
         params: p,
-        floor_total_time_s,
+        seed_setting_total_time_s,
         violations: by.iter().sum(),
         violations_before,
         violations_outside_zones: by[zones],

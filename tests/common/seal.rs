@@ -125,16 +125,29 @@ impl Builder<'_> {
 /// What a seal part is made of, for the messages of the tests that use it.
 pub struct Seal {
     pub via: ViaPoints,
+    #[allow(dead_code)]
     pub zones: usize,
 }
 
 /// A seal part from `seed`: 4-8 legs of 60-400 mm in a plane tilted up to 15 deg, at
 /// x 1300-1900 mm, z 200-700 mm of the base frame; 1-3 zone corners (radius 2-12 mm, 45-120
 /// deg) and gentle technological corners (radius 40-150 mm, up to 40 deg).
+#[allow(dead_code)]
 pub fn seal_part(seed: u64) -> Seal {
     let mut rng = StdRng::seed_from_u64(seed);
     let legs = rng.random_range(4..=8);
     let zones = rng.random_range(1..=3).min(legs - 1);
+    build(rng, legs, zones, 60.0..400.0)
+}
+
+/// A long seal from `seed` whose every corner is one of `zones` zones, on legs of 10-30 mm
+/// (a part for the cost of the zone search; it wanders, so it stays within reach).
+#[allow(dead_code)]
+pub fn seal_chain(seed: u64, zones: usize) -> Seal {
+    build(StdRng::seed_from_u64(seed), zones + 1, zones, 10.0..30.0)
+}
+
+fn build(mut rng: StdRng, legs: usize, zones: usize, leg_mm: std::ops::Range<f64>) -> Seal {
     // Which corners (between legs) are zones.
     let mut corner_is_zone = vec![false; legs - 1];
     let mut placed = 0;
@@ -162,7 +175,7 @@ pub fn seal_part(seed: u64) -> Seal {
     };
     b.push(Region::Tech, 0.0);
     for leg in 0..legs {
-        let length = b.rng.random_range(60.0..400.0);
+        let length = b.rng.random_range(leg_mm.clone());
         let lo = b.rng.random_range(1.0..10.0);
         let hi = lo + b.rng.random_range(1.0..30.0);
         let crowd_in = leg > 0 && corner_is_zone[leg - 1];
