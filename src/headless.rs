@@ -60,7 +60,7 @@ pub fn harness(
 }
 
 /// Runs the window until it is idle: background work (a slow plan, the automatic
-/// re-orientation search) has reported and the frame has settled. Fails after `limit`.
+/// re-orientation or placement search) has reported and the frame has settled. Fails after `limit`.
 ///
 /// [`Harness::run`] alone is not enough: once a plan took longer than a frame, later plans
 /// run on a worker thread and the window repaints (a spinner) until they report, so how many
@@ -68,7 +68,7 @@ pub fn harness(
 pub fn settle(h: &mut Harness<'_, App>, limit: std::time::Duration) -> Result<(), HeadlessError> {
     let deadline = std::time::Instant::now() + limit;
     h.run_steps(2);
-    while h.state().planning() || h.state().auto_reorient_pending() {
+    while h.state().busy() {
         if std::time::Instant::now() > deadline {
             return Err(HeadlessError::Render(format!(
                 "the window was still busy after {limit:?}"

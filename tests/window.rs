@@ -322,3 +322,32 @@ fn hovering_a_plot_marks_the_instant_on_the_path() {
         "only {view_changed} pixels of the 3-D view changed"
     );
 }
+
+#[test]
+fn place_part_button_finds_a_placement_and_applies_it() {
+    let rs = headless::render_state().unwrap();
+    // The hood 3.4 m in front of the robot: out of reach.
+    let far = pathtune::robot::NJ130_TOML.replace(
+        "xyz_mm = [715.5, 438.6, 558.0]",
+        "xyz_mm = [3400.0, 0.0, 300.0]",
+    );
+    let start = StartOptions {
+        robot: Some(pathtune::robot::Robot::parse("far.toml", &far).unwrap()),
+        ..start(Params::default())
+    };
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    assert!(h.state().joints().unwrap().metrics.unreachable_samples > 0);
+    h.get_by_label("Place part automatically").click();
+    settle(&mut h);
+    let toml = h.state().placement_toml().expect("a placement").to_string();
+    assert!(toml.contains("[uframe]"), "{toml}");
+    let m = &h.state().joints().unwrap().metrics;
+    assert_eq!(m.unreachable_samples, 0, "the placement was applied");
+    assert_eq!(m.wrist_singular_samples, 0);
+    h.get_by_label_contains("Applied to the loaded robot");
+    headless::image(&mut h)
+        .unwrap()
+        .save(std::env::temp_dir().join("pathtune_placement.png"))
+        .unwrap();
+}

@@ -21,6 +21,7 @@ pub enum Command {
     OpenExport,
     OpenRobot,
     AutoReorient,
+    PlacePart,
 }
 
 /// The controls; edits `settings` in place and returns the actions asked for.
@@ -221,6 +222,19 @@ pub fn controls_ui(
         .clicked()
     {
         commands.push(Command::AutoReorient);
+    }
+    if ui
+        .add_enabled(
+            robot.is_some(),
+            egui::Button::new("Place part automatically"),
+        )
+        .on_hover_text(
+            "Find a [uframe] (a shift and a turn about the base's z) where the whole path is \
+             reachable, away from the wrist singularity, with the most joint-speed margin",
+        )
+        .clicked()
+    {
+        commands.push(Command::PlacePart);
     }
     commands
 }

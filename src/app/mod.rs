@@ -2,6 +2,7 @@
 //! the metrics. The same `App` runs in a window, headless (`pathtune render`) and in the
 //! snapshot tests.
 
+mod background;
 pub mod controls;
 pub mod export_dialog;
 pub mod metrics_panel;
@@ -13,7 +14,6 @@ pub mod view3d;
 
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 use egui::{Color32, RichText};
 
@@ -21,7 +21,9 @@ use crate::planner::{Params, Plan, PlanError, ViaPoints};
 use crate::points_csv::{self, LoadedPoints};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
 use crate::robot::auto_reorient::AutoReorient;
+use crate::robot::placement::Placement;
 use crate::robot::{self, JointPath, Robot};
+use background::Background;
 use controls::Command;
 use replanner::{Outcome, Replanner};
 use settings::Settings;
@@ -62,7 +64,11 @@ pub struct App {
     hover: Option<usize>,
     export: export_dialog::ExportDialog,
     /// The automatic re-orientation search under way on its worker thread.
-    auto_job: Option<Receiver<Result<AutoReorient, PlanError>>>,
+    auto_job: Background<Result<AutoReorient, PlanError>>,
+    /// The placement search under way on its worker thread.
+    place_job: Background<Option<Placement>>,
+    /// The last placement found, as the `[uframe]` block to paste into the robot file.
+    placement_toml: Option<String>,
 }
 
 /// What the scene was built from; a change rebuilds it.
@@ -121,7 +127,9 @@ impl App {
             scene_key: None,
             hover: None,
             export: export_dialog::ExportDialog::new(),
-            auto_job: None,
+            auto_job: Background::default(),
+            place_job: Background::default(),
+            placement_toml: None,
         };
         app.replan_if_needed();
         app.camera = app.settings.camera.unwrap_or_else(|| app.framing_camera());
@@ -181,7 +189,7 @@ impl App {
     }
 
     fn replan_if_needed(&mut self) {
-        self.poll_auto_reorient();
+        self.poll_background();
         if let Some(out) = self.replanner.poll() {
             self.accept(out);
         }
@@ -232,56 +240,89 @@ impl App {
     }
 
     /// Starts the search for each zone's fastest frequency at which the robot keeps its
-    /// limits, on a worker thread ([`App::poll_auto_reorient`] applies it).
+    /// limits, on a worker thread ([`App::poll_background`] applies it).
     pub fn auto_reorient(&mut self) {
         let Some(robot) = self.robot.clone() else {
             self.error = Some("no robot loaded: open a robot description first".into());
             return;
         };
-        if self.auto_job.is_some() {
-            return;
-        }
-        let (tx, rx) = channel();
         let (via, params) = (self.via.clone(), self.settings.params.clone());
-        let spawned = std::thread::Builder::new()
-            .name("pathtune-auto-reorient".into())
-            .spawn(move || {
-                let _ = tx.send(robot::auto_reorient::search(&via, &params, &robot));
-            });
-        match spawned {
-            Ok(_) => self.auto_job = Some(rx),
-            Err(e) => self.error = Some(format!("cannot start the search: {e}")),
+        let started = self.auto_job.start("the re-orientation search", move || {
+            robot::auto_reorient::search(&via, &params, &robot)
+        });
+        if let Err(e) = started {
+            self.error = Some(e);
         }
     }
 
     /// Whether the automatic re-orientation search is still running.
     pub fn auto_reorient_pending(&self) -> bool {
-        self.auto_job.is_some()
+        self.auto_job.pending()
     }
 
-    /// Applies the automatic re-orientation search's result once it is there.
-    fn poll_auto_reorient(&mut self) {
-        let Some(rx) = &self.auto_job else {
+    /// Starts the search for a placement of the part (its `[uframe]`) where the whole
+    /// current plan is reachable, on a worker thread ([`App::poll_background`] applies it
+    /// to the loaded robot and shows the block to paste into its file).
+    pub fn place_part(&mut self) {
+        let (Some(robot), Some(plan)) = (self.robot.clone(), self.plan.clone()) else {
+            self.error =
+                Some("placing needs a robot and a plan: open a robot description first".into());
             return;
         };
-        let result = match rx.try_recv() {
-            Ok(r) => r,
-            Err(TryRecvError::Empty) => return,
-            Err(TryRecvError::Disconnected) => {
-                self.auto_job = None;
-                self.error = Some("the re-orientation search stopped without a result".into());
-                return;
-            }
-        };
-        self.auto_job = None;
-        match result {
-            Ok(a) => {
+        let started = self.place_job.start("the placement search", move || {
+            robot::placement::search(&plan, &robot)
+        });
+        if let Err(e) = started {
+            self.error = Some(e);
+        }
+    }
+
+    /// Whether any background work (a slow plan, a search) is still running.
+    pub fn busy(&self) -> bool {
+        self.planning() || self.auto_job.pending() || self.place_job.pending()
+    }
+
+    /// The last placement found, as a `[uframe]` block.
+    pub fn placement_toml(&self) -> Option<&str> {
+        self.placement_toml.as_deref()
+    }
+
+    /// Applies the searches' results once they are there.
+    fn poll_background(&mut self) {
+        match self.auto_job.poll() {
+            Some(Ok(Ok(a))) => {
                 let lines = &self.part.lines;
                 let text = a.describe(&|i| lines.get(i).copied().unwrap_or(0));
                 self.notice = Some(text.replace('\n', " ").replace("  ", " "));
                 self.settings.params = a.params;
             }
-            Err(e) => self.error = Some(self.part.describe(&e)),
+            Some(Ok(Err(e))) => self.error = Some(self.part.describe(&e)),
+            Some(Err(e)) => self.error = Some(format!("the re-orientation search: {e}")),
+            None => {}
+        }
+        match self.place_job.poll() {
+            Some(Ok(Some(placed))) => {
+                if let Some(r) = &self.robot {
+                    self.robot = Some(Arc::new(Robot {
+                        uframe: placed.uframe,
+                        ..(**r).clone()
+                    }));
+                    self.planned = None;
+                }
+                self.notice = Some(format!(
+                    "placed: the whole path within reach, largest joint speed {:.0} % of its limit, wrist {:.0} deg from its singularity",
+                    100.0 * placed.max_joint_speed_ratio,
+                    placed.min_wrist_deg
+                ));
+                self.placement_toml = Some(placed.toml());
+            }
+            Some(Ok(None)) => {
+                self.error = Some(
+                    "no placement within the robot's reach makes the whole path reachable".into(),
+                )
+            }
+            Some(Err(e)) => self.error = Some(format!("the placement search: {e}")),
+            None => {}
         }
     }
 
@@ -314,6 +355,7 @@ impl App {
                 }
             }
             Command::AutoReorient => self.auto_reorient(),
+            Command::PlacePart => self.place_part(),
         }
     }
 
@@ -379,11 +421,13 @@ impl App {
                         ui.spinner();
                         ui.label("planning...");
                     }
-                    if self.auto_job.is_some() {
+                    if self.auto_job.pending() {
                         ui.spinner();
                         ui.label("searching the zones' frequencies...");
-                        ui.ctx()
-                            .request_repaint_after(std::time::Duration::from_millis(50));
+                    }
+                    if self.place_job.pending() {
+                        ui.spinner();
+                        ui.label("searching a placement...");
                     }
                     if let Some(e) = &self.error {
                         // Truncated to the window (the full text on hover), so a long message
@@ -496,9 +540,34 @@ impl App {
             self.plan.as_deref(),
             self.joints.as_deref(),
         );
-        if self.replanner.pending() {
+        self.placement_window(ui.ctx());
+        if self.busy() {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(16));
+        }
+    }
+
+    /// The placement found, as the block to paste into the robot file; already applied to
+    /// the loaded robot.
+    fn placement_window(&mut self, ctx: &egui::Context) {
+        let Some(toml) = self.placement_toml.clone() else {
+            return;
+        };
+        let mut open = true;
+        egui::Window::new("Placement")
+            .open(&mut open)
+            .collapsible(false)
+            // Over the 3-D view's lower left, clear of the controls and the metrics.
+            .default_pos([320.0, 330.0])
+            .show(ctx, |ui| {
+                ui.label("Applied to the loaded robot. To keep it, paste into its file:");
+                ui.code(toml.trim_end());
+                if ui.button("Copy").clicked() {
+                    ctx.copy_text(toml.clone());
+                }
+            });
+        if !open {
+            self.placement_toml = None;
         }
     }
 }
