@@ -1,4 +1,4 @@
-//! The via-point CSV (DESIGN.md): header `x,y,z,qw,qx,qy,qz,region` (region optional,
+//! The via-point CSV (README, "Via-point CSV"): header `x,y,z,qw,qx,qy,qz,region` (region optional,
 //! default `tech`), positions in mm, `#` starts a comment line. Errors are `FILE:LINE: message`
 //! naming the column.
 //!

@@ -1,4 +1,4 @@
-//! The metrics as the seed's tables 3.5 and 3.7 (text) and as the metrics JSON (DESIGN.md).
+//! The metrics as the seed's tables 3.5 and 3.7 (text) and as the metrics JSON (README, "Outputs").
 
 use crate::planner::{Metrics, Params};
 use crate::robot::JointMetrics;
