@@ -37,6 +37,8 @@ pub struct ZoneChoice {
     pub freq_hz: f64,
     /// False when even the floor frequency leaves violations in the zone.
     pub safe: bool,
+    /// A sample of the zone is unreachable or outside a joint range: not searched.
+    pub out_of_reach: bool,
 }
 
 /// A run of consecutive samples over a joint limit outside every zone.
@@ -88,10 +90,12 @@ impl AutoReorient {
                 "  zone {}: {:.1} Hz{}\n",
                 z.zone + 1,
                 z.freq_hz,
-                if z.safe {
-                    ""
-                } else {
-                    " (still over a limit: no frequency tried clears it)"
+                match (z.safe, z.out_of_reach) {
+                    (true, _) => "",
+                    (false, true) => {
+                        " (out of reach or outside a joint range: no frequency changes that; the part must move, --place auto)"
+                    }
+                    (false, false) => " (still over a limit: no frequency tried clears it)",
                 }
             );
         }
@@ -155,6 +159,24 @@ fn violations_by_zone(plan: &Plan, jp: &joint_path::JointPath) -> Vec<usize> {
     by
 }
 
+/// Per zone: whether a sample in it is unreachable or outside a joint range. Slowing the
+/// zone does not move its path, so such a zone is not searched: it only gets longer.
+fn out_of_reach_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<bool> {
+    let mut out = vec![false; plan.zones.len()];
+    for (k, s) in plan.samples.iter().enumerate() {
+        let Some(z) = s.zone else { continue };
+        if out[z] || !jp.violation[k] {
+            continue;
+        }
+        out[z] = !jp.reachable[k]
+            || jp.q[k].iter().zip(&robot.joints).any(|(a, l)| {
+                let d = a.to_degrees();
+                d < l.min_deg || d > l.max_deg
+            });
+    }
+    out
+}
+
 /// Plans and solves the joint path; the violations per zone.
 fn evaluate(via: &ViaPoints, p: &Params, robot: &Robot) -> Result<Vec<usize>, PlanError> {
     let plan = planner::plan(via, p)?;
@@ -180,11 +202,18 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     // samples, so the floor is only tried by a zone that needs it.
     let mut lo = vec![n_fast; zones];
     let mut hi = vec![n_floor; zones];
-    let fast = eval(&lo, &mut p)?;
+    p.reorient_freq_hz = lo.iter().map(|n| freq_of(*n, ts)).collect();
+    let fast_plan = planner::plan(via, &p)?;
+    let fast_jp = joint_path::solve(&fast_plan, robot);
+    let fast = violations_by_zone(&fast_plan, &fast_jp);
+    let out_of_reach = out_of_reach_by_zone(&fast_plan, &fast_jp, robot);
+    drop((fast_plan, fast_jp));
     let violations_before = fast.iter().sum();
-    let mut open: Vec<bool> = (0..zones).map(|z| fast[z] > 0).collect();
+    let mut open: Vec<bool> = (0..zones)
+        .map(|z| fast[z] > 0 && !out_of_reach[z])
+        .collect();
     let mut galloping = open.clone();
-    let mut safe = vec![true; zones];
+    let mut safe: Vec<bool> = (0..zones).map(|z| !out_of_reach[z]).collect();
     for z in 0..zones {
         if !open[z] {
             hi[z] = n_fast;
@@ -243,7 +272,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         ..p.clone()
     };
     let seed_setting_total_time_s = planner::plan(via, &seed_setting)?.metrics.total_time_s;
-    let mut plans = evaluated + 2 + repairs;
+    let mut plans = evaluated + 3 + repairs;
     let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
         let (v, f, n) = what_passes(via, &p, robot, n_tech_floor)?;
         plans += n;
@@ -257,6 +286,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
                 zone: z,
                 freq_hz: p.reorient_freq_hz[z],
                 safe: safe[z] && by[z] == 0,
+                out_of_reach: out_of_reach[z],
             })
             .collect(),
         total_time_s: plan.metrics.total_time_s,
