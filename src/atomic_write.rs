@@ -1,5 +1,9 @@
 //! Output files are written whole or not at all: each goes to a temporary file in its target
 //! folder, is flushed and synced, and only then renamed over the target.
+//!
+//! A symbolic link is followed: its target is replaced, never the link. A device or a FIFO
+//! (`/dev/null`, a named pipe) is written in place, after every regular output is ready: a
+//! rename would put a regular file where the device was. A folder is refused.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -9,6 +13,8 @@ use std::path::{Path, PathBuf};
 pub enum WriteError {
     #[error("{path}: already exists (use --force to replace it)")]
     Exists { path: PathBuf },
+    #[error("{path}: is a folder; name a file in it")]
+    Folder { path: PathBuf },
     #[error("{path}: {source}")]
     Io {
         path: PathBuf,
@@ -16,20 +22,81 @@ pub enum WriteError {
     },
 }
 
+/// Where an output goes.
+enum Target {
+    /// A regular file (or none yet): replaced by a rename.
+    Replace(PathBuf),
+    /// A device, FIFO or socket: written in place.
+    InPlace(PathBuf),
+}
+
+/// `path` with its symbolic links followed (at most 40, as the kernel does).
+fn follow_links(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => match std::fs::read_link(&p) {
+                Ok(t) if t.is_absolute() => p = t,
+                Ok(t) => p = p.parent().unwrap_or(Path::new(".")).join(t),
+                Err(_) => break,
+            },
+            _ => break,
+        }
+    }
+    p
+}
+
+fn target(path: &Path) -> Result<Target, WriteError> {
+    let p = follow_links(path);
+    match std::fs::metadata(&p) {
+        Ok(m) if m.is_dir() => Err(WriteError::Folder {
+            path: path.to_path_buf(),
+        }),
+        Ok(m) if m.is_file() => Ok(Target::Replace(p)),
+        Ok(_) => Ok(Target::InPlace(p)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Target::Replace(p)),
+        Err(source) => Err(WriteError::Io {
+            path: path.to_path_buf(),
+            source,
+        }),
+    }
+}
+
+/// Refuses `path` if it names a folder, or an existing regular file unless `overwrite`;
+/// devices and FIFOs are never "existing" (writing them replaces nothing).
+pub fn check(path: &Path, overwrite: bool) -> Result<(), WriteError> {
+    match target(path)? {
+        Target::Replace(p) if !overwrite && p.exists() => Err(WriteError::Exists {
+            path: path.to_path_buf(),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Writes every `(path, bytes)` atomically. All temporary files are written before any is
 /// renamed, and existing targets are refused up front unless `overwrite`; a failure before
 /// the renames leaves every target untouched and no temporary file behind.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), WriteError> {
-    if !overwrite && let Some((p, _)) = files.iter().find(|(p, _)| p.exists()) {
-        return Err(WriteError::Exists { path: p.clone() });
+    let mut targets = Vec::with_capacity(files.len());
+    for (path, _) in files {
+        check(path, overwrite)?;
+        targets.push(target(path)?);
     }
     let mut temps = Vec::with_capacity(files.len());
-    for (path, bytes) in files {
+    let mut in_place = Vec::new();
+    for ((path, bytes), target) in files.iter().zip(targets) {
         let io = |source| WriteError::Io {
             path: path.clone(),
             source,
         };
-        let dir = match path.parent() {
+        let real = match target {
+            Target::InPlace(p) => {
+                in_place.push((p, path, bytes));
+                continue;
+            }
+            Target::Replace(p) => p,
+        };
+        let dir = match real.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => Path::new(".").to_path_buf(),
         };
@@ -48,18 +115,28 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
                 .map_err(io)?;
         }
         tmp.as_file().sync_all().map_err(io)?;
-        temps.push((tmp, path));
+        temps.push((tmp, real, path));
     }
-    for (tmp, path) in temps {
+    for (tmp, real, path) in temps {
         let result = if overwrite {
-            tmp.persist(path)
+            tmp.persist(&real)
         } else {
-            tmp.persist_noclobber(path)
+            tmp.persist_noclobber(&real)
         };
         result.map_err(|e| WriteError::Io {
             path: path.clone(),
             source: e.error,
         })?;
+    }
+    for (real, path, bytes) in in_place {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open(&real)
+            .and_then(|mut f| f.write_all(bytes))
+            .map_err(|source| WriteError::Io {
+                path: path.clone(),
+                source,
+            })?;
     }
     Ok(())
 }
@@ -86,6 +163,31 @@ mod tests {
         write(&p, b"two", true).unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_are_followed_devices_written_in_place_and_folders_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.txt");
+        std::fs::write(&real, b"old").unwrap();
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink("real.txt", &link).unwrap();
+        write(&link, b"new", true).unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(&real).unwrap(), b"new");
+        // A device stays a device.
+        write(Path::new("/dev/null"), b"gone", false).unwrap();
+        assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+        assert!(matches!(
+            write(dir.path(), b"x", true),
+            Err(WriteError::Folder { .. })
+        ));
     }
 
     #[test]

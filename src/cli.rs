@@ -1,6 +1,7 @@
 //! The command line (README, "The command line"): parses into plain structs and calls the library.
 //! Exit status: 0 done, 2 bad input or parameter, 1 any other failure.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -13,7 +14,7 @@ use crate::export::{self, AngleUnit, ExportOptions, JointPose, Pos};
 use crate::planner::{self, Params, Plan};
 use crate::points_csv::{self, LoadedPoints};
 use crate::robot::{self, Robot};
-use crate::{atomic_write, headless, hood, report};
+use crate::{atomic_write, headless, hood, output_paths, report};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -250,17 +251,46 @@ impl ExportArgs {
 pub enum Failure {
     Input(String),
     Other(String),
+    /// Standard output was closed (`pathtune plan | head`): end without a word.
+    ClosedStdout,
 }
 
 impl Failure {
     fn exit(&self) -> ExitCode {
         match self {
-            Failure::Input(m) | Failure::Other(m) => eprintln!("pathtune: {m}"),
+            Failure::Input(m) | Failure::Other(m) => {
+                // A closed stderr leaves nothing to tell.
+                let _ = writeln!(std::io::stderr(), "pathtune: {m}");
+            }
+            Failure::ClosedStdout => {}
         }
         ExitCode::from(match self {
             Failure::Input(_) => 2,
             Failure::Other(_) => 1,
+            Failure::ClosedStdout => 0,
         })
+    }
+}
+
+impl From<atomic_write::WriteError> for Failure {
+    fn from(e: atomic_write::WriteError) -> Self {
+        match e {
+            atomic_write::WriteError::Io { .. } => Failure::Other(e.to_string()),
+            _ => Failure::Input(e.to_string()),
+        }
+    }
+}
+
+/// Writes `text` to standard output: a closed pipe ends the run quietly, any other failure
+/// (a full disk) is exit 1 with a message.
+fn to_stdout(text: &[u8]) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::ClosedStdout),
+        Err(e) => Err(Failure::Other(format!(
+            "cannot write to standard output: {e}"
+        ))),
     }
 }
 
@@ -276,6 +306,7 @@ pub fn plan_part(part: &LoadedPoints, params: &Params) -> Result<Plan, Failure> 
 }
 
 fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
+    check_outputs(cmd)?;
     let part = cmd.plan.load()?;
     let mut robot = cmd.plan.load_robot()?;
     let mut params = cmd.plan.params();
@@ -310,7 +341,6 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     }
     let plan = plan_part(&part, &params)?;
     let joints = robot::joint_path::solve(&plan, &robot);
-    let json_to_stdout = cmd.json.as_deref().is_some_and(|p| p.as_os_str() == "-");
     let targets = export::Targets {
         moni: cmd.moni.clone(),
         pdl: cmd.pdl.clone(),
@@ -318,45 +348,66 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         joints: cmd.joints.clone(),
     };
     let options = cmd.export.options();
-    let mut files = export::render(&plan, Some(&joints), &options, export::now(), &targets)
-        .map_err(|e| match e {
+    let files = export::render(&plan, Some(&joints), &options, export::now(), &targets).map_err(
+        |e| match e {
             export::ExportError::Options(m) => Failure::Input(m),
             other => Failure::Other(other.to_string()),
-        })?;
-    if !cmd.force
-        && let Some((p, _)) = files.iter().find(|(p, _)| p.exists())
-    {
-        return Err(Failure::Input(format!(
-            "{}: already exists (use --force to replace it)",
-            p.display()
-        )));
+        },
+    )?;
+    // At most one output is "-" (checked up front): it goes to standard output instead of
+    // the table.
+    let (mut stdout, mut files): (Vec<_>, Vec<_>) = files
+        .into_iter()
+        .partition(|(p, _)| output_paths::is_stdout(p));
+    for (p, _) in &files {
+        atomic_write::check(p, cmd.force)?;
     }
-    if let Some(path) = cmd.json.as_ref().filter(|_| !json_to_stdout) {
-        files.push((
-            path.clone(),
-            report::json(&plan.metrics, Some(&joints.metrics)).into_bytes(),
-        ));
-    }
-    atomic_write::write_all(&files, true).map_err(|e| Failure::Other(e.to_string()))?;
-    if json_to_stdout {
-        print!("{}", report::json(&plan.metrics, Some(&joints.metrics)));
-    } else {
-        print!("{}", report::table(&part.name, &plan.params, &plan.metrics));
-        print!(
-            "{}",
-            report::joint_table(&robot.name, &joints.metrics, plan.params.ts_s)
-        );
-        if let Some(note) = auto_note {
-            print!("{note}");
-        }
-        if let Some(note) = place_note {
-            print!("{note}");
-        }
-        if joints.metrics.unreachable_samples > 0 {
-            print!("{}", unreachable_note(&part, &plan, &joints));
+    if let Some(path) = &cmd.json {
+        let json = report::json(&plan.metrics, Some(&joints.metrics)).into_bytes();
+        if output_paths::is_stdout(path) {
+            stdout.push((path.clone(), json));
+        } else {
+            files.push((path.clone(), json));
         }
     }
-    Ok(())
+    atomic_write::write_all(&files, true)?;
+    if let Some((_, bytes)) = stdout.first() {
+        return to_stdout(bytes);
+    }
+    let mut text = report::table(&part.name, &plan.params, &plan.metrics);
+    text += &report::joint_table(&robot.name, &joints.metrics, plan.params.ts_s);
+    for note in [auto_note, place_note].into_iter().flatten() {
+        text += &note;
+    }
+    if joints.metrics.unreachable_samples > 0 {
+        text += &unreachable_note(&part, &plan, &joints);
+    }
+    to_stdout(text.as_bytes())
+}
+
+/// The outputs against each other and the inputs, before any work ([`output_paths`]).
+fn check_outputs(cmd: &PlanCmd) -> Result<(), Failure> {
+    let named = |list: Vec<(&'static str, &Option<PathBuf>)>| -> Vec<(&'static str, PathBuf)> {
+        list.into_iter()
+            .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
+            .collect()
+    };
+    let outputs = named(vec![
+        ("--json", &cmd.json),
+        ("--csv", &cmd.csv),
+        ("--joints", &cmd.joints),
+        ("--moni", &cmd.moni),
+        ("--pdl", &cmd.pdl),
+    ]);
+    let inputs = named(vec![
+        ("--points", &cmd.plan.points),
+        ("--robot", &cmd.plan.robot),
+    ]);
+    output_paths::check(&as_refs(&outputs), &as_refs(&inputs), &["--moni"]).map_err(Failure::Input)
+}
+
+fn as_refs<'a>(v: &'a [(&'static str, PathBuf)]) -> Vec<(&'static str, &'a std::path::Path)> {
+    v.iter().map(|(f, p)| (*f, p.as_path())).collect()
 }
 
 /// Which via-point lines the unreachable samples lie between, and what to do.
@@ -405,26 +456,28 @@ fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failu
 }
 
 fn run_moni_info(file: &std::path::Path) -> Result<(), Failure> {
-    let bytes = std::fs::read(file)
-        .map_err(|e| Failure::Input(format!("{}: cannot read: {e}", file.display())))?;
+    let bytes = crate::input_file::read_capped(file, crate::input_file::MONI_CAP)
+        .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
     let log = export::moni::decode(&bytes)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
-    print!(
-        "{}",
-        export::info::describe(&file.display().to_string(), &bytes, &log)
-    );
-    Ok(())
+    to_stdout(export::info::describe(&file.display().to_string(), &bytes, &log).as_bytes())
 }
 
 fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
+    let inputs: Vec<(&str, &std::path::Path)> =
+        [("--points", &cmd.plan.points), ("--robot", &cmd.plan.robot)]
+            .into_iter()
+            .filter_map(|(f, p)| p.as_deref().map(|p| (f, p)))
+            .collect();
+    output_paths::check(&[("--out", cmd.out.as_path())], &inputs, &["--out"])
+        .map_err(Failure::Input)?;
     let start = StartOptions {
         plot_tab: Some(cmd.plot),
         ..start_options(&cmd.plan, true)?
     };
     headless::render_to_file(start, cmd.width, cmd.height, &cmd.out)
         .map_err(|e| Failure::Other(e.to_string()))?;
-    println!("wrote {}", cmd.out.display());
-    Ok(())
+    to_stdout(format!("wrote {}\n", cmd.out.display()).as_bytes())
 }
 
 fn run_window(args: &PlanArgs) -> Result<(), Failure> {

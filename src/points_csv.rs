@@ -51,10 +51,13 @@ impl LoadedPoints {
 /// Reads and parses a via-point file.
 pub fn load(path: &Path) -> Result<LoadedPoints, PointsError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| PointsError::File {
-        file: file.clone(),
-        message: format!("cannot read: {e}"),
-    })?;
+    let bytes =
+        crate::input_file::read_capped(path, crate::input_file::POINTS_CAP).map_err(|message| {
+            PointsError::File {
+                file: file.clone(),
+                message,
+            }
+        })?;
     parse(&file, &bytes)
 }
 
@@ -72,6 +75,8 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
             .count();
         at(line, "not a text file (invalid UTF-8)".into())
     })?;
+    // Spreadsheets on Windows start UTF-8 CSV with a byte-order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if let Some(pos) = text.find('\0') {
         let line = 1 + text[..pos].matches('\n').count();
         return Err(at(line, "not a text file (contains a NUL byte)".into()));
@@ -205,6 +210,9 @@ mod tests {
             parse("f.csv", t.as_bytes()).unwrap().via.points()[2].region,
             Region::Tech
         );
+        // A byte-order mark (as spreadsheets write UTF-8 CSV) is not part of the header.
+        let bom = format!("\u{feff}{t}");
+        assert_eq!(parse("f.csv", bom.as_bytes()).unwrap().via.len(), 3);
     }
 
     #[test]

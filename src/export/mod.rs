@@ -221,6 +221,18 @@ pub fn render(
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
+        // A PDL2 string literal cannot hold a quote, a line break or other control
+        // characters: the name goes into `REPLAY '...'` as it is.
+        if log_name.is_empty()
+            || log_name
+                .chars()
+                .any(|c| c == '\'' || c.is_control() || c == '\u{fffd}')
+        {
+            return Err(ExportError::Options(format!(
+                "--moni file name {:?}: the PDL program replays it by name, and a PDL2 string cannot hold quotes, line breaks or control characters",
+                log_name
+            )));
+        }
         // The first sample's angles start the continuous sequence: no need for the rest.
         let first_deg = crate::euler::zyz_sequence(&[plan.samples[0].quat])[0].map(f64::to_degrees);
         let first = pose_at(plan, &[first_deg], 0);

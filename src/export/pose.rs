@@ -5,6 +5,7 @@ use std::str::FromStr;
 
 /// A Comau POS: position in mm, ZYZ Euler angles (Rz Ry Rz) in degrees.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pos {
     pub xyz_mm: [f64; 3],
     pub zyz_deg: [f64; 3],

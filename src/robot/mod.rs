@@ -63,10 +63,14 @@ impl Robot {
     /// Reads a robot file.
     pub fn load(path: &std::path::Path) -> Result<Self, RobotError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| RobotError {
+        let err = |message| RobotError {
             file: file.clone(),
-            message: format!("cannot read: {e}"),
-        })?;
+            message,
+        };
+        let bytes =
+            crate::input_file::read_capped(path, crate::input_file::ROBOT_CAP).map_err(err)?;
+        let text =
+            String::from_utf8(bytes).map_err(|_| err("not a text file (invalid UTF-8)".into()))?;
         Self::parse(&file, &text)
     }
 

@@ -1,0 +1,162 @@
+//! The command line against hostile input: outputs that are not regular files, outputs
+//! that name inputs or each other, `-` for standard output, a closed standard output,
+//! endless inputs, unknown robot keys, names PDL2 cannot quote, a byte-order mark.
+
+mod common;
+
+use std::process::{Command, Output, Stdio};
+
+use common::pathtune;
+
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn outputs_may_not_name_inputs_or_each_other() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |n: &str| dir.path().join(n).display().to_string();
+    let o = pathtune(&["plan", "--moni", &d("s.out"), "--csv", &d("s.out")]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    let e = err(&o);
+    assert!(
+        e.contains("name the same file") && e.contains("--moni") && e.contains("--csv"),
+        "{e}"
+    );
+    assert!(!dir.path().join("s.out").exists());
+    let robot = d("r.toml");
+    std::fs::write(&robot, pathtune::robot::NJ130_TOML).unwrap();
+    let o = pathtune(&["plan", "--robot", &robot, "--json", &robot]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("--json would overwrite the input --robot"),
+        "{}",
+        err(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&robot).unwrap(),
+        pathtune::robot::NJ130_TOML
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_stay_devices_links_are_followed_and_folders_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = pathtune(&["plan", "--json", "/dev/null", "--csv", "/dev/null"]);
+    assert_eq!(o.status.code(), Some(2), "two outputs on one file");
+    let o = pathtune(&["plan", "--json", "/dev/null"]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+    let real = dir.path().join("real.json");
+    std::fs::write(&real, "old").unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    let o = pathtune(&["plan", "--json", link.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&real)
+            .unwrap()
+            .contains("total_time_s")
+    );
+    let o = pathtune(&["plan", "--csv", dir.path().to_str().unwrap(), "--force"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("is a folder"), "{}", err(&o));
+}
+
+#[test]
+fn a_dash_is_standard_output_for_every_text_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(["plan", "--csv", "-"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.starts_with("t_s,x_mm,y_mm,z_mm"),
+        "{}",
+        &out[..out.len().min(200)]
+    );
+    assert!(!dir.path().join("-").exists(), "no file named -");
+    let o = pathtune(&["plan", "--joints", "-", "--json", "-"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("standard output"), "{}", err(&o));
+    let o = pathtune(&["plan", "--moni", "-"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn a_closed_standard_output_ends_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(["plan", "--csv", "-"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    assert!(err(&o).is_empty(), "{}", err(&o));
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_inputs_are_read_up_to_a_cap() {
+    let o = pathtune(&["plan", "--points", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("/dev/zero: larger than the 64 MiB"),
+        "{}",
+        err(&o)
+    );
+    let o = pathtune(&["plan", "--robot", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("larger than the 1 MiB"), "{}", err(&o));
+    let o = pathtune(&["moni-info", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn unknown_robot_keys_pdl_quotes_and_a_byte_order_mark() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = dir.path().join("typo.toml");
+    let text =
+        pathtune::robot::NJ130_TOML.replacen("[tool]", "[tool]\nxyz_nm = [0.0, 0.0, 0.0]", 1);
+    std::fs::write(&robot, text).unwrap();
+    let o = pathtune(&["plan", "--robot", robot.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("xyz_nm"), "{}", err(&o));
+    let moni = dir.path().join("a'b.log");
+    let pdl = dir.path().join("a.pdl");
+    let o = pathtune(&[
+        "plan",
+        "--moni",
+        moni.to_str().unwrap(),
+        "--pdl",
+        pdl.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("PDL2 string cannot hold quotes"),
+        "{}",
+        err(&o)
+    );
+    assert!(!moni.exists() && !pdl.exists());
+    let csv = dir.path().join("bom.csv");
+    let mut bytes = "\u{feff}x,y,z,qw,qx,qy,qz\n".as_bytes().to_vec();
+    for i in 0..5 {
+        bytes.extend(format!("{},0,0,1,0,0,0\n", 10 * i).as_bytes());
+    }
+    std::fs::write(&csv, bytes).unwrap();
+    let o = pathtune(&["plan", "--points", csv.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+}
