@@ -71,29 +71,41 @@ pub struct PlanArgs {
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
     /// The seed's Velocity, 1..5.
-    #[arg(long, default_value_t = planner::params::DEFAULT_VELOCITY)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = planner::params::DEFAULT_VELOCITY)]
     pub velocity: f64,
     /// Geometric accuracy Acc_pos, 0.1..1 (1 = no reshaping).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub acc_pos: f64,
     /// Orientation accuracy Acc_or, 0.1..1 (1 = no smoothing).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub acc_or: f64,
     /// FIR frequency on the technological path, Hz (1..250).
-    #[arg(long, value_name = "HZ", default_value_t = planner::params::DEFAULT_FREQ_HZ)]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true,
+          default_value_t = planner::params::DEFAULT_FREQ_HZ)]
     pub freq: f64,
     /// FIR frequency in re-orientation zones, Hz; a comma list gives one a zone, in path
     /// order (default: --freq).
-    #[arg(long, value_name = "HZ", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "HZ",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub reorient_freq: Vec<f64>,
     /// Sampling time, s.
-    #[arg(long, value_name = "S", default_value_t = planner::params::DEFAULT_TS_S)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true,
+          default_value_t = planner::params::DEFAULT_TS_S)]
     pub ts: f64,
     /// The core alone: via-points straight into the solver and the FIR cascade.
     #[arg(long)]
     pub raw: bool,
     /// Optional zero-phase low-pass of the arc-length abscissa, span in s (0..2, 0 = off).
-    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    #[arg(
+        long,
+        value_name = "S",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
     pub abscissa_smoothing: f64,
     /// Tool acceleration limit of the start, stop and zone ramps, m/s^2 (0.05..50).
     #[arg(long, value_name = "M_S2", allow_negative_numbers = true,
@@ -309,6 +321,10 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     check_outputs(cmd)?;
     let part = cmd.plan.load()?;
     let mut robot = cmd.plan.load_robot()?;
+    robot
+        .check_pose("--safe-pose", &cmd.export.safe_pose.0)
+        .map_err(Failure::Input)?;
+    check_zone_count(&cmd.plan.reorient_freq, &part)?;
     let mut params = cmd.plan.params();
     let mut auto_note = None;
     let mut place_note = None;
@@ -383,6 +399,27 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         text += &unreachable_note(&part, &plan, &joints);
     }
     to_stdout(text.as_bytes())
+}
+
+/// `--reorient-freq`: one value for every zone, or one a zone; anything else would be
+/// ignored in part, silently.
+fn check_zone_count(freqs: &[f64], part: &LoadedPoints) -> Result<(), Failure> {
+    let zones = part.via.zones().len();
+    let ok = freqs.is_empty() || (zones > 0 && (freqs.len() == 1 || freqs.len() == zones));
+    if ok {
+        return Ok(());
+    }
+    Err(Failure::Input(format!(
+        "--reorient-freq: {} values, but {} has {zones} re-orientation zone{}: give one value for all of them{}",
+        freqs.len(),
+        part.name,
+        if zones == 1 { "" } else { "s" },
+        if zones > 1 {
+            format!(" or {zones}, one a zone in path order")
+        } else {
+            String::new()
+        }
+    )))
 }
 
 /// The outputs against each other and the inputs, before any work ([`output_paths`]).

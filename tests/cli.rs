@@ -42,7 +42,7 @@ fn parameters_out_of_range_exit_2_naming_the_range() {
         ),
         (vec!["plan", "--acc-pos", "0"], "acc_pos"),
         (
-            vec!["plan", "--reorient-freq", "10,900"],
+            vec!["plan", "--reorient-freq", "900"],
             "reorient_freq_hz: 900 is outside its valid range 1..250",
         ),
         (vec!["plan", "--ts", "1"], "ts_s"),

@@ -160,3 +160,45 @@ fn unknown_robot_keys_pdl_quotes_and_a_byte_order_mark() {
     let o = pathtune(&["plan", "--points", csv.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", err(&o));
 }
+
+#[test]
+fn ranges_zone_counts_and_negative_numbers_are_checked() {
+    for (args, says) in [
+        (
+            vec!["--velocity", "-1"],
+            "velocity: -1 is outside its valid range",
+        ),
+        (
+            vec!["--reorient-freq", "10,20"],
+            "2 values, but hood (embedded) has 1 re-orientation zone",
+        ),
+        (
+            vec!["--uframe", "1e308,0,0,0,0,0"],
+            "1e308 is outside its valid range -100000..100000 mm",
+        ),
+        (
+            vec!["--tool", "0,0,0,1e20,0,0"],
+            "is outside its valid range -360..360 deg",
+        ),
+        (
+            vec!["--safe-pose", "999,0,0,0,0,0"],
+            "j1: 999 deg is outside",
+        ),
+        (
+            vec!["--safe-pose", "0,80,-90,0,90,0"],
+            "j2 = 80 deg is outside axis 2's range",
+        ),
+    ] {
+        let mut all = vec!["plan"];
+        all.extend(&args);
+        let o = pathtune(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", err(&o));
+        assert!(err(&o).contains(says), "{args:?}: {}", err(&o));
+        assert!(err(&o).len() < 400, "{args:?}: a short message");
+    }
+    // One value for every zone is fine.
+    assert_eq!(
+        pathtune(&["plan", "--reorient-freq", "20"]).status.code(),
+        Some(0)
+    );
+}

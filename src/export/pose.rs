@@ -21,7 +21,41 @@ impl Pos {
         let [a, e, r] = self.zyz_deg;
         [x, y, z, a, e, r]
     }
+
+    /// Refuses what no cell holds: a position beyond [`POS_LIMIT_MM`] or an angle beyond
+    /// [`ANGLE_LIMIT_DEG`] (the controller would print a 309-digit number into the PDL).
+    pub fn check(&self) -> Result<(), String> {
+        for (i, v) in self.values().iter().enumerate() {
+            let (limit, unit) = if i < 3 {
+                (POS_LIMIT_MM, "mm")
+            } else {
+                (ANGLE_LIMIT_DEG, "deg")
+            };
+            if !v.is_finite() || v.abs() > limit {
+                return Err(format!(
+                    "value {}: {} is outside its valid range -{limit}..{limit} {unit}",
+                    i + 1,
+                    short(*v)
+                ));
+            }
+        }
+        Ok(())
+    }
 }
+
+/// `v` for a message: in scientific notation when it is huge (1e308 has 309 digits).
+pub fn short(v: f64) -> String {
+    if v.abs() >= 1e9 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// The largest |x|, |y| or |z| of a POS, mm (100 m: any robot cell).
+pub const POS_LIMIT_MM: f64 = 100_000.0;
+/// The largest |angle| of a POS or a joint pose, degrees.
+pub const ANGLE_LIMIT_DEG: f64 = 360.0;
 
 impl fmt::Display for Pos {
     /// `x,y,z,a,e,r`, as the command line takes it.
@@ -56,10 +90,12 @@ impl FromStr for Pos {
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let v = parse_six(s)?;
-        Ok(Pos {
+        let pos = Pos {
             xyz_mm: [v[0], v[1], v[2]],
             zyz_deg: [v[3], v[4], v[5]],
-        })
+        };
+        pos.check()?;
+        Ok(pos)
     }
 }
 
@@ -71,7 +107,15 @@ impl FromStr for JointPose {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        parse_six(s).map(JointPose)
+        let v = parse_six(s)?;
+        if let Some(i) = v.iter().position(|a| a.abs() > ANGLE_LIMIT_DEG) {
+            return Err(format!(
+                "j{}: {} deg is outside its valid range -{ANGLE_LIMIT_DEG}..{ANGLE_LIMIT_DEG} deg",
+                i + 1,
+                short(v[i])
+            ));
+        }
+        Ok(JointPose(v))
     }
 }
 

@@ -131,12 +131,27 @@ impl Robot {
                 return Err(format!("{}: must be > 0", at("max_jerk_deg_s3")));
             }
         }
-        let finite = |p: &Pos| p.values().iter().all(|v| v.is_finite());
-        if !finite(&self.uframe)
-            || !finite(&self.tool)
-            || self.home_deg.iter().any(|v| !v.is_finite())
-        {
-            return Err("uframe, tool and home_deg: values must be finite".into());
+        self.uframe.check().map_err(|e| format!("uframe: {e}"))?;
+        self.tool.check().map_err(|e| format!("tool: {e}"))?;
+        if self.home_deg.iter().any(|v| !v.is_finite()) {
+            return Err("home_deg: values must be finite".into());
+        }
+        Ok(())
+    }
+
+    /// Refuses a joint pose outside the axes' ranges, naming the axis.
+    pub fn check_pose(&self, what: &str, deg: &[f64; 6]) -> Result<(), String> {
+        for (a, (v, l)) in deg.iter().zip(&self.joints).enumerate() {
+            if !(*v >= l.min_deg && *v <= l.max_deg) {
+                return Err(format!(
+                    "{what}: j{} = {v} deg is outside axis {}'s range {}..{} deg on {}",
+                    a + 1,
+                    a + 1,
+                    l.min_deg,
+                    l.max_deg,
+                    self.name
+                ));
+            }
         }
         Ok(())
     }
