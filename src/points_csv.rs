@@ -48,6 +48,15 @@ impl LoadedPoints {
     }
 }
 
+/// `field` cut to about 80 characters for a message (a 10 MB field must not reach stderr).
+fn clip(field: &str) -> String {
+    const KEEP: usize = 80;
+    match field.char_indices().nth(KEEP) {
+        Some((at, _)) => format!("{}... ({} bytes)", &field[..at], field.len()),
+        None => field.to_string(),
+    }
+}
+
 /// Reads and parses a via-point file.
 pub fn load(path: &Path) -> Result<LoadedPoints, PointsError> {
     let file = path.display().to_string();
@@ -101,7 +110,7 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
                     format!(
                         "expected the header `{}` (region optional), found `{}`",
                         COLUMNS.join(","),
-                        names.join(",")
+                        clip(&names.join(","))
                     ),
                 ));
             }
@@ -128,13 +137,17 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
             let value: f64 = field.parse().map_err(|_| {
                 at(
                     line,
-                    format!("column {}: `{field}` is not a number", COLUMNS[c]),
+                    format!("column {}: `{}` is not a number", COLUMNS[c], clip(field)),
                 )
             })?;
             if !value.is_finite() {
                 return Err(at(
                     line,
-                    format!("column {}: `{field}` is not a finite number", COLUMNS[c]),
+                    format!(
+                        "column {}: `{}` is not a finite number",
+                        COLUMNS[c],
+                        clip(field)
+                    ),
                 ));
             }
             *slot = value;
@@ -146,7 +159,10 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
                 other => {
                     return Err(at(
                         line,
-                        format!("column region: `{other}` is not `tech` or `reorient`"),
+                        format!(
+                            "column region: `{}` is not `tech` or `reorient`",
+                            clip(other)
+                        ),
                     ));
                 }
             }

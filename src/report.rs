@@ -117,12 +117,16 @@ pub fn joint_table(robot: &str, j: &JointMetrics, ts_s: f64) -> String {
         .map(|r| format!("{:.0}%", r * 100.0))
         .collect();
     out += &format!("  Max joint speed / limit (axes 1-6)  {}\n", axes.join(" "));
-    out += &format!(
-        "  Worst: axis {} at {:.0}% of its speed limit, t = {:.2} s\n",
-        j.worst_axis,
-        j.max_joint_speed_ratio * 100.0,
-        j.worst_sample as f64 * ts_s
-    );
+    out += &if j.worst_axis == 0 {
+        "  Worst: none (no sample is reachable)\n".to_string()
+    } else {
+        format!(
+            "  Worst: axis {} at {:.0}% of its speed limit, t = {:.2} s\n",
+            j.worst_axis,
+            j.max_joint_speed_ratio * 100.0,
+            j.worst_sample as f64 * ts_s
+        )
+    };
     out += &format!(
         "  Max joint acceleration / limit      {:.0}%\n",
         j.max_joint_accel_ratio * 100.0

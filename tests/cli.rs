@@ -188,7 +188,7 @@ fn a_plan_too_long_is_refused_not_allocated() {
     let o = pathtune(&["plan", "--freq", "1", "--ts", "0.0005", "--velocity", "1"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("samples (more than 3000000"),
+        stderr(&o).contains("more than the 3000000 a plan may have"),
         "{}",
         stderr(&o)
     );

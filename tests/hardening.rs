@@ -202,3 +202,44 @@ fn ranges_zone_counts_and_negative_numbers_are_checked() {
         Some(0)
     );
 }
+
+#[test]
+fn messages_name_the_absurd_line_and_stay_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |name: &str, row: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(
+            &p,
+            format!("x,y,z,qw,qx,qy,qz\n0,0,0,1,0,0,0\n{row}\n2,0,0,1,0,0,0\n"),
+        )
+        .unwrap();
+        p.display().to_string()
+    };
+    for (file, says) in [
+        (
+            part("far.csv", "1e30,0,0,1,0,0,0"),
+            "far.csv:3: x = 1e30 mm is beyond any robot cell",
+        ),
+        (
+            part("km.csv", "30000000,0,0,1,0,0,0"),
+            "km.csv:3: x = 3e7 mm",
+        ),
+        (
+            part("tiny.csv", "1,0,0,1e-320,0,0,0"),
+            "tiny.csv:3: the quaternion's norm 1e-320",
+        ),
+        (
+            part("long.csv", &format!("{}a,0,0,1,0,0,0", "9".repeat(100_000))),
+            "long.csv:3: column x",
+        ),
+    ] {
+        let o = pathtune(&["plan", "--points", &file]);
+        assert_eq!(o.status.code(), Some(2), "{file}: {}", err(&o));
+        assert!(err(&o).contains(says), "{file}: {}", err(&o));
+        assert!(
+            err(&o).len() < 300,
+            "{file}: {} bytes on stderr",
+            err(&o).len()
+        );
+    }
+}

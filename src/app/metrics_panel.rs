@@ -64,11 +64,15 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
         .show(ui, |ui| {
             ui.label("Max joint speed / limit");
             ui.label(
-                RichText::new(format!(
-                    "{:.0}% (axis {})",
-                    100.0 * j.max_joint_speed_ratio,
-                    j.worst_axis
-                ))
+                RichText::new(if j.worst_axis == 0 {
+                    "no reachable sample".to_string()
+                } else {
+                    format!(
+                        "{:.0}% (axis {})",
+                        100.0 * j.max_joint_speed_ratio,
+                        j.worst_axis
+                    )
+                })
                 .monospace()
                 .color(warn(j.max_joint_speed_ratio > 1.0)),
             );

@@ -158,7 +158,7 @@ mod tests {
     fn big_part() -> Arc<ViaPoints> {
         let pts = (0..80_000)
             .map(|i| ViaPoint {
-                pos_mm: [i as f64 * 2.0, (i as f64 * 0.01).sin() * 50.0, 0.0],
+                pos_mm: [i as f64, (i as f64 * 0.01).sin() * 50.0, 0.0],
                 quat: [1.0, 0.0, 0.0, 0.0],
                 region: Region::Tech,
             })

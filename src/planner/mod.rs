@@ -55,9 +55,9 @@ pub enum PlanError {
     )]
     TooManySamples { resampled: usize, max: usize },
     #[error(
-        "the plan would have {samples} samples (more than {max}, {:.1} minutes at Ts = {ts_s} s): \
-         raise the frequency or Velocity, or thin the via-points",
-        *max as f64 * ts_s / 60.0
+        "the plan would last {:.1} minutes ({samples} samples at Ts = {ts_s} s, more than the \
+         {max} a plan may have): raise the frequency or Velocity, or thin the via-points",
+        *samples as f64 * ts_s / 60.0
     )]
     TooLong {
         samples: usize,

@@ -40,8 +40,12 @@ pub struct ViaPoint {
     pub region: Region,
 }
 
-/// A checked list of via-points: finite values, non-zero quaternions, at least
-/// [`MIN_VIA_POINTS`], no two consecutive points coincident.
+/// The largest |coordinate| of a via-point, mm (100 m: any robot cell). Beyond it a part is
+/// a unit mistake, and its arc length alone would ask for billions of samples.
+pub const MAX_COORDINATE_MM: f64 = 100_000.0;
+
+/// A checked list of via-points: finite values within [`MAX_COORDINATE_MM`], non-zero
+/// quaternions, at least [`MIN_VIA_POINTS`], no two consecutive points coincident.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViaPoints {
     points: Vec<ViaPoint>,
@@ -70,12 +74,32 @@ impl ViaPoints {
                     message: "position and quaternion must be finite numbers".into(),
                 });
             }
-            let norm = p.quat.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if norm < 1e-9 {
+            if let Some(c) = p.pos_mm.iter().position(|v| v.abs() > MAX_COORDINATE_MM) {
                 return Err(PlanError::ViaPoint {
                     index,
-                    message: "the quaternion is zero (qw, qx, qy, qz all 0)".into(),
+                    message: format!(
+                        "{} = {:e} mm is beyond any robot cell (|x|, |y|, |z| at most {MAX_COORDINATE_MM} mm)",
+                        ["x", "y", "z"][c],
+                        p.pos_mm[c]
+                    ),
                 });
+            }
+            // Scaled, so that a tiny quaternion (1e-320) does not underflow to 0.
+            let big = p.quat.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let norm = if big > 0.0 {
+                big * p.quat.iter().map(|v| (v / big).powi(2)).sum::<f64>().sqrt()
+            } else {
+                0.0
+            };
+            if norm < 1e-9 {
+                let message = if p.quat.iter().all(|v| *v == 0.0) {
+                    "the quaternion is zero (qw, qx, qy, qz all 0)".into()
+                } else {
+                    format!(
+                        "the quaternion's norm {norm:e} is too small to give an orientation (at least 1e-9)"
+                    )
+                };
+                return Err(PlanError::ViaPoint { index, message });
             }
         }
         for (index, w) in points.windows(2).enumerate() {
