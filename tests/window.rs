@@ -351,3 +351,20 @@ fn place_part_button_finds_a_placement_and_applies_it() {
         .save(std::env::temp_dir().join("pathtune_placement.png"))
         .unwrap();
 }
+
+#[test]
+fn a_broken_saved_zoom_starts_the_window_at_zoom_1_with_a_note() {
+    let rs = headless::render_state().unwrap();
+    let start = start(Params::default());
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::Vec2::new(W as f32, H as f32))
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
+        .build_eframe(move |cc| {
+            cc.egui_ctx.options_mut(|o| o.zoom_factor = 0.0);
+            pathtune::app::App::new(cc, start)
+        });
+    settle(&mut h);
+    assert_eq!(h.ctx.zoom_factor(), 1.0);
+    assert!(h.state().plan().is_some());
+    h.get_by_label_contains("zoom factor 0");
+}

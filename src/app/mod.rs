@@ -90,13 +90,17 @@ impl App {
             }
             None => false,
         };
-        let mut settings = if start.ephemeral {
-            Settings::default()
+        let (mut settings, mut notes) = if start.ephemeral {
+            (Settings::default(), Vec::new())
         } else {
-            cc.storage
-                .and_then(|s| eframe::get_value::<Settings>(s, eframe::APP_KEY))
-                .unwrap_or_default()
+            saved_settings(cc.storage)
         };
+        // egui's own saved zoom: 0 (or NaN) would break every layout.
+        let zoom = cc.egui_ctx.zoom_factor();
+        if !(zoom.is_finite() && (0.25..=5.0).contains(&zoom)) {
+            cc.egui_ctx.set_zoom_factor(1.0);
+            notes.push(format!("zoom factor {zoom}"));
+        }
         if let Some(p) = start.params {
             settings.params = p;
         }
@@ -131,6 +135,12 @@ impl App {
             place_job: Background::default(),
             placement_toml: None,
         };
+        if !notes.is_empty() {
+            app.notice = Some(format!(
+                "saved settings: {} could not be used; started on the defaults for them",
+                notes.join(", ")
+            ));
+        }
         app.replan_if_needed();
         app.camera = app.settings.camera.unwrap_or_else(|| app.framing_camera());
         app
@@ -569,6 +579,22 @@ impl App {
         if !open {
             self.placement_toml = None;
         }
+    }
+}
+
+/// The saved settings, sanitised ([`Settings::sanitized`]), with what was replaced; an
+/// unreadable file gives the defaults and says so.
+fn saved_settings(storage: Option<&dyn eframe::Storage>) -> (Settings, Vec<String>) {
+    let Some(storage) = storage else {
+        return (Settings::default(), Vec::new());
+    };
+    match eframe::get_value::<Settings>(storage, eframe::APP_KEY) {
+        Some(s) => s.sanitized(),
+        None if storage.get_string(eframe::APP_KEY).is_some() => (
+            Settings::default(),
+            vec!["the whole file (unreadable, or from another version)".into()],
+        ),
+        None => (Settings::default(), Vec::new()),
     }
 }
 

@@ -59,6 +59,38 @@ pub struct Settings {
     pub export: crate::export::ExportOptions,
 }
 
+impl Settings {
+    /// The settings with what cannot be used replaced by its default, and what was
+    /// replaced, in words (a saved file from an older version, or edited by hand).
+    pub fn sanitized(mut self) -> (Self, Vec<String>) {
+        let mut notes = Vec::new();
+        let d = Settings::default();
+        if let Err(e) = self.params.validate() {
+            notes.push(format!("planner parameters ({e})"));
+            self.params = d.params;
+        }
+        if !(self.frame_every_s.is_finite() && self.frame_every_s > 0.0) {
+            notes.push(format!("tool frame spacing {}", self.frame_every_s));
+            self.frame_every_s = d.frame_every_s;
+        }
+        if let Some(c) = &self.camera {
+            let [x, y, z] = c.target_mm;
+            let finite = [x, y, z, c.yaw_rad, c.pitch_rad, c.distance_mm, c.fov_y_rad]
+                .iter()
+                .all(|v| v.is_finite());
+            if !finite || c.distance_mm <= 0.0 || !(0.01..3.1).contains(&c.fov_y_rad) {
+                notes.push("camera".into());
+                self.camera = None;
+            }
+        }
+        if let Err(e) = self.export.validate() {
+            notes.push(format!("export options ({e})"));
+            self.export = d.export;
+        }
+        (self, notes)
+    }
+}
+
 impl Default for Settings {
     fn default() -> Self {
         Self {
@@ -72,5 +104,30 @@ impl Default for Settings {
             camera: None,
             export: crate::export::ExportOptions::default(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_saved_values_fall_back_to_their_defaults_and_are_named() {
+        let mut s = Settings::default();
+        s.params.ts_s = 0.0;
+        s.frame_every_s = f64::NAN;
+        s.camera = Some(OrbitCamera {
+            distance_mm: 0.0,
+            ..OrbitCamera::default()
+        });
+        let (fixed, notes) = s.sanitized();
+        assert_eq!(fixed.params, Params::default());
+        assert_eq!(fixed.frame_every_s, 1.0);
+        assert!(fixed.camera.is_none());
+        assert_eq!(notes.len(), 3, "{notes:?}");
+        assert!(notes[0].contains("ts_s"), "{notes:?}");
+        let (same, none) = Settings::default().sanitized();
+        assert!(none.is_empty());
+        assert_eq!(same.params, Params::default());
     }
 }
