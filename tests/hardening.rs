@@ -243,3 +243,49 @@ fn messages_name_the_absurd_line_and_stay_short() {
         );
     }
 }
+
+#[test]
+fn moni_info_refuses_a_log_that_cannot_be_replayed() {
+    use pathtune::export::{self, ExportOptions, Stamp, moni};
+    let plan = common::hood_plan(&pathtune::planner::Params::default());
+    let stamp = Stamp {
+        date: [14, 12, 26],
+        time: [4, 19, 35, 25],
+    };
+    let good = export::moni_log(&plan, &ExportOptions::default(), stamp);
+    assert!(moni::decode(&moni::encode(&good)).is_ok());
+    let mut cases: Vec<(moni::MoniLog, &str)> = Vec::new();
+    let mut l = good.clone();
+    l.period_ms = 0;
+    cases.push((l, "period 0 ms"));
+    let mut l = good.clone();
+    l.period_ms = -1;
+    cases.push((l, "period -1 ms"));
+    let mut l = good.clone();
+    l.date = [255, 255, 255, 0];
+    cases.push((l, "is not a date"));
+    let mut l = good.clone();
+    l.records[10].speed_m_s = f32::INFINITY;
+    cases.push((l, "record 11"));
+    let mut l = good.clone();
+    l.records[3].xyz_mm[1] = f32::NAN;
+    cases.push((l, "record 4"));
+    let mut l = good.clone();
+    l.max_speed_m_s = f32::NAN;
+    cases.push((l, "header speeds"));
+    for (log, says) in cases {
+        let e = moni::decode(&moni::encode(&log)).unwrap_err().to_string();
+        assert!(e.contains(says), "{says}: {e}");
+    }
+    // Sizes read unsigned: a header size of 0xE801 is 59393 bytes, not -6143.
+    let mut bytes = moni::encode(&good);
+    bytes[moni::PREAMBLE_LEN..moni::PREAMBLE_LEN + 2].copy_from_slice(&0xE801u16.to_le_bytes());
+    let e = moni::decode(&bytes).unwrap_err().to_string();
+    assert!(e.contains("59393 bytes"), "{e}");
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.log");
+    std::fs::write(&p, &bytes).unwrap();
+    let o = pathtune(&["moni-info", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("59393"), "{}", err(&o));
+}

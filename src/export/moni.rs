@@ -125,10 +125,13 @@ pub enum MoniError {
     #[error("truncated: {len} bytes, a moni log has at least {min} (preamble and header)")]
     Truncated { len: usize, min: usize },
     #[error("wrong header size: the header says {found} bytes, a moni log has {HEADER_LEN}")]
-    HeaderSize { found: i16 },
+    HeaderSize { found: u16 },
+    #[error("cannot be replayed: {0}")]
+    Unreplayable(String),
     #[error(
-        "record count {count} disagrees with the length: {len} bytes hold {} whole records \
+        "record count {} disagrees with the length: {len} bytes hold {} whole records \
          of {RECORD_LEN} bytes{}",
+        *count as u32,
         (len - PREAMBLE_LEN - HEADER_LEN) / RECORD_LEN,
         if !(len - PREAMBLE_LEN - HEADER_LEN).is_multiple_of(RECORD_LEN) { " and a partial one" } else { "" }
     )]
@@ -248,7 +251,7 @@ pub fn decode(bytes: &[u8]) -> Result<MoniLog, MoniError> {
     let mode = r.i16();
     let decimation = r.i16();
     let version = r.i8();
-    let size = r.i16();
+    let size = r.i16() as u16;
     if size as usize != HEADER_LEN {
         return Err(MoniError::HeaderSize { found: size });
     }
@@ -290,7 +293,7 @@ pub fn decode(bytes: &[u8]) -> Result<MoniLog, MoniError> {
             }
         })
         .collect();
-    Ok(MoniLog {
+    let log = MoniLog {
         period_ms,
         axis_mask,
         mode,
@@ -307,7 +310,63 @@ pub fn decode(bytes: &[u8]) -> Result<MoniLog, MoniError> {
         checksum,
         robot_name,
         records,
-    })
+    };
+    replayable(&log)?;
+    Ok(log)
+}
+
+/// Refuses a log the controller cannot replay: no sampling period, an impossible date or
+/// time, positions or speeds that are not finite numbers.
+fn replayable(log: &MoniLog) -> Result<(), MoniError> {
+    let bad = |m: String| Err(MoniError::Unreplayable(m));
+    if log.period_ms <= 0 {
+        return bad(format!(
+            "period {} ms (a log samples every 1..127 ms)",
+            log.period_ms
+        ));
+    }
+    let [day, month, year, _] = log.date;
+    if !(1..=31).contains(&day) || !(1..=12).contains(&month) || year > 99 {
+        return bad(format!(
+            "date {day}/{month}/{} is not a date",
+            2000 + u32::from(year)
+        ));
+    }
+    for (what, [h, m, sec, hs]) in [("start", log.start_time), ("stop", log.stop_time)] {
+        if h > 23 || m > 59 || sec > 59 || hs > 99 {
+            return bad(format!(
+                "{what} time {h}:{m}:{sec}.{hs} is not a time of day"
+            ));
+        }
+    }
+    let speeds = [log.start_speed_m_s, log.max_speed_m_s, log.end_speed_m_s];
+    if speeds.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+        return bad(format!(
+            "header speeds {speeds:?} m/s must be finite and not negative"
+        ));
+    }
+    if let Some(i) = log
+        .positions
+        .iter()
+        .position(|(p, _)| p.values().iter().any(|v| !v.is_finite()))
+    {
+        return bad(format!("header position {} is not finite", i + 1));
+    }
+    for (k, r) in log.records.iter().enumerate() {
+        let finite = r
+            .xyz_mm
+            .iter()
+            .chain(&r.angles)
+            .chain(&[r.general_override])
+            .all(|v| v.is_finite());
+        if !finite || !(r.speed_m_s.is_finite() && r.speed_m_s >= 0.0) {
+            return bad(format!(
+                "record {} holds a value that is not a finite number",
+                k + 1
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Whether `bytes` (a whole log) carries pathtune's checksum of its records.
