@@ -359,7 +359,7 @@ fn replayable(log: &MoniLog) -> Result<(), MoniError> {
             .chain(&r.angles)
             .chain(&[r.general_override])
             .all(|v| v.is_finite());
-        if !finite || !(r.speed_m_s.is_finite() && r.speed_m_s >= 0.0) {
+        if !(finite && r.speed_m_s.is_finite() && r.speed_m_s >= 0.0) {
             return bad(format!(
                 "record {} holds a value that is not a finite number",
                 k + 1
