@@ -501,6 +501,12 @@ fn run_moni_info(file: &std::path::Path) -> Result<(), Failure> {
 }
 
 fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
+    // Mesa's Vulkan driver prints "XDG_RUNTIME_DIR is invalid or not set" twice when it
+    // probes for a Wayland display it will not use; any value quiets it.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: the command line runs on one thread until the renderer starts below.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let inputs: Vec<(&str, &std::path::Path)> =
         [("--points", &cmd.plan.points), ("--robot", &cmd.plan.robot)]
             .into_iter()

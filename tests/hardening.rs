@@ -289,3 +289,17 @@ fn moni_info_refuses_a_log_that_cannot_be_replayed() {
     assert_eq!(o.status.code(), Some(2));
     assert!(err(&o).contains("59393"), "{}", err(&o));
 }
+
+#[test]
+fn render_keeps_stderr_clean_when_nothing_is_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("w.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(["render", "--out", out.to_str().unwrap()])
+        .env_remove("XDG_RUNTIME_DIR")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    assert!(err(&o).is_empty(), "{}", err(&o));
+    assert!(out.exists());
+}
