@@ -582,18 +582,10 @@ impl App {
     }
 }
 
-/// The saved settings, sanitised ([`Settings::sanitized`]), with what was replaced; an
-/// unreadable file gives the defaults and says so.
+/// The saved settings ([`Settings::from_saved`]), with what was replaced.
 fn saved_settings(storage: Option<&dyn eframe::Storage>) -> (Settings, Vec<String>) {
-    let Some(storage) = storage else {
-        return (Settings::default(), Vec::new());
-    };
-    match eframe::get_value::<Settings>(storage, eframe::APP_KEY) {
-        Some(s) => s.sanitized(),
-        None if storage.get_string(eframe::APP_KEY).is_some() => (
-            Settings::default(),
-            vec!["the whole file (unreadable, or from another version)".into()],
-        ),
+    match storage.and_then(|s| s.get_string(eframe::APP_KEY)) {
+        Some(text) => Settings::from_saved(&text),
         None => (Settings::default(), Vec::new()),
     }
 }

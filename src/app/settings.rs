@@ -60,6 +60,18 @@ pub struct Settings {
 }
 
 impl Settings {
+    /// Settings from the text the window saved (RON, as eframe stores it), sanitised, with
+    /// what was replaced; unreadable text gives the defaults and says so.
+    pub fn from_saved(text: &str) -> (Self, Vec<String>) {
+        match ron::from_str::<Settings>(text) {
+            Ok(s) => s.sanitized(),
+            Err(_) => (
+                Settings::default(),
+                vec!["the whole file (unreadable, or from another version)".into()],
+            ),
+        }
+    }
+
     /// The settings with what cannot be used replaced by its default, and what was
     /// replaced, in words (a saved file from an older version, or edited by hand).
     pub fn sanitized(mut self) -> (Self, Vec<String>) {

@@ -1,0 +1,227 @@
+//! Every reader against mutated input: the via-point CSV, the robot TOML, the moni log and
+//! the window's saved settings, each seeded and mutated 10 000 times (byte flips,
+//! truncations, insertions of bytes and of absurd tokens, huge numbers, repeated chunks).
+//! No reader may panic or hang; parts that still parse are planned (one in 50); a sample of
+//! the mutated files goes through the command line, which must exit 0 or 2.
+//! `PATHTUNE_SEED` / `PATHTUNE_CASES` (default 10 000 a reader) choose the mutations.
+
+mod common;
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::time::{Duration, Instant};
+
+use pathtune::app::settings::Settings;
+use pathtune::export::{self, ExportOptions, Stamp, moni};
+use pathtune::planner::{Params, Region, ViaPoint, ViaPoints, plan};
+use pathtune::robot::Robot;
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+
+/// Tokens that break readers in interesting ways.
+const TOKENS: &[&str] = &[
+    "1e308",
+    "-1e308",
+    "NaN",
+    "inf",
+    "-0",
+    "1e-320",
+    "99999999999999999999",
+    ",",
+    ",,",
+    "\n",
+    "\r\n",
+    "\"",
+    "'",
+    "[",
+    "]",
+    "{",
+    "}",
+    "=",
+    "#",
+    "\0",
+    "\u{feff}",
+    "tech",
+    "reorient",
+    "é",
+];
+
+/// One to four mutations of `seed`.
+fn mutate(rng: &mut StdRng, seed: &[u8]) -> Vec<u8> {
+    let mut b = seed.to_vec();
+    for _ in 0..rng.random_range(1..=4) {
+        let at = rng.random_range(0..=b.len());
+        match rng.random_range(0..6) {
+            0 if !b.is_empty() => {
+                let i = at.min(b.len() - 1);
+                b[i] ^= 1 << rng.random_range(0..8);
+            }
+            1 => b.truncate(at),
+            2 => {
+                let n = rng.random_range(1..8);
+                let bytes: Vec<u8> = (0..n).map(|_| rng.random_range(0..=255)).collect();
+                b.splice(at..at, bytes);
+            }
+            3 => {
+                let t = TOKENS[rng.random_range(0..TOKENS.len())];
+                b.splice(at..at, t.bytes());
+            }
+            4 => {
+                // Replace the digits around `at` by a huge or tiny number.
+                let t = ["1e308", "1e30", "-4e9", "1e-320"][rng.random_range(0..4)];
+                let end = (at + rng.random_range(1..6)).min(b.len());
+                b.splice(at..end, t.bytes());
+            }
+            _ if !b.is_empty() => {
+                let from = rng.random_range(0..b.len());
+                let to = (from + rng.random_range(1..64)).min(b.len());
+                let chunk = b[from..to].to_vec();
+                b.splice(at..at, chunk);
+            }
+            _ => {}
+        }
+    }
+    b
+}
+
+/// Runs `read` on `cases` mutations of `seed`: no panic, none slower than a second (a
+/// hang), and the mutated inputs kept for the command-line sample.
+fn fuzz(name: &str, seed: &[u8], read: &mut dyn FnMut(&[u8], usize)) -> Vec<Vec<u8>> {
+    let (s, cases) = common::seed_and_cases(10_000);
+    let mut rng = StdRng::seed_from_u64(s ^ name.len() as u64);
+    let mut keep = Vec::new();
+    for case in 0..cases {
+        let input = mutate(&mut rng, seed);
+        let start = Instant::now();
+        let ok = catch_unwind(AssertUnwindSafe(|| read(&input, case)));
+        assert!(
+            ok.is_ok(),
+            "{name}: case {case} (PATHTUNE_SEED={s}) panicked on {:?}",
+            String::from_utf8_lossy(&input[..input.len().min(300)])
+        );
+        assert!(
+            start.elapsed() < Duration::from_secs(1),
+            "{name}: case {case} (PATHTUNE_SEED={s}) took {:?}",
+            start.elapsed()
+        );
+        if case % (cases / 20).max(1) == 0 {
+            keep.push(input);
+        }
+    }
+    keep
+}
+
+/// The command line on each kept input, written to `file`: exit 0 or 2, never a panic.
+fn through_the_command_line(kept: &[Vec<u8>], file: &str, args: &dyn Fn(&str) -> Vec<String>) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(file);
+    for input in kept {
+        std::fs::write(&path, input).unwrap();
+        let a = args(path.to_str().unwrap());
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = common::pathtune(&a);
+        assert!(
+            matches!(o.status.code(), Some(0 | 2)),
+            "{a:?}: exit {:?}: {}",
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
+
+#[test]
+fn via_point_csv_survives_mutation() {
+    let params = Params::default();
+    let (mut read, mut planned) = (0, 0);
+    let kept = fuzz(
+        "points",
+        pathtune::hood::HOOD_CSV.as_bytes(),
+        &mut |b, case| {
+            if let Ok(p) = pathtune::points_csv::parse("m.csv", b) {
+                read += 1;
+                if case % 50 == 0 {
+                    planned += usize::from(plan(&p.via, &params).is_ok());
+                }
+            }
+        },
+    );
+    // Both paths are exercised: most mutations are refused, some still make a part.
+    assert!(
+        read > 100 && planned > 0,
+        "{read} parsed, {planned} planned"
+    );
+    through_the_command_line(&kept, "m.csv", &|p| {
+        vec![
+            "plan".into(),
+            "--points".into(),
+            p.into(),
+            "--json".into(),
+            "-".into(),
+        ]
+    });
+}
+
+#[test]
+fn robot_toml_survives_mutation() {
+    let kept = fuzz(
+        "robot",
+        pathtune::robot::NJ130_TOML.as_bytes(),
+        &mut |b, _| {
+            if let Ok(text) = std::str::from_utf8(b) {
+                let _ = Robot::parse("m.toml", text);
+            }
+        },
+    );
+    through_the_command_line(&kept, "m.toml", &|p| {
+        vec![
+            "plan".into(),
+            "--robot".into(),
+            p.into(),
+            "--json".into(),
+            "-".into(),
+        ]
+    });
+}
+
+#[test]
+fn moni_log_survives_mutation() {
+    // A short straight seam: a log of a few hundred records.
+    let via = ViaPoints::new(
+        (0..4)
+            .map(|i| ViaPoint {
+                pos_mm: [1500.0 + 20.0 * i as f64, 0.0, 500.0],
+                quat: [0.0, 1.0, 0.0, 0.0],
+                region: Region::Tech,
+            })
+            .collect(),
+    )
+    .unwrap();
+    let p = plan(&via, &Params::default()).unwrap();
+    let stamp = Stamp {
+        date: [14, 12, 26],
+        time: [4, 19, 35, 25],
+    };
+    let bytes = moni::encode(&export::moni_log(&p, &ExportOptions::default(), stamp));
+    let mut read = 0;
+    let kept = fuzz("moni", &bytes, &mut |b, _| {
+        if let Ok(log) = moni::decode(b) {
+            read += 1;
+            let _ = export::info::describe("m.log", b, &log);
+        }
+    });
+    assert!(read > 100, "only {read} mutated logs decoded");
+    through_the_command_line(&kept, "m.log", &|p| vec!["moni-info".into(), p.into()]);
+}
+
+#[test]
+fn saved_settings_survive_mutation() {
+    let text = ron::to_string(&Settings::default()).unwrap();
+    let mut unreadable = 0;
+    fuzz("settings", text.as_bytes(), &mut |b, _| {
+        let text = String::from_utf8_lossy(b);
+        let (s, notes) = Settings::from_saved(&text);
+        // Whatever was read is usable: the planner accepts its parameters.
+        assert!(s.params.validate().is_ok(), "{notes:?}");
+        unreadable += usize::from(!notes.is_empty());
+    });
+    assert!(unreadable > 0, "the mutations never broke the file");
+}
