@@ -134,7 +134,11 @@ fn unknown_robot_keys_pdl_quotes_and_a_byte_order_mark() {
     std::fs::write(&robot, text).unwrap();
     let o = pathtune(&["plan", "--robot", robot.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
-    assert!(err(&o).contains("xyz_nm"), "{}", err(&o));
+    assert!(
+        err(&o).contains("xyz_nm") && err(&o).contains("line 103"),
+        "{}",
+        err(&o)
+    );
     let moni = dir.path().join("a'b.log");
     let pdl = dir.path().join("a.pdl");
     let o = pathtune(&[
@@ -302,4 +306,24 @@ fn render_keeps_stderr_clean_when_nothing_is_wrong() {
     assert_eq!(o.status.code(), Some(0), "{}", err(&o));
     assert!(err(&o).is_empty(), "{}", err(&o));
     assert!(out.exists());
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_standard_output_is_exit_1_with_a_message() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .arg("plan")
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
+    assert!(
+        err(&o).contains("cannot write to standard output"),
+        "{}",
+        err(&o)
+    );
 }
