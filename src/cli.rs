@@ -493,7 +493,7 @@ fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failu
 }
 
 fn run_moni_info(file: &std::path::Path) -> Result<(), Failure> {
-    let bytes = crate::input_file::read_capped(file, crate::input_file::MONI_CAP)
+    let bytes = crate::input_file::read_moni(file, crate::input_file::MONI_CAP)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
     let log = export::moni::decode(&bytes)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;

@@ -1,6 +1,7 @@
 //! Input files are read with a size cap: a stream or a device (`/dev/zero`) is read up to
 //! the cap and no further, and a regular file larger than the cap is refused by its length
-//! before any of it is read.
+//! before any of it is read. A moni log is refused by its header: only the length the
+//! header declares is read.
 
 use std::io::Read;
 use std::path::Path;
@@ -34,6 +35,37 @@ pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
         .map_err(|e| format!("cannot read: {e}"))?;
     if bytes.len() as u64 > cap {
         return Err(too_big());
+    }
+    Ok(bytes)
+}
+
+/// A moni log: its header first, then only as many bytes as the header declares (and one
+/// more, so that a longer file is still seen as such), refused by the header when that is
+/// over `cap`.
+pub fn read_moni(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
+    use crate::export::moni;
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    if file.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err("is a folder, not a file".into());
+    }
+    let head_len = (moni::PREAMBLE_LEN + moni::HEADER_LEN) as u64;
+    let mut reader = file.take(cap + 1);
+    let mut bytes = Vec::new();
+    (&mut reader)
+        .take(head_len)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if let Some(declared) = moni::declared_len(&bytes) {
+        if declared > cap {
+            return Err(format!(
+                "its header declares {declared} bytes, more than the {} MiB a moni log may have",
+                cap >> 20
+            ));
+        }
+        (&mut reader)
+            .take(declared + 1 - head_len)
+            .read_to_end(&mut bytes)
+            .map_err(|e| format!("cannot read: {e}"))?;
     }
     Ok(bytes)
 }

@@ -292,6 +292,27 @@ fn moni_info_refuses_a_log_that_cannot_be_replayed() {
     let o = pathtune(&["moni-info", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(err(&o).contains("59393"), "{}", err(&o));
+    // Refused by its header: a record count of 2^31 - 1 is 80 GiB, and nothing of a body
+    // that size is read.
+    let good_bytes = moni::encode(&good);
+    assert_eq!(
+        moni::declared_len(&good_bytes),
+        Some(good_bytes.len() as u64)
+    );
+    let count_at = (0..good_bytes.len() - 4)
+        .find(|&i| {
+            let mut b = good_bytes.clone();
+            b[i..i + 4].copy_from_slice(&i32::MAX.to_le_bytes());
+            let head = (moni::PREAMBLE_LEN + moni::HEADER_LEN) as u64;
+            moni::declared_len(&b) == Some(head + i32::MAX as u64 * moni::RECORD_LEN as u64)
+        })
+        .unwrap();
+    let mut huge = good_bytes[..moni::PREAMBLE_LEN + moni::HEADER_LEN].to_vec();
+    huge[count_at..count_at + 4].copy_from_slice(&i32::MAX.to_le_bytes());
+    std::fs::write(&p, &huge).unwrap();
+    let o = pathtune(&["moni-info", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("its header declares"), "{}", err(&o));
 }
 
 #[test]

@@ -237,6 +237,25 @@ impl Reader<'_> {
 }
 
 /// Decodes and checks a log: its length, header size and record count must agree.
+/// The whole length a log declares in its header (preamble, header and `count` records),
+/// from its first [`PREAMBLE_LEN`] + [`HEADER_LEN`] bytes: a reader can refuse a log by its
+/// header before reading the body. None if `head` is shorter or the count is negative.
+pub fn declared_len(head: &[u8]) -> Option<u64> {
+    if head.len() < PREAMBLE_LEN + HEADER_LEN {
+        return None;
+    }
+    let mut r = Reader { b: head, at: 0 };
+    // The same fields, in the same order, as `decode` reads up to the record count.
+    let _preamble = (r.i8(), r.i16(), r.i16(), r.i16(), r.i8());
+    let _size = r.i16();
+    let _versions = r.take::<6>();
+    let _times = (r.take::<4>(), r.take::<4>(), r.take::<4>());
+    let _positions: [(Pos, i32); 5] = std::array::from_fn(|_| r.pos());
+    let _speeds = (r.f32(), r.f32(), r.f32());
+    let count = u64::try_from(r.i32()).ok()?;
+    Some((PREAMBLE_LEN + HEADER_LEN) as u64 + count * RECORD_LEN as u64)
+}
+
 pub fn decode(bytes: &[u8]) -> Result<MoniLog, MoniError> {
     let min = PREAMBLE_LEN + HEADER_LEN;
     if bytes.len() < min {
