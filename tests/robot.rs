@@ -140,7 +140,7 @@ fn the_hood_is_reachable_on_one_branch_and_the_zone_is_worst_for_the_wrist() {
     });
     let jp = joint_path::solve(&plan, &robot);
     let m = &jp.metrics;
-    println!("{m:?}");
+    eprintln!("{m:?}");
     assert_eq!(m.unreachable_samples, 0);
     assert_eq!(m.branch_changes, 0);
     assert_eq!(m.wrist_singular_samples, 0);
@@ -191,7 +191,7 @@ fn auto_reorientation_removes_the_violations_and_reports_the_cost() {
         "the slow wrist must be overdriven at 100 Hz"
     );
     let auto = auto_reorient::search(&hood.via, &params, &robot).unwrap();
-    println!("{auto:?}");
+    eprintln!("{auto:?}");
     assert!(
         auto.zones[0].safe
             && auto.zones[0].freq_hz < 100.0
