@@ -364,12 +364,11 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         joints: cmd.joints.clone(),
     };
     let options = cmd.export.options();
-    let files = export::render(&plan, Some(&joints), &options, export::now(), &targets).map_err(
-        |e| match e {
+    let files = export::file_bytes(&plan, Some(&joints), &options, export::now(), &targets)
+        .map_err(|e| match e {
             export::ExportError::Options(m) => Failure::Input(m),
             other => Failure::Other(other.to_string()),
-        },
-    )?;
+        })?;
     // At most one output is "-" (checked up front): it goes to standard output instead of
     // the table.
     let (mut stdout, mut files): (Vec<_>, Vec<_>) = files

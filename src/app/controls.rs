@@ -12,7 +12,7 @@ use crate::planner::{Params, ZoneInfo};
 
 /// Actions from the panel, applied after layout.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Command {
+pub enum Action {
     OpenFile,
     PinBaseline,
     ClearBaseline,
@@ -31,25 +31,25 @@ pub fn controls_ui(
     zones: &[ZoneInfo],
     has_baseline: bool,
     robot: Option<&str>,
-) -> Vec<Command> {
-    let mut commands = Vec::new();
+) -> Vec<Action> {
+    let mut actions = Vec::new();
     ui.horizontal(|ui| {
         if ui
             .button("Open part...")
             .on_hover_text("Open a via-point CSV (or drop one on the window)")
             .clicked()
         {
-            commands.push(Command::OpenFile);
+            actions.push(Action::OpenFile);
         }
         if ui.button("Reset view").clicked() {
-            commands.push(Command::ResetView);
+            actions.push(Action::ResetView);
         }
         if ui
             .button("Export...")
             .on_hover_text("Write the moni log, its PDL2 program and the trajectory CSV")
             .clicked()
         {
-            commands.push(Command::OpenExport);
+            actions.push(Action::OpenExport);
         }
     });
     ui.separator();
@@ -165,7 +165,7 @@ pub fn controls_ui(
         ui.add(Slider::new(abscissa_smoothing_s, lo..=hi).suffix(" s").text("abscissa low-pass"))
             .on_hover_text("Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 filtfilt); 0 = off");
         if ui.button("Defaults").clicked() {
-            commands.push(Command::ResetParams);
+            actions.push(Action::ResetParams);
         }
     });
     ui.separator();
@@ -186,13 +186,13 @@ pub fn controls_ui(
             .on_hover_text("Compare every figure against this plan")
             .clicked()
         {
-            commands.push(Command::PinBaseline);
+            actions.push(Action::PinBaseline);
         }
         if ui
             .add_enabled(has_baseline, egui::Button::new("Unpin"))
             .clicked()
         {
-            commands.push(Command::ClearBaseline);
+            actions.push(Action::ClearBaseline);
         }
     });
     ui.separator();
@@ -204,7 +204,7 @@ pub fn controls_ui(
             .on_hover_text("Open a robot description (TOML)")
             .clicked()
         {
-            commands.push(Command::OpenRobot);
+            actions.push(Action::OpenRobot);
         }
     });
     ui.add_enabled(
@@ -221,7 +221,7 @@ pub fn controls_ui(
         )
         .clicked()
     {
-        commands.push(Command::AutoReorient);
+        actions.push(Action::AutoReorient);
     }
     if ui
         .add_enabled(
@@ -234,7 +234,7 @@ pub fn controls_ui(
         )
         .clicked()
     {
-        commands.push(Command::PlacePart);
+        actions.push(Action::PlacePart);
     }
-    commands
+    actions
 }

@@ -10,7 +10,7 @@ use crate::planner::Plan;
 use crate::robot::JointPath;
 
 /// The dialog's state (options persist with the settings).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct ExportDialog {
     pub open: bool,
     pub folder: String,
@@ -27,6 +27,7 @@ fn pos_ui(ui: &mut egui::Ui, label: &str, p: &mut Pos) {
             ui.add(
                 DragValue::new(v)
                     .speed(1.0)
+                    .range(-crate::export::POS_LIMIT_MM..=crate::export::POS_LIMIT_MM)
                     .prefix(format!("{s} "))
                     .suffix(" mm"),
             );
@@ -45,15 +46,20 @@ fn pos_ui(ui: &mut egui::Ui, label: &str, p: &mut Pos) {
     });
 }
 
-impl ExportDialog {
-    pub fn new() -> Self {
+/// Closed, writing `moni_2.*` (listing 4.1's name) into the working folder.
+impl Default for ExportDialog {
+    fn default() -> Self {
         Self {
+            open: false,
             folder: ".".into(),
             base: "moni_2".into(),
-            ..Self::default()
+            confirm: None,
+            message: None,
         }
     }
+}
 
+impl ExportDialog {
     /// Shows the dialog when open; writes the files on request.
     pub fn show(
         &mut self,

@@ -24,7 +24,7 @@ use crate::robot::auto_reorient::AutoReorient;
 use crate::robot::placement::Placement;
 use crate::robot::{self, JointPath, Robot};
 use background::Background;
-use controls::Command;
+use controls::Action;
 use replanner::{Outcome, Replanner};
 use settings::Settings;
 
@@ -130,7 +130,7 @@ impl App {
             generation: 0,
             scene_key: None,
             hover: None,
-            export: export_dialog::ExportDialog::new(),
+            export: export_dialog::ExportDialog::default(),
             auto_job: Background::default(),
             place_job: Background::default(),
             placement_toml: None,
@@ -341,9 +341,9 @@ impl App {
         self.joints.as_deref()
     }
 
-    fn apply(&mut self, cmd: Command) {
-        match cmd {
-            Command::OpenFile => {
+    fn apply(&mut self, action: Action) {
+        match action {
+            Action::OpenFile => {
                 if let Some(path) = rfd::FileDialog::new()
                     .add_filter("via-point CSV", &["csv", "txt"])
                     .pick_file()
@@ -351,12 +351,12 @@ impl App {
                     self.load(&path);
                 }
             }
-            Command::PinBaseline => self.baseline = self.plan.clone(),
-            Command::ClearBaseline => self.baseline = None,
-            Command::ResetView => self.camera = self.framing_camera(),
-            Command::ResetParams => self.settings.params = Params::default(),
-            Command::OpenExport => self.export.open = true,
-            Command::OpenRobot => {
+            Action::PinBaseline => self.baseline = self.plan.clone(),
+            Action::ClearBaseline => self.baseline = None,
+            Action::ResetView => self.camera = self.framing_camera(),
+            Action::ResetParams => self.settings.params = Params::default(),
+            Action::OpenExport => self.export.open = true,
+            Action::OpenRobot => {
                 if let Some(path) = rfd::FileDialog::new()
                     .add_filter("robot description", &["toml"])
                     .pick_file()
@@ -364,8 +364,8 @@ impl App {
                     self.load_robot(&path);
                 }
             }
-            Command::AutoReorient => self.auto_reorient(),
-            Command::PlacePart => self.place_part(),
+            Action::AutoReorient => self.auto_reorient(),
+            Action::PlacePart => self.place_part(),
         }
     }
 
@@ -415,7 +415,7 @@ impl App {
             .as_ref()
             .map(|p| p.zones.clone())
             .unwrap_or_default();
-        let mut commands = Vec::new();
+        let mut actions = Vec::new();
         egui::Panel::top("status")
             .frame(panel_frame(ui))
             .show(ui, |ui| {
@@ -461,7 +461,7 @@ impl App {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     let robot_name = self.robot.as_ref().map(|r| r.name.as_str());
-                    commands = controls::controls_ui(
+                    actions = controls::controls_ui(
                         ui,
                         &mut self.settings,
                         &zones,
@@ -520,8 +520,8 @@ impl App {
                 });
         }
         self.hover = hover;
-        for c in commands {
-            self.apply(c);
+        for a in actions {
+            self.apply(a);
         }
         self.replan_if_needed();
         self.refresh_scene();

@@ -12,7 +12,7 @@ use crate::atomic_write::{self, WriteError};
 use crate::planner::Plan;
 use crate::robot::JointPath;
 pub use moni::{AngleUnit, MoniLog, Stamp};
-pub use pose::{JointPose, Pos};
+pub use pose::{JointPose, POS_LIMIT_MM, Pos};
 
 /// Default replay directory of listing 4.1.
 pub const DEFAULT_RPL_DIR: &str = "UD:\\\\usr\\\\Prova_1";
@@ -199,7 +199,7 @@ pub struct Targets {
 }
 
 /// The bytes of every target; `joints` is the plan's joint path, needed for the joint CSV.
-pub fn render(
+pub fn file_bytes(
     plan: &Plan,
     joints: Option<&JointPath>,
     opts: &ExportOptions,
@@ -271,7 +271,7 @@ pub fn export(
     targets: &Targets,
     overwrite: bool,
 ) -> Result<Vec<(PathBuf, u64)>, ExportError> {
-    let files = render(plan, joints, opts, stamp, targets)?;
+    let files = file_bytes(plan, joints, opts, stamp, targets)?;
     atomic_write::write_all(&files, overwrite)?;
     Ok(files
         .iter()

@@ -43,11 +43,6 @@ pub struct Pose {
 }
 
 impl Pose {
-    pub const IDENTITY: Pose = Pose {
-        r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        p: [0.0; 3],
-    };
-
     /// self * other.
     pub fn then(&self, o: &Pose) -> Pose {
         let mut r = [[0.0; 3]; 3];
