@@ -258,6 +258,40 @@ impl ExportArgs {
     }
 }
 
+// clap stays in this module: the window's and the exporter's enums get their command-line
+// spellings here (kebab-case, as clap's derive would give them).
+impl clap::ValueEnum for PlotTab {
+    fn value_variants<'a>() -> &'a [Self] {
+        &PlotTab::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(match self {
+            PlotTab::Speed => "speed",
+            PlotTab::Error => "error",
+            PlotTab::Quaternions => "quaternions",
+            PlotTab::QuaternionVelocity => "quaternion-velocity",
+            PlotTab::Euler => "euler",
+            PlotTab::Acceleration => "acceleration",
+            PlotTab::JointSpeed => "joint-speed",
+        }))
+    }
+}
+
+impl clap::ValueEnum for AngleUnit {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[AngleUnit::Rad, AngleUnit::Deg]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(match self {
+            AngleUnit::Rad => clap::builder::PossibleValue::new("rad")
+                .help("Radians: the published tooling's reading"),
+            AngleUnit::Deg => clap::builder::PossibleValue::new("deg"),
+        })
+    }
+}
+
 /// A failure with its exit status: bad input (2) or anything else (1).
 #[derive(Debug)]
 pub enum Failure {

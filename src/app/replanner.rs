@@ -32,6 +32,8 @@ struct Job {
 
 pub struct Replanner {
     generation: u64,
+    /// A plan slower than this moves later plans off the UI thread.
+    budget: Duration,
     slow: bool,
     jobs: Option<Sender<Job>>,
     results: Option<Receiver<Outcome>>,
@@ -65,8 +67,14 @@ fn run(job: Job) -> Outcome {
 
 impl Replanner {
     pub fn new() -> Self {
+        Self::with_budget(FRAME_BUDGET)
+    }
+
+    /// A replanner that moves plans off the UI thread once one took longer than `budget`.
+    pub fn with_budget(budget: Duration) -> Self {
         Self {
             generation: 0,
+            budget,
             slow: false,
             jobs: None,
             results: None,
@@ -97,7 +105,7 @@ impl Replanner {
         if !self.slow {
             let start = Instant::now();
             let out = run(job);
-            self.slow = start.elapsed() > FRAME_BUDGET;
+            self.slow = start.elapsed() > self.budget;
             return Some(out);
         }
         if self.jobs.is_none() {
@@ -144,7 +152,7 @@ impl Replanner {
             self.pending = false;
             // Plans got quick again (a smaller part, or the first plan's cold start was the
             // slow one): back to planning within the frame.
-            self.slow = out.elapsed > FRAME_BUDGET;
+            self.slow = out.elapsed > self.budget;
         }
         Some(out)
     }
@@ -169,10 +177,21 @@ mod tests {
     #[test]
     fn slow_plans_move_off_the_ui_thread_and_the_newest_wins() {
         let via = big_part();
-        let mut r = Replanner::new();
+        let hood = Arc::new(crate::hood::hood().unwrap().via);
+        // A budget between the two plans' own times on this machine now (their geometric
+        // mean), so that a loaded machine cannot make the hood "slow".
+        let time = |v: &ViaPoints| {
+            let t = Instant::now();
+            planner::plan(v, &Params::default()).unwrap();
+            t.elapsed()
+        };
+        let (t_hood, t_big) = (time(&hood), time(&via));
+        assert!(t_big > 16 * t_hood, "{t_big:?} vs {t_hood:?}");
+        let mean = (t_hood.as_secs_f64() * t_big.as_secs_f64()).sqrt();
+        let mut r = Replanner::with_budget(Duration::from_secs_f64(mean));
         let first = r.request(via.clone(), Params::default(), None);
         assert!(first.is_some(), "the first plan runs at once");
-        assert!(r.slow, "an 80 000-point part takes longer than a frame");
+        assert!(r.slow, "an 80 000-point part takes longer than the budget");
         let mut last = Params::default();
         for v in [1.5, 2.0, 2.5] {
             last = Params {
@@ -194,14 +213,13 @@ mod tests {
         assert_eq!(o.params, last);
         assert!(o.result.is_ok());
         // A quick part brings planning back within the frame once a quick result comes in.
-        let hood = Arc::new(crate::hood::hood().unwrap().via);
         let mut quick = r.request(hood.clone(), Params::default(), None);
         while quick.is_none() && Instant::now() < deadline {
             std::thread::sleep(Duration::from_millis(5));
             quick = r.poll().filter(|o| o.params == Params::default());
         }
         assert!(quick.is_some());
-        assert!(!r.slow, "the hood plans within a frame");
+        assert!(!r.slow, "the hood plans within the budget");
         assert!(
             r.request(
                 hood,

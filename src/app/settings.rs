@@ -6,7 +6,7 @@ use crate::planner::Params;
 use crate::render::OrbitCamera;
 
 /// The plot shown in the bottom panel.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum PlotTab {
     #[default]
     Speed,

@@ -30,17 +30,7 @@ pub const NAME_LEN: usize = 260;
 pub const DEFAULT_ROBOT_NAME: &str = "NJ1_06016";
 
 /// Unit of the Euler angles in the records.
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    Default,
-    clap::ValueEnum,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum AngleUnit {
     /// Radians: the published tooling's reading.
     #[default]
