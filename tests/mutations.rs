@@ -89,6 +89,7 @@ fn fuzz(name: &str, seed: &[u8], read: &mut dyn FnMut(&[u8], usize)) -> Vec<Vec<
     let (s, cases) = common::seed_and_cases(10_000);
     let mut rng = StdRng::seed_from_u64(s ^ name.len() as u64);
     let mut keep = Vec::new();
+    let mut slowest = Duration::ZERO;
     for case in 0..cases {
         let input = mutate(&mut rng, seed);
         let start = Instant::now();
@@ -98,6 +99,7 @@ fn fuzz(name: &str, seed: &[u8], read: &mut dyn FnMut(&[u8], usize)) -> Vec<Vec<
             "{name}: case {case} (PATHTUNE_SEED={s}) panicked on {:?}",
             String::from_utf8_lossy(&input[..input.len().min(300)])
         );
+        slowest = slowest.max(start.elapsed());
         assert!(
             start.elapsed() < Duration::from_secs(1),
             "{name}: case {case} (PATHTUNE_SEED={s}) took {:?}",
@@ -107,6 +109,7 @@ fn fuzz(name: &str, seed: &[u8], read: &mut dyn FnMut(&[u8], usize)) -> Vec<Vec<
             keep.push(input);
         }
     }
+    eprintln!("{name}: slowest case {slowest:?}");
     keep
 }
 
