@@ -33,6 +33,22 @@ pub fn controls_ui(
     robot: Option<&str>,
 ) -> Vec<Action> {
     let mut actions = Vec::new();
+    file_buttons_ui(ui, &mut actions);
+    ui.separator();
+    ui.heading("Planner");
+    planner_ui(ui, &mut settings.params, zones);
+    advanced_ui(ui, &mut settings.params, &mut actions);
+    ui.separator();
+    ui.heading("View");
+    view_ui(ui, settings, has_baseline, &mut actions);
+    ui.separator();
+    ui.heading("Robot");
+    robot_ui(ui, settings, robot, &mut actions);
+    actions
+}
+
+/// Open part, reset the view, export.
+fn file_buttons_ui(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         if ui
             .button("Open part...")
@@ -52,21 +68,19 @@ pub fn controls_ui(
             actions.push(Action::OpenExport);
         }
     });
-    ui.separator();
-    ui.heading("Planner");
+}
+
+/// Acc_pos, Acc_or, Velocity, the technological and per-zone frequencies, raw.
+fn planner_ui(ui: &mut egui::Ui, params: &mut Params, zones: &[ZoneInfo]) {
     let Params {
         velocity,
         acc_pos,
         acc_or,
         freq_hz,
         reorient_freq_hz,
-        ts_s,
         raw,
-        curvature_oversampling,
-        tolerance_mm,
-        abscissa_smoothing_s,
-        max_tool_accel_m_s2,
-    } = &mut settings.params;
+        ..
+    } = params;
     let slider = |ui: &mut egui::Ui, v: &mut f64, (lo, hi): (f64, f64), text: &str, tip: &str| {
         ui.add(Slider::new(v, lo..=hi).text(text))
             .on_hover_text(tip);
@@ -130,6 +144,18 @@ pub fn controls_ui(
         raw,
         "Raw (via-points straight into the solver and the cascade)",
     );
+}
+
+/// Ts, curvature oversampling, tolerance, tool acceleration, abscissa low-pass, defaults.
+fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>) {
+    let Params {
+        ts_s,
+        curvature_oversampling,
+        tolerance_mm,
+        abscissa_smoothing_s,
+        max_tool_accel_m_s2,
+        ..
+    } = params;
     ui.collapsing("Advanced", |ui| {
         ui.add(
             Slider::new(ts_s, TS_RANGE_S.0..=TS_RANGE_S.1)
@@ -168,8 +194,15 @@ pub fn controls_ui(
             actions.push(Action::ResetParams);
         }
     });
-    ui.separator();
-    ui.heading("View");
+}
+
+/// What the 3-D view draws, and the pinned baseline.
+fn view_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    has_baseline: bool,
+    actions: &mut Vec<Action>,
+) {
     ui.checkbox(&mut settings.show_arrows, "Curvature arrows (Fig. 3.9)");
     ui.checkbox(&mut settings.show_frames, "Tool frames");
     ui.add_enabled(
@@ -195,8 +228,15 @@ pub fn controls_ui(
             actions.push(Action::ClearBaseline);
         }
     });
-    ui.separator();
-    ui.heading("Robot");
+}
+
+/// The robot file, joint-speed colouring, the two searches.
+fn robot_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    robot: Option<&str>,
+    actions: &mut Vec<Action>,
+) {
     ui.horizontal(|ui| {
         ui.label(robot.unwrap_or("none"));
         if ui
@@ -236,5 +276,4 @@ pub fn controls_ui(
     {
         actions.push(Action::PlacePart);
     }
-    actions
 }
