@@ -418,42 +418,7 @@ impl App {
         let mut actions = Vec::new();
         egui::Panel::top("status")
             .frame(panel_frame(ui))
-            .show(ui, |ui| {
-                ui.horizontal(|ui| {
-                    ui.strong("pathtune");
-                    ui.label(format!(
-                        "{}  ({} via-points, {} re-orientation zones)",
-                        self.part.name,
-                        self.part.via.len(),
-                        zones.len()
-                    ));
-                    if self.replanner.pending() {
-                        ui.spinner();
-                        ui.label("planning...");
-                    }
-                    if self.auto_job.pending() {
-                        ui.spinner();
-                        ui.label("searching the zones' frequencies...");
-                    }
-                    if self.place_job.pending() {
-                        ui.spinner();
-                        ui.label("searching a placement...");
-                    }
-                    if let Some(e) = &self.error {
-                        // Truncated to the window (the full text on hover), so a long message
-                        // never widens the layout.
-                        ui.add(
-                            egui::Label::new(
-                                RichText::new(format!("Error: {e}  (showing the last good plan)"))
-                                    .color(Color32::from_rgb(255, 90, 90)),
-                            )
-                            .truncate(),
-                        );
-                    } else if let Some(n) = &self.notice {
-                        ui.add(egui::Label::new(RichText::new(n).color(Color32::GRAY)).truncate());
-                    }
-                });
-            });
+            .show(ui, |ui| self.status_bar_ui(ui, zones.len()));
         egui::Panel::left("controls")
             .frame(panel_frame(ui))
             .resizable(false)
@@ -474,33 +439,7 @@ impl App {
             .frame(panel_frame(ui))
             .resizable(false)
             .exact_size(330.0)
-            .show(ui, |ui| {
-                ui.heading("Metrics (tables 3.5, 3.7)");
-                match &self.plan {
-                    Some(p) => {
-                        metrics_panel::metrics_ui(
-                            ui,
-                            &p.metrics,
-                            self.baseline.as_ref().map(|b| &b.metrics),
-                            !self.ephemeral,
-                        );
-                        if self.baseline.is_some() {
-                            ui.label(
-                                RichText::new("third column: change against the pinned baseline")
-                                    .small(),
-                            );
-                        }
-                    }
-                    None => {
-                        ui.label("No plan yet.");
-                    }
-                }
-                if let (Some(j), Some(p)) = (&self.joints, &self.plan) {
-                    ui.separator();
-                    ui.heading("Joint space");
-                    metrics_panel::joints_ui(ui, &j.metrics, p.params.ts_s);
-                }
-            });
+            .show(ui, |ui| self.metrics_panel_ui(ui));
         let mut hover = None;
         if let Some(plan) = self.plan.clone() {
             egui::Panel::bottom("plots")
@@ -525,25 +464,7 @@ impl App {
         }
         self.replan_if_needed();
         self.refresh_scene();
-        egui::CentralPanel::no_frame().show(ui, |ui| {
-            let input = view3d::ViewInput {
-                segments: &self.segments,
-                generation: self.generation,
-                gpu: self.gpu,
-                legend: match (&self.joints, self.settings.colour_by_joints) {
-                    (Some(j), true) => Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j))),
-                    _ => self.plan.as_deref().map(|p| {
-                        let (a, b) = scene::speed_range(p);
-                        ("speed [m/s]", a, b)
-                    }),
-                },
-                marker: self
-                    .hover
-                    .and_then(|k| self.plan.as_ref()?.samples.get(k))
-                    .map(|s| (s.pos_mm, s.quat)),
-            };
-            view3d::view_ui(ui, &mut self.camera, &input);
-        });
+        egui::CentralPanel::no_frame().show(ui, |ui| self.view_ui(ui));
         self.export.show(
             ui.ctx(),
             &mut self.settings.export,
@@ -555,6 +476,93 @@ impl App {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(16));
         }
+    }
+
+    /// The part, what runs in the background, and the last error or notice.
+    fn status_bar_ui(&self, ui: &mut egui::Ui, zones: usize) {
+        ui.horizontal(|ui| {
+            ui.strong("pathtune");
+            ui.label(format!(
+                "{}  ({} via-points, {} re-orientation zones)",
+                self.part.name,
+                self.part.via.len(),
+                zones
+            ));
+            if self.replanner.pending() {
+                ui.spinner();
+                ui.label("planning...");
+            }
+            if self.auto_job.pending() {
+                ui.spinner();
+                ui.label("searching the zones' frequencies...");
+            }
+            if self.place_job.pending() {
+                ui.spinner();
+                ui.label("searching a placement...");
+            }
+            if let Some(e) = &self.error {
+                // Truncated to the window (the full text on hover), so a long message
+                // never widens the layout.
+                ui.add(
+                    egui::Label::new(
+                        RichText::new(format!("Error: {e}  (showing the last good plan)"))
+                            .color(Color32::from_rgb(255, 90, 90)),
+                    )
+                    .truncate(),
+                );
+            } else if let Some(n) = &self.notice {
+                ui.add(egui::Label::new(RichText::new(n).color(Color32::GRAY)).truncate());
+            }
+        });
+    }
+
+    /// The plan's metrics (against the pinned baseline) and the joint-space figures.
+    fn metrics_panel_ui(&self, ui: &mut egui::Ui) {
+        ui.heading("Metrics (tables 3.5, 3.7)");
+        match &self.plan {
+            Some(p) => {
+                metrics_panel::metrics_ui(
+                    ui,
+                    &p.metrics,
+                    self.baseline.as_ref().map(|b| &b.metrics),
+                    !self.ephemeral,
+                );
+                if self.baseline.is_some() {
+                    ui.label(
+                        RichText::new("third column: change against the pinned baseline").small(),
+                    );
+                }
+            }
+            None => {
+                ui.label("No plan yet.");
+            }
+        }
+        if let (Some(j), Some(p)) = (&self.joints, &self.plan) {
+            ui.separator();
+            ui.heading("Joint space");
+            metrics_panel::joints_ui(ui, &j.metrics, p.params.ts_s);
+        }
+    }
+
+    /// The 3-D view of the path, coloured by speed or joint use, with the hovered sample.
+    fn view_ui(&mut self, ui: &mut egui::Ui) {
+        let input = view3d::ViewInput {
+            segments: &self.segments,
+            generation: self.generation,
+            gpu: self.gpu,
+            legend: match (&self.joints, self.settings.colour_by_joints) {
+                (Some(j), true) => Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j))),
+                _ => self.plan.as_deref().map(|p| {
+                    let (a, b) = scene::speed_range(p);
+                    ("speed [m/s]", a, b)
+                }),
+            },
+            marker: self
+                .hover
+                .and_then(|k| self.plan.as_ref()?.samples.get(k))
+                .map(|s| (s.pos_mm, s.quat)),
+        };
+        view3d::view_ui(ui, &mut self.camera, &input);
     }
 
     /// The placement found, as the block to paste into the robot file; already applied to
