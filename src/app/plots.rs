@@ -2,7 +2,7 @@
 //! the sample under the pointer, which the 3-D view marks.
 
 use egui::Color32;
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, PlotUi, VLine};
 
 use super::settings::PlotTab;
 use crate::planner::Plan;
@@ -30,6 +30,35 @@ fn series(plan: &Plan, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
         .collect()
 }
 
+/// What every plot tab draws from.
+struct Tab<'a> {
+    plan: &'a Plan,
+    baseline: Option<&'a Plan>,
+    joints: Option<&'a JointPath>,
+    /// The hovered sample, and its time.
+    hover: Option<usize>,
+    marker: Option<f64>,
+}
+
+impl Tab<'_> {
+    /// The pinned baseline's curve of the same figure, in grey under the plan's.
+    fn pinned(&self, p: &mut PlotUi<'_>, points: impl Fn(&Plan) -> PlotPoints<'static>) {
+        if let Some(b) = self.baseline {
+            p.line(Line::new("pinned", points(b)).color(Color32::from_gray(140)));
+        }
+    }
+
+    /// The hovered instant marked, and the sample under the pointer, on a time axis.
+    fn time_hover(&self, p: &mut PlotUi<'_>) -> Option<usize> {
+        time_hover(
+            p,
+            self.marker,
+            self.plan.params.ts_s,
+            self.plan.samples.len(),
+        )
+    }
+}
+
 /// The tab bar and the selected plot; returns the hovered sample, if any.
 pub fn plots_ui(
     ui: &mut egui::Ui,
@@ -44,7 +73,13 @@ pub fn plots_ui(
             ui.selectable_value(tab, t, t.title());
         }
     });
-    let ts = plan.params.ts_s;
+    let t = Tab {
+        plan,
+        baseline,
+        joints,
+        hover,
+        marker: hover.and_then(|k| plan.samples.get(k)).map(|s| s.t_s),
+    };
     // Every plot alike: a legend, no background fill (a full fill layer is expensive on a
     // software rasteriser; the panel colour shows through), no scroll capture.
     let plot = |name: &str, x_label: &str| {
@@ -55,181 +90,185 @@ pub fn plots_ui(
             .allow_scroll(false)
     };
     let time_axis = |name: &str| plot(name, "time [s]");
-    let marker = hover.and_then(|k| plan.samples.get(k)).map(|s| s.t_s);
     let response = match tab {
         PlotTab::Speed => time_axis("speed")
             .y_axis_label("speed [m/s]")
             // Headroom above the cruise line, which would otherwise sit on the frame.
             .include_y(plan.metrics.max_velocity_m_s * 1.15)
-            .show(ui, |p| {
-                if let Some(b) = baseline {
-                    p.line(
-                        Line::new("pinned", series(b, |k| b.samples[k].speed_m_s))
-                            .color(Color32::from_gray(140)),
-                    );
-                }
-                p.line(
-                    Line::new("speed", series(plan, |k| plan.samples[k].speed_m_s))
-                        .color(CHANNEL_COLOURS[0]),
-                );
-                p.hline(
-                    HLine::new("cruise", plan.metrics.cruise_velocity_m_s)
-                        .color(Color32::from_rgb(120, 120, 120)),
-                );
-                time_hover(p, marker, ts, plan.samples.len())
-            }),
+            .show(ui, |p| speed(p, &t)),
         PlotTab::Acceleration => time_axis("acceleration")
             .y_axis_label("acceleration [m/s^2]")
-            .show(ui, |p| {
-                if let Some(b) = baseline {
-                    p.line(
-                        Line::new("pinned", series(b, |k| b.accel_m_s2[k]))
-                            .color(Color32::from_gray(140)),
-                    );
-                }
-                p.line(
-                    Line::new("|a|", series(plan, |k| plan.accel_m_s2[k]))
-                        .color(CHANNEL_COLOURS[1]),
-                );
-                time_hover(p, marker, ts, plan.samples.len())
-            }),
-        PlotTab::QuaternionVelocity => {
-            time_axis("quat velocity")
-                .y_axis_label("dq/dt [1/s]")
-                .show(ui, |p| {
-                    let n = plan.samples.len();
-                    for (c, name) in ["dqw/dt", "dqx/dt", "dqy/dt", "dqz/dt"].iter().enumerate() {
-                        let pts: PlotPoints = (1..n)
-                            .step_by(stride(n))
-                            .map(|k| {
-                                [
-                                    plan.samples[k].t_s,
-                                    (plan.samples[k].quat[c] - plan.samples[k - 1].quat[c]) / ts,
-                                ]
-                            })
-                            .collect();
-                        p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
-                    }
-                    time_hover(p, marker, ts, plan.samples.len())
-                })
-        }
+            .show(ui, |p| acceleration(p, &t)),
+        PlotTab::QuaternionVelocity => time_axis("quat velocity")
+            .y_axis_label("dq/dt [1/s]")
+            .show(ui, |p| quaternion_velocity(p, &t)),
         PlotTab::Euler => time_axis("euler")
             .y_axis_label("angle [deg]")
-            .show(ui, |p| {
-                let n = plan.samples.len();
-                let idx: Vec<usize> = (0..n).step_by(stride(n)).collect();
-                let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples[*k].quat).collect();
-                let e = crate::euler::zyz_sequence(&quats);
-                for (c, name) in ["phi (Z)", "theta (Y)", "psi (Z)"].iter().enumerate() {
-                    let pts: PlotPoints = idx
-                        .iter()
-                        .zip(&e)
-                        .map(|(k, a)| [plan.samples[*k].t_s, a[c].to_degrees()])
-                        .collect();
-                    p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
-                }
-                time_hover(p, marker, ts, plan.samples.len())
-            }),
+            .show(ui, |p| euler(p, &t)),
         PlotTab::JointSpeed => time_axis("joint speeds")
             .y_axis_label("|joint speed| / limit [%]")
-            .show(ui, |p| {
-                if let Some(j) = joints {
-                    let n = plan.samples.len();
-                    let colours = [
-                        CHANNEL_COLOURS[0],
-                        CHANNEL_COLOURS[1],
-                        CHANNEL_COLOURS[2],
-                        CHANNEL_COLOURS[3],
-                        Color32::from_rgb(200, 120, 255),
-                        Color32::from_rgb(120, 230, 230),
-                    ];
-                    for (a, colour) in colours.iter().enumerate() {
-                        let limit = j.limits_rad_s[a];
-                        let pts: PlotPoints = (0..n)
-                            .step_by(stride(n))
-                            .map(|k| [plan.samples[k].t_s, 100.0 * j.speed[k][a].abs() / limit])
-                            .collect();
-                        p.line(Line::new(format!("axis {}", a + 1), pts).color(*colour));
-                    }
-                    p.hline(HLine::new("limit", 100.0).color(Color32::from_rgb(255, 60, 60)));
-                }
-                time_hover(p, marker, ts, plan.samples.len())
-            }),
+            .show(ui, |p| joint_speeds(p, &t)),
         PlotTab::Error => plot("error", "arc length [m]")
             .y_axis_label("error [mm]")
-            .show(ui, |p| {
-                let pts = |pl: &Plan| -> PlotPoints {
-                    pl.via_arc_mm
-                        .iter()
-                        .zip(&pl.via_error_mm)
-                        .map(|(s, e)| [s / 1000.0, *e])
-                        .collect()
-                };
-                if let Some(b) = baseline {
-                    p.line(Line::new("pinned", pts(b)).color(Color32::from_gray(140)));
-                }
-                p.line(Line::new("error at via-points", pts(plan)).color(CHANNEL_COLOURS[1]));
-                p.hline(
-                    HLine::new("tolerance", plan.params.tolerance_mm)
-                        .color(Color32::from_rgb(255, 60, 60)),
-                );
-                if let Some(k) = hover.filter(|k| *k < plan.arc_mm.len()) {
-                    p.vline(VLine::new("hover", plan.arc_mm[k] / 1000.0).color(Color32::YELLOW));
-                }
-                p.pointer_coordinate()
-                    .map(|c| sample_at_arc(plan, c.x * 1000.0))
-            }),
+            .show(ui, |p| error(p, &t)),
         PlotTab::Quaternions => plot("quaternions", "abscissa s / L [-]")
             .y_axis_label("quaternion [-]")
-            .show(ui, |p| {
-                let total = plan
-                    .resampled_arc_mm
-                    .last()
-                    .copied()
-                    .unwrap_or(1.0)
-                    .max(1e-9);
-                let m = plan.resampled_arc_mm.len();
-                for c in 0..4 {
-                    let name = ["qw", "qx", "qy", "qz"][c];
-                    let before: PlotPoints = (0..m)
-                        .step_by(stride(m))
-                        .map(|k| {
-                            [
-                                plan.resampled_arc_mm[k] / total,
-                                plan.resampled_quat_taught[k][c],
-                            ]
-                        })
-                        .collect();
-                    let after: PlotPoints = (0..m)
-                        .step_by(stride(m))
-                        .map(|k| [plan.resampled_arc_mm[k] / total, plan.resampled_quat[k][c]])
-                        .collect();
-                    // One legend entry for the four faint taught lines.
-                    p.line(
-                        Line::new("taught (faint)", before)
-                            .color(CHANNEL_COLOURS[c].gamma_multiply(0.45)),
-                    );
-                    p.line(
-                        Line::new(format!("{name} smoothed"), after)
-                            .color(CHANNEL_COLOURS[c])
-                            .width(2.0),
-                    );
-                }
-                let path_total = plan.arc_mm.last().copied().unwrap_or(1.0).max(1e-9);
-                if let Some(k) = hover.filter(|k| *k < plan.arc_mm.len()) {
-                    p.vline(
-                        VLine::new("hover", plan.arc_mm[k] / path_total).color(Color32::YELLOW),
-                    );
-                }
-                p.pointer_coordinate()
-                    .map(|c| sample_at_arc(plan, c.x * path_total))
-            }),
+            .show(ui, |p| quaternions(p, &t)),
     };
     if response.response.hovered() {
         response.inner
     } else {
         None
     }
+}
+
+/// Fig. 3.16: the speed, the pinned speed and the cruise line.
+fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    t.pinned(p, |b| series(b, |k| b.samples[k].speed_m_s));
+    p.line(
+        Line::new("speed", series(plan, |k| plan.samples[k].speed_m_s)).color(CHANNEL_COLOURS[0]),
+    );
+    p.hline(
+        HLine::new("cruise", plan.metrics.cruise_velocity_m_s)
+            .color(Color32::from_rgb(120, 120, 120)),
+    );
+    t.time_hover(p)
+}
+
+/// |a| along time, and the pinned plan's.
+fn acceleration(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    t.pinned(p, |b| series(b, |k| b.accel_m_s2[k]));
+    p.line(Line::new("|a|", series(plan, |k| plan.accel_m_s2[k])).color(CHANNEL_COLOURS[1]));
+    t.time_hover(p)
+}
+
+/// Fig. 3.18: the quaternion channels' first differences over Ts.
+fn quaternion_velocity(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    let (n, ts) = (plan.samples.len(), plan.params.ts_s);
+    for (c, name) in ["dqw/dt", "dqx/dt", "dqy/dt", "dqz/dt"].iter().enumerate() {
+        let pts: PlotPoints = (1..n)
+            .step_by(stride(n))
+            .map(|k| {
+                [
+                    plan.samples[k].t_s,
+                    (plan.samples[k].quat[c] - plan.samples[k - 1].quat[c]) / ts,
+                ]
+            })
+            .collect();
+        p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
+    }
+    t.time_hover(p)
+}
+
+/// Figs. 4.7-4.9: the continuous ZYZ angles.
+fn euler(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    let n = plan.samples.len();
+    let idx: Vec<usize> = (0..n).step_by(stride(n)).collect();
+    let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples[*k].quat).collect();
+    let e = crate::euler::zyz_sequence(&quats);
+    for (c, name) in ["phi (Z)", "theta (Y)", "psi (Z)"].iter().enumerate() {
+        let pts: PlotPoints = idx
+            .iter()
+            .zip(&e)
+            .map(|(k, a)| [plan.samples[*k].t_s, a[c].to_degrees()])
+            .collect();
+        p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
+    }
+    t.time_hover(p)
+}
+
+/// Each axis's |speed| against its limit, with the 100 % line.
+fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    if let Some(j) = t.joints {
+        let n = plan.samples.len();
+        let colours = [
+            CHANNEL_COLOURS[0],
+            CHANNEL_COLOURS[1],
+            CHANNEL_COLOURS[2],
+            CHANNEL_COLOURS[3],
+            Color32::from_rgb(200, 120, 255),
+            Color32::from_rgb(120, 230, 230),
+        ];
+        for (a, colour) in colours.iter().enumerate() {
+            let limit = j.limits_rad_s[a];
+            let pts: PlotPoints = (0..n)
+                .step_by(stride(n))
+                .map(|k| [plan.samples[k].t_s, 100.0 * j.speed[k][a].abs() / limit])
+                .collect();
+            p.line(Line::new(format!("axis {}", a + 1), pts).color(*colour));
+        }
+        p.hline(HLine::new("limit", 100.0).color(Color32::from_rgb(255, 60, 60)));
+    }
+    t.time_hover(p)
+}
+
+/// Fig. 3.17: each via-point's distance from the path, against arc length, and the
+/// tolerance.
+fn error(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    let pts = |pl: &Plan| -> PlotPoints<'static> {
+        pl.via_arc_mm
+            .iter()
+            .zip(&pl.via_error_mm)
+            .map(|(s, e)| [s / 1000.0, *e])
+            .collect()
+    };
+    t.pinned(p, pts);
+    p.line(Line::new("error at via-points", pts(plan)).color(CHANNEL_COLOURS[1]));
+    p.hline(
+        HLine::new("tolerance", plan.params.tolerance_mm).color(Color32::from_rgb(255, 60, 60)),
+    );
+    if let Some(k) = t.hover.filter(|k| *k < plan.arc_mm.len()) {
+        p.vline(VLine::new("hover", plan.arc_mm[k] / 1000.0).color(Color32::YELLOW));
+    }
+    p.pointer_coordinate()
+        .map(|c| sample_at_arc(plan, c.x * 1000.0))
+}
+
+/// Fig. 3.14: the quaternion channels at the resampled points, as taught and smoothed.
+fn quaternions(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    let total = plan
+        .resampled_arc_mm
+        .last()
+        .copied()
+        .unwrap_or(1.0)
+        .max(1e-9);
+    let m = plan.resampled_arc_mm.len();
+    for c in 0..4 {
+        let name = ["qw", "qx", "qy", "qz"][c];
+        let before: PlotPoints = (0..m)
+            .step_by(stride(m))
+            .map(|k| {
+                [
+                    plan.resampled_arc_mm[k] / total,
+                    plan.resampled_quat_taught[k][c],
+                ]
+            })
+            .collect();
+        let after: PlotPoints = (0..m)
+            .step_by(stride(m))
+            .map(|k| [plan.resampled_arc_mm[k] / total, plan.resampled_quat[k][c]])
+            .collect();
+        // One legend entry for the four faint taught lines.
+        p.line(Line::new("taught (faint)", before).color(CHANNEL_COLOURS[c].gamma_multiply(0.45)));
+        p.line(
+            Line::new(format!("{name} smoothed"), after)
+                .color(CHANNEL_COLOURS[c])
+                .width(2.0),
+        );
+    }
+    let path_total = plan.arc_mm.last().copied().unwrap_or(1.0).max(1e-9);
+    if let Some(k) = t.hover.filter(|k| *k < plan.arc_mm.len()) {
+        p.vline(VLine::new("hover", plan.arc_mm[k] / path_total).color(Color32::YELLOW));
+    }
+    p.pointer_coordinate()
+        .map(|c| sample_at_arc(plan, c.x * path_total))
 }
 
 /// Marks the hovered instant `marker` (s) and returns the sample under the pointer.
