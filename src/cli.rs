@@ -10,7 +10,8 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::app::settings::PlotTab;
 use crate::app::{self, StartOptions};
-use crate::export::{self, AngleUnit, ExportOptions, JointPose, Pos};
+use crate::export::{self, AngleUnit, ExportOptions};
+use crate::frames::{JointPose, Pos};
 use crate::planner::{self, Params, Plan};
 use crate::points_csv::{self, LoadedPoints};
 use crate::robot::{self, Robot};

@@ -5,8 +5,8 @@
 pub mod app;
 pub mod atomic_write;
 pub mod cli;
-pub mod euler;
 pub mod export;
+pub mod frames;
 pub mod headless;
 pub mod hood;
 pub mod input_file;

@@ -6,8 +6,9 @@ mod common;
 
 use std::path::Path;
 
-use pathtune::euler::{matrix_from_quat, matrix_from_zyz, zyz_sequence};
-use pathtune::export::{self, AngleUnit, ExportOptions, JointPose, Pos, Stamp, Targets, moni};
+use pathtune::export::{self, AngleUnit, ExportOptions, Stamp, Targets, moni};
+use pathtune::frames::euler::{matrix_from_quat, matrix_from_zyz, zyz_sequence};
+use pathtune::frames::{JointPose, Pos};
 use pathtune::planner::Params;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};

@@ -3,8 +3,8 @@
 
 mod common;
 
+use pathtune::frames::Pose;
 use pathtune::planner::{Params, Region};
-use pathtune::robot::opw::Pose;
 use pathtune::robot::{Robot, auto_reorient, joint_path};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};

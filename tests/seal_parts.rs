@@ -8,7 +8,7 @@
 mod common;
 
 use common::seal::seal_part;
-use pathtune::export::Pos;
+use pathtune::frames::Pos;
 use pathtune::planner::{Params, Plan, Region, plan};
 use pathtune::robot::{JointPath, Robot, auto_reorient, joint_path, placement};
 

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use egui::{Color32, DragValue, RichText};
 
-use crate::export::{self, AngleUnit, ExportOptions, Pos};
+use crate::export::{self, AngleUnit, ExportOptions};
+use crate::frames::Pos;
 use crate::planner::Plan;
 use crate::robot::JointPath;
 
@@ -27,7 +28,7 @@ fn pos_ui(ui: &mut egui::Ui, label: &str, p: &mut Pos) {
             ui.add(
                 DragValue::new(v)
                     .speed(1.0)
-                    .range(-crate::export::POS_LIMIT_MM..=crate::export::POS_LIMIT_MM)
+                    .range(-crate::frames::POS_LIMIT_MM..=crate::frames::POS_LIMIT_MM)
                     .prefix(format!("{s} "))
                     .suffix(" mm"),
             );

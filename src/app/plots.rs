@@ -169,7 +169,7 @@ fn euler(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let n = plan.samples.len();
     let idx: Vec<usize> = (0..n).step_by(stride(n)).collect();
     let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples[*k].quat).collect();
-    let e = crate::euler::zyz_sequence(&quats);
+    let e = crate::frames::euler::zyz_sequence(&quats);
     for (c, name) in ["phi (Z)", "theta (Y)", "psi (Z)"].iter().enumerate() {
         let pts: PlotPoints = idx
             .iter()

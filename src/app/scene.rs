@@ -110,7 +110,7 @@ fn path_segments(
 /// Tool frame axes at sample `k`: x red, y green, z blue.
 fn frame(out: &mut Vec<Segment>, plan: &Plan, k: usize) {
     let s = &plan.samples[k];
-    let r = crate::euler::matrix_from_quat(s.quat);
+    let r = crate::frames::euler::matrix_from_quat(s.quat);
     for (axis, colour) in AXIS_COLOURS.iter().enumerate() {
         let dir = [r[0][axis], r[1][axis], r[2][axis]];
         out.push(Segment::new(

@@ -92,7 +92,7 @@ fn marker(painter: &egui::Painter, camera: &OrbitCamera, rect: Rect, p: [f64; 3]
     let Some(centre) = project(p) else {
         return;
     };
-    let r = crate::euler::matrix_from_quat(q);
+    let r = crate::frames::euler::matrix_from_quat(q);
     for (axis, colour) in AXIS_COLOURS.iter().enumerate() {
         let tip = [0, 1, 2].map(|c| p[c] + r[c][axis] * MARKER_AXIS_MM);
         if let Some(t) = project(tip) {

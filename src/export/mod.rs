@@ -4,15 +4,14 @@
 pub mod info;
 pub mod moni;
 pub mod pdl;
-pub mod pose;
 
+use crate::frames::{JointPose, Pos};
 use std::path::{Path, PathBuf};
 
 use crate::atomic_write::{self, WriteError};
 use crate::planner::Plan;
 use crate::robot::JointPath;
 pub use moni::{AngleUnit, MoniLog, Stamp};
-pub use pose::{JointPose, POS_LIMIT_MM, Pos};
 
 /// Default replay directory of listing 4.1.
 pub const DEFAULT_RPL_DIR: &str = "UD:\\\\usr\\\\Prova_1";
@@ -108,7 +107,7 @@ impl ExportOptions {
 /// Continuous ZYZ angles of every sample, degrees.
 pub fn sample_angles_deg(plan: &Plan) -> Vec<[f64; 3]> {
     let q: Vec<[f64; 4]> = plan.samples.iter().map(|s| s.quat).collect();
-    crate::euler::zyz_sequence(&q)
+    crate::frames::euler::zyz_sequence(&q)
         .into_iter()
         .map(|a| a.map(f64::to_degrees))
         .collect()
@@ -234,7 +233,8 @@ pub fn file_bytes(
             )));
         }
         // The first sample's angles start the continuous sequence: no need for the rest.
-        let first_deg = crate::euler::zyz_sequence(&[plan.samples[0].quat])[0].map(f64::to_degrees);
+        let first_deg =
+            crate::frames::euler::zyz_sequence(&[plan.samples[0].quat])[0].map(f64::to_degrees);
         let first = pose_at(plan, &[first_deg], 0);
         files.push((
             p.clone(),

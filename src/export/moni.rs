@@ -20,7 +20,7 @@
 //!   in degrees.
 //! - date and times: i8 day, month, year - 2000, 0; and hour, minute, second, hundredths.
 
-use super::pose::Pos;
+use crate::frames::Pos;
 
 pub const PREAMBLE_LEN: usize = 8;
 pub const HEADER_LEN: usize = 488;

@@ -1,7 +1,7 @@
 //! The PDL2 program that replays a moni log, after the seed's listing 4.1.
 
 use super::ExportOptions;
-use super::pose::Pos;
+use crate::frames::Pos;
 
 /// Formats a POS: `POS(0)` for the all-zero pose, as listing 4.1 writes it, else
 /// `POS(x, y, z, a, e, r, '')`.

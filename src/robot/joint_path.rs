@@ -12,7 +12,7 @@
 use std::f64::consts::TAU;
 
 use super::Robot;
-use super::opw::Pose;
+use crate::frames::Pose;
 use crate::planner::Plan;
 
 /// A step larger than this on one axis between two samples counts as a branch jump, rad.

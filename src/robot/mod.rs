@@ -12,7 +12,7 @@ pub mod placement;
 
 use serde::{Deserialize, Serialize};
 
-use crate::export::Pos;
+use crate::frames::Pos;
 pub use joint_path::{JointMetrics, JointPath};
 pub use opw::Opw;
 

@@ -12,7 +12,7 @@
 //! wins.
 
 use super::{Robot, joint_path};
-use crate::export::Pos;
+use crate::frames::Pos;
 use crate::planner::{Plan, Sample};
 
 /// Axis 5 must stay this far from 0 deg (the wrist singularity), degrees.
@@ -84,7 +84,7 @@ fn spread(plan: &Plan, count: usize) -> (Vec<Sample>, f64) {
 fn candidate(robot: &Robot, centre_part: [f64; 3], centre: [f64; 3], turn_deg: f64) -> Pos {
     let [a, e, r] = robot.uframe.zyz_deg;
     let zyz_deg = [wrap_deg(a + turn_deg), e, r];
-    let rot = crate::euler::matrix_from_zyz(zyz_deg.map(f64::to_radians));
+    let rot = crate::frames::euler::matrix_from_zyz(zyz_deg.map(f64::to_radians));
     let moved: [f64; 3] = std::array::from_fn(|i| {
         centre[i] - (0..3).map(|k| rot[i][k] * centre_part[k]).sum::<f64>()
     });

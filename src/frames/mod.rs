@@ -1,0 +1,9 @@
+//! Frames shared by the robot and the export: Comau POS values (mm and ZYZ degrees),
+//! joint poses, rigid poses and the ZYZ Euler angles (the thesis's (2.43)-(2.47)).
+
+pub mod euler;
+mod pos;
+mod pose;
+
+pub use pos::{ANGLE_LIMIT_DEG, JointPose, POS_LIMIT_MM, Pos, parse_six, short};
+pub use pose::Pose;
