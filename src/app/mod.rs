@@ -59,7 +59,8 @@ pub struct App {
     gpu: bool,
     ephemeral: bool,
     segments: Arc<Vec<Segment>>,
-    generation: u64,
+    /// Bumped each time the scene's segments are rebuilt (the line renderer re-uploads).
+    scene_generation: u64,
     scene_key: Option<SceneKey>,
     hover: Option<usize>,
     export: export_dialog::ExportDialog,
@@ -71,13 +72,30 @@ pub struct App {
     placement_toml: Option<String>,
 }
 
-/// What the scene was built from; a change rebuilds it.
-#[derive(Clone, PartialEq)]
+/// What the scene was built from; a change rebuilds it. It holds the plans themselves, not
+/// their addresses: a freed plan's address can be reused by the next one.
+#[derive(Clone)]
 struct SceneKey {
-    plan: usize,
-    joints: Option<usize>,
-    baseline: Option<usize>,
+    plan: Arc<Plan>,
+    joints: Option<Arc<JointPath>>,
+    baseline: Option<Arc<Plan>>,
     opts: scene::SceneOptions,
+}
+
+impl PartialEq for SceneKey {
+    fn eq(&self, o: &Self) -> bool {
+        fn same<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
+            match (a, b) {
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            }
+        }
+        Arc::ptr_eq(&self.plan, &o.plan)
+            && same(&self.joints, &o.joints)
+            && same(&self.baseline, &o.baseline)
+            && self.opts == o.opts
+    }
 }
 
 impl App {
@@ -127,7 +145,7 @@ impl App {
             gpu,
             ephemeral: start.ephemeral,
             segments: Arc::new(Vec::new()),
-            generation: 0,
+            scene_generation: 0,
             scene_key: None,
             hover: None,
             export: export_dialog::ExportDialog::default(),
@@ -374,9 +392,9 @@ impl App {
             return;
         };
         let key = SceneKey {
-            plan: Arc::as_ptr(plan) as usize,
-            joints: self.joints.as_ref().map(|j| Arc::as_ptr(j) as usize),
-            baseline: self.baseline.as_ref().map(|b| Arc::as_ptr(b) as usize),
+            plan: plan.clone(),
+            joints: self.joints.clone(),
+            baseline: self.baseline.clone(),
             opts: scene::SceneOptions {
                 arrows: self.settings.show_arrows,
                 frames: self.settings.show_frames,
@@ -393,7 +411,7 @@ impl App {
                 self.joints.as_deref(),
                 &key.opts,
             ));
-            self.generation += 1;
+            self.scene_generation += 1;
             self.scene_key = Some(key);
         }
     }
@@ -548,7 +566,7 @@ impl App {
     fn view_ui(&mut self, ui: &mut egui::Ui) {
         let input = view3d::ViewInput {
             segments: &self.segments,
-            generation: self.generation,
+            generation: self.scene_generation,
             gpu: self.gpu,
             legend: match (&self.joints, self.settings.colour_by_joints) {
                 (Some(j), true) => Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j))),
