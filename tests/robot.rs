@@ -440,12 +440,9 @@ fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_b
         };
         let plan = pathtune::planner::plan(&hood.via, &passing).unwrap();
         let jp = joint_path::solve(&plan, &robot);
-        let outside = plan
-            .samples
-            .iter()
-            .zip(&jp.violation)
-            .filter(|(s, v)| **v && s.zone.is_none())
-            .count();
+        let outside = *auto_reorient::violations_by_zone(&plan, &jp)
+            .last()
+            .unwrap();
         assert_eq!(outside, 0, "Velocity {v} was said to pass");
     } else {
         assert_eq!(auto.violations, 0);

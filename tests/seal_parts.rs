@@ -160,12 +160,7 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             };
             let q = plan(&part.via, &slower).unwrap();
             let jq = joint_path::solve(&q, &robot);
-            let outside = q
-                .samples
-                .iter()
-                .zip(&jq.violation)
-                .filter(|(s, v)| **v && s.zone.is_none())
-                .count();
+            let outside = *auto_reorient::violations_by_zone(&q, &jq).last().unwrap();
             assert_eq!(outside, 0, "{ctx}: Velocity {v} was said to pass");
         }
     }

@@ -149,7 +149,7 @@ fn freq_of(n: usize, ts: f64) -> f64 {
 }
 
 /// Violating samples per zone (index zones.len(): outside every zone).
-fn violations_by_zone(plan: &Plan, jp: &joint_path::JointPath) -> Vec<usize> {
+pub fn violations_by_zone(plan: &Plan, jp: &joint_path::JointPath) -> Vec<usize> {
     let mut by = vec![0; plan.zones.len() + 1];
     for (s, v) in plan.samples.iter().zip(&jp.violation) {
         if *v {
