@@ -115,6 +115,23 @@ pub struct PlanArgs {
     /// Robot description (TOML) for the joint-space figures (default: the NJ130-2.6).
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
+    /// Lead of a tool set from surface normals: degrees about its y axis, z towards the
+    /// travel (-80..80).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
+    pub lead_deg: f64,
+    /// Tilt of a tool set from surface normals: degrees about its x axis (-80..80).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
+    pub tilt_deg: f64,
 }
 
 impl PlanArgs {
@@ -142,13 +159,32 @@ impl PlanArgs {
         }
     }
 
-    /// The part: the file given, or the embedded hood.
-    pub fn load(&self) -> Result<LoadedPoints, Failure> {
-        match &self.points {
-            Some(p) => points_csv::load(p).map_err(|e| Failure::Input(e.to_string())),
-            None => hood::hood()
-                .map_err(|e| Failure::Other(format!("the embedded hood is broken: {e}"))),
+    /// The lead and tilt of a tool set from normals.
+    pub fn tip(&self) -> points_csv::ToolTip {
+        points_csv::ToolTip {
+            lead_deg: self.lead_deg,
+            tilt_deg: self.tilt_deg,
         }
+    }
+
+    /// The part: the file given, or the embedded hood. A lead or tilt needs a file with
+    /// normals.
+    pub fn load(&self) -> Result<LoadedPoints, Failure> {
+        let tip = self.tip();
+        tip.check().map_err(Failure::Input)?;
+        let part = match &self.points {
+            Some(p) => points_csv::load(p, tip).map_err(|e| Failure::Input(e.to_string()))?,
+            None => hood::hood()
+                .map_err(|e| Failure::Other(format!("the embedded hood is broken: {e}")))?,
+        };
+        if part.normals.is_none() && tip != points_csv::ToolTip::default() {
+            return Err(Failure::Input(format!(
+                "{}: --lead-deg and --tilt-deg tip a tool set from surface normals, and this \
+                 part gives quaternions (header x,y,z,nx,ny,nz for normals)",
+                part.name
+            )));
+        }
+        Ok(part)
     }
 }
 

@@ -12,5 +12,9 @@ pub const HOOD_NAME: &str = "hood (embedded)";
 
 /// The embedded hood's via-points.
 pub fn hood() -> Result<LoadedPoints, PointsError> {
-    points_csv::parse(HOOD_NAME, HOOD_CSV.as_bytes())
+    points_csv::parse(
+        HOOD_NAME,
+        HOOD_CSV.as_bytes(),
+        points_csv::ToolTip::default(),
+    )
 }

@@ -1,16 +1,25 @@
-//! The via-point CSV (README, "Via-point CSV"): header `x,y,z,qw,qx,qy,qz,region` (region optional,
-//! default `tech`), positions in mm, `#` starts a comment line. Errors are `FILE:LINE: message`
-//! naming the column.
+//! The via-point CSV (README, "Via-point CSV"), in two forms, positions in mm, `#` starts a
+//! comment line, the region column optional (default `tech`):
+//!
+//! - `x,y,z,qw,qx,qy,qz[,region]`: the tool quaternion at each via-point;
+//! - `x,y,z,nx,ny,nz[,region]`: the outward surface normal, as CAD/CAM and RoboDK curve
+//!   exports give a seam; the tool frame follows from it and the path's tangent
+//!   ([`crate::frames::normal`]), tipped by a [`ToolTip`].
+//!
+//! Errors are `FILE:LINE: message` naming the column.
 //!
 //! Split by hand rather than with the `csv` crate: the format has no quoting, and the crate
 //! miscounts line numbers after `#` comment lines, which every error here must name exactly.
 
 use std::path::Path;
 
+use crate::frames::normal;
 use crate::planner::{PlanError, Region, ViaPoint, ViaPoints};
 
-/// The columns, in order; the last is optional.
+/// The columns of the quaternion form, in order; the last is optional.
 pub const COLUMNS: [&str; 8] = ["x", "y", "z", "qw", "qx", "qy", "qz", "region"];
+/// The columns of the normal form, in order; the last is optional.
+pub const NORMAL_COLUMNS: [&str; 7] = ["x", "y", "z", "nx", "ny", "nz", "region"];
 
 /// A bad via-point file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -25,6 +34,31 @@ pub enum PointsError {
     File { file: String, message: String },
 }
 
+/// The largest |lead| and |tilt|, degrees: beyond it the tool lies along the surface.
+pub const TIP_LIMIT_DEG: f64 = 80.0;
+
+/// How far a tool set from normals tips from the normal, degrees: the lead about its y
+/// axis, the tilt about its x axis ([`crate::frames::normal`]).
+#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct ToolTip {
+    pub lead_deg: f64,
+    pub tilt_deg: f64,
+}
+
+impl ToolTip {
+    /// Both angles within [`TIP_LIMIT_DEG`]; the error names the option and its range.
+    pub fn check(&self) -> Result<(), String> {
+        for (name, v) in [("--lead-deg", self.lead_deg), ("--tilt-deg", self.tilt_deg)] {
+            if !(v.abs() <= TIP_LIMIT_DEG) {
+                return Err(format!(
+                    "{name} {v} is outside -{TIP_LIMIT_DEG}..{TIP_LIMIT_DEG} deg"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Via-points with where they came from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedPoints {
@@ -33,6 +67,10 @@ pub struct LoadedPoints {
     pub via: ViaPoints,
     /// Line of each via-point in the file, 1-based.
     pub lines: Vec<usize>,
+    /// The surface normals, for a file in the normal form: the quaternions of `via` were
+    /// made from them with `tip`.
+    pub normals: Option<Vec<[f64; 3]>>,
+    pub tip: ToolTip,
 }
 
 impl LoadedPoints {
@@ -46,6 +84,96 @@ impl LoadedPoints {
             other => format!("{}: {other}", self.name),
         }
     }
+
+    /// The same part with new regions, one a via-point (the window's zone editing).
+    pub fn with_regions(&self, regions: &[Region]) -> LoadedPoints {
+        let points = self
+            .via
+            .points()
+            .iter()
+            .zip(regions)
+            .map(|(p, r)| ViaPoint { region: *r, ..*p })
+            .collect();
+        LoadedPoints {
+            via: ViaPoints::new(points).expect("only the regions changed"),
+            ..self.clone()
+        }
+    }
+
+    /// The same part with its tool tipped by `tip`; a part in the quaternion form has no
+    /// normals to tip, and is returned as it is.
+    pub fn tipped(&self, tip: ToolTip) -> Result<LoadedPoints, PointsError> {
+        let Some(normals) = &self.normals else {
+            return Ok(self.clone());
+        };
+        let at = |i: usize, message: String| PointsError::At {
+            file: self.name.clone(),
+            line: self.lines[i],
+            message,
+        };
+        let pos: Vec<[f64; 3]> = self.via.points().iter().map(|p| p.pos_mm).collect();
+        let quats = tool_from_normals(&pos, normals, tip).map_err(|(i, m)| at(i, m))?;
+        let points = self
+            .via
+            .points()
+            .iter()
+            .zip(quats)
+            .map(|(p, quat)| ViaPoint { quat, ..*p })
+            .collect();
+        Ok(LoadedPoints {
+            via: ViaPoints::new(points).map_err(|e| error_at(&self.name, &self.lines, e))?,
+            tip,
+            ..self.clone()
+        })
+    }
+
+    /// The part as CSV text, in the form it was read (normals stay normals), with the
+    /// regions it has now: what **Save part...** writes.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("# saved by pathtune\n");
+        let points = self.via.points();
+        match &self.normals {
+            Some(normals) => {
+                out += &NORMAL_COLUMNS.join(",");
+                out.push('\n');
+                for (p, n) in points.iter().zip(normals) {
+                    let [x, y, z] = p.pos_mm;
+                    let [nx, ny, nz] = *n;
+                    let r = p.region.as_str();
+                    out += &format!("{x},{y},{z},{nx},{ny},{nz},{r}\n");
+                }
+            }
+            None => {
+                out += &COLUMNS.join(",");
+                out.push('\n');
+                for p in points {
+                    let [x, y, z] = p.pos_mm;
+                    let [w, qx, qy, qz] = p.quat;
+                    let r = p.region.as_str();
+                    out += &format!("{x},{y},{z},{w},{qx},{qy},{qz},{r}\n");
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The tool quaternion of every via-point from its normal; an error names the via-point.
+fn tool_from_normals(
+    pos: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    tip: ToolTip,
+) -> Result<Vec<[f64; 4]>, (usize, String)> {
+    let (lead, tilt) = (tip.lead_deg.to_radians(), tip.tilt_deg.to_radians());
+    normal::tangents(pos)
+        .iter()
+        .zip(normals)
+        .enumerate()
+        .map(|(i, (t, n))| {
+            normal::tool_quaternion(*t, *n, lead, tilt)
+                .map_err(|e| (i, format!("columns nx,ny,nz: {e}")))
+        })
+        .collect()
 }
 
 /// `field` cut to about 80 characters for a message (a 10 MB field must not reach stderr).
@@ -57,8 +185,8 @@ fn clip(field: &str) -> String {
     }
 }
 
-/// Reads and parses a via-point file.
-pub fn load(path: &Path) -> Result<LoadedPoints, PointsError> {
+/// Reads and parses a via-point file; a file in the normal form is tipped by `tip`.
+pub fn load(path: &Path, tip: ToolTip) -> Result<LoadedPoints, PointsError> {
     let file = path.display().to_string();
     let bytes =
         crate::input_file::read_capped(path, crate::input_file::POINTS_CAP).map_err(|message| {
@@ -67,16 +195,48 @@ pub fn load(path: &Path) -> Result<LoadedPoints, PointsError> {
                 message,
             }
         })?;
-    parse(&file, &bytes)
+    parse(&file, &bytes, tip)
 }
 
-/// Parses via-point CSV text; `file` names it in errors.
-pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
-    let at = |line: usize, message: String| PointsError::At {
-        file: file.to_string(),
-        line,
-        message,
-    };
+/// The file's columns: which form, and whether the region column is there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Layout {
+    names: &'static [&'static str],
+    ncols: usize,
+}
+
+impl Layout {
+    fn normal(&self) -> bool {
+        self.names[3] == "nx"
+    }
+
+    /// The layout a header line names, if it is one of the two forms.
+    fn of(record: &[&str]) -> Option<Layout> {
+        let names: Vec<String> = record.iter().map(|f| f.to_ascii_lowercase()).collect();
+        [&COLUMNS[..], &NORMAL_COLUMNS[..]]
+            .into_iter()
+            .find(|form| {
+                let n = names.len();
+                (n == form.len() || n == form.len() - 1) && names[..] == form[..n]
+            })
+            .map(|form| Layout {
+                names: form,
+                ncols: names.len(),
+            })
+    }
+}
+
+/// One data line: the numbers before the region column, and the region.
+struct Row {
+    values: Vec<f64>,
+    region: Region,
+}
+
+/// `bytes` as text, or the line of the first byte that is not.
+fn text_of<'a>(
+    bytes: &'a [u8],
+    at: &dyn Fn(usize, String) -> PointsError,
+) -> Result<&'a str, PointsError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let line = 1 + bytes[..e.valid_up_to()]
             .iter()
@@ -90,8 +250,66 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
         let line = 1 + text[..pos].matches('\n').count();
         return Err(at(line, "not a text file (contains a NUL byte)".into()));
     }
-    let mut header: Option<usize> = None;
-    let mut points = Vec::new();
+    Ok(text)
+}
+
+/// The numbers and region of one data line; errors name the column.
+fn row(layout: Layout, record: &[&str]) -> Result<Row, String> {
+    let ncols = layout.ncols;
+    if record.len() != ncols {
+        let what = if record.len() < ncols {
+            "missing"
+        } else {
+            "extra"
+        };
+        return Err(format!(
+            "{what} columns: {} fields, the header has {ncols}",
+            record.len()
+        ));
+    }
+    let numbers = layout.names.len() - 1;
+    let mut values = Vec::with_capacity(numbers);
+    for (field, name) in record.iter().zip(&layout.names[..numbers]) {
+        let value: f64 = field
+            .parse()
+            .map_err(|_| format!("column {name}: `{}` is not a number", clip(field)))?;
+        if !value.is_finite() {
+            return Err(format!(
+                "column {name}: `{}` is not a finite number",
+                clip(field)
+            ));
+        }
+        values.push(value);
+    }
+    let region = match record.get(numbers).map(|r| r.to_ascii_lowercase()) {
+        None => Region::Tech,
+        Some(r) => match r.as_str() {
+            "" | "tech" => Region::Tech,
+            "reorient" => Region::Reorient,
+            other => {
+                return Err(format!(
+                    "column region: `{}` is not `tech` or `reorient`",
+                    clip(other)
+                ));
+            }
+        },
+    };
+    if !layout.normal() && values[3..].iter().all(|q| *q == 0.0) {
+        return Err("columns qw,qx,qy,qz: the quaternion is zero".into());
+    }
+    Ok(Row { values, region })
+}
+
+/// Parses via-point CSV text; `file` names it in errors, `tip` tips a tool set from normals.
+pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, PointsError> {
+    let at = |line: usize, message: String| PointsError::At {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let text = text_of(bytes, &at)?;
+    let mut layout: Option<Layout> = None;
+    let mut rows = Vec::new();
     let mut lines = Vec::new();
     for (index, raw_line) in text.lines().enumerate() {
         let line = index + 1;
@@ -100,106 +318,73 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<LoadedPoints, PointsError> {
             continue;
         }
         let record: Vec<&str> = trimmed.split(',').map(str::trim).collect();
-        let Some(ncols) = header else {
-            let names: Vec<String> = record.iter().map(|f| f.to_ascii_lowercase()).collect();
-            let ok7 = names.len() == 7 && names[..] == COLUMNS[..7];
-            let ok8 = names.len() == 8 && names[..] == COLUMNS[..];
-            if !(ok7 || ok8) {
-                return Err(at(
-                    line,
-                    format!(
-                        "expected the header `{}` (region optional), found `{}`",
-                        COLUMNS.join(","),
-                        clip(&names.join(","))
-                    ),
-                ));
-            }
-            header = Some(names.len());
-            continue;
-        };
-        if record.len() != ncols {
-            let what = if record.len() < ncols {
-                "missing"
-            } else {
-                "extra"
-            };
-            return Err(at(
-                line,
-                format!(
-                    "{what} columns: {} fields, the header has {ncols}",
-                    record.len()
-                ),
-            ));
-        }
-        let mut v = [0.0; 7];
-        for (c, slot) in v.iter_mut().enumerate() {
-            let field = &record[c];
-            let value: f64 = field.parse().map_err(|_| {
+        let Some(layout) = layout else {
+            layout = Some(Layout::of(&record).ok_or_else(|| {
                 at(
                     line,
-                    format!("column {}: `{}` is not a number", COLUMNS[c], clip(field)),
-                )
-            })?;
-            if !value.is_finite() {
-                return Err(at(
-                    line,
                     format!(
-                        "column {}: `{}` is not a finite number",
-                        COLUMNS[c],
-                        clip(field)
+                        "expected the header `{}` or `{}` (region optional), found `{}`",
+                        COLUMNS.join(","),
+                        NORMAL_COLUMNS.join(","),
+                        clip(&record.join(",").to_ascii_lowercase())
                     ),
-                ));
-            }
-            *slot = value;
-        }
-        let region = if ncols == 8 {
-            match record[7].to_ascii_lowercase().as_str() {
-                "" | "tech" => Region::Tech,
-                "reorient" => Region::Reorient,
-                other => {
-                    return Err(at(
-                        line,
-                        format!(
-                            "column region: `{}` is not `tech` or `reorient`",
-                            clip(other)
-                        ),
-                    ));
-                }
-            }
-        } else {
-            Region::Tech
+                )
+            })?);
+            continue;
         };
-        if v[3..].iter().all(|q| *q == 0.0) {
-            return Err(at(
-                line,
-                "columns qw,qx,qy,qz: the quaternion is zero".into(),
-            ));
-        }
-        points.push(ViaPoint {
-            pos_mm: [v[0], v[1], v[2]],
-            quat: [v[3], v[4], v[5], v[6]],
-            region,
-        });
+        rows.push(row(layout, &record).map_err(|m| at(line, m))?);
         lines.push(line);
     }
-    if header.is_none() {
+    let Some(layout) = layout else {
         return Err(PointsError::File {
             file: file.into(),
             message: "empty: no header and no via-points".into(),
         });
-    }
-    let via = ViaPoints::new(points).map_err(|e| match e {
-        PlanError::ViaPoint { index, message } => at(lines[index], message),
+    };
+    let point = |r: &Row, quat: [f64; 4]| ViaPoint {
+        pos_mm: [r.values[0], r.values[1], r.values[2]],
+        quat,
+        region: r.region,
+    };
+    let (quats, normals) = if layout.normal() {
+        // Identity for now: the positions are checked (count, spacing, range) first, as
+        // the tangents need them; `tipped` then sets the tool from the normals.
+        let normals = rows.iter().map(|r| [r.values[3], r.values[4], r.values[5]]);
+        (
+            vec![[1.0, 0.0, 0.0, 0.0]; rows.len()],
+            Some(normals.collect()),
+        )
+    } else {
+        let quats = rows
+            .iter()
+            .map(|r| [r.values[3], r.values[4], r.values[5], r.values[6]]);
+        (quats.collect(), None)
+    };
+    let points = rows.iter().zip(quats).map(|(r, q)| point(r, q)).collect();
+    let via = ViaPoints::new(points).map_err(|e| error_at(file, &lines, e))?;
+    let part = LoadedPoints {
+        name: file.into(),
+        via,
+        lines,
+        normals,
+        tip: ToolTip::default(),
+    };
+    part.tipped(tip)
+}
+
+/// A via-point error as `FILE:LINE`, another plan error as `FILE`.
+fn error_at(file: &str, lines: &[usize], e: PlanError) -> PointsError {
+    match e {
+        PlanError::ViaPoint { index, message } => PointsError::At {
+            file: file.into(),
+            line: lines[index],
+            message,
+        },
         other => PointsError::File {
             file: file.into(),
             message: other.to_string(),
         },
-    })?;
-    Ok(LoadedPoints {
-        name: file.into(),
-        via,
-        lines,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -209,7 +394,9 @@ mod tests {
     const HEAD: &str = "x,y,z,qw,qx,qy,qz,region\n";
 
     fn err(text: &str) -> String {
-        parse("f.csv", text.as_bytes()).unwrap_err().to_string()
+        parse("f.csv", text.as_bytes(), ToolTip::default())
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -217,18 +404,28 @@ mod tests {
         let t = format!(
             "# part\n{HEAD}0,0,0,1,0,0,0,tech\n# mid\n10,0,0,1,0,0,0,reorient\n20,0,0,2,0,0,0,\n"
         );
-        let p = parse("f.csv", t.as_bytes()).unwrap();
+        let p = parse("f.csv", t.as_bytes(), ToolTip::default()).unwrap();
         assert_eq!(p.via.len(), 3);
         assert_eq!(p.lines, vec![3, 5, 6]);
         assert_eq!(p.via.points()[1].region, Region::Reorient);
         let t = "x,y,z,qw,qx,qy,qz\n0,0,0,1,0,0,0\n1,0,0,1,0,0,0\n2,0,0,1,0,0,0\n";
         assert_eq!(
-            parse("f.csv", t.as_bytes()).unwrap().via.points()[2].region,
+            parse("f.csv", t.as_bytes(), ToolTip::default())
+                .unwrap()
+                .via
+                .points()[2]
+                .region,
             Region::Tech
         );
         // A byte-order mark (as spreadsheets write UTF-8 CSV) is not part of the header.
         let bom = format!("\u{feff}{t}");
-        assert_eq!(parse("f.csv", bom.as_bytes()).unwrap().via.len(), 3);
+        assert_eq!(
+            parse("f.csv", bom.as_bytes(), ToolTip::default())
+                .unwrap()
+                .via
+                .len(),
+            3
+        );
     }
 
     #[test]
@@ -254,7 +451,7 @@ mod tests {
         assert!(err("a,b\n1,2\n").starts_with("f.csv:1: expected the header"));
         assert!(err("").contains("empty"));
         assert!(
-            parse("f.csv", &[0x78, 0x2c, 0xff, 0xfe, 0x0a])
+            parse("f.csv", &[0x78, 0x2c, 0xff, 0xfe, 0x0a], ToolTip::default())
                 .unwrap_err()
                 .to_string()
                 .contains("not a text file")
@@ -265,5 +462,72 @@ mod tests {
             ))
             .starts_with("f.csv:3: coincides")
         );
+    }
+
+    const NORMALS: &str = "x,y,z,nx,ny,nz,region\n";
+
+    /// The tool's z axis of a via-point (its quaternion's third column).
+    fn z_axis(q: [f64; 4]) -> [f64; 3] {
+        let [w, x, y, z] = q;
+        [
+            2.0 * (x * z + w * y),
+            2.0 * (y * z - w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ]
+    }
+
+    #[test]
+    fn normals_load_with_z_into_the_surface_tipped_by_lead_and_tilt() {
+        let t = format!("{NORMALS}0,0,0,0,0,5,tech\n10,0,0,0,0,1,reorient\n20,0,0,0,0,2,\n");
+        let p = parse("f.csv", t.as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(p.normals.as_ref().map(Vec::len), Some(3));
+        assert_eq!(p.via.points()[1].region, Region::Reorient);
+        for v in p.via.points() {
+            let z = z_axis(v.quat);
+            assert!((z[2] + 1.0).abs() < 1e-12, "{z:?}");
+        }
+        let tip = ToolTip {
+            lead_deg: 20.0,
+            tilt_deg: 0.0,
+        };
+        let lead = parse("f.csv", t.as_bytes(), tip).unwrap();
+        let z = z_axis(lead.via.points()[1].quat);
+        assert!((z[0] - 20f64.to_radians().sin()).abs() < 1e-12, "{z:?}");
+        // Tipping again from the normals gives the same as reading with the tip.
+        assert_eq!(p.tipped(tip).unwrap().via, lead.via);
+        // And the part is saved in the form it was read, with its regions.
+        let again = parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(again.via, p.via);
+        assert_eq!(again.normals, p.normals);
+    }
+
+    #[test]
+    fn bad_normals_are_refused_with_their_line() {
+        let e = |rows: &str| err(&format!("x,y,z,nx,ny,nz\n{rows}"));
+        assert_eq!(
+            e("0,0,0,0,0,1\n10,0,0,0,0,0\n20,0,0,0,0,1\n"),
+            "f.csv:3: columns nx,ny,nz: the normal is zero"
+        );
+        assert!(
+            e("0,0,0,0,0,1\n10,0,0,1,0,0.01\n20,0,0,0,0,1\n").starts_with(
+                "f.csv:3: columns nx,ny,nz: the normal is 0.6 deg from the path's tangent"
+            ),
+            "{}",
+            e("0,0,0,0,0,1\n10,0,0,1,0,0.01\n20,0,0,0,0,1\n")
+        );
+        assert_eq!(
+            e("0,0,0,0,0,1\n10,0,0,0,nan,1\n20,0,0,0,0,1\n"),
+            "f.csv:3: column ny: `nan` is not a finite number"
+        );
+        assert!(e("0,0,0,0,0,1\n0,0,0,0,0,1\n20,0,0,0,0,1\n").starts_with("f.csv:3: coincides"));
+        assert!(err("x,y,z,nx,ny\n").contains("expected the header"));
+    }
+
+    #[test]
+    fn a_quaternion_part_saves_and_reads_back_the_same() {
+        let p = crate::hood::hood().unwrap();
+        let again = parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(again.via, p.via);
+        assert!(again.normals.is_none());
     }
 }

@@ -209,3 +209,90 @@ fn render_without_an_adapter_fails_clearly() {
     assert!(stderr(&o).contains("no graphics adapter"), "{}", stderr(&o));
     assert!(!out.exists());
 }
+
+/// A seam round a cylinder of radius 300 mm, its normals radial and not unit, half a turn
+/// re-oriented.
+fn cylinder_seam_with_normals() -> String {
+    let mut t = String::from("# a seam on a cylinder\nx,y,z,nx,ny,nz,region\n");
+    for i in 0..60 {
+        let a = (i as f64 * 2.0).to_radians();
+        let (s, c) = a.sin_cos();
+        let region = if (25..32).contains(&i) {
+            "reorient"
+        } else {
+            "tech"
+        };
+        t += &format!(
+            "{},{},{},{},{},0,{region}\n",
+            300.0 * c,
+            300.0 * s,
+            0.2 * i as f64,
+            3.0 * c,
+            3.0 * s
+        );
+    }
+    t
+}
+
+#[test]
+fn a_part_given_by_surface_normals_plans_and_takes_lead_and_tilt() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = write(
+        dir.path(),
+        "seam.csv",
+        cylinder_seam_with_normals().as_bytes(),
+    );
+    let o = pathtune(&[
+        "plan",
+        "--points",
+        &part,
+        "--lead-deg",
+        "10",
+        "--tilt-deg",
+        "-5",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let length = json["path_length_mm"].as_f64().unwrap();
+    assert!(
+        (length - 300.0 * 118f64.to_radians()).abs() < 5.0,
+        "{length}"
+    );
+    // A lead beyond its range, or on a part that gives quaternions, is refused.
+    let o = pathtune(&["plan", "--points", &part, "--lead-deg", "95"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--lead-deg 95 is outside -80..80 deg"),
+        "{}",
+        stderr(&o)
+    );
+    let o = pathtune(&["plan", "--tilt-deg", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("tip a tool set from surface normals"),
+        "{}",
+        stderr(&o)
+    );
+    // A normal along the path names its line.
+    let along_the_path = |(i, line): (usize, &str)| {
+        if i + 1 != 13 {
+            return line.to_string();
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        let x: f64 = f[0].parse().unwrap();
+        format!("{},{},{},{},{},0,tech", f[0], f[1], f[2], f[1], -x)
+    };
+    let seam = cylinder_seam_with_normals();
+    let bad: Vec<String> = seam.lines().enumerate().map(along_the_path).collect();
+    let bad = bad.join("\n");
+    let part = write(dir.path(), "bad.csv", bad.as_bytes());
+    let o = pathtune(&["plan", "--points", &part]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("bad.csv:13: columns nx,ny,nz: the normal is"),
+        "{}",
+        stderr(&o)
+    );
+}

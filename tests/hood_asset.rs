@@ -238,8 +238,9 @@ fn the_asset_is_what_the_generator_makes() {
         std::fs::write(asset_path(), &generated).unwrap();
     }
     let asset = std::fs::read_to_string(asset_path()).unwrap();
-    let a = pathtune::points_csv::parse("asset", asset.as_bytes()).unwrap();
-    let g = pathtune::points_csv::parse("generated", generated.as_bytes()).unwrap();
+    let a = pathtune::points_csv::parse("asset", asset.as_bytes(), Default::default()).unwrap();
+    let g =
+        pathtune::points_csv::parse("generated", generated.as_bytes(), Default::default()).unwrap();
     assert_eq!(a.via.len(), g.via.len());
     for (p, q) in a.via.points().iter().zip(g.via.points()) {
         for c in 0..3 {

@@ -139,7 +139,7 @@ fn via_point_csv_survives_mutation() {
         "points",
         pathtune::hood::HOOD_CSV.as_bytes(),
         &mut |b, case| {
-            if let Ok(p) = pathtune::points_csv::parse("m.csv", b) {
+            if let Ok(p) = pathtune::points_csv::parse("m.csv", b, Default::default()) {
                 read += 1;
                 if case % 50 == 0 {
                     planned += usize::from(plan(&p.via, &params).is_ok());

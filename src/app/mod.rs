@@ -237,7 +237,7 @@ impl App {
 
     /// Loads a via-point file; a bad one leaves the current part and shows why.
     pub fn load(&mut self, path: &Path) {
-        match points_csv::load(path) {
+        match points_csv::load(path, self.settings.tip) {
             Ok(part) => {
                 self.via = Arc::new(part.via.clone());
                 self.part = part;

@@ -57,6 +57,8 @@ pub struct Settings {
     pub plot_tab: PlotTab,
     pub camera: Option<OrbitCamera>,
     pub export: crate::export::ExportOptions,
+    /// Lead and tilt of a tool set from surface normals.
+    pub tip: crate::points_csv::ToolTip,
 }
 
 impl Settings {
@@ -99,6 +101,10 @@ impl Settings {
             notes.push(format!("export options ({e})"));
             self.export = d.export;
         }
+        if let Err(e) = self.tip.check() {
+            notes.push(format!("lead and tilt ({e})"));
+            self.tip = d.tip;
+        }
         (self, notes)
     }
 }
@@ -115,6 +121,7 @@ impl Default for Settings {
             plot_tab: PlotTab::Speed,
             camera: None,
             export: crate::export::ExportOptions::default(),
+            tip: crate::points_csv::ToolTip::default(),
         }
     }
 }

@@ -1,7 +1,9 @@
 //! Frames shared by the robot and the export: Comau POS values (mm and ZYZ degrees),
-//! joint poses, rigid poses and the ZYZ Euler angles (the thesis's (2.43)-(2.47)).
+//! joint poses, rigid poses, the ZYZ Euler angles (the thesis's (2.43)-(2.47)) and the tool
+//! frame from a surface normal.
 
 pub mod euler;
+pub mod normal;
 mod pos;
 mod pose;
 

@@ -1,0 +1,147 @@
+//! The tool's orientation from a surface normal, as CAD/CAM and RoboDK curve exports give a
+//! seam: points with the normal of the surface they lie on, no orientation.
+//!
+//! With `n` the outward normal and `t` the path's tangent at a point, the tool frame
+//! `R0 = [x y z]` is
+//!
+//! - `z = -n / |n|` (the tool points into the surface),
+//! - `x = (t - (t·z) z) / |t - (t·z) z|` (along the path, made orthogonal to z),
+//! - `y = z × x`,
+//!
+//! and the tool then tips by the lead angle about its own y and by the tilt angle about its
+//! own x: `R = R0 · Ry(lead) · Rx(tilt)`. A positive lead turns z towards x: the tool
+//! leans back against the travel and points ahead along the path (a push angle). A
+//! positive tilt turns z towards -y.
+
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+/// A normal within this angle of the tangent is refused: the tool's x axis would follow
+/// noise in the data.
+pub const MIN_NORMAL_TANGENT_DEG: f64 = 5.0;
+
+/// Why a normal gives no tool frame.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NormalError {
+    #[error("the normal is zero")]
+    Zero,
+    #[error(
+        "the normal is {angle_deg:.1} deg from the path's tangent (at least \
+         {MIN_NORMAL_TANGENT_DEG} deg needed: it must point out of the surface, across the path)"
+    )]
+    AlongTangent { angle_deg: f64 },
+}
+
+/// The path's unit tangent at each point: the bisector of the unit directions to the
+/// previous and to the next point (the one direction at the ends, and the next one where
+/// the path turns back on itself). Consecutive points must not coincide.
+pub fn tangents(pos: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let p: Vec<Vector3<f64>> = pos.iter().map(|p| Vector3::from(*p)).collect();
+    let dir = |a: usize, b: usize| (p[b] - p[a]).normalize();
+    (0..p.len())
+        .map(|i| {
+            let t = match (i.checked_sub(1), (i + 1 < p.len()).then_some(i + 1)) {
+                (Some(a), Some(b)) => {
+                    let sum = dir(a, i) + dir(i, b);
+                    if sum.norm() > 1e-9 { sum } else { dir(i, b) }
+                }
+                (None, Some(b)) => dir(i, b),
+                (Some(a), None) => dir(a, i),
+                (None, None) => Vector3::x(),
+            };
+            t.normalize().into()
+        })
+        .collect()
+}
+
+/// The tool quaternion `[w, x, y, z]` at a point of unit tangent `tangent` on a surface of
+/// outward normal `normal` (any length), tipped by `lead_rad` and `tilt_rad` (module doc).
+pub fn tool_quaternion(
+    tangent: [f64; 3],
+    normal: [f64; 3],
+    lead_rad: f64,
+    tilt_rad: f64,
+) -> Result<[f64; 4], NormalError> {
+    let n = Vector3::from(normal);
+    let len = n.norm();
+    if len == 0.0 || !len.is_finite() {
+        return Err(NormalError::Zero);
+    }
+    let z = -n / len;
+    let t = Vector3::from(tangent).normalize();
+    let across = t - z * t.dot(&z);
+    let angle_deg = across.norm().clamp(0.0, 1.0).asin().to_degrees();
+    if angle_deg < MIN_NORMAL_TANGENT_DEG {
+        return Err(NormalError::AlongTangent { angle_deg });
+    }
+    let x = across.normalize();
+    let y = z.cross(&x);
+    let r0 = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
+    let tip = Rotation3::from_axis_angle(&Vector3::y_axis(), lead_rad)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), tilt_rad);
+    let q = UnitQuaternion::from_rotation_matrix(&(r0 * tip));
+    Ok([q.w, q.i, q.j, q.k])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+        (q * Vector3::from(v)).into()
+    }
+
+    fn close(a: [f64; 3], b: [f64; 3]) -> bool {
+        (Vector3::from(a) - Vector3::from(b)).norm() < 1e-12
+    }
+
+    #[test]
+    fn z_goes_into_the_surface_and_x_along_the_path() {
+        // Path along +x on a floor whose normal is +z (not unit, a little off the tangent).
+        let q = tool_quaternion([1.0, 0.0, 0.0], [0.3, 0.0, 2.0], 0.0, 0.0).unwrap();
+        let n = Vector3::new(0.3, 0.0, 2.0).normalize();
+        assert!(close(rotate(q, [0.0, 0.0, 1.0]), (-n).into()));
+        let x = Vector3::from(rotate(q, [1.0, 0.0, 0.0]));
+        assert!(x.dot(&n).abs() < 1e-12 && x.x > 0.9);
+    }
+
+    #[test]
+    fn lead_turns_z_towards_x_and_tilt_towards_minus_y() {
+        let lead = 10f64.to_radians();
+        let q = tool_quaternion([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], lead, 0.0).unwrap();
+        assert!(close(
+            rotate(q, [0.0, 0.0, 1.0]),
+            [lead.sin(), 0.0, -lead.cos()]
+        ));
+        let tilt = 7f64.to_radians();
+        let q = tool_quaternion([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.0, tilt).unwrap();
+        // The untipped frame is x = +x, y = -y, z = -z; Rx(tilt) takes z to (0, -sin, cos)
+        // in it, which is (0, sin, -cos) in the world.
+        assert!(close(
+            rotate(q, [0.0, 0.0, 1.0]),
+            [0.0, tilt.sin(), -tilt.cos()]
+        ));
+    }
+
+    #[test]
+    fn zero_and_tangent_normals_are_refused() {
+        assert_eq!(
+            tool_quaternion([1.0, 0.0, 0.0], [0.0; 3], 0.0, 0.0),
+            Err(NormalError::Zero)
+        );
+        let e = tool_quaternion([1.0, 0.0, 0.0], [1.0, 0.0, 0.01], 0.0, 0.0).unwrap_err();
+        assert!(matches!(e, NormalError::AlongTangent { angle_deg } if angle_deg < 1.0));
+    }
+
+    #[test]
+    fn tangents_bisect_the_segments() {
+        let t = tangents(&[[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]);
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!(close(t[0], [1.0, 0.0, 0.0]));
+        assert!(close(t[1], [h, h, 0.0]));
+        assert!(close(t[3], [-1.0, 0.0, 0.0]));
+        // Turning back on itself: the next direction.
+        let t = tangents(&[[0.0; 3], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]);
+        assert!(close(t[1], [-1.0, 0.0, 0.0]));
+    }
+}
