@@ -28,6 +28,7 @@ fn bench(c: &mut Criterion) {
         ephemeral: true,
         plot_tab: None,
         robot: None,
+        recorded: None,
     };
     let mut h = pathtune::headless::harness(start, 1280, 800, rs);
     h.run();

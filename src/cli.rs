@@ -15,7 +15,7 @@ use crate::frames::{JointPose, Pos};
 use crate::planner::{self, Params, Plan};
 use crate::points_csv::{self, LoadedPoints};
 use crate::robot::{self, Robot};
-use crate::{atomic_write, headless, hood, output_paths, report};
+use crate::{atomic_write, headless, hood, output_paths, recorded, report};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -132,6 +132,10 @@ pub struct PlanArgs {
         default_value_t = 0.0
     )]
     pub tilt_deg: f64,
+    /// A moni log recorded on the controller while it replayed this plan: compared with the
+    /// plan after the best time alignment (lag, deviation, speed error).
+    #[arg(long, value_name = "FILE.log")]
+    pub recorded: Option<PathBuf>,
 }
 
 impl PlanArgs {
@@ -157,6 +161,12 @@ impl PlanArgs {
             max_tool_accel_m_s2: self.max_tool_accel,
             ..Params::default()
         }
+    }
+
+    /// The recorded log, if one is given.
+    pub fn load_recorded(&self) -> Result<Option<recorded::Recorded>, Failure> {
+        let log = self.recorded.as_deref().map(recorded::read);
+        log.transpose().map_err(Failure::Input)
     }
 
     /// The lead and tilt of a tool set from normals.
@@ -311,6 +321,7 @@ impl clap::ValueEnum for PlotTab {
             PlotTab::Euler => "euler",
             PlotTab::Acceleration => "acceleration",
             PlotTab::JointSpeed => "joint-speed",
+            PlotTab::Deviation => "deviation",
         }))
     }
 }
@@ -396,6 +407,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         .check_pose("--safe-pose", &cmd.export.safe_pose.0)
         .map_err(Failure::Input)?;
     check_zone_count(&cmd.plan.reorient_freq, &part)?;
+    let recorded = cmd.plan.load_recorded()?;
     let mut params = cmd.plan.params();
     let mut auto_note = None;
     let mut place_note = None;
@@ -428,6 +440,12 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     }
     let plan = plan_part(&part, &params)?;
     let joints = robot::joint_path::solve(&plan, &robot);
+    let comparison = recorded
+        .as_ref()
+        .map(|r| {
+            recorded::compare(&plan, &r.log).map_err(|e| Failure::Input(format!("{}: {e}", r.name)))
+        })
+        .transpose()?;
     let targets = export::Targets {
         moni: cmd.moni.clone(),
         pdl: cmd.pdl.clone(),
@@ -449,7 +467,8 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         atomic_write::check(p, cmd.force)?;
     }
     if let Some(path) = &cmd.json {
-        let json = report::json(&plan.metrics, Some(&joints.metrics)).into_bytes();
+        let json =
+            report::json(&plan.metrics, Some(&joints.metrics), comparison.as_ref()).into_bytes();
         if output_paths::is_stdout(path) {
             stdout.push((path.clone(), json));
         } else {
@@ -462,6 +481,9 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     }
     let mut text = report::table(&part.name, &plan.params, &plan.metrics);
     text += &report::joint_table(&robot.name, &joints.metrics, plan.params.ts_s);
+    if let (Some(r), Some(c)) = (&recorded, &comparison) {
+        text += &report::recorded_table(r, c);
+    }
     for note in [auto_note, place_note].into_iter().flatten() {
         text += &note;
     }
@@ -509,6 +531,7 @@ fn check_outputs(cmd: &PlanCmd) -> Result<(), Failure> {
     let inputs = named(vec![
         ("--points", &cmd.plan.points),
         ("--robot", &cmd.plan.robot),
+        ("--recorded", &cmd.plan.recorded),
     ]);
     output_paths::check(&as_refs(&outputs), &as_refs(&inputs), &["--moni"]).map_err(Failure::Input)
 }
@@ -559,6 +582,7 @@ fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failu
         ephemeral,
         plot_tab: None,
         robot,
+        recorded: args.load_recorded()?,
     })
 }
 
@@ -577,11 +601,14 @@ fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
         // SAFETY: the command line runs on one thread until the renderer starts below.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
-    let inputs: Vec<(&str, &std::path::Path)> =
-        [("--points", &cmd.plan.points), ("--robot", &cmd.plan.robot)]
-            .into_iter()
-            .filter_map(|(f, p)| p.as_deref().map(|p| (f, p)))
-            .collect();
+    let inputs: Vec<(&str, &std::path::Path)> = [
+        ("--points", &cmd.plan.points),
+        ("--robot", &cmd.plan.robot),
+        ("--recorded", &cmd.plan.recorded),
+    ]
+    .into_iter()
+    .filter_map(|(f, p)| p.as_deref().map(|p| (f, p)))
+    .collect();
     output_paths::check(&[("--out", cmd.out.as_path())], &inputs, &["--out"])
         .map_err(Failure::Input)?;
     let start = StartOptions {

@@ -49,7 +49,7 @@ impl ToolTip {
     /// Both angles within [`TIP_LIMIT_DEG`]; the error names the option and its range.
     pub fn check(&self) -> Result<(), String> {
         for (name, v) in [("--lead-deg", self.lead_deg), ("--tilt-deg", self.tilt_deg)] {
-            if !(v.abs() <= TIP_LIMIT_DEG) {
+            if v.is_nan() || v.abs() > TIP_LIMIT_DEG {
                 return Err(format!(
                     "{name} {v} is outside -{TIP_LIMIT_DEG}..{TIP_LIMIT_DEG} deg"
                 ));

@@ -1,6 +1,7 @@
 //! The metrics as the seed's tables 3.5 and 3.7 (text) and as the metrics JSON (README, "Outputs").
 
 use crate::planner::{Metrics, Params};
+use crate::recorded::{Comparison, Recorded};
 use crate::robot::JointMetrics;
 
 /// Label of the wall-time row (the only figure that differs between two identical plans).
@@ -95,13 +96,20 @@ pub fn table(part: &str, params: &Params, m: &Metrics) -> String {
     out
 }
 
-/// The metrics JSON: one flat object, with the joint-space figures when there are some.
-pub fn json(m: &Metrics, joints: Option<&JointMetrics>) -> String {
+/// The metrics JSON: one flat object, with the joint-space figures and the comparison with
+/// a recorded log when there are some.
+pub fn json(m: &Metrics, joints: Option<&JointMetrics>, recorded: Option<&Comparison>) -> String {
     let mut value = serde_json::to_value(m).unwrap_or_default();
-    if let (Some(j), serde_json::Value::Object(map)) = (joints, &mut value)
-        && let Ok(serde_json::Value::Object(extra)) = serde_json::to_value(j)
-    {
-        map.extend(extra);
+    let extras = [
+        joints.and_then(|j| serde_json::to_value(j).ok()),
+        recorded.and_then(|c| serde_json::to_value(c).ok()),
+    ];
+    if let serde_json::Value::Object(map) = &mut value {
+        for extra in extras.into_iter().flatten() {
+            if let serde_json::Value::Object(extra) = extra {
+                map.extend(extra);
+            }
+        }
     }
     // Serialising plain numbers cannot fail; keep a fallback rather than a panic.
     serde_json::to_string_pretty(&value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
@@ -159,6 +167,46 @@ pub fn joint_table(robot: &str, j: &JointMetrics, ts_s: f64) -> String {
             )
         }
         None => out += "  Unreachable samples                 0\n",
+    }
+    out
+}
+
+/// The comparison with a recorded log as (label, value) rows, for the table and the window.
+pub fn recorded_rows(c: &Comparison) -> Vec<(&'static str, String)> {
+    // Rounded first, here and below: no "-0.000" for what is zero to the digits shown.
+    let [x, y, z] = c.recorded_offset_mm.map(|v| (v * 1e3).round() / 1e3 + 0.0);
+    vec![
+        (
+            "Time lag behind the plan [s]",
+            format!("{:.4}", (c.recorded_time_lag_s * 1e4).round() / 1e4 + 0.0),
+        ),
+        (
+            "Max deviation [mm]",
+            format!("{:.3}", c.recorded_max_deviation_mm),
+        ),
+        (
+            "RMS deviation [mm]",
+            format!("{:.3}", c.recorded_rms_deviation_mm),
+        ),
+        ("Mean offset x y z [mm]", format!("{x:.3} {y:.3} {z:.3}")),
+        (
+            "Max speed error [m/s]",
+            format!("{:.4}", c.recorded_max_speed_error_m_s),
+        ),
+    ]
+}
+
+/// The rows of the comparison with a recorded log.
+pub fn recorded_table(r: &Recorded, c: &Comparison) -> String {
+    let mut out = format!(
+        "{}: recorded log, {} records compared\n",
+        r.name, c.recorded_samples
+    );
+    if r.foreign_checksum {
+        out += "  (its checksum is not pathtune's: the controller's own, not checked)\n";
+    }
+    for (label, value) in recorded_rows(c) {
+        out += &format!("  {label:<34}  {value}\n");
     }
     out
 }

@@ -2,6 +2,8 @@
 //! Test 2, and a second re-orientation frequency) on the software renderer, and the sliders
 //! driving the plan and the picture. `UPDATE_SNAPSHOTS=1` rewrites the snapshots.
 
+mod common;
+
 use egui_kittest::SnapshotOptions;
 use egui_kittest::kittest::Queryable;
 use pathtune::app::StartOptions;
@@ -18,6 +20,7 @@ fn start(params: Params) -> StartOptions {
         ephemeral: true,
         plot_tab: None,
         robot: None,
+        recorded: None,
     }
 }
 
@@ -231,12 +234,27 @@ fn joint_speeds_plot_and_auto_reorientation_button() {
     let f = h.state().settings.params.reorient_freq_hz.clone();
     assert!(f.len() == 1 && f[0] < 100.0, "{f:?}");
     h.get_by_label_contains("Automatic re-orientation frequency");
-    h.get_by_label("Colour path by joint-speed use").click();
+    let by_speed = headless::image(&mut h).unwrap();
+    h.get_by_label("joint-speed use").click();
     settle(&mut h);
-    headless::image(&mut h)
-        .unwrap()
+    assert_eq!(
+        h.state().settings.path_colour,
+        pathtune::app::settings::PathColour::JointUse
+    );
+    let by_joints = headless::image(&mut h).unwrap();
+    by_joints
         .save(std::env::temp_dir().join("pathtune_joints.png"))
         .unwrap();
+    // The path's colours in the 3-D view changed.
+    let changed = by_speed
+        .enumerate_pixels()
+        .zip(by_joints.pixels())
+        .filter(|((x, y, a), b)| (300..950).contains(x) && *y < 600 && a != b)
+        .count();
+    assert!(
+        changed > 500,
+        "only {changed} pixels of the 3-D view changed"
+    );
 }
 
 #[test]
@@ -367,4 +385,216 @@ fn a_broken_saved_zoom_starts_the_window_at_zoom_1_with_a_note() {
     assert_eq!(h.ctx.zoom_factor(), 1.0);
     assert!(h.state().plan().is_some());
     h.get_by_label_contains("zoom factor 0");
+}
+
+#[test]
+fn a_recorded_log_overlays_its_speed_and_colours_the_path_by_deviation() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("recorded.log");
+    let plan = common::hood_plan(&Params::default());
+    // 0.1 s late, 0.2 mm off, and lagging in the curves.
+    std::fs::write(&log, common::recorded_log(&plan, 50, [0.2, 0.0, 0.0], 2e-4)).unwrap();
+    let rs = headless::render_state().unwrap();
+    let start = StartOptions {
+        plot_tab: Some(pathtune::app::settings::PlotTab::Deviation),
+        ..start(Params::default())
+    };
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    h.get_by_label_contains("No recorded log");
+    let plain = headless::image(&mut h).unwrap();
+    h.state_mut().load_recorded(&log);
+    settle(&mut h);
+    let c = h.state().comparison().expect("the log compares").clone();
+    assert!((c.recorded_time_lag_s - 0.1).abs() < 1e-4, "{c:?}");
+    assert!(c.recorded_max_deviation_mm > 0.3, "{c:?}");
+    assert_eq!(
+        h.state().settings.path_colour,
+        pathtune::app::settings::PathColour::Deviation
+    );
+    h.get_by_label("RMS deviation [mm]");
+    h.get_by_label_contains("the controller's own");
+    let coloured = headless::image(&mut h).unwrap();
+    coloured
+        .save(std::env::temp_dir().join("pathtune_recorded_deviation.png"))
+        .unwrap();
+    // The path's colours changed in the 3-D view, and the plot drew a curve.
+    let changed = |(x0, x1): (u32, u32), (y0, y1): (u32, u32)| {
+        plain
+            .enumerate_pixels()
+            .zip(coloured.pixels())
+            .filter(|((x, y, a), b)| (x0..x1).contains(x) && (y0..y1).contains(y) && a != b)
+            .count()
+    };
+    assert!(changed((300, 950), (40, 500)) > 500, "3-D view");
+    assert!(changed((300, 950), (560, 780)) > 500, "deviation plot");
+    // The speed plot overlays the recorded speed.
+    h.get_by_label("Speed (Fig. 3.16)").click();
+    settle(&mut h);
+    h.get_by_label("recorded");
+    headless::image(&mut h)
+        .unwrap()
+        .save(std::env::temp_dir().join("pathtune_recorded_speed.png"))
+        .unwrap();
+    // A bad log keeps the one loaded.
+    let bad = dir.path().join("bad.log");
+    std::fs::write(&bad, b"nope").unwrap();
+    h.state_mut().load_recorded(&bad);
+    settle(&mut h);
+    assert!(h.state().error().unwrap().contains("bad.log: truncated"));
+    assert!(h.state().comparison().is_some());
+}
+
+/// A click at `pos` with `modifiers` held, one frame an event as a user's would be.
+fn click_at(
+    h: &egui_kittest::Harness<'_, pathtune::app::App>,
+    pos: egui::Pos2,
+    modifiers: egui::Modifiers,
+) {
+    let button = |pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers,
+    };
+    h.event(egui::Event::ModifiersChanged(modifiers));
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(button(true));
+    h.event(button(false));
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+}
+
+/// A ctrl-drag from `a` to `b`.
+fn box_drag(h: &egui_kittest::Harness<'_, pathtune::app::App>, a: egui::Pos2, b: egui::Pos2) {
+    let m = egui::Modifiers::COMMAND;
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: m,
+    };
+    h.event(egui::Event::ModifiersChanged(m));
+    h.event(egui::Event::PointerMoved(a));
+    h.event(button(a, true));
+    for i in 1..=4 {
+        h.event(egui::Event::PointerMoved(a + (b - a) * (i as f32 / 4.0)));
+    }
+    h.event(button(b, false));
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+}
+
+#[test]
+fn picking_via_points_and_marking_a_new_zone_with_undo_redo_and_save() {
+    let rs = headless::render_state().unwrap();
+    let mut h = headless::harness(start(Params::default()), W, H, rs);
+    settle(&mut h);
+    let zone = h.state().part().via.zones()[0];
+    assert_eq!(h.state().plan().unwrap().zones.len(), 1);
+    // A click picks one via-point, shift-click adds more, a ctrl-drag box picks a run.
+    let at =
+        |h: &egui_kittest::Harness<'_, pathtune::app::App>, i| h.state().via_on_screen(i).unwrap();
+    click_at(&h, at(&h, 5), egui::Modifiers::NONE);
+    settle(&mut h);
+    assert_eq!(h.state().picked(), [5]);
+    click_at(&h, at(&h, 7), egui::Modifiers::SHIFT);
+    settle(&mut h);
+    assert_eq!(h.state().picked(), [5, 7]);
+    let run = 50..=54;
+    assert!(run.end() + 3 < zone.first || *run.start() > zone.last + 3);
+    let corners: Vec<egui::Pos2> = run.clone().map(|i| at(&h, i)).collect();
+    let bounds = egui::Rect::from_points(&corners).expand(3.0);
+    box_drag(&h, bounds.left_top(), bounds.right_bottom());
+    settle(&mut h);
+    let picked = h.state().picked();
+    assert!(run.clone().all(|i| picked.contains(&i)), "{picked:?}");
+    assert!(
+        picked.iter().all(|i| bounds.contains(at(&h, *i))),
+        "{picked:?}"
+    );
+    h.get_by_label_contains("via-points picked (lines");
+    egui_kittest::image_snapshot_options(
+        &headless::image(&mut h).unwrap(),
+        "hood_picked",
+        &options(),
+    );
+
+    // Marked as re-orientation: a second zone, planned at once.
+    h.get_by_label("Mark reorient").click();
+    settle(&mut h);
+    assert_eq!(h.state().part().via.zones().len(), 2);
+    assert_eq!(h.state().plan().unwrap().zones.len(), 2);
+    egui_kittest::image_snapshot_options(
+        &headless::image(&mut h).unwrap(),
+        "hood_remarked_zone",
+        &options(),
+    );
+
+    // A parameter change is a step too; undo goes back over it, then over the mark.
+    h.state_mut().settings.params.velocity = 2.0;
+    settle(&mut h);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(
+        h.state().settings.params.velocity,
+        Params::default().velocity
+    );
+    assert_eq!(h.state().plan().unwrap().zones.len(), 2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().plan().unwrap().zones.len(), 1);
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    settle(&mut h);
+    assert_eq!(h.state().plan().unwrap().zones.len(), 2);
+    h.get_by_label("Redo").click();
+    settle(&mut h);
+    assert_eq!(h.state().settings.params.velocity, 2.0);
+
+    // Saved whole, it reads back with its two zones.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("hood_two_zones.csv");
+    h.state_mut().save_part(&path);
+    settle(&mut h);
+    let saved = pathtune::points_csv::load(&path, Default::default()).unwrap();
+    assert_eq!(saved.via, h.state().part().via);
+    assert_eq!(saved.via.zones().len(), 2);
+    h.get_by_label_contains("saved ");
+}
+
+#[test]
+fn a_part_given_by_normals_is_tipped_by_the_lead_slider_and_undone() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = dir.path().join("floor_seam.csv");
+    let mut csv = String::from("x,y,z,nx,ny,nz\n");
+    for i in 0..40 {
+        let x = 10.0 * i as f64;
+        csv += &format!("{x},{},0,0,0,1\n", 30.0 * (x / 80.0).sin());
+    }
+    std::fs::write(&part, csv).unwrap();
+    let rs = headless::render_state().unwrap();
+    let mut h = headless::harness(start(Params::default()), W, H, rs);
+    settle(&mut h);
+    h.state_mut().load(&part);
+    settle(&mut h);
+    // The tool's z axis (third column of its rotation) of the first sample.
+    let z_of = |h: &egui_kittest::Harness<'_, pathtune::app::App>| {
+        let [w, x, y, z] = h.state().plan().unwrap().samples[0].quat;
+        [
+            2.0 * (x * z + w * y),
+            2.0 * (y * z - w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ]
+    };
+    assert!((z_of(&h)[2] + 1.0).abs() < 1e-6, "{:?}", z_of(&h));
+    assert!(h.query_all_by_label("Lead").count() > 0);
+    h.state_mut().settings.tip.lead_deg = 30.0;
+    settle(&mut h);
+    let z = z_of(&h);
+    assert!((z[2] + 30f64.to_radians().cos()).abs() < 1e-3, "{z:?}");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().settings.tip.lead_deg, 0.0);
+    assert!((z_of(&h)[2] + 1.0).abs() < 1e-6);
 }

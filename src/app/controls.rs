@@ -3,12 +3,13 @@
 
 use egui::Slider;
 
-use super::settings::Settings;
+use super::settings::{PathColour, Settings};
 use crate::planner::params::{
     ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, FREQ_RANGE_HZ, OVERSAMPLING_RANGE,
     TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S, VELOCITY_RANGE,
 };
-use crate::planner::{Params, ZoneInfo};
+use crate::planner::{Params, Region, ZoneInfo};
+use crate::points_csv::TIP_LIMIT_DEG;
 
 /// Actions from the panel, applied after layout.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,18 +23,55 @@ pub enum Action {
     OpenRobot,
     AutoReorient,
     PlacePart,
+    OpenRecorded,
+    CloseRecorded,
+    SavePart,
+    Undo,
+    Redo,
+    /// Mark the picked via-points as this region.
+    Mark(Region),
+    Unpick,
+}
+
+/// What the panel shows besides the settings it edits.
+pub struct PanelInfo<'a> {
+    pub zones: &'a [ZoneInfo],
+    pub has_baseline: bool,
+    pub robot: Option<&'a str>,
+    pub recorded: Option<&'a str>,
+    pub part: PartInfo,
+}
+
+/// The part's editing state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PartInfo {
+    /// Picked via-points, and the first and last line they are on.
+    pub picked: usize,
+    pub picked_lines: Option<(usize, usize)>,
+    /// The part has surface normals: the lead and tilt sliders apply.
+    pub normals: bool,
+    pub can_undo: bool,
+    pub can_redo: bool,
 }
 
 /// The controls; edits `settings` in place and returns the actions asked for.
 pub fn controls_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
-    zones: &[ZoneInfo],
-    has_baseline: bool,
-    robot: Option<&str>,
+    info: &PanelInfo<'_>,
 ) -> Vec<Action> {
+    let PanelInfo {
+        zones,
+        has_baseline,
+        robot,
+        recorded,
+        part,
+    } = *info;
     let mut actions = Vec::new();
     file_buttons_ui(ui, &mut actions);
+    ui.separator();
+    ui.heading("Part");
+    part_ui(ui, settings, &part, &mut actions);
     ui.separator();
     ui.heading("Planner");
     planner_ui(ui, &mut settings.params, zones);
@@ -41,9 +79,13 @@ pub fn controls_ui(
     ui.separator();
     ui.heading("View");
     view_ui(ui, settings, has_baseline, &mut actions);
+    colour_ui(ui, settings, robot.is_some(), recorded.is_some());
     ui.separator();
     ui.heading("Robot");
-    robot_ui(ui, settings, robot, &mut actions);
+    robot_ui(ui, robot, &mut actions);
+    ui.separator();
+    ui.heading("Recorded log");
+    recorded_ui(ui, recorded, &mut actions);
     actions
 }
 
@@ -230,13 +272,8 @@ fn view_ui(
     });
 }
 
-/// The robot file, joint-speed colouring, the two searches.
-fn robot_ui(
-    ui: &mut egui::Ui,
-    settings: &mut Settings,
-    robot: Option<&str>,
-    actions: &mut Vec<Action>,
-) {
+/// The robot file and the two searches.
+fn robot_ui(ui: &mut egui::Ui, robot: Option<&str>, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         ui.label(robot.unwrap_or("none"));
         if ui
@@ -247,13 +284,6 @@ fn robot_ui(
             actions.push(Action::OpenRobot);
         }
     });
-    ui.add_enabled(
-        robot.is_some(),
-        egui::Checkbox::new(
-            &mut settings.colour_by_joints,
-            "Colour path by joint-speed use",
-        ),
-    );
     if ui
         .add_enabled(robot.is_some(), egui::Button::new("Auto re-orientation"))
         .on_hover_text(
@@ -275,5 +305,105 @@ fn robot_ui(
         .clicked()
     {
         actions.push(Action::PlacePart);
+    }
+}
+
+/// The log recorded on the controller.
+fn recorded_ui(ui: &mut egui::Ui, recorded: Option<&str>, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        if ui
+            .button("Open recorded log...")
+            .on_hover_text(
+                "A moni log recorded on the controller while it replayed this plan: its \
+                 speed, its deviation from the plan and the time lag",
+            )
+            .clicked()
+        {
+            actions.push(Action::OpenRecorded);
+        }
+        if ui
+            .add_enabled(recorded.is_some(), egui::Button::new("Close log"))
+            .clicked()
+        {
+            actions.push(Action::CloseRecorded);
+        }
+    });
+    if let Some(name) = recorded {
+        ui.label(egui::RichText::new(name).small());
+    }
+}
+
+/// What colours the path: speed, joint-speed use (with a robot), deviation (with a log).
+fn colour_ui(ui: &mut egui::Ui, settings: &mut Settings, has_robot: bool, has_log: bool) {
+    ui.label("Colour the path by");
+    ui.horizontal(|ui| {
+        let colour = &mut settings.path_colour;
+        ui.radio_value(colour, PathColour::Speed, "speed");
+        ui.add_enabled_ui(has_robot, |ui| {
+            ui.radio_value(colour, PathColour::JointUse, "joint-speed use")
+        });
+        ui.add_enabled_ui(has_log, |ui| {
+            ui.radio_value(colour, PathColour::Deviation, "deviation")
+                .on_hover_text("Distance from the recorded position at the same instant")
+        });
+    });
+}
+
+/// Save, undo and redo, the picked via-points re-marked, the lead and tilt of a part given
+/// by normals.
+fn part_ui(ui: &mut egui::Ui, settings: &mut Settings, part: &PartInfo, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        if ui
+            .button("Save part...")
+            .on_hover_text("Write the part, with its regions as marked here, as a via-point CSV")
+            .clicked()
+        {
+            actions.push(Action::SavePart);
+        }
+        let undo = ui.add_enabled(part.can_undo, egui::Button::new("Undo"));
+        if undo
+            .on_hover_text("Ctrl+Z: the last edit or parameter change")
+            .clicked()
+        {
+            actions.push(Action::Undo);
+        }
+        let redo = ui.add_enabled(part.can_redo, egui::Button::new("Redo"));
+        if redo.on_hover_text("Ctrl+Shift+Z").clicked() {
+            actions.push(Action::Redo);
+        }
+    });
+    ui.label(match (part.picked, part.picked_lines) {
+        (0, _) | (_, None) => "Pick via-points in the 3-D view".to_string(),
+        (1, Some((a, _))) => format!("1 via-point picked (line {a})"),
+        (n, Some((a, b))) => format!("{n} via-points picked (lines {a}-{b})"),
+    });
+    ui.add_enabled_ui(part.picked > 0, |ui| {
+        ui.horizontal(|ui| {
+            if ui.button("Mark tech").clicked() {
+                actions.push(Action::Mark(Region::Tech));
+            }
+            if ui.button("Mark reorient").clicked() {
+                actions.push(Action::Mark(Region::Reorient));
+            }
+            if ui.button("Unpick").clicked() {
+                actions.push(Action::Unpick);
+            }
+        });
+    });
+    if part.normals {
+        let tip = &mut settings.tip;
+        let range = -TIP_LIMIT_DEG..=TIP_LIMIT_DEG;
+        ui.add(
+            Slider::new(&mut tip.lead_deg, range.clone())
+                .suffix(" deg")
+                .text("Lead"),
+        )
+        .on_hover_text("The tool tipped about its y axis: z towards the travel");
+        ui.add(
+            Slider::new(&mut tip.tilt_deg, range)
+                .suffix(" deg")
+                .text("Tilt"),
+        )
+        .on_hover_text("The tool tipped about its x axis");
     }
 }

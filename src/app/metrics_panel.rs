@@ -110,3 +110,26 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
             ui.end_row();
         });
 }
+
+/// The recorded log against the plan: lag, deviation, offset, speed error.
+pub fn recorded_ui(
+    ui: &mut egui::Ui,
+    r: &crate::recorded::Recorded,
+    c: &crate::recorded::Comparison,
+) {
+    egui::Grid::new("recorded_metrics")
+        .num_columns(2)
+        .striped(true)
+        .spacing([8.0, 3.0])
+        .show(ui, |ui| {
+            for (label, value) in report::recorded_rows(c) {
+                ui.label(label);
+                ui.label(RichText::new(value).monospace());
+                ui.end_row();
+            }
+        });
+    ui.label(RichText::new(format!("{} records compared", c.recorded_samples)).small());
+    if r.foreign_checksum {
+        ui.label(RichText::new("checksum: the controller's own (not checked)").small());
+    }
+}

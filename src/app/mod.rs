@@ -4,11 +4,14 @@
 
 mod background;
 pub mod controls;
+mod editing;
 pub mod export_dialog;
+pub mod history;
 pub mod metrics_panel;
 pub mod plots;
 pub mod replanner;
 pub mod scene;
+pub mod selection;
 pub mod settings;
 pub mod view3d;
 
@@ -19,14 +22,17 @@ use egui::{Color32, RichText};
 
 use crate::planner::{Params, Plan, PlanError, ViaPoints};
 use crate::points_csv::{self, LoadedPoints};
+use crate::recorded::{Comparison, Recorded};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
 use crate::robot::auto_reorient::AutoReorient;
 use crate::robot::placement::Placement;
 use crate::robot::{self, JointPath, Robot};
 use background::Background;
-use controls::Action;
+use controls::{Action, PanelInfo};
+use history::{EditState, History};
 use replanner::{Outcome, Replanner};
-use settings::Settings;
+use selection::Selection;
+use settings::{PathColour, Settings};
 
 /// How the window starts.
 #[derive(Clone, Debug)]
@@ -40,6 +46,8 @@ pub struct StartOptions {
     pub plot_tab: Option<settings::PlotTab>,
     /// The robot for the joint-space figures (None: the embedded NJ130-2.6).
     pub robot: Option<Robot>,
+    /// A log recorded on the controller, to compare with the plan.
+    pub recorded: Option<Recorded>,
 }
 
 /// The window's state: what is persisted (`settings`) apart from what is derived.
@@ -70,6 +78,15 @@ pub struct App {
     place_job: Background<Option<Placement>>,
     /// The last placement found, as the `[uframe]` block to paste into the robot file.
     placement_toml: Option<String>,
+    /// A log recorded on the controller, and its comparison with the current plan.
+    recorded: Option<Recorded>,
+    comparison: Option<Arc<Comparison>>,
+    /// The via-points picked in the 3-D view, and where a ctrl-drag box began.
+    selection: Selection,
+    box_from: Option<egui::Pos2>,
+    /// Where the 3-D view was drawn last frame (to find the via-points on screen).
+    view_rect: Option<egui::Rect>,
+    history: History,
 }
 
 /// What the scene was built from; a change rebuilds it. It holds the plans themselves, not
@@ -79,6 +96,7 @@ struct SceneKey {
     plan: Arc<Plan>,
     joints: Option<Arc<JointPath>>,
     baseline: Option<Arc<Plan>>,
+    comparison: Option<Arc<Comparison>>,
     opts: scene::SceneOptions,
 }
 
@@ -94,6 +112,7 @@ impl PartialEq for SceneKey {
         Arc::ptr_eq(&self.plan, &o.plan)
             && same(&self.joints, &o.joints)
             && same(&self.baseline, &o.baseline)
+            && same(&self.comparison, &o.comparison)
             && self.opts == o.opts
     }
 }
@@ -125,6 +144,10 @@ impl App {
         if let Some(t) = start.plot_tab {
             settings.plot_tab = t;
         }
+        // A part given by normals arrives tipped as the command line asked.
+        if start.part.normals.is_some() {
+            settings.tip = start.part.tip;
+        }
         let mut app = Self {
             camera: OrbitCamera::default(),
             via: Arc::new(start.part.via.clone()),
@@ -152,7 +175,18 @@ impl App {
             auto_job: Background::default(),
             place_job: Background::default(),
             placement_toml: None,
+            recorded: start.recorded,
+            comparison: None,
+            selection: Selection::default(),
+            box_from: None,
+            view_rect: None,
+            history: History::new(EditState {
+                params: Params::default(),
+                regions: Vec::new(),
+                tip: Default::default(),
+            }),
         };
+        app.history = History::new(app.edit_state());
         if !notes.is_empty() {
             app.notice = Some(format!(
                 "saved settings: {} could not be used; started on the defaults for them",
@@ -210,10 +244,51 @@ impl App {
                 self.joints = out.joints.map(Arc::new);
                 self.plan = Some(Arc::new(plan));
                 self.error = None;
+                self.compare_recorded();
             }
             Err(e) => self.error = Some(self.part.describe(&e)),
         }
         self.planned = Some(out.params);
+    }
+
+    /// The recorded log against the current plan; a log that does not fit it is shown as
+    /// the error, and kept for the next plan.
+    fn compare_recorded(&mut self) {
+        self.comparison = None;
+        let (Some(r), Some(plan)) = (&self.recorded, &self.plan) else {
+            return;
+        };
+        match crate::recorded::compare(plan, &r.log) {
+            Ok(c) => self.comparison = Some(Arc::new(c)),
+            Err(e) => self.error = Some(format!("{}: {e}", r.name)),
+        }
+    }
+
+    /// Loads a recorded log and compares it with the plan; a bad file keeps the last one.
+    pub fn load_recorded(&mut self, path: &Path) {
+        match crate::recorded::read(path) {
+            Ok(r) => {
+                self.notice = Some(match r.foreign_checksum {
+                    true => format!(
+                        "recorded log {} (its checksum is the controller's, not checked)",
+                        r.name
+                    ),
+                    false => format!("recorded log {}", r.name),
+                });
+                self.recorded = Some(r);
+                self.error = None;
+                self.compare_recorded();
+                if self.comparison.is_some() {
+                    self.settings.path_colour = settings::PathColour::Deviation;
+                }
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// The comparison of the recorded log with the current plan, if there is one.
+    pub fn comparison(&self) -> Option<&Comparison> {
+        self.comparison.as_deref()
     }
 
     fn replan_if_needed(&mut self) {
@@ -239,10 +314,10 @@ impl App {
     pub fn load(&mut self, path: &Path) {
         match points_csv::load(path, self.settings.tip) {
             Ok(part) => {
-                self.via = Arc::new(part.via.clone());
-                self.part = part;
+                self.set_part(part);
                 self.settings.params.reorient_freq_hz.clear();
-                self.planned = None;
+                self.selection.clear();
+                self.history = History::new(self.edit_state());
                 self.baseline = None;
                 self.error = None;
                 self.notice = Some(format!("loaded {}", self.part.name));
@@ -382,6 +457,31 @@ impl App {
                     self.load_robot(&path);
                 }
             }
+            Action::OpenRecorded => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("moni log", &["log"])
+                    .pick_file()
+                {
+                    self.load_recorded(&path);
+                }
+            }
+            Action::CloseRecorded => {
+                self.recorded = None;
+                self.comparison = None;
+            }
+            Action::SavePart => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("via-point CSV", &["csv"])
+                    .set_file_name("part.csv")
+                    .save_file()
+                {
+                    self.save_part(&path);
+                }
+            }
+            Action::Undo => self.undo(),
+            Action::Redo => self.redo(),
+            Action::Mark(region) => self.mark_selection(region),
+            Action::Unpick => self.selection.clear(),
             Action::AutoReorient => self.auto_reorient(),
             Action::PlacePart => self.place_part(),
         }
@@ -395,13 +495,14 @@ impl App {
             plan: plan.clone(),
             joints: self.joints.clone(),
             baseline: self.baseline.clone(),
+            comparison: self.comparison.clone(),
             opts: scene::SceneOptions {
                 arrows: self.settings.show_arrows,
                 frames: self.settings.show_frames,
                 frame_every_s: self.settings.frame_every_s,
                 baseline: self.settings.show_baseline,
                 tolerance_mm: plan.params.tolerance_mm,
-                by_joints: self.settings.colour_by_joints,
+                colour: self.settings.path_colour,
             },
         };
         if self.scene_key.as_ref() != Some(&key) {
@@ -409,6 +510,7 @@ impl App {
                 plan,
                 self.baseline.as_deref(),
                 self.joints.as_deref(),
+                self.comparison.as_deref(),
                 &key.opts,
             ));
             self.scene_generation += 1;
@@ -433,6 +535,7 @@ impl App {
             .as_ref()
             .map(|p| p.zones.clone())
             .unwrap_or_default();
+        self.shortcuts(ui.ctx());
         let mut actions = Vec::new();
         egui::Panel::top("status")
             .frame(panel_frame(ui))
@@ -443,14 +546,14 @@ impl App {
             .exact_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    let robot_name = self.robot.as_ref().map(|r| r.name.as_str());
-                    actions = controls::controls_ui(
-                        ui,
-                        &mut self.settings,
-                        &zones,
-                        self.baseline.is_some(),
-                        robot_name,
-                    );
+                    let info = PanelInfo {
+                        zones: &zones,
+                        has_baseline: self.baseline.is_some(),
+                        robot: self.robot.as_ref().map(|r| r.name.as_str()),
+                        recorded: self.recorded.as_ref().map(|r| r.name.as_str()),
+                        part: self.part_info(),
+                    };
+                    actions = controls::controls_ui(ui, &mut self.settings, &info);
                 });
             });
         egui::Panel::right("metrics")
@@ -471,6 +574,7 @@ impl App {
                         &plan,
                         self.baseline.as_deref(),
                         self.joints.as_deref(),
+                        self.comparison.as_deref(),
                         &mut self.settings.plot_tab,
                         self.hover,
                     );
@@ -480,6 +584,7 @@ impl App {
         for a in actions {
             self.apply(a);
         }
+        self.end_of_frame_edits(ui.ctx());
         self.replan_if_needed();
         self.refresh_scene();
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_ui(ui));
@@ -560,16 +665,28 @@ impl App {
             ui.heading("Joint space");
             metrics_panel::joints_ui(ui, &j.metrics, p.params.ts_s);
         }
+        if let (Some(r), Some(c)) = (&self.recorded, &self.comparison) {
+            ui.separator();
+            ui.heading("Recorded log");
+            metrics_panel::recorded_ui(ui, r, c);
+        }
     }
 
     /// The 3-D view of the path, coloured by speed or joint use, with the hovered sample.
     fn view_ui(&mut self, ui: &mut egui::Ui) {
+        let points = self.part.via.points();
+        let selected: Vec<[f64; 3]> = self.selection.iter().map(|i| points[i].pos_mm).collect();
         let input = view3d::ViewInput {
             segments: &self.segments,
             generation: self.scene_generation,
             gpu: self.gpu,
-            legend: match (&self.joints, self.settings.colour_by_joints) {
-                (Some(j), true) => Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j))),
+            legend: match (&self.joints, &self.comparison, self.settings.path_colour) {
+                (Some(j), _, PathColour::JointUse) => {
+                    Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j)))
+                }
+                (_, Some(c), PathColour::Deviation) => {
+                    Some(("deviation [mm]", 0.0, scene::deviation_range(c)))
+                }
                 _ => self.plan.as_deref().map(|p| {
                     let (a, b) = scene::speed_range(p);
                     ("speed [m/s]", a, b)
@@ -579,8 +696,13 @@ impl App {
                 .hover
                 .and_then(|k| self.plan.as_ref()?.samples.get(k))
                 .map(|s| (s.pos_mm, s.quat)),
+            selected: &selected,
         };
-        view3d::view_ui(ui, &mut self.camera, &input);
+        let out = view3d::view_ui(ui, &mut self.camera, &mut self.box_from, &input);
+        self.view_rect = Some(out.rect);
+        if let Some(pick) = out.pick {
+            self.pick(pick, out.rect);
+        }
     }
 
     /// The placement found, as the block to paste into the robot file; already applied to

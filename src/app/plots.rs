@@ -6,6 +6,7 @@ use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, PlotUi, VLine};
 
 use super::settings::PlotTab;
 use crate::planner::Plan;
+use crate::recorded::Comparison;
 use crate::robot::JointPath;
 
 /// Most points drawn a line.
@@ -35,6 +36,7 @@ struct Tab<'a> {
     plan: &'a Plan,
     baseline: Option<&'a Plan>,
     joints: Option<&'a JointPath>,
+    recorded: Option<&'a Comparison>,
     /// The hovered sample, and its time.
     hover: Option<usize>,
     marker: Option<f64>,
@@ -65,6 +67,7 @@ pub fn plots_ui(
     plan: &Plan,
     baseline: Option<&Plan>,
     joints: Option<&JointPath>,
+    recorded: Option<&Comparison>,
     tab: &mut PlotTab,
     hover: Option<usize>,
 ) -> Option<usize> {
@@ -77,6 +80,7 @@ pub fn plots_ui(
         plan,
         baseline,
         joints,
+        recorded,
         hover,
         marker: hover.and_then(|k| plan.samples.get(k)).map(|s| s.t_s),
     };
@@ -114,6 +118,16 @@ pub fn plots_ui(
         PlotTab::Quaternions => plot("quaternions", "abscissa s / L [-]")
             .y_axis_label("quaternion [-]")
             .show(ui, |p| quaternions(p, &t)),
+        PlotTab::Deviation if recorded.is_none() => {
+            ui.label("No recorded log: open one with Recorded log > Open recorded log...");
+            // Keep the panel's height for when a log is opened.
+            ui.allocate_space(ui.available_size());
+            return None;
+        }
+        PlotTab::Deviation => plot("deviation", "arc length [m]")
+            .y_axis_label("deviation [mm]")
+            .include_y(0.0)
+            .show(ui, |p| deviation(p, &t)),
     };
     if response.response.hovered() {
         response.inner
@@ -129,11 +143,40 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     p.line(
         Line::new("speed", series(plan, |k| plan.samples[k].speed_m_s)).color(CHANNEL_COLOURS[0]),
     );
+    if let Some(c) = t.recorded {
+        let n = c.speed.len();
+        let pts: PlotPoints = c.speed.iter().step_by(stride(n)).copied().collect();
+        p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
+    }
     p.hline(
         HLine::new("cruise", plan.metrics.cruise_velocity_m_s)
             .color(Color32::from_rgb(120, 120, 120)),
     );
     t.time_hover(p)
+}
+
+/// The recorded log's speed and deviation.
+const RECORDED_COLOUR: Color32 = Color32::from_rgb(255, 120, 200);
+
+/// The recorded log's distance from the plan at the same instant, against arc length.
+fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
+    let plan = t.plan;
+    if let Some(c) = t.recorded {
+        let n = c.deviation_by_arc.len();
+        let pts: PlotPoints = c
+            .deviation_by_arc
+            .iter()
+            .step_by(stride(n))
+            .map(|[s, d]| [s / 1000.0, *d])
+            .collect();
+        p.line(Line::new("deviation", pts).color(RECORDED_COLOUR));
+        p.hline(HLine::new("RMS", c.recorded_rms_deviation_mm).color(Color32::from_gray(140)));
+    }
+    if let Some(k) = t.hover.filter(|k| *k < plan.arc_mm.len()) {
+        p.vline(VLine::new("hover", plan.arc_mm[k] / 1000.0).color(Color32::YELLOW));
+    }
+    p.pointer_coordinate()
+        .map(|c| sample_at_arc(plan, c.x * 1000.0))
 }
 
 /// |a| along time, and the pinned plan's.

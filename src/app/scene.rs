@@ -2,7 +2,9 @@
 
 use egui::Color32;
 
+use super::settings::PathColour;
 use crate::planner::{Plan, Region};
+use crate::recorded::Comparison;
 use crate::render::Segment;
 use crate::robot::JointPath;
 
@@ -29,8 +31,9 @@ pub struct SceneOptions {
     pub frame_every_s: f64,
     pub baseline: bool,
     pub tolerance_mm: f64,
-    /// Colour by joint-speed use (needs a joint path).
-    pub by_joints: bool,
+    /// What colours the path; joint use needs a joint path, deviation a recorded log, and
+    /// the path falls back to speed without them.
+    pub colour: PathColour,
 }
 
 /// Colour of `t` in 0..1 on the viridis scale (purple, blue, green, yellow), so that red stays
@@ -66,6 +69,11 @@ fn f3(p: [f64; 3]) -> [f32; 3] {
 
 fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
     [a[0] + b[0] * s, a[1] + b[1] * s, a[2] + b[2] * s]
+}
+
+/// Top of the deviation colour scale, mm: the largest deviation (at least 0.01 mm).
+pub fn deviation_range(c: &Comparison) -> f64 {
+    c.recorded_max_deviation_mm.max(0.01)
 }
 
 /// Top of the joint-use colour scale: 100 % of the limit, or the largest use if higher.
@@ -107,6 +115,42 @@ fn path_segments(
     }
 }
 
+/// The path, coloured as `colour` asks where it can be ([`SceneOptions::colour`]).
+fn path_colours(
+    out: &mut Vec<Segment>,
+    plan: &Plan,
+    joints: Option<&JointPath>,
+    recorded: Option<&Comparison>,
+    colour: PathColour,
+) {
+    match (colour, joints, recorded) {
+        (PathColour::JointUse, Some(j), _) => {
+            let top = joint_range(j);
+            path_segments(out, plan, 3.0, |k| {
+                if j.violation[k] {
+                    Color32::from_rgb(255, 40, 40)
+                } else {
+                    speed_colour(j.speed_ratio[k] / top)
+                }
+            });
+        }
+        (PathColour::Deviation, _, Some(c)) => {
+            let top = deviation_range(c);
+            path_segments(out, plan, 3.0, |k| match c.sample_deviation_mm.get(k) {
+                Some(Some(d)) => speed_colour(d / top),
+                // Not recorded there.
+                _ => Color32::from_gray(110),
+            });
+        }
+        _ => {
+            let (v0, v1) = speed_range(plan);
+            path_segments(out, plan, 3.0, |k| {
+                speed_colour((plan.samples[k].speed_m_s - v0) / (v1 - v0))
+            });
+        }
+    }
+}
+
 /// Tool frame axes at sample `k`: x red, y green, z blue.
 fn frame(out: &mut Vec<Segment>, plan: &Plan, k: usize) {
     let s = &plan.samples[k];
@@ -127,6 +171,7 @@ pub fn build(
     plan: &Plan,
     baseline: Option<&Plan>,
     joints: Option<&JointPath>,
+    recorded: Option<&Comparison>,
     opts: &SceneOptions,
 ) -> Vec<Segment> {
     let mut out = Vec::with_capacity(MAX_PATH_SEGMENTS * 2 + 1000);
@@ -164,24 +209,7 @@ pub fn build(
         }
     });
     out.retain(|s| s.color[3] > 0.0);
-    match joints.filter(|_| opts.by_joints) {
-        Some(j) => {
-            let top = joint_range(j);
-            path_segments(&mut out, plan, 3.0, |k| {
-                if j.violation[k] {
-                    Color32::from_rgb(255, 40, 40)
-                } else {
-                    speed_colour(j.speed_ratio[k] / top)
-                }
-            });
-        }
-        None => {
-            let (v0, v1) = speed_range(plan);
-            path_segments(&mut out, plan, 3.0, |k| {
-                speed_colour((plan.samples[k].speed_m_s - v0) / (v1 - v0))
-            });
-        }
-    }
+    path_colours(&mut out, plan, joints, recorded, opts.colour);
     if opts.arrows {
         let kmax = plan.curvature_per_mm.iter().copied().fold(0.0, f64::max);
         if kmax > 0.0 {
@@ -248,9 +276,9 @@ mod tests {
             frame_every_s: 1.0,
             baseline: false,
             tolerance_mm: 5.0,
-            by_joints: false,
+            colour: PathColour::Speed,
         };
-        let s = build(&plan, None, None, &opts);
+        let s = build(&plan, None, None, None, &opts);
         assert!(s.len() > 3000);
         let red = |s: &Segment| s.width_px == 11.0;
         assert!(!s.iter().any(red));
@@ -258,6 +286,6 @@ mod tests {
             tolerance_mm: 1e-9,
             ..opts
         };
-        assert!(build(&plan, None, None, &tight).iter().any(red));
+        assert!(build(&plan, None, None, None, &tight).iter().any(red));
     }
 }

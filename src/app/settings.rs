@@ -16,10 +16,12 @@ pub enum PlotTab {
     Euler,
     Acceleration,
     JointSpeed,
+    /// The recorded log's distance from the plan, against arc length.
+    Deviation,
 }
 
 impl PlotTab {
-    pub const ALL: [PlotTab; 7] = [
+    pub const ALL: [PlotTab; 8] = [
         PlotTab::Speed,
         PlotTab::Error,
         PlotTab::Quaternions,
@@ -27,6 +29,7 @@ impl PlotTab {
         PlotTab::Euler,
         PlotTab::Acceleration,
         PlotTab::JointSpeed,
+        PlotTab::Deviation,
     ];
 
     pub fn title(self) -> &'static str {
@@ -38,8 +41,21 @@ impl PlotTab {
             PlotTab::Euler => "Euler ZYZ (Fig. 4.7-4.9)",
             PlotTab::Acceleration => "Acceleration",
             PlotTab::JointSpeed => "Joint speeds",
+            PlotTab::Deviation => "Deviation (recorded)",
         }
     }
+}
+
+/// What colours the path in the 3-D view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum PathColour {
+    /// The tool's speed.
+    #[default]
+    Speed,
+    /// The largest |joint speed| / limit (needs a robot).
+    JointUse,
+    /// The distance from the recorded log's position at the same instant (needs a log).
+    Deviation,
 }
 
 /// Persisted state of the window.
@@ -50,8 +66,7 @@ pub struct Settings {
     pub show_arrows: bool,
     pub show_frames: bool,
     pub show_baseline: bool,
-    /// Colour the path by joint-speed use (largest |q dot| / limit) instead of by speed.
-    pub colour_by_joints: bool,
+    pub path_colour: PathColour,
     /// Seconds between two tool frames drawn along the path.
     pub frame_every_s: f64,
     pub plot_tab: PlotTab,
@@ -116,7 +131,7 @@ impl Default for Settings {
             show_arrows: true,
             show_frames: true,
             show_baseline: true,
-            colour_by_joints: false,
+            path_colour: PathColour::Speed,
             frame_every_s: 1.0,
             plot_tab: PlotTab::Speed,
             camera: None,

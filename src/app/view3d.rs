@@ -1,10 +1,12 @@
-//! The 3-D view: mouse orbit, pan and zoom, the paint callback, the speed legend.
+//! The 3-D view: mouse orbit, pan and zoom, picking via-points (click, shift-click,
+//! ctrl-drag box), the paint callback, the colour legend.
 
 use std::sync::Arc;
 
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2};
 
 use super::scene::{AXIS_COLOURS, speed_colour};
+use super::selection::Pick;
 use crate::render::{OrbitCamera, Segment, ViewCallback};
 
 /// What the view draws this frame.
@@ -16,17 +18,53 @@ pub struct ViewInput<'a> {
     pub legend: Option<(&'a str, f64, f64)>,
     /// The pose hovered in a plot (position mm, unit quaternion), marked over the view.
     pub marker: Option<([f64; 3], [f64; 4])>,
+    /// The picked via-points' positions, mm, ringed over the view.
+    pub selected: &'a [[f64; 3]],
 }
+
+/// What the view reports: where it is on screen, and what the pointer picked.
+pub struct ViewOutput {
+    pub rect: Rect,
+    pub pick: Option<Pick>,
+}
+
+/// Colour of the picked via-points' rings and of the pick box.
+pub const PICK_COLOUR: Color32 = Color32::from_rgb(0, 230, 255);
 
 /// Length of the hover marker's tool axes, mm.
 const MARKER_AXIS_MM: f64 = 80.0;
 
-/// Draws the view into the remaining space.
-pub fn view_ui(ui: &mut egui::Ui, camera: &mut OrbitCamera, input: &ViewInput<'_>) {
+/// Draws the view into the remaining space; `box_from` is where a ctrl-drag began.
+pub fn view_ui(
+    ui: &mut egui::Ui,
+    camera: &mut OrbitCamera,
+    box_from: &mut Option<Pos2>,
+    input: &ViewInput<'_>,
+) -> ViewOutput {
     let size = ui.available_size().max(Vec2::splat(50.0));
     let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
     let modifiers = ui.input(|i| i.modifiers);
-    if response.dragged_by(egui::PointerButton::Secondary)
+    let pointer = response
+        .interact_pointer_pos()
+        .or_else(|| ui.input(|i| i.pointer.latest_pos()));
+    let mut pick = None;
+    if response.drag_started_by(egui::PointerButton::Primary) && modifiers.command {
+        *box_from = ui.input(|i| i.pointer.press_origin());
+    }
+    if response.clicked() {
+        pick = pointer.map(|at| Pick::Click {
+            at,
+            add: modifiers.shift,
+        });
+    }
+    if box_from.is_some() {
+        if response.drag_stopped() || !response.dragged() {
+            pick = box_from.take().zip(pointer).map(|(a, b)| Pick::Box {
+                rect: Rect::from_two_pos(a, b),
+                add: modifiers.shift,
+            });
+        }
+    } else if response.dragged_by(egui::PointerButton::Secondary)
         || response.dragged_by(egui::PointerButton::Middle)
         || (response.dragged_by(egui::PointerButton::Primary) && modifiers.shift)
     {
@@ -65,30 +103,45 @@ pub fn view_ui(ui: &mut egui::Ui, camera: &mut OrbitCamera, input: &ViewInput<'_
     if let Some((p, q)) = input.marker {
         marker(&painter, camera, rect, p, q);
     }
+    for p in input.selected {
+        if let Some(s) = project(camera, rect, *p) {
+            painter.circle_stroke(s, 6.0, Stroke::new(2.0, PICK_COLOUR));
+        }
+    }
+    if let (Some(a), Some(b)) = (*box_from, pointer) {
+        let r = Rect::from_two_pos(a, b);
+        painter.rect_filled(r, 0.0, PICK_COLOUR.gamma_multiply(0.12));
+        painter.rect_stroke(r, 0.0, Stroke::new(1.0, PICK_COLOUR), StrokeKind::Inside);
+    }
     if let Some((title, v0, v1)) = input.legend {
         legend(&painter, rect, title, v0, v1);
     }
     painter.text(
         rect.left_bottom() + Vec2::new(8.0, -8.0),
         Align2::LEFT_BOTTOM,
-        "drag: orbit   shift/right drag: pan   scroll: zoom",
+        "drag: orbit   shift/right drag: pan   scroll: zoom   click: pick   shift-click: add   \
+         ctrl-drag: box",
         FontId::proportional(12.0),
         Color32::from_gray(170),
     );
+    ViewOutput { rect, pick }
+}
+
+/// Where `p` (mm) lies on screen, if in front of the camera.
+pub fn project(camera: &OrbitCamera, rect: Rect, p: [f64; 3]) -> Option<Pos2> {
+    camera
+        .project(
+            [p[0] as f32, p[1] as f32, p[2] as f32],
+            [rect.left(), rect.top()],
+            [rect.width(), rect.height()],
+        )
+        .map(|s| Pos2::new(s[0], s[1]))
 }
 
 /// The hovered pose, painted by egui over the 3-D view: it follows the pointer every frame
 /// without rebuilding or re-uploading the scene.
 fn marker(painter: &egui::Painter, camera: &OrbitCamera, rect: Rect, p: [f64; 3], q: [f64; 4]) {
-    let project = |v: [f64; 3]| {
-        camera
-            .project(
-                [v[0] as f32, v[1] as f32, v[2] as f32],
-                [rect.left(), rect.top()],
-                [rect.width(), rect.height()],
-            )
-            .map(|s| Pos2::new(s[0], s[1]))
-    };
+    let project = |v: [f64; 3]| project(camera, rect, v);
     let Some(centre) = project(p) else {
         return;
     };

@@ -50,3 +50,35 @@ pub fn seed_and_cases(default_cases: usize) -> (u64, usize) {
     (seed, cases)
 }
 pub mod seal;
+
+/// The plan's moni log as if recorded on the controller: `delay` records late (waiting at
+/// the first pose meanwhile), `offset_mm` off, with a following error of `lag_s2` times the
+/// acceleration (a servo that lags in curves), and a checksum that is not pathtune's.
+pub fn recorded_log(plan: &Plan, delay: usize, offset_mm: [f32; 3], lag_s2: f64) -> Vec<u8> {
+    use pathtune::export::{ExportOptions, moni};
+    let stamp = moni::Stamp::from_unix(1_797_221_975.0);
+    let mut log = pathtune::export::moni_log(plan, &ExportOptions::default(), stamp);
+    let ts = plan.params.ts_s;
+    let p = |k: usize| plan.samples[k.min(plan.samples.len() - 1)].pos_mm;
+    let first = log.records[0];
+    let mut records = vec![first; delay];
+    for k in 0..plan.samples.len() {
+        let (a, b, c) = (p(k.saturating_sub(1)), p(k), p(k + 1));
+        let mut r = log.records[k];
+        for i in 0..3 {
+            let accel = (a[i] - 2.0 * b[i] + c[i]) / (ts * ts);
+            r.xyz_mm[i] = (b[i] - lag_s2 * accel) as f32 + offset_mm[i];
+        }
+        records.push(r);
+    }
+    records[..delay]
+        .iter_mut()
+        .for_each(|r| r.xyz_mm = std::array::from_fn(|i| r.xyz_mm[i] + offset_mm[i]));
+    log.records = records;
+    let mut bytes = moni::encode(&log);
+    // The checksum field: after the preamble, size, versions, three stamps, five positions
+    // and three speeds, and the record count.
+    let at = moni::PREAMBLE_LEN + 2 + 6 + 12 + 5 * 28 + 12 + 4;
+    bytes[at] ^= 0x5a;
+    bytes
+}
