@@ -277,7 +277,7 @@ mod tests {
                 c.recorded_time_lag_s
             );
             for (got, applied) in c.recorded_offset_mm.iter().zip(offset) {
-                assert!((got - f64::from(applied)).abs() < 1e-3);
+                approx::assert_abs_diff_eq!(*got, f64::from(applied), epsilon = 1e-3);
             }
             assert!((c.recorded_rms_deviation_mm - norm).abs() < 2e-3, "{c:?}");
             assert!((c.recorded_max_deviation_mm - norm).abs() < 0.05, "{c:?}");

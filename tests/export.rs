@@ -62,7 +62,11 @@ fn moni_round_trip_matches_the_plan_in_f32() {
                     AngleUnit::Rad => a[c] as f32,
                     AngleUnit::Deg => a[c].to_degrees() as f32,
                 };
-                assert!((r.angles[c] - want).abs() <= want.abs() * f32::EPSILON * 2.0 + 1e-6);
+                approx::assert_abs_diff_eq!(
+                    r.angles[c],
+                    want,
+                    epsilon = want.abs() * f32::EPSILON * 2.0 + 1e-6
+                );
             }
             assert_eq!(r.speed_m_s, s.speed_m_s as f32);
             assert_eq!(

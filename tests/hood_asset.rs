@@ -244,10 +244,10 @@ fn the_asset_is_what_the_generator_makes() {
     assert_eq!(a.via.len(), g.via.len());
     for (p, q) in a.via.points().iter().zip(g.via.points()) {
         for c in 0..3 {
-            assert!((p.pos_mm[c] - q.pos_mm[c]).abs() < 1e-3);
+            approx::assert_abs_diff_eq!(p.pos_mm[c], q.pos_mm[c], epsilon = 1e-3);
         }
         for c in 0..4 {
-            assert!((p.quat[c] - q.quat[c]).abs() < 1e-6);
+            approx::assert_abs_diff_eq!(p.quat[c], q.quat[c], epsilon = 1e-6);
         }
         assert_eq!(p.region, q.region);
     }

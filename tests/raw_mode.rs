@@ -62,7 +62,11 @@ fn raw_positions_are_a_window_of_the_direct_cascade() {
                 let d = (s.pos_mm[c] - y[start + k]).abs();
                 assert!(d < 1e-6, "{freq_hz} Hz, channel {c}, sample {k}: {d} mm");
             }
-            assert!((y[start + p.samples.len() - 1] - q[q.len() - 1][c]).abs() < 1e-6);
+            approx::assert_abs_diff_eq!(
+                y[start + p.samples.len() - 1],
+                q[q.len() - 1][c],
+                epsilon = 1e-6
+            );
         }
     }
 }

@@ -56,7 +56,11 @@ fn test_2_table_3_7_beats_the_seed() {
     let err = m["max_path_error_mm"].as_f64().unwrap();
     assert!(vmax <= cruise * 1.01, "max {vmax} against cruise {cruise}");
     assert!(err <= 5.0, "max error {err} mm (seed: 10.33)");
-    assert!((m["total_time_s"].as_f64().unwrap() / 28.86 - 1.0).abs() < 0.01);
+    approx::assert_abs_diff_eq!(
+        m["total_time_s"].as_f64().unwrap() / 28.86,
+        1.0,
+        epsilon = 0.01
+    );
 }
 
 #[test]
@@ -86,7 +90,7 @@ fn orientation_is_unit_continuous_and_smoothed_by_acc_or() {
             ..Params::default()
         });
         for w in p.samples.windows(2) {
-            assert!((dot(w[1].quat, w[1].quat).sqrt() - 1.0).abs() < 1e-9);
+            approx::assert_abs_diff_eq!(dot(w[1].quat, w[1].quat).sqrt(), 1.0, epsilon = 1e-9);
             assert!(dot(w[0].quat, w[1].quat) > 0.99, "jump between q and -q");
         }
         // Angular velocity continuous: no sample-to-sample change above 4 % of its peak (8 %

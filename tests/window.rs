@@ -596,5 +596,5 @@ fn a_part_given_by_normals_is_tipped_by_the_lead_slider_and_undone() {
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
     assert_eq!(h.state().settings.tip.lead_deg, 0.0);
-    assert!((z_of(&h)[2] + 1.0).abs() < 1e-6);
+    approx::assert_abs_diff_eq!(z_of(&h)[2], -1.0, epsilon = 1e-6);
 }

@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 use egui::{Color32, RichText};
 
-use crate::planner::{Params, Plan, PlanError, ViaPoints};
+use crate::planner::{Params, Plan, PlanError, ViaPoints, ZoneInfo};
 use crate::points_csv::{self, LoadedPoints};
 use crate::recorded::{Comparison, Recorded};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
@@ -520,67 +520,28 @@ impl App {
 
     /// The whole window, inside `ui`.
     pub fn window_ui(&mut self, ui: &mut egui::Ui) {
-        let dropped: Vec<std::path::PathBuf> = ui.ctx().input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .map(|f| f.path().to_path_buf())
-                .collect()
-        });
-        if let Some(path) = dropped.first() {
-            self.load(path);
-        }
+        self.dropped_files(ui.ctx());
+        self.shortcuts(ui.ctx());
         let zones = self
             .plan
             .as_ref()
             .map(|p| p.zones.clone())
             .unwrap_or_default();
-        self.shortcuts(ui.ctx());
-        let mut actions = Vec::new();
         egui::Panel::top("status")
             .frame(panel_frame(ui))
             .show(ui, |ui| self.status_bar_ui(ui, zones.len()));
-        egui::Panel::left("controls")
+        let actions = egui::Panel::left("controls")
             .frame(panel_frame(ui))
             .resizable(false)
             .exact_size(300.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    let info = PanelInfo {
-                        zones: &zones,
-                        has_baseline: self.baseline.is_some(),
-                        robot: self.robot.as_ref().map(|r| r.name.as_str()),
-                        recorded: self.recorded.as_ref().map(|r| r.name.as_str()),
-                        part: self.part_info(),
-                    };
-                    actions = controls::controls_ui(ui, &mut self.settings, &info);
-                });
-            });
+            .show(ui, |ui| self.controls_panel_ui(ui, &zones))
+            .inner;
         egui::Panel::right("metrics")
             .frame(panel_frame(ui))
             .resizable(false)
             .exact_size(330.0)
             .show(ui, |ui| self.metrics_panel_ui(ui));
-        let mut hover = None;
-        if let Some(plan) = self.plan.clone() {
-            egui::Panel::bottom("plots")
-                .frame(panel_frame(ui))
-                .resizable(true)
-                .default_size(290.0)
-                .min_size(160.0)
-                .show(ui, |ui| {
-                    hover = plots::plots_ui(
-                        ui,
-                        &plan,
-                        self.baseline.as_deref(),
-                        self.joints.as_deref(),
-                        self.comparison.as_deref(),
-                        &mut self.settings.plot_tab,
-                        self.hover,
-                    );
-                });
-        }
-        self.hover = hover;
+        self.hover = self.plots_panel_ui(ui);
         for a in actions {
             self.apply(a);
         }
@@ -599,6 +560,52 @@ impl App {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(16));
         }
+    }
+
+    /// A via-point file dropped on the window is opened.
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.first().map(|f| f.path().to_path_buf()));
+        if let Some(path) = dropped {
+            self.load(&path);
+        }
+    }
+
+    /// The side panel's controls, scrolling; the actions they asked for.
+    fn controls_panel_ui(&mut self, ui: &mut egui::Ui, zones: &[ZoneInfo]) -> Vec<Action> {
+        egui::ScrollArea::vertical()
+            .show(ui, |ui| {
+                let info = PanelInfo {
+                    zones,
+                    has_baseline: self.baseline.is_some(),
+                    robot: self.robot.as_ref().map(|r| r.name.as_str()),
+                    recorded: self.recorded.as_ref().map(|r| r.name.as_str()),
+                    part: self.part_info(),
+                };
+                controls::controls_ui(ui, &mut self.settings, &info)
+            })
+            .inner
+    }
+
+    /// The bottom panel's plots; the sample hovered in them.
+    fn plots_panel_ui(&mut self, ui: &mut egui::Ui) -> Option<usize> {
+        let plan = self.plan.clone()?;
+        egui::Panel::bottom("plots")
+            .frame(panel_frame(ui))
+            .resizable(true)
+            .default_size(290.0)
+            .min_size(160.0)
+            .show(ui, |ui| {
+                plots::plots_ui(
+                    ui,
+                    &plan,
+                    self.baseline.as_deref(),
+                    self.joints.as_deref(),
+                    self.comparison.as_deref(),
+                    &mut self.settings.plot_tab,
+                    self.hover,
+                )
+            })
+            .inner
     }
 
     /// The part, what runs in the background, and the last error or notice.

@@ -1,6 +1,9 @@
 //! Replanning for the window (the plan and its joint path): synchronous while plans are quick
-//! (judged by the last one), on a worker thread once one
-//! took longer than a frame, where the newest parameters win and stale results are dropped.
+//! (judged by the last one), on a worker thread once one took longer than a frame. The
+//! worker plans the newest parameters it has been sent, skipping any older ones still
+//! queued; `poll` hands over the newest result that came in, which may be of an older
+//! request than the last (the window shows it and keeps the spinner until the newest
+//! arrives).
 
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};

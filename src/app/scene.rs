@@ -20,6 +20,8 @@ pub const AXIS_COLOURS: [Color32; 3] = [
     Color32::from_rgb(70, 210, 70),
     Color32::from_rgb(70, 120, 255),
 ];
+/// Via-points out of tolerance, and samples over a joint limit.
+pub const VIOLATION_COLOUR: Color32 = Color32::from_rgb(255, 40, 40);
 /// Grid spacing, mm.
 pub const GRID_MM: f64 = 100.0;
 
@@ -128,7 +130,7 @@ fn path_colours(
             let top = joint_range(j);
             path_segments(out, plan, 3.0, |k| {
                 if j.violation[k] {
-                    Color32::from_rgb(255, 40, 40)
+                    VIOLATION_COLOUR
                 } else {
                     speed_colour(j.speed_ratio[k] / top)
                 }
@@ -175,24 +177,7 @@ pub fn build(
     opts: &SceneOptions,
 ) -> Vec<Segment> {
     let mut out = Vec::with_capacity(MAX_PATH_SEGMENTS * 2 + 1000);
-    let (lo, hi) = bounds(plan);
-    // Ground grid below the part.
-    let z = lo[2] as f64 - 40.0;
-    let gx0 = ((lo[0] as f64 - GRID_MM) / GRID_MM).floor() * GRID_MM;
-    let gx1 = ((hi[0] as f64 + GRID_MM) / GRID_MM).ceil() * GRID_MM;
-    let gy0 = ((lo[1] as f64 - GRID_MM) / GRID_MM).floor() * GRID_MM;
-    let gy1 = ((hi[1] as f64 + GRID_MM) / GRID_MM).ceil() * GRID_MM;
-    let grid = Color32::from_rgba_unmultiplied(150, 150, 160, 70);
-    let mut x = gx0;
-    while x <= gx1 + 1e-6 {
-        out.push(Segment::new(f3([x, gy0, z]), f3([x, gy1, z]), 1.0, grid));
-        x += GRID_MM;
-    }
-    let mut y = gy0;
-    while y <= gy1 + 1e-6 {
-        out.push(Segment::new(f3([gx0, y, z]), f3([gx1, y, z]), 1.0, grid));
-        y += GRID_MM;
-    }
+    grid(&mut out, plan);
     if opts.baseline
         && let Some(b) = baseline
     {
@@ -211,24 +196,7 @@ pub fn build(
     out.retain(|s| s.color[3] > 0.0);
     path_colours(&mut out, plan, joints, recorded, opts.colour);
     if opts.arrows {
-        let kmax = plan.curvature_per_mm.iter().copied().fold(0.0, f64::max);
-        if kmax > 0.0 {
-            let colour = Color32::from_rgb(190, 120, 255);
-            for ((p, k), dir) in plan
-                .via_pos_mm
-                .iter()
-                .zip(&plan.curvature_per_mm)
-                .zip(&plan.curvature_dir)
-            {
-                let len = ARROW_MAX_MM * k / kmax;
-                if len < 2.0 {
-                    continue;
-                }
-                let tip = add(*p, *dir, len);
-                out.push(Segment::new(f3(*p), f3(tip), 2.0, colour));
-                out.push(Segment::new(f3(tip), f3(tip), 6.0, colour));
-            }
-        }
+        curvature_arrows(&mut out, plan);
     }
     if opts.frames && plan.samples.len() > 1 {
         let every = ((opts.frame_every_s / plan.params.ts_s).round() as usize).max(1);
@@ -236,14 +204,65 @@ pub fn build(
             frame(&mut out, plan, k);
         }
     }
+    via_points(&mut out, plan, opts.tolerance_mm);
+    out
+}
+
+/// The ground grid, [`GRID_MM`] apart, 40 mm below the part.
+fn grid(out: &mut Vec<Segment>, plan: &Plan) {
+    let (lo, hi) = bounds(plan);
+    let z = lo[2] as f64 - 40.0;
+    let gx0 = ((lo[0] as f64 - GRID_MM) / GRID_MM).floor() * GRID_MM;
+    let gx1 = ((hi[0] as f64 + GRID_MM) / GRID_MM).ceil() * GRID_MM;
+    let gy0 = ((lo[1] as f64 - GRID_MM) / GRID_MM).floor() * GRID_MM;
+    let gy1 = ((hi[1] as f64 + GRID_MM) / GRID_MM).ceil() * GRID_MM;
+    let colour = Color32::from_rgba_unmultiplied(150, 150, 160, 70);
+    let mut x = gx0;
+    while x <= gx1 + 1e-6 {
+        out.push(Segment::new(f3([x, gy0, z]), f3([x, gy1, z]), 1.0, colour));
+        x += GRID_MM;
+    }
+    let mut y = gy0;
+    while y <= gy1 + 1e-6 {
+        out.push(Segment::new(f3([gx0, y, z]), f3([gx1, y, z]), 1.0, colour));
+        y += GRID_MM;
+    }
+}
+
+/// Figure 3.9: an arrow at each via-point along its curvature direction, as long as its
+/// curvature (the longest [`ARROW_MAX_MM`]).
+fn curvature_arrows(out: &mut Vec<Segment>, plan: &Plan) {
+    let kmax = plan.curvature_per_mm.iter().copied().fold(0.0, f64::max);
+    if kmax > 0.0 {
+        let colour = Color32::from_rgb(190, 120, 255);
+        for ((p, k), dir) in plan
+            .via_pos_mm
+            .iter()
+            .zip(&plan.curvature_per_mm)
+            .zip(&plan.curvature_dir)
+        {
+            let len = ARROW_MAX_MM * k / kmax;
+            if len < 2.0 {
+                continue;
+            }
+            let tip = add(*p, *dir, len);
+            out.push(Segment::new(f3(*p), f3(tip), 2.0, colour));
+            out.push(Segment::new(f3(tip), f3(tip), 6.0, colour));
+        }
+    }
+}
+
+/// The via-points as dots: white, orange in re-orientation zones, red and large when
+/// farther than `tolerance_mm` from the path.
+fn via_points(out: &mut Vec<Segment>, plan: &Plan, tolerance_mm: f64) {
     for ((p, region), err) in plan
         .via_pos_mm
         .iter()
         .zip(&plan.via_region)
         .zip(&plan.via_error_mm)
     {
-        let (colour, width) = if *err > opts.tolerance_mm {
-            (Color32::from_rgb(255, 40, 40), 11.0)
+        let (colour, width) = if *err > tolerance_mm {
+            (VIOLATION_COLOUR, 11.0)
         } else if *region == Region::Reorient {
             (Color32::from_rgb(255, 150, 20), 6.0)
         } else {
@@ -251,7 +270,6 @@ pub fn build(
         };
         out.push(Segment::new(f3(*p), f3(*p), width, colour));
     }
-    out
 }
 
 #[cfg(test)]
@@ -280,12 +298,26 @@ mod tests {
         };
         let s = build(&plan, None, None, None, &opts);
         assert!(s.len() > 3000);
-        let red = |s: &Segment| s.width_px == 11.0;
-        assert!(!s.iter().any(red));
+        // A via-point is a dot (a segment from a point to itself) at its position.
+        let red = Segment::new([0.0; 3], [0.0; 3], 0.0, VIOLATION_COLOUR).color;
+        let red_dots = |segments: &[Segment]| -> Vec<[f32; 3]> {
+            let dots = segments.iter().filter(|s| s.a == s.b && s.color == red);
+            dots.map(|s| s.a).collect()
+        };
+        assert!(red_dots(&s).is_empty());
         let tight = SceneOptions {
             tolerance_mm: 1e-9,
             ..opts
         };
-        assert!(build(&plan, None, None, None, &tight).iter().any(red));
+        // Every via-point off the path by more than 1e-9 mm is marked, and only those.
+        let off: Vec<[f32; 3]> = plan
+            .via_pos_mm
+            .iter()
+            .zip(&plan.via_error_mm)
+            .filter(|(_, e)| **e > 1e-9)
+            .map(|(p, _)| f3(*p))
+            .collect();
+        assert!(!off.is_empty());
+        assert_eq!(red_dots(&build(&plan, None, None, None, &tight)), off);
     }
 }

@@ -43,43 +43,10 @@ pub fn view_ui(
 ) -> ViewOutput {
     let size = ui.available_size().max(Vec2::splat(50.0));
     let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
-    let modifiers = ui.input(|i| i.modifiers);
     let pointer = response
         .interact_pointer_pos()
         .or_else(|| ui.input(|i| i.pointer.latest_pos()));
-    let mut pick = None;
-    if response.drag_started_by(egui::PointerButton::Primary) && modifiers.command {
-        *box_from = ui.input(|i| i.pointer.press_origin());
-    }
-    if response.clicked() {
-        pick = pointer.map(|at| Pick::Click {
-            at,
-            add: modifiers.shift,
-        });
-    }
-    if box_from.is_some() {
-        if response.drag_stopped() || !response.dragged() {
-            pick = box_from.take().zip(pointer).map(|(a, b)| Pick::Box {
-                rect: Rect::from_two_pos(a, b),
-                add: modifiers.shift,
-            });
-        }
-    } else if response.dragged_by(egui::PointerButton::Secondary)
-        || response.dragged_by(egui::PointerButton::Middle)
-        || (response.dragged_by(egui::PointerButton::Primary) && modifiers.shift)
-    {
-        let d = response.drag_delta();
-        camera.pan(d.x, d.y, rect.height());
-    } else if response.dragged_by(egui::PointerButton::Primary) {
-        let d = response.drag_delta();
-        camera.orbit(d.x, d.y);
-    }
-    if response.hovered() {
-        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-        if scroll != 0.0 {
-            camera.zoom(scroll);
-        }
-    }
+    let pick = pointer_ui(ui, &response, camera, box_from, pointer);
     let painter = ui.painter_at(rect);
     // No background fill: the frame's clear colour shows through (see `panel_frame`).
     if input.gpu {
@@ -103,16 +70,13 @@ pub fn view_ui(
     if let Some((p, q)) = input.marker {
         marker(&painter, camera, rect, p, q);
     }
-    for p in input.selected {
-        if let Some(s) = project(camera, rect, *p) {
-            painter.circle_stroke(s, 6.0, Stroke::new(2.0, PICK_COLOUR));
-        }
-    }
-    if let (Some(a), Some(b)) = (*box_from, pointer) {
-        let r = Rect::from_two_pos(a, b);
-        painter.rect_filled(r, 0.0, PICK_COLOUR.gamma_multiply(0.12));
-        painter.rect_stroke(r, 0.0, Stroke::new(1.0, PICK_COLOUR), StrokeKind::Inside);
-    }
+    picks(
+        &painter,
+        camera,
+        rect,
+        input.selected,
+        box_from.zip(pointer),
+    );
     if let Some((title, v0, v1)) = input.legend {
         legend(&painter, rect, title, v0, v1);
     }
@@ -125,6 +89,72 @@ pub fn view_ui(
         Color32::from_gray(170),
     );
     ViewOutput { rect, pick }
+}
+
+/// The pointer over the view: a click or a ctrl-drag box picks, a drag orbits (shift or
+/// the right button: pans), the wheel zooms.
+fn pointer_ui(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    camera: &mut OrbitCamera,
+    box_from: &mut Option<Pos2>,
+    pointer: Option<Pos2>,
+) -> Option<Pick> {
+    let modifiers = ui.input(|i| i.modifiers);
+    let mut pick = None;
+    if response.drag_started_by(egui::PointerButton::Primary) && modifiers.command {
+        *box_from = ui.input(|i| i.pointer.press_origin());
+    }
+    if response.clicked() {
+        pick = pointer.map(|at| Pick::Click {
+            at,
+            add: modifiers.shift,
+        });
+    }
+    if box_from.is_some() {
+        if response.drag_stopped() || !response.dragged() {
+            pick = box_from.take().zip(pointer).map(|(a, b)| Pick::Box {
+                rect: Rect::from_two_pos(a, b),
+                add: modifiers.shift,
+            });
+        }
+    } else if response.dragged_by(egui::PointerButton::Secondary)
+        || response.dragged_by(egui::PointerButton::Middle)
+        || (response.dragged_by(egui::PointerButton::Primary) && modifiers.shift)
+    {
+        let d = response.drag_delta();
+        camera.pan(d.x, d.y, response.rect.height());
+    } else if response.dragged_by(egui::PointerButton::Primary) {
+        let d = response.drag_delta();
+        camera.orbit(d.x, d.y);
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            camera.zoom(scroll);
+        }
+    }
+    pick
+}
+
+/// Rings round the picked via-points, and the box being dragged (its two corners).
+fn picks(
+    painter: &egui::Painter,
+    camera: &OrbitCamera,
+    rect: Rect,
+    selected: &[[f64; 3]],
+    dragging: Option<(Pos2, Pos2)>,
+) {
+    for p in selected {
+        if let Some(s) = project(camera, rect, *p) {
+            painter.circle_stroke(s, 6.0, Stroke::new(2.0, PICK_COLOUR));
+        }
+    }
+    if let Some((a, b)) = dragging {
+        let r = Rect::from_two_pos(a, b);
+        painter.rect_filled(r, 0.0, PICK_COLOUR.gamma_multiply(0.12));
+        painter.rect_stroke(r, 0.0, Stroke::new(1.0, PICK_COLOUR), StrokeKind::Inside);
+    }
 }
 
 /// Where `p` (mm) lies on screen, if in front of the camera.
@@ -214,7 +244,7 @@ fn legend(painter: &egui::Painter, rect: Rect, title: &str, v0: f64, v1: f64) {
     );
     let key = [
         (Color32::from_rgb(255, 140, 0), "re-orientation zone"),
-        (Color32::from_rgb(255, 40, 40), "out of tolerance"),
+        (super::scene::VIOLATION_COLOUR, "out of tolerance"),
         (Color32::from_rgb(190, 120, 255), "curvature"),
         (Color32::from_rgb(200, 200, 200), "pinned baseline"),
     ];

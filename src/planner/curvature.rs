@@ -86,7 +86,7 @@ mod tests {
         let r = 37.0;
         let pt = |t: f64| [r * t.cos() + 5.0, r * t.sin() - 2.0, 3.0];
         let (k, dir) = circumcircle(pt(0.1), pt(0.3), pt(0.45));
-        assert!((k - 1.0 / r).abs() < 1e-12);
+        approx::assert_abs_diff_eq!(k, 1.0 / r, epsilon = 1e-12);
         // Direction points from pt(0.3) to the centre (5, -2, 3).
         let b = pt(0.3);
         let to_c = [5.0 - b[0], -2.0 - b[1], 0.0];
@@ -112,6 +112,6 @@ mod tests {
             })
             .collect();
         let c = at_via_points(&dense, 10, 5);
-        assert!((c[2].0 - 0.1).abs() < 1e-9);
+        approx::assert_abs_diff_eq!(c[2].0, 0.1, epsilon = 1e-9);
     }
 }

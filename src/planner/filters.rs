@@ -33,7 +33,7 @@ mod tests {
                 .map(|d| x[(k + d).clamp(0, 29) as usize])
                 .sum::<f64>()
                 / 5.0;
-            assert!((y[k as usize] - direct).abs() < 1e-12);
+            approx::assert_abs_diff_eq!(y[k as usize], direct, epsilon = 1e-12);
         }
         assert!(
             centred_average(&[2.0; 9], 4)

@@ -16,8 +16,10 @@ pub const DEGREE: usize = 3;
 /// samples). The output has `held.len() + DEGREE * (n - 1)` samples.
 ///
 /// All filters run in one pass over the samples, each with a ring buffer of its last `n`
-/// inputs and a running sum, in place. The drift of the running sums is bounded by
-/// k * eps * |x|: below 1e-9 mm for a million samples of a metre-sized path.
+/// inputs and a running sum, in place. Each update of a running sum rounds by at most
+/// eps * |sum| = eps * n * |x|, so after k samples the average drifts by at most
+/// k * eps * |x|: about 2e-7 mm after a million samples of a metre-sized path
+/// (1e6 * 2.2e-16 * 1000 mm), far below the 1e-6 mm of the exactness tests.
 pub fn cascade<const D: usize>(held: Vec<[f64; D]>, n: usize) -> Vec<[f64; D]> {
     let Some(last) = held.last().copied() else {
         return Vec::new();
@@ -78,7 +80,7 @@ mod tests {
         }
         assert_eq!(out.len(), x.len());
         for (a, b) in out.iter().zip(&x) {
-            assert!((a[0] - b).abs() < 1e-12);
+            approx::assert_abs_diff_eq!(a[0], b, epsilon = 1e-12);
         }
     }
 
@@ -90,7 +92,7 @@ mod tests {
         held.extend(vec![[1.0]; 10]);
         let out = cascade(held, 5);
         assert_eq!(out[0][0], 0.0);
-        assert!((out[out.len() - 1][0] - 1.0).abs() < 1e-12);
-        assert!((out[out.len() - 2][0] - 1.0).abs() < 1e-12);
+        approx::assert_abs_diff_eq!(out[out.len() - 1][0], 1.0, epsilon = 1e-12);
+        approx::assert_abs_diff_eq!(out[out.len() - 2][0], 1.0, epsilon = 1e-12);
     }
 }

@@ -48,7 +48,7 @@ mod tests {
             assert!(dot(w[0], w[1]) >= 0.0);
         }
         for q in &out {
-            assert!((dot(*q, *q) - 1.0).abs() < 1e-12);
+            approx::assert_abs_diff_eq!(dot(*q, *q), 1.0, epsilon = 1e-12);
         }
         assert!(out[1][0] > 0.0);
     }

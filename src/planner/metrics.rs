@@ -283,7 +283,11 @@ mod tests {
                 (rotation_angle(q0, q1) - a).abs() < 1e-12 * a.max(1.0),
                 "{a}"
             );
-            assert!((rotation_angle(q0, q1.map(|v| -v)) - a).abs() < 1e-12 * a.max(1.0));
+            approx::assert_abs_diff_eq!(
+                rotation_angle(q0, q1.map(|v| -v)),
+                a,
+                epsilon = 1e-12 * a.max(1.0)
+            );
         }
     }
 }

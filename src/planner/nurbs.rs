@@ -124,7 +124,7 @@ mod tests {
                         s += tr * m[r][k2] * get(span as isize - 1 + k2 as isize)[ch] / 6.0;
                     }
                 }
-                assert!((s - c.eval(u)[ch]).abs() < 1e-12);
+                approx::assert_abs_diff_eq!(s, c.eval(u)[ch], epsilon = 1e-12);
             }
         }
     }

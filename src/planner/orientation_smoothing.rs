@@ -219,7 +219,7 @@ mod tests {
         assert!(dot(s.smoothed[0], q[0]) > 1.0 - 1e-12);
         assert!(dot(s.smoothed[250], q[250]) > 1.0 - 1e-12);
         for v in &s.smoothed {
-            assert!((dot(*v, *v) - 1.0).abs() < 1e-12);
+            approx::assert_abs_diff_eq!(dot(*v, *v), 1.0, epsilon = 1e-12);
         }
     }
 }

@@ -89,7 +89,7 @@ mod tests {
             rhs[m - 1] -= q[n - 1][c] / 6.0;
             let x = a.lu().solve(&rhs).unwrap();
             for i in 0..m {
-                assert!((x[i] - p[i + 1][c]).abs() < 1e-10);
+                approx::assert_abs_diff_eq!(x[i], p[i + 1][c], epsilon = 1e-10);
             }
         }
         assert_eq!(p[0], q[0]);
@@ -102,7 +102,7 @@ mod tests {
         let p = control_points(&q);
         for i in 1..q.len() - 1 {
             let s = (p[i - 1][0] + 4.0 * p[i][0] + p[i + 1][0]) / 6.0;
-            assert!((s - q[i][0]).abs() < 1e-12);
+            approx::assert_abs_diff_eq!(s, q[i][0], epsilon = 1e-12);
         }
     }
 }

@@ -427,8 +427,8 @@ mod tests {
             let tau = r.tau_at(d);
             assert!((r.distance(tau) - d).abs() < 1e-9, "{d}");
         }
-        assert!((r.t - 1.5 * 136.6 / (2000.0 * ACCEL_MARGIN)).abs() < 1e-12);
-        assert!((r.length() - 0.5 * r.t * 136.6).abs() < 1e-12);
+        approx::assert_abs_diff_eq!(r.t, 1.5 * 136.6 / (2000.0 * ACCEL_MARGIN), epsilon = 1e-12);
+        approx::assert_abs_diff_eq!(r.length(), 0.5 * r.t * 136.6, epsilon = 1e-12);
     }
 
     #[test]

@@ -229,7 +229,7 @@ mod tests {
     fn zero_pose_is_straight_up() {
         let r = robot();
         let p = r.forward([0.0; 6]);
-        assert!((p.p[0] - (r.a1 + r.a2)).abs() < 1e-9);
-        assert!((p.p[2] - (r.c1 + r.c2 + r.c3 + r.c4)).abs() < 1e-9);
+        approx::assert_abs_diff_eq!(p.p[0], r.a1 + r.a2, epsilon = 1e-9);
+        approx::assert_abs_diff_eq!(p.p[2], r.c1 + r.c2 + r.c3 + r.c4, epsilon = 1e-9);
     }
 }
