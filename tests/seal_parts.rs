@@ -78,6 +78,9 @@ fn seal_parts_keep_cruise_on_the_technological_path_within_the_tool_acceleration
                 "{ctx}: not at rest"
             );
             assert_eq!(p.zones.len(), part.zones, "{ctx}");
+            // The time law alone gives the same cycle time as the whole plan.
+            let duration = pathtune::planner::duration_s(&part.via, params).unwrap();
+            assert_eq!(duration, p.metrics.total_time_s, "{ctx}");
             assert!(
                 params.acc_pos < 1.0 || p.metrics.max_path_error_tech_mm < 0.5,
                 "{ctx}: technological via-points {} mm off the path",
@@ -107,6 +110,37 @@ fn out_of_reach(jp: &JointPath, robot: &Robot, wrist_deg: f64) -> Option<String>
                 _ => None,
             }
         })
+}
+
+/// Each zone the search slowed breaks a limit once it runs 10 % faster (N 10 % lower, the
+/// others as chosen): the choice is within 10 % of the fastest safe frequency. (Each
+/// zone's bracket closes within 2 %; zones close together share the technological
+/// stretch between them, so a neighbour's trial can make a zone's lower end look unsafe.)
+fn assert_near_the_fastest(
+    via: &pathtune::planner::ViaPoints,
+    auto: &auto_reorient::AutoReorient,
+    robot: &Robot,
+    ctx: &str,
+) {
+    let ts = auto.params.ts_s;
+    for z in auto
+        .zones
+        .iter()
+        .filter(|z| z.safe && z.freq_hz < auto.params.freq_hz)
+    {
+        let n = (1.0 / (z.freq_hz * ts)).round();
+        let faster = 1.0 / ((n * 0.9).floor() * ts);
+        let mut p = auto.params.clone();
+        p.reorient_freq_hz[z.zone] = faster.min(auto.params.freq_hz);
+        let q = plan(via, &p).unwrap();
+        let by = auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot));
+        assert!(
+            by[z.zone] > 0,
+            "{ctx}: zone {} holds at {faster:.2} Hz, faster than the {:.2} Hz chosen",
+            z.zone + 1,
+            z.freq_hz
+        );
+    }
 }
 
 #[test]
@@ -141,6 +175,7 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         assert_eq!(left, auto.violations, "{ctx}: the search miscounted");
         fixed += usize::from(auto.violations_before > 0);
         let text = auto.describe(&|i| i + 2);
+        assert_near_the_fastest(&part.via, &auto, &robot, &ctx);
         if auto.violations_outside_zones == 0 {
             let first = jp.violation.iter().position(|v| *v);
             assert_eq!(

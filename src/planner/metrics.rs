@@ -124,15 +124,7 @@ fn via_errors(samples: &[Sample], arc: &[f64], via: &[[f64; 3]], via_arc_mm: &[f
             .partition_point(|s| *s < centre - ERROR_WINDOW_MM)
             .saturating_sub(1);
         let hi = (arc.partition_point(|s| *s <= centre + ERROR_WINDOW_MM) + 1).min(n);
-        let mut best = (f64::INFINITY, lo);
-        for (k, s) in samples.iter().enumerate().take(hi).skip(lo) {
-            let q = s.pos_mm;
-            let d2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2);
-            if d2 < best.0 {
-                best = (d2, k);
-            }
-        }
-        let k = best.1;
+        let (k, d2) = nearest_sample(samples, arc, *p, lo, hi);
         let before = if k > 0 {
             point_segment(*p, samples[k - 1].pos_mm, samples[k].pos_mm)
         } else {
@@ -144,9 +136,66 @@ fn via_errors(samples: &[Sample], arc: &[f64], via: &[[f64; 3]], via_arc_mm: &[f
             f64::INFINITY
         };
         matched = k;
-        out.push(before.min(after).min(best.0.sqrt()));
+        out.push(before.min(after).min(d2.sqrt()));
     }
     out
+}
+
+/// Arc step of the coarse pass of [`nearest_sample`], mm.
+const COARSE_ARC_MM: f64 = 0.5;
+
+/// The sample of `lo..hi` nearest to `p` and its squared distance, exactly as a scan of every sample would find it,
+/// at the cost of a coarse pass. The distance from `p` changes by at most the arc between
+/// two samples (it is 1-Lipschitz in arc length), so with coarse samples at most h of arc
+/// apart, no sample within h of arc of a coarse one can be nearer than that coarse
+/// sample's distance minus h. Only the cells beside coarse samples within h of the coarse
+/// best are scanned sample by sample. In a slow zone samples lie a few hundredths of a
+/// millimetre apart, and this skips most of them.
+fn nearest_sample(
+    samples: &[Sample],
+    arc: &[f64],
+    p: [f64; 3],
+    lo: usize,
+    hi: usize,
+) -> (usize, f64) {
+    let d2 = |k: usize| {
+        let q = samples[k].pos_mm;
+        (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)
+    };
+    let h = COARSE_ARC_MM;
+    // Coarse samples: each at most h of arc after the one before.
+    let mut coarse = Vec::with_capacity(128);
+    let mut k = lo;
+    let mut stride = 1usize;
+    while k < hi {
+        coarse.push((k, d2(k).sqrt()));
+        while stride > 1 && k + stride < hi && arc[k + stride] - arc[k] > h {
+            stride /= 2;
+        }
+        while k + 2 * stride < hi && arc[k + 2 * stride] - arc[k] <= h {
+            stride *= 2;
+        }
+        k += stride;
+    }
+    let best_coarse = coarse.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    let mut best = (f64::INFINITY, lo);
+    let mut scanned = lo;
+    for (i, &(_, d)) in coarse.iter().enumerate() {
+        if d > best_coarse + h {
+            continue;
+        }
+        let from = if i == 0 { lo } else { coarse[i - 1].0 };
+        let to = coarse.get(i + 1).map_or(hi, |c| c.0 + 1).min(hi);
+        // In path order, each sample once: the first of equally near ones wins.
+        for j in from.max(scanned)..to {
+            let e = d2(j);
+            if e < best.0 {
+                best = (e, j);
+            }
+        }
+        scanned = scanned.max(to);
+    }
+    (best.1, best.0)
 }
 
 /// Angle of the rotation between two unit quaternions on one hemisphere, radians:
@@ -287,6 +336,49 @@ mod tests {
                 rotation_angle(q0, q1.map(|v| -v)),
                 a,
                 epsilon = 1e-12 * a.max(1.0)
+            );
+        }
+    }
+
+    #[test]
+    fn the_coarse_nearest_sample_is_the_scan_s_on_hairpins_and_uneven_spacing() {
+        // A path that doubles back on itself (a hairpin) with spacing from 0.01 to 2 mm.
+        let mut samples = Vec::new();
+        let mut t = 0.0f64;
+        for k in 0..6000 {
+            let spacing = 0.01 + 2.0 * ((k as f64 * 0.013).sin().abs()).powi(3);
+            t += spacing;
+            let x = if t < 300.0 { t } else { 600.0 - t };
+            let y = if t < 300.0 { 0.0 } else { 0.8 };
+            let pos = [x, y, 0.3 * (k as f64 * 0.05).sin()];
+            let prev: [f64; 3] = samples.last().map_or(pos, |s: &Sample| s.pos_mm);
+            let step = dist(pos, prev);
+            samples.push(Sample {
+                t_s: k as f64,
+                pos_mm: pos,
+                quat: [1.0, 0.0, 0.0, 0.0],
+                speed_m_s: step / 1000.0,
+                region: Region::Tech,
+                zone: None,
+            });
+        }
+        let arc = arc_of(&samples, 1.0);
+        for i in 0..400 {
+            let p = [(i as f64 * 7.3) % 320.0, (i as f64 * 0.37) % 1.5 - 0.3, 0.2];
+            let (lo, hi) = ((i * 13) % 3000, 3000 + (i * 7) % 3000);
+            let scan = (lo..hi)
+                .map(|k| {
+                    let q = samples[k].pos_mm;
+                    (
+                        (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2),
+                        k,
+                    )
+                })
+                .fold((f64::INFINITY, lo), |a, b| if b.0 < a.0 { b } else { a });
+            assert_eq!(
+                nearest_sample(&samples, &arc, p, lo, hi),
+                (scan.1, scan.0),
+                "{p:?}"
             );
         }
     }

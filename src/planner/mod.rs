@@ -187,6 +187,22 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     })
 }
 
+/// The plan's total time, s, as `plan(via, params)?.metrics.total_time_s`, from the time
+/// law alone: no output samples, no metrics (a search that compares cycle times). With
+/// `raw` or the abscissa low-pass, which re-time the samples, the whole plan.
+pub fn duration_s(via: &ViaPoints, params: &Params) -> Result<f64, PlanError> {
+    params.validate()?;
+    if params.raw || params.abscissa_smoothing_s > 0.0 {
+        return Ok(plan(via, params)?.metrics.total_time_s);
+    }
+    let input = Input::of(via, params);
+    let pre = pre_elaborate(&input, params)?;
+    let point_zone = zone_of_points(&pre.u, &input.zones);
+    let lawful = base_and_law(&pre, &point_zone, &input.zones, params)?;
+    let n = lawful.timing.map_or(lawful.base.len(), |t| t.s_mm.len());
+    Ok(n.saturating_sub(1) as f64 * params.ts_s)
+}
+
 /// The via-points as the stages read them: positions, quaternions on one hemisphere
 /// (2.5.4), regions, zones with their frequencies, polygonal arc (A.2) and n_samp (A.3).
 struct Input {
@@ -316,14 +332,56 @@ struct Timed {
     end_ramp_s: f64,
 }
 
+/// The filtered geometry and the time law along it (module doc of [`time_law`]).
+struct Lawful {
+    /// The cascade's output at `n_base` samples a knot: the base geometry.
+    base: Vec<[f64; 7]>,
+    /// Arc along the base, mm.
+    arc: Vec<f64>,
+    /// Zone of each base sample.
+    base_zone: Vec<Option<usize>>,
+    /// None with `raw`: the base is the trajectory itself.
+    timing: Option<time_law::Timing>,
+}
+
 /// Solver (3.23), sequencer (3.17) and cascade (3.16) on all seven channels at once, at the
-/// slowest frequency of the plan, then the time law along that geometry ([`time_law`]).
+/// slowest frequency of the plan, then the time law along that geometry ([`time_law`]),
+/// then the output samples taken along it ([`warp`]).
 fn filter_and_time(
     pre: &PreElaborated,
     point_zone: &[Option<usize>],
     zones: &[ZoneInfo],
     params: &Params,
 ) -> Result<Timed, PlanError> {
+    let lawful = base_and_law(pre, point_zone, zones, params)?;
+    Ok(match lawful.timing {
+        None => Timed {
+            at: (0..lawful.base.len()).map(|k| k as f64).collect(),
+            out: lawful.base,
+            base_zone: lawful.base_zone,
+            end_ramp_s: 0.0,
+        },
+        Some(ref timing) => {
+            let (out, at) = warp(&lawful.base, &lawful.arc, timing);
+            Timed {
+                out,
+                at,
+                end_ramp_s: timing.end_ramp_s,
+                base_zone: lawful.base_zone,
+            }
+        }
+    })
+}
+
+/// The base geometry at the slowest frequency of the plan (capped at
+/// [`BASE_SAMPLES_PER_KNOT`] samples a knot unless `raw`), its zones widened to the turn,
+/// and the time law along it.
+fn base_and_law(
+    pre: &PreElaborated,
+    point_zone: &[Option<usize>],
+    zones: &[ZoneInfo],
+    params: &Params,
+) -> Result<Lawful, PlanError> {
     let q7: Vec<[f64; 7]> = pre
         .points
         .iter()
@@ -358,12 +416,11 @@ fn filter_and_time(
         .map(|j| point_zone[knot_of(j as f64, n_base, point_zone.len())])
         .collect();
     if params.raw {
-        let at = (0..base.len()).map(|k| k as f64).collect();
-        return Ok(Timed {
-            out: base,
-            at,
+        return Ok(Lawful {
+            base,
+            arc: Vec::new(),
             base_zone,
-            end_ramp_s: 0.0,
+            timing: None,
         });
     }
     let arc =
@@ -411,27 +468,34 @@ fn filter_and_time(
         max: MAX_SAMPLES,
         ts_s: ts,
     })?;
+    Ok(Lawful {
+        base,
+        arc,
+        base_zone,
+        timing: Some(timing),
+    })
+}
+
+/// The output samples along the base at the arcs the time law chose, each with its place
+/// in the base (in base samples): the position at its own arc, the orientation at its turn
+/// arc ([`time_law::Timing::turn_mm`]).
+fn warp(base: &[[f64; 7]], arc: &[f64], timing: &time_law::Timing) -> (Vec<[f64; 7]>, Vec<f64>) {
     let mut out = Vec::with_capacity(timing.s_mm.len());
     let mut at = Vec::with_capacity(timing.s_mm.len());
     let (mut j, mut jq) = (0, 0);
     for (s, turn) in timing.s_mm.iter().zip(&timing.turn_mm) {
         let t;
-        (j, t) = redistribution::seek(&arc, j, *s);
-        let mut v = between_base_samples(&base, &arc, j, t);
+        (j, t) = redistribution::seek(arc, j, *s);
+        let mut v = between_base_samples(base, arc, j, t);
         if turn != s {
             let tq;
-            (jq, tq) = redistribution::seek(&arc, jq, *turn);
-            v[3..].copy_from_slice(&between_base_samples(&base, &arc, jq, tq)[3..]);
+            (jq, tq) = redistribution::seek(arc, jq, *turn);
+            v[3..].copy_from_slice(&between_base_samples(base, arc, jq, tq)[3..]);
         }
         out.push(v);
         at.push(j as f64 + t);
     }
-    Ok(Timed {
-        out,
-        at,
-        base_zone,
-        end_ramp_s: timing.end_ramp_s,
-    })
+    (out, at)
 }
 
 /// The base at fraction `t` of the arc from sample `j` to `j + 1` (end samples repeated):

@@ -1,17 +1,25 @@
 //! The fastest safe re-orientation: for each zone, the highest filter frequency at which no
-//! joint exceeds its speed, acceleration or range limit inside that zone, found over
-//! N = round(1 / (F Ts)) (fewer samples a knot is faster) by galloping (N doubles from the
-//! technological N until the zone is safe) and then bisection; a slow zone has many
-//! samples, so the slowest setting is only planned for a zone that needs it.
+//! joint exceeds its speed, acceleration or range limit inside that zone, searched over
+//! N = round(1 / (F Ts)) (fewer samples a knot is faster).
+//!
+//! A zone slowed from N_fast to N samples a knot runs N_fast / N slower, so its joint speeds
+//! scale by that factor and its joint accelerations by its square: the zone's use of its
+//! limits, u = max over its samples and axes of |speed| / limit and sqrt(|accel| / limit),
+//! scales with 1 / N. Each trial therefore aims the next at N * u / 0.99 (where the use
+//! would just reach 99 %), inside the bracket of what is known to break a limit and what is
+//! known to hold; a zone closes once the bracket is within 2 % (or one sample), or once a
+//! trial holds and the model puts the answer within 2 % of it. Most zones take two trials.
 //!
 //! The time law ([`crate::planner::time_law`]) keeps every speed change of a zone inside the
-//! zone, on one geometry, so the samples of zone r depend on zone r's frequency alone. The
-//! zones are therefore searched all at once: each round plans the part once with every
-//! undecided zone at its own next trial and narrows each bracket by its own violations. The
-//! cost is about 2 log2(N_safe / N_tech) + 3 plans whatever the number of zones, linear in
-//! the part (not yet local to each zone). A last plan checks every sample; violations on the
-//! technological path, which no zone frequency changes, are reported with their time and
-//! via-points, together with the highest Velocity and technological frequency that pass.
+//! zone, on one geometry, so the samples of zone r depend on zone r's frequency alone
+//! (zones close together share the technological stretch between them, and a neighbour's
+//! trial can still tip a sample at a zone's edge; the last plan checks, and slows such a
+//! zone by a tenth until it holds). The zones are therefore searched all at once: each
+//! round plans the part once with every open zone at its own trial, and the cost is a few
+//! plans of the part whatever the number of zones: linear in the part. The last plan
+//! checks every sample; violations on the technological path, which no zone frequency
+//! changes, are reported with their time and via-points, together with the highest
+//! Velocity and technological frequency that pass.
 
 use super::{Robot, joint_path};
 use crate::planner::params::VELOCITY_RANGE;
@@ -177,10 +185,90 @@ fn out_of_reach_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) 
     out
 }
 
-/// Plans and solves the joint path; the violations per zone.
-fn evaluate(via: &ViaPoints, p: &Params, robot: &Robot) -> Result<Vec<usize>, PlanError> {
+/// Plans and solves the joint path: the plan, its joint path and the violations per zone.
+fn evaluate(
+    via: &ViaPoints,
+    p: &Params,
+    robot: &Robot,
+) -> Result<(Plan, joint_path::JointPath, Vec<usize>), PlanError> {
     let plan = planner::plan(via, p)?;
-    Ok(violations_by_zone(&plan, &joint_path::solve(&plan, robot)))
+    let jp = joint_path::solve(&plan, robot);
+    let by = violations_by_zone(&plan, &jp);
+    Ok((plan, jp, by))
+}
+
+/// The use the search aims a zone at: its largest joint speed or acceleration this close
+/// to the limit.
+const TARGET_USE: f64 = 0.99;
+
+/// Per zone, the largest use of a joint limit over its samples, scaled to a speed: the
+/// largest of |speed| / limit and sqrt(|acceleration| / limit) over the axes. A zone that
+/// runs N_fast / N slower scales its joint speeds by that factor and its accelerations by
+/// its square, so this use scales with 1 / N.
+fn use_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<f64> {
+    let mut out = vec![0.0f64; plan.zones.len()];
+    for (k, s) in plan.samples.iter().enumerate() {
+        let Some(z) = s.zone else { continue };
+        for (a, l) in robot.joints.iter().enumerate() {
+            let speed = jp.speed[k][a].abs().to_degrees() / l.max_speed_deg_s;
+            let accel = (jp.accel[k][a].abs().to_degrees() / l.max_accel_deg_s2).sqrt();
+            out[z] = out[z].max(speed).max(accel);
+        }
+    }
+    out
+}
+
+/// One zone's search: `lo` is known to break a limit (or is the fastest), `hi` is the
+/// slowest known to hold (None: none yet), `trial` is the N to plan next.
+#[derive(Clone, Copy, Debug)]
+struct Bracket {
+    lo: usize,
+    hi: Option<usize>,
+    trial: usize,
+    open: bool,
+}
+
+impl Bracket {
+    /// Two N closer than this (2 %, at least one sample) are one answer.
+    fn settled(&self, hi: usize) -> bool {
+        hi - self.lo <= (hi / 50).max(1)
+    }
+
+    /// Takes the result of planning at `trial`: `ok` (no violation in the zone) and its use
+    /// `u`. The next trial is where the use would reach [`TARGET_USE`] (use scales with
+    /// 1 / N), kept inside the bracket. It closes once the bracket is settled (within 2 %,
+    /// or one sample) or, at a trial that holds, once the model puts the answer within 2 %
+    /// of it: one plan less a zone, for an answer at most a sample or two slow. At the
+    /// floor and still over, it closes unsafe.
+    fn update(&mut self, ok: bool, u: f64, n_floor: usize) -> Option<bool> {
+        let t = self.trial;
+        let aim = (t as f64 * u / TARGET_USE).ceil() as usize;
+        if ok {
+            self.hi = Some(t);
+            if self.settled(t) || aim * 50 >= t * 49 {
+                self.open = false;
+                return Some(true);
+            }
+            self.trial = aim.clamp(self.lo + 1, t - 1).max((self.lo + t) / 2);
+        } else {
+            if t >= n_floor {
+                self.open = false;
+                return Some(false);
+            }
+            self.lo = t;
+            let ahead = aim.max(t + (t / 20).max(1));
+            self.trial = match self.hi {
+                Some(hi) if self.settled(hi) => {
+                    self.open = false;
+                    return Some(true);
+                }
+                Some(hi) if ahead >= hi => (t + hi) / 2,
+                Some(_) => ahead,
+                None => ahead.min(n_floor),
+            };
+        }
+        None
+    }
 }
 
 /// Searches every zone's frequency, starting from `params` (its technological frequency is
@@ -192,68 +280,72 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     let n_fast = planner::samples_per_knot(p.freq_hz, ts).max(1);
     let n_floor = planner::samples_per_knot(FLOOR_HZ.min(p.freq_hz), ts).max(n_fast);
     let mut evaluated = 0;
-    let mut eval = |n: &[usize], p: &mut Params| -> Result<Vec<usize>, PlanError> {
+    let mut eval = |n: &[usize], p: &mut Params| {
         p.reorient_freq_hz = n.iter().map(|n| freq_of(*n, ts)).collect();
         evaluated += 1;
         evaluate(via, p, robot)
     };
-    // Brackets: lo violates (or is the fastest), hi is safe (or the floor). Each open zone
-    // first gallops (N doubles) until it is safe, then bisects; a slow plan has many
-    // samples, so the floor is only tried by a zone that needs it.
-    let mut lo = vec![n_fast; zones];
-    let mut hi = vec![n_floor; zones];
-    p.reorient_freq_hz = lo.iter().map(|n| freq_of(*n, ts)).collect();
-    let fast_plan = planner::plan(via, &p)?;
-    let fast_jp = joint_path::solve(&fast_plan, robot);
-    let fast = violations_by_zone(&fast_plan, &fast_jp);
+    let all_fast = vec![n_fast; zones];
+    let (fast_plan, fast_jp, fast) = eval(&all_fast, &mut p)?;
     let out_of_reach = out_of_reach_by_zone(&fast_plan, &fast_jp, robot);
-    drop((fast_plan, fast_jp));
+    let fast_use = use_by_zone(&fast_plan, &fast_jp, robot);
+    // The last plan made, with the N it was made at: the final check reuses it.
+    let mut last = (all_fast, fast_plan, fast_jp, fast.clone());
     let violations_before = fast.iter().sum();
-    let mut open: Vec<bool> = (0..zones)
-        .map(|z| fast[z] > 0 && !out_of_reach[z])
-        .collect();
-    let mut galloping = open.clone();
     let mut safe: Vec<bool> = (0..zones).map(|z| !out_of_reach[z]).collect();
-    for z in 0..zones {
-        if !open[z] {
-            hi[z] = n_fast;
-        }
-    }
-    while (0..zones).any(|z| open[z] && hi[z] - lo[z] > 1) {
-        let try_n: Vec<usize> = (0..zones)
-            .map(|z| match (open[z] && hi[z] - lo[z] > 1, galloping[z]) {
-                (true, true) => (2 * lo[z]).min(n_floor),
-                (true, false) => (lo[z] + hi[z]) / 2,
-                (false, _) => hi[z],
+    let mut brackets: Vec<Bracket> = (0..zones)
+        .map(|z| {
+            let open = fast[z] > 0 && !out_of_reach[z];
+            let mut b = Bracket {
+                lo: n_fast,
+                hi: (!open).then_some(n_fast),
+                trial: n_fast,
+                open,
+            };
+            if open {
+                b.update(false, fast_use[z], n_floor);
+            }
+            b
+        })
+        .collect();
+    while brackets.iter().any(|b| b.open) {
+        let try_n: Vec<usize> = brackets
+            .iter()
+            .map(|b| {
+                if b.open {
+                    b.trial
+                } else {
+                    b.hi.unwrap_or(n_fast)
+                }
             })
             .collect();
-        let v = eval(&try_n, &mut p)?;
-        for z in 0..zones {
-            if !(open[z] && hi[z] - lo[z] > 1) {
+        let (plan, jp, v) = eval(&try_n, &mut p)?;
+        let used = use_by_zone(&plan, &jp, robot);
+        last = (try_n, plan, jp, v.clone());
+        for (z, b) in brackets.iter_mut().enumerate() {
+            if !b.open {
                 continue;
             }
-            if v[z] == 0 {
-                hi[z] = try_n[z];
-                galloping[z] = false;
-            } else if try_n[z] == n_floor {
+            if b.update(v[z] == 0, used[z], n_floor) == Some(false) {
                 // No frequency clears it (a joint range or reach, which slowing only
                 // prolongs): keep whichever end leaves fewer samples over a limit.
-                open[z] = false;
                 safe[z] = false;
-                hi[z] = if fast[z] <= v[z] { n_fast } else { n_floor };
-            } else {
-                lo[z] = try_n[z];
+                b.hi = Some(if fast[z] <= v[z] { n_fast } else { n_floor });
             }
         }
     }
+    let mut hi: Vec<usize> = brackets.iter().map(|b| b.hi.unwrap_or(n_fast)).collect();
     // The zones were bisected together; a neighbour's choice can still tip a sample at a
     // zone's edge over a limit. Slow such a zone down by a tenth until it holds.
     let mut repairs = 0;
     let (plan, jp, by) = loop {
         p.reorient_freq_hz = hi.iter().map(|n| freq_of(*n, ts)).collect();
-        let plan = planner::plan(via, &p)?;
-        let jp = joint_path::solve(&plan, robot);
-        let by = violations_by_zone(&plan, &jp);
+        let (plan, jp, by) = if last.0 == hi {
+            (last.1, last.2, last.3)
+        } else {
+            evaluated += 1;
+            evaluate(via, &p, robot)?
+        };
         let tipped: Vec<usize> = (0..zones)
             .filter(|z| safe[*z] && by[*z] > 0 && hi[*z] < n_floor)
             .collect();
@@ -264,6 +356,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         for z in tipped {
             hi[z] = (hi[z] + hi[z].div_ceil(10)).min(n_floor);
         }
+        last = (Vec::new(), plan, jp, by);
     };
     let outside = stretches(&plan, &jp, robot);
     let n_tech_floor = planner::samples_per_knot(TECH_FLOOR_HZ.min(p.freq_hz), ts);
@@ -271,8 +364,8 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         reorient_freq_hz: vec![freq_of(n_tech_floor, ts); zones],
         ..p.clone()
     };
-    let seed_setting_total_time_s = planner::plan(via, &seed_setting)?.metrics.total_time_s;
-    let mut plans = evaluated + 3 + repairs;
+    let seed_setting_total_time_s = planner::duration_s(via, &seed_setting)?;
+    let mut plans = evaluated + 1;
     let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
         let (v, f, n) = what_passes(via, &p, robot, n_tech_floor)?;
         plans += n;
@@ -336,7 +429,7 @@ fn what_passes(
     let mut plans = 0;
     let mut outside = |q: &Params| -> Result<bool, PlanError> {
         plans += 1;
-        let v = evaluate(via, q, robot)?;
+        let (_, _, v) = evaluate(via, q, robot)?;
         Ok(v[v.len() - 1] == 0)
     };
     let velocity = {

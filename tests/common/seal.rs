@@ -140,14 +140,17 @@ pub fn seal_part(seed: u64) -> Seal {
     build(rng, legs, zones, 60.0..400.0)
 }
 
-/// A long seal from `seed` whose every corner is one of `zones` zones, on legs of 10-30 mm
-/// (a part for the cost of the zone search; it wanders, so it stays within reach).
+/// A long seal from `seed` whose every corner is one of `zones` zones, on legs of 4-10 mm
+/// (a part for the cost of the zone search). Its corners turn left and right in turn, so
+/// the seam zig-zags along a band and 100 zones stay within the robot's reach.
 #[allow(dead_code)]
 pub fn seal_chain(seed: u64, zones: usize) -> Seal {
-    build(StdRng::seed_from_u64(seed), zones + 1, zones, 10.0..30.0)
+    build(StdRng::seed_from_u64(seed), zones + 1, zones, 4.0..10.0)
 }
 
 fn build(mut rng: StdRng, legs: usize, zones: usize, leg_mm: std::ops::Range<f64>) -> Seal {
+    // A chain (every corner a zone) alternates its turns; a part turns either way at random.
+    let chain = zones + 1 == legs && zones > 3;
     // Which corners (between legs) are zones.
     let mut corner_is_zone = vec![false; legs - 1];
     let mut placed = 0;
@@ -182,11 +185,12 @@ fn build(mut rng: StdRng, legs: usize, zones: usize, leg_mm: std::ops::Range<f64
         let crowd_out = leg + 1 < legs && corner_is_zone[leg];
         b.leg(length, (lo, hi), crowd_in, crowd_out);
         if leg + 1 < legs {
-            let sign = if b.rng.random_range(0.0..1.0) < 0.5 {
-                -1.0
+            let left = if chain {
+                leg % 2 == 0
             } else {
-                1.0
+                b.rng.random_range(0.0..1.0) < 0.5
             };
+            let sign = if left { 1.0 } else { -1.0 };
             if corner_is_zone[leg] {
                 let turn = sign * b.rng.random_range(0.8..2.1);
                 let radius = b.rng.random_range(2.0..12.0);
