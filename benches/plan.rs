@@ -10,11 +10,16 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use pathtune::planner::{Params, Region, ViaPoint, ViaPoints, plan};
 use std::hint::black_box;
 
-/// A wavy bead of `n` via-points 5 mm apart, a re-orientation zone every 200 points.
+/// A wavy bead of `n` via-points 5 mm apart on a spiral (radius 200 mm growing 20 mm a
+/// turn: 100 000 points, 500 m of bead, stay within 1.8 m), a re-orientation zone every 200
+/// points.
 fn synthetic(n: usize) -> ViaPoints {
+    let mut theta = 0.0f64;
     let points = (0..n)
         .map(|i| {
+            let r = 200.0 + 20.0 * theta / std::f64::consts::TAU;
             let s = i as f64 * 5.0;
+            theta += 5.0 / r;
             let region = if i % 200 >= 190 {
                 Region::Reorient
             } else {
@@ -22,7 +27,7 @@ fn synthetic(n: usize) -> ViaPoints {
             };
             let a = 0.3 * (s / 400.0).sin();
             ViaPoint {
-                pos_mm: [s, 80.0 * (s / 300.0).sin(), 20.0 * (s / 700.0).cos()],
+                pos_mm: [r * theta.cos(), r * theta.sin(), 20.0 * (s / 700.0).cos()],
                 quat: [(a / 2.0).cos(), 0.0, 0.0, (a / 2.0).sin()],
                 region,
             }

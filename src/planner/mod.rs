@@ -508,7 +508,7 @@ fn warp(base: &[[f64; 7]], arc: &[f64], timing: &time_law::Timing) -> (Vec<[f64;
 fn between_base_samples(base: &[[f64; 7]], arc: &[f64], j: usize, t: f64) -> [f64; 7] {
     let last = base.len() - 1;
     let (i0, i2, i3) = (j.saturating_sub(1), (j + 1).min(last), (j + 2).min(last));
-    let (p0, p1, p2, p3) = (base[i0], base[j], base[i2], base[i3]);
+    let (p0, p1, p2, p3) = (&base[i0], &base[j], &base[i2], &base[i3]);
     let (d01, d12, d23) = (arc[j] - arc[i0], arc[i2] - arc[j], arc[i3] - arc[i2]);
     let (t2, t3) = (t * t, t * t * t);
     let (h00, h10, h01, h11) = (
@@ -517,26 +517,39 @@ fn between_base_samples(base: &[[f64; 7]], arc: &[f64], j: usize, t: f64) -> [f6
         3.0 * t2 - 2.0 * t3,
         t3 - t2,
     );
-    // Tangent dP/ds at the middle sample of (a, b, c), times the segment's arc `d12`.
-    let tangent = |a: f64, b: f64, c: f64, dab: f64, dbc: f64| -> f64 {
+    // Tangent dP/ds at the middle of (a, b, c), times the segment's arc d12, as weights of
+    // the chords: w_ab (b - a) + w_bc (c - b). Computed once a sample, not a channel (the
+    // hot loop of every plan).
+    let weights = |dab: f64, dbc: f64| -> (f64, f64) {
         match (dab > 0.0, dbc > 0.0) {
-            (true, true) => ((c - b) / dbc * dab + (b - a) / dab * dbc) / (dab + dbc) * d12,
-            (false, true) => (c - b) / dbc * d12,
-            (true, false) => (b - a) / dab * d12,
-            (false, false) => 0.0,
+            (true, true) => {
+                let k = d12 / (dab + dbc);
+                (k * dbc / dab, k * dab / dbc)
+            }
+            (false, true) => (0.0, d12 / dbc),
+            (true, false) => (d12 / dab, 0.0),
+            (false, false) => (0.0, 0.0),
         }
     };
-    std::array::from_fn(|c| {
-        if c < 3 {
-            let m1 = tangent(p0[c], p1[c], p2[c], d01, d12);
-            let m2 = tangent(p1[c], p2[c], p3[c], d12, d23);
-            return h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2;
-        }
-        0.5 * (2.0 * p1[c]
-            + (p2[c] - p0[c]) * t
-            + (2.0 * p0[c] - 5.0 * p1[c] + 4.0 * p2[c] - p3[c]) * t2
-            + (3.0 * p1[c] - p0[c] - 3.0 * p2[c] + p3[c]) * t3)
-    })
+    let (a1, b1) = weights(d01, d12);
+    let (a2, b2) = weights(d12, d23);
+    // Uniform Catmull-Rom weights of p0..p3 for the quaternion.
+    let w = [
+        0.5 * (-t + 2.0 * t2 - t3),
+        0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
+        0.5 * (t + 4.0 * t2 - 3.0 * t3),
+        0.5 * (t3 - t2),
+    ];
+    let mut out = [0.0; 7];
+    for c in 0..3 {
+        let m1 = a1 * (p1[c] - p0[c]) + b1 * (p2[c] - p1[c]);
+        let m2 = a2 * (p2[c] - p1[c]) + b2 * (p3[c] - p2[c]);
+        out[c] = h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2;
+    }
+    for c in 3..7 {
+        out[c] = w[0] * p0[c] + w[1] * p1[c] + w[2] * p2[c] + w[3] * p3[c];
+    }
+    out
 }
 
 /// Resampled point (knot) of base sample `j` of a cascade at `n_base` samples a knot.
@@ -574,22 +587,21 @@ fn widen_zones_to_the_turn(
     let n = base.len();
     let unit = |v: &[f64; 7]| normalised([v[3], v[4], v[5], v[6]]);
     // Turning rate of step j -> j + 1: the chord of unit quaternions, 2|dq|, over the arc.
-    let rate: Vec<f64> = (0..n)
-        .map(|j| {
-            let ds = if j + 1 < n { arc[j + 1] - arc[j] } else { 0.0 };
-            if ds <= 0.0 {
-                return 0.0;
-            }
-            let (a, b) = (unit(&base[j]), unit(&base[j + 1]));
-            let sign = if hemisphere::dot(a, b) < 0.0 {
-                -1.0
-            } else {
-                1.0
-            };
-            let d2: f64 = (0..4).map(|c| (b[c] - sign * a[c]).powi(2)).sum();
-            2.0 * d2.sqrt() / ds
-        })
-        .collect();
+    // Only needed within `max_samples` of a zone: computed there alone.
+    let rate = |j: usize| -> f64 {
+        let ds = if j + 1 < n { arc[j + 1] - arc[j] } else { 0.0 };
+        if ds <= 0.0 {
+            return 0.0;
+        }
+        let (a, b) = (unit(&base[j]), unit(&base[j + 1]));
+        let sign = if hemisphere::dot(a, b) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        let d2: f64 = (0..4).map(|c| (b[c] - sign * a[c]).powi(2)).sum();
+        2.0 * d2.sqrt() / ds
+    };
     let zones = zone.iter().flatten().max().map_or(0, |z| z + 1);
     for z in 0..zones {
         let (Some(mut a), Some(mut b)) = (
@@ -598,13 +610,13 @@ fn widen_zones_to_the_turn(
         ) else {
             continue;
         };
-        let limit = TURN_TAIL_FRACTION * rate[a..=b].iter().copied().fold(0.0, f64::max);
+        let limit = TURN_TAIL_FRACTION * (a..=b).map(rate).fold(0.0, f64::max);
         let (a0, b0) = (a, b);
-        while b + 1 < n && b + 1 - b0 <= max_samples && zone[b + 1].is_none() && rate[b] > limit {
+        while b + 1 < n && b + 1 - b0 <= max_samples && zone[b + 1].is_none() && rate(b) > limit {
             b += 1;
             zone[b] = Some(z);
         }
-        while a > 0 && a0 - (a - 1) <= max_samples && zone[a - 1].is_none() && rate[a - 1] > limit {
+        while a > 0 && a0 - (a - 1) <= max_samples && zone[a - 1].is_none() && rate(a - 1) > limit {
             a -= 1;
             zone[a] = Some(z);
         }
