@@ -27,7 +27,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function(
         &format!(
             "inverse kinematics of the hood plan ({} samples)",
-            p.samples.len()
+            p.samples().len()
         ),
         |b| b.iter(|| joint_path::solve(black_box(&p), black_box(&robot))),
     );
@@ -61,7 +61,7 @@ fn bench(c: &mut Criterion) {
         let auto = auto_reorient::search(&part.via, &defaults, robot).expect("search");
         eprintln!(
             "{zones} zones: {} samples, {} plans, {} -> {} samples over a limit",
-            plan(&part.via, &auto.params).expect("plan").samples.len(),
+            plan(&part.via, &auto.params).expect("plan").samples().len(),
             auto.plans_evaluated,
             auto.violations_before,
             auto.violations

@@ -55,7 +55,7 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     for n in [1_000, 10_000, 100_000] {
         let part = synthetic(n);
-        let samples = plan(&part, &params).expect("plans").samples.len();
+        let samples = plan(&part, &params).expect("plans").samples().len();
         group.throughput(Throughput::Elements(samples as u64));
         group.bench_with_input(BenchmarkId::new("via-points", n), &part, |b, part| {
             b.iter(|| plan(black_box(part), black_box(&params)))

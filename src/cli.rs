@@ -395,7 +395,7 @@ pub fn plan_part(part: &LoadedPoints, params: &Params) -> Result<Plan, Failure> 
         planner::PlanError::NotFinite { .. } => Failure::Other(part.describe(&e)),
         _ => Failure::Input(part.describe(&e)),
     })?;
-    plan.metrics.plan_ms = start.elapsed().as_secs_f64() * 1e3;
+    plan.set_plan_ms(start.elapsed().as_secs_f64() * 1e3);
     Ok(plan)
 }
 
@@ -468,7 +468,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     }
     if let Some(path) = &cmd.json {
         let json =
-            report::json(&plan.metrics, Some(&joints.metrics), comparison.as_ref()).into_bytes();
+            report::json(plan.metrics(), Some(&joints.metrics), comparison.as_ref()).into_bytes();
         if output_paths::is_stdout(path) {
             stdout.push((path.clone(), json));
         } else {
@@ -479,8 +479,8 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     if let Some((_, bytes)) = stdout.first() {
         return to_stdout(bytes);
     }
-    let mut text = report::table(&part.name, &plan.params, &plan.metrics);
-    text += &report::joint_table(&robot.name, &joints.metrics, plan.params.ts_s);
+    let mut text = report::table(&part.name, plan.params(), plan.metrics());
+    text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);
     if let (Some(r), Some(c)) = (&recorded, &comparison) {
         text += &report::recorded_table(r, c);
     }
@@ -550,8 +550,8 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
                 let (a, b) = plan.via_span(first, last);
                 format!(
                     "{:.3}-{:.3} s (via-point lines {}-{})",
-                    plan.samples[first].t_s,
-                    plan.samples[last].t_s,
+                    plan.samples()[first].t_s,
+                    plan.samples()[last].t_s,
                     line(a),
                     line(b)
                 )

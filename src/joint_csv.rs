@@ -11,9 +11,9 @@ pub const HEADER: [&str; 7] = [
 
 /// The whole file as bytes; `joints` must be the joint path of `plan`.
 pub fn to_bytes(plan: &Plan, joints: &JointPath) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples.len() * 80));
+    let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples().len() * 80));
     w.write_record(HEADER)?;
-    for (s, q) in plan.samples.iter().zip(&joints.q) {
+    for (s, q) in plan.samples().iter().zip(&joints.q) {
         let mut row = Vec::with_capacity(7);
         row.push(format!("{:.4}", s.t_s));
         row.extend(q.iter().map(|a| format!("{:.6}", a.to_degrees())));

@@ -154,8 +154,8 @@ pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
             log.records.len()
         ));
     }
-    let ts = plan.params.ts_s;
-    let plan_pos: Vec<Vector3<f64>> = plan.samples.iter().map(|s| s.pos_mm.into()).collect();
+    let ts = plan.params().ts_s;
+    let plan_pos: Vec<Vector3<f64>> = plan.samples().iter().map(|s| s.pos_mm.into()).collect();
     let rec_pos: Vec<Vector3<f64>> = log
         .records
         .iter()
@@ -170,14 +170,14 @@ pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
         pos: &rec_pos,
     };
     let lag = best_lag(&track, &rec);
-    let arc = crate::planner::metrics::arc_of(&plan.samples, ts);
+    let arc: Vec<f64> = plan.samples().iter().map(|s| s.arc_mm).collect();
     let on_plan = |t: f64| t >= 0.0 && t <= track.duration();
     let lerp = |v: &[f64], t: f64| {
         let x = (t / ts).clamp(0.0, (v.len() - 1) as f64);
         let j = (x.floor() as usize).min(v.len() - 2);
         v[j] + (v[j + 1] - v[j]) * (x - j as f64)
     };
-    let speeds: Vec<f64> = plan.samples.iter().map(|s| s.speed_m_s).collect();
+    let speeds: Vec<f64> = plan.samples().iter().map(|s| s.speed_m_s).collect();
     let mut out = Comparison {
         recorded_time_lag_s: lag,
         recorded_max_deviation_mm: 0.0,
@@ -240,13 +240,13 @@ mod tests {
     /// interpolation between samples) and `offset_mm` off.
     fn delayed(plan: &Plan, delay_s: f64, offset_mm: [f32; 3]) -> MoniLog {
         let mut log = moni_log(plan, &ExportOptions::default(), Default::default());
-        let ts = plan.params.ts_s;
-        let n = plan.samples.len();
+        let ts = plan.params().ts_s;
+        let n = plan.samples().len();
         let pos = |t: f64| -> [f64; 3] {
             let x = (t / ts).clamp(0.0, (n - 1) as f64);
             let j = (x as usize).min(n - 2);
             let f = x - j as f64;
-            let (a, b) = (plan.samples[j].pos_mm, plan.samples[j + 1].pos_mm);
+            let (a, b) = (plan.samples()[j].pos_mm, plan.samples()[j + 1].pos_mm);
             std::array::from_fn(|i| a[i] + (b[i] - a[i]) * f)
         };
         let extra = (delay_s / ts).ceil() as usize + 25;

@@ -19,9 +19,9 @@ pub const HEADER: [&str; 10] = [
 
 /// The whole file as bytes.
 pub fn to_bytes(plan: &Plan) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples.len() * 96));
+    let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples().len() * 96));
     w.write_record(HEADER)?;
-    for s in &plan.samples {
+    for s in plan.samples() {
         w.write_record([
             format!("{:.4}", s.t_s),
             format!("{:.6}", s.pos_mm[0]),

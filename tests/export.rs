@@ -36,7 +36,7 @@ fn moni_round_trip_matches_the_plan_in_f32() {
         let bytes = moni::encode(&export::moni_log(&plan, &opts, STAMP));
         assert_eq!(
             bytes.len(),
-            moni::PREAMBLE_LEN + moni::HEADER_LEN + moni::RECORD_LEN * plan.samples.len()
+            moni::PREAMBLE_LEN + moni::HEADER_LEN + moni::RECORD_LEN * plan.samples().len()
         );
         let log = moni::decode(&bytes).unwrap();
         assert!(moni::has_pathtune_checksum(&bytes, &log));
@@ -53,9 +53,9 @@ fn moni_round_trip_matches_the_plan_in_f32() {
         assert_eq!(log.versions, [1, 1, 3, 1, 1, 0]);
         assert_eq!(log.robot_name, "NJ1_06016");
         assert_eq!(log.date, [14, 12, 26, 0]);
-        let angles = zyz_sequence(&plan.samples.iter().map(|s| s.quat).collect::<Vec<_>>());
-        assert_eq!(log.records.len(), plan.samples.len());
-        for ((r, s), a) in log.records.iter().zip(&plan.samples).zip(&angles) {
+        let angles = zyz_sequence(&plan.samples().iter().map(|s| s.quat).collect::<Vec<_>>());
+        assert_eq!(log.records.len(), plan.samples().len());
+        for ((r, s), a) in log.records.iter().zip(plan.samples()).zip(&angles) {
             for c in 0..3 {
                 assert_eq!(r.xyz_mm[c], s.pos_mm[c] as f32);
                 let want = match unit {

@@ -99,7 +99,7 @@ fn random_plans_keep_their_invariants() {
         let p = plan(&part, &params).unwrap_or_else(|e| panic!("{ctx}: {e}"));
         let first = part.points()[0];
         let last = part.points()[part.len() - 1];
-        let s = &p.samples;
+        let s = p.samples();
         assert!(s.len() >= 2, "{ctx}");
         for x in s {
             assert!(
@@ -133,7 +133,7 @@ fn random_plans_keep_their_invariants() {
         );
         // At rest: the speed ramps up from zero and back down to it, the first and last moves
         // small against the peak (a cubic start over N samples a knot).
-        let vmax = p.metrics.max_velocity_m_s;
+        let vmax = p.metrics().max_velocity_m_s;
         let n = s.len();
         if n > 8 {
             // Interpolation between base samples may wobble the first speeds by a part in a
@@ -172,7 +172,7 @@ fn random_plans_keep_their_invariants() {
         if !params.raw
             && params.abscissa_smoothing_s == 0.0
             && !params.reorient_freq_hz.is_empty()
-            && !p.zones.is_empty()
+            && !p.zones().is_empty()
         {
             let fast = plan(
                 &part,
@@ -192,7 +192,7 @@ fn random_plans_keep_their_invariants() {
                 },
             )
             .unwrap();
-            let dv = (fast.metrics.max_velocity_m_s - slow.metrics.max_velocity_m_s).abs();
+            let dv = (fast.metrics().max_velocity_m_s - slow.metrics().max_velocity_m_s).abs();
             // Outside the zones the per-region plan runs the slow plan's geometry at the fast
             // pace, rho = N_slow / N_fast times faster: its geometric speed steps scale by rho^2.
             let rho = samples_per_knot(zone_hz, params.ts_s) as f64

@@ -58,12 +58,12 @@ fn raw_positions_are_a_window_of_the_direct_cascade() {
                 .unwrap_or(1)
                 - 1;
             let start = start.min(n - 1);
-            for (k, s) in p.samples.iter().enumerate() {
+            for (k, s) in p.samples().iter().enumerate() {
                 let d = (s.pos_mm[c] - y[start + k]).abs();
                 assert!(d < 1e-6, "{freq_hz} Hz, channel {c}, sample {k}: {d} mm");
             }
             approx::assert_abs_diff_eq!(
-                y[start + p.samples.len() - 1],
+                y[start + p.samples().len() - 1],
                 q[q.len() - 1][c],
                 epsilon = 1e-6
             );

@@ -151,7 +151,7 @@ fn the_hood_is_reachable_on_one_branch_and_the_zone_is_worst_for_the_wrist() {
     assert!(jump < 0.02, "a joint jumps by {jump} rad between samples");
     // The wrist (axes 4-6) is busiest in the re-orientation zone.
     let wrist_peak = |zone: bool| {
-        plan.samples
+        plan.samples()
             .iter()
             .zip(&jp.speed)
             .filter(|(s, _)| (s.region == Region::Reorient) == zone)
@@ -209,7 +209,7 @@ fn auto_reorientation_removes_the_violations_and_reports_the_cost() {
     };
     let floor_time = pathtune::planner::plan(&hood.via, &floor)
         .unwrap()
-        .metrics
+        .metrics()
         .total_time_s;
     assert!(
         auto.total_time_s < floor_time,
@@ -234,7 +234,7 @@ fn plan_zone_violations(
     jp: &joint_path::JointPath,
 ) -> usize {
     let plan = pathtune::planner::plan(via, p).unwrap();
-    plan.samples
+    plan.samples()
         .iter()
         .zip(&jp.violation)
         .filter(|(s, v)| **v && s.zone.is_some())

@@ -15,12 +15,12 @@ use pathtune::robot::{JointPath, Robot, auto_reorient, joint_path, placement};
 /// Largest |v / cruise - 1| over the technological samples past the start and stop ramps,
 /// with the time it happens.
 fn tech_speed_deviation(p: &Plan) -> (f64, f64) {
-    let cruise = p.metrics.cruise_velocity_m_s;
-    let total = p.metrics.total_time_s;
-    p.samples
+    let cruise = p.metrics().cruise_velocity_m_s;
+    let total = p.metrics().total_time_s;
+    p.samples()
         .iter()
         .filter(|s| {
-            s.region == Region::Tech && s.t_s > p.end_ramp_s && s.t_s < total - p.end_ramp_s
+            s.region == Region::Tech && s.t_s > p.end_ramp_s() && s.t_s < total - p.end_ramp_s()
         })
         .map(|s| ((s.speed_m_s / cruise - 1.0).abs(), s.t_s))
         .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a })
@@ -72,19 +72,19 @@ fn seal_parts_keep_cruise_on_the_technological_path_within_the_tool_acceleration
                 step <= limit * (1.0 + 1e-6),
                 "{ctx}: speed changes by {step} m/s in one sample (limit {limit})"
             );
-            let s = &p.samples;
+            let s = p.samples();
             assert!(
                 s[1].speed_m_s <= limit && s[s.len() - 1].speed_m_s <= limit,
                 "{ctx}: not at rest"
             );
-            assert_eq!(p.zones.len(), part.zones, "{ctx}");
+            assert_eq!(p.zones().len(), part.zones, "{ctx}");
             // The time law alone gives the same cycle time as the whole plan.
             let duration = pathtune::planner::duration_s(&part.via, params).unwrap();
-            assert_eq!(duration, p.metrics.total_time_s, "{ctx}");
+            assert_eq!(duration, p.metrics().total_time_s, "{ctx}");
             assert!(
-                params.acc_pos < 1.0 || p.metrics.max_path_error_tech_mm < 0.5,
+                params.acc_pos < 1.0 || p.metrics().max_path_error_tech_mm < 0.5,
                 "{ctx}: technological via-points {} mm off the path",
-                p.metrics.max_path_error_tech_mm
+                p.metrics().max_path_error_tech_mm
             );
         }
     }

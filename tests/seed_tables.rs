@@ -72,7 +72,7 @@ fn error_grows_as_acc_pos_falls_and_acc_one_changes_nothing() {
                 acc_pos: *a,
                 ..Params::default()
             })
-            .metrics
+            .metrics()
             .max_path_error_mm
         })
         .collect();
@@ -89,14 +89,18 @@ fn orientation_is_unit_continuous_and_smoothed_by_acc_or() {
             acc_or,
             ..Params::default()
         });
-        for w in p.samples.windows(2) {
+        for w in p.samples().windows(2) {
             approx::assert_abs_diff_eq!(dot(w[1].quat, w[1].quat).sqrt(), 1.0, epsilon = 1e-9);
             assert!(dot(w[0].quat, w[1].quat) > 0.99, "jump between q and -q");
         }
         // Angular velocity continuous: no sample-to-sample change above 4 % of its peak (8 %
         // for the orientation as taught, Acc_or 1: at constant tool speed the taught
         // quaternions' own ripple over the 1.1 mm zone spacing shows; see the closing note).
-        let om = &p.angular_velocity_deg_s;
+        let om: Vec<f64> = p
+            .samples()
+            .iter()
+            .map(|s| s.angular_velocity_deg_s)
+            .collect();
         let peak = om.iter().copied().fold(0.0, f64::max);
         let step = om
             .windows(2)
@@ -116,12 +120,16 @@ fn orientation_is_unit_continuous_and_smoothed_by_acc_or() {
                 acc_or: *a,
                 ..Params::default()
             });
-            let om = &p.angular_velocity_deg_s;
+            let om: Vec<f64> = p
+                .samples()
+                .iter()
+                .map(|s| s.angular_velocity_deg_s)
+                .collect();
             let alpha = om
                 .windows(2)
-                .map(|w| (w[1] - w[0]).abs() / p.params.ts_s)
+                .map(|w| (w[1] - w[0]).abs() / p.params().ts_s)
                 .fold(0.0, f64::max);
-            (p.metrics.max_angular_velocity_deg_s, alpha)
+            (p.metrics().max_angular_velocity_deg_s, alpha)
         })
         .collect();
     // The peak angular velocity falls at every step; the peak angular acceleration falls
@@ -153,17 +161,17 @@ fn per_region_frequency_keeps_geometry_and_speed_continuity() {
         let d = common::max_distance(&fast, &mixed).max(common::max_distance(&mixed, &fast));
         assert!(d < 0.5, "{zone_hz} Hz: paths {d} mm apart");
         let zone_speed = mixed
-            .samples
+            .samples()
             .iter()
             .filter(|s| s.region == Region::Reorient)
             .map(|s| s.speed_m_s)
             .fold(f64::INFINITY, f64::min);
-        let expect = fast.metrics.cruise_velocity_m_s * zone_hz / 100.0;
+        let expect = fast.metrics().cruise_velocity_m_s * zone_hz / 100.0;
         assert!(
             (zone_speed / expect - 1.0).abs() < 0.05,
             "zone at {zone_speed} m/s, expected {expect}"
         );
-        let dv = fast.metrics.cruise_velocity_m_s - expect;
+        let dv = fast.metrics().cruise_velocity_m_s - expect;
         let bound = common::max_speed_step(&fast).max(common::max_speed_step(&slow_all))
             + dv * zone_hz * base.ts_s;
         let step = common::max_speed_step(&mixed);
@@ -171,7 +179,7 @@ fn per_region_frequency_keeps_geometry_and_speed_continuity() {
             step <= bound,
             "{zone_hz} Hz: speed step {step} above {bound}"
         );
-        assert!(mixed.metrics.total_time_s > fast.metrics.total_time_s);
+        assert!(mixed.metrics().total_time_s > fast.metrics().total_time_s);
     }
 }
 
@@ -191,13 +199,13 @@ fn abscissa_low_pass_softens_the_zone_edges_and_keeps_the_path() {
     let d = common::max_distance(&plain, &smooth);
     assert!(d < 0.05, "the path moved {d} mm");
     assert!(
-        smooth.samples.len() >= plain.samples.len()
-            && smooth.metrics.total_time_s < plain.metrics.total_time_s + 0.7
+        smooth.samples().len() >= plain.samples().len()
+            && smooth.metrics().total_time_s < plain.metrics().total_time_s + 0.7
     );
-    assert_eq!(smooth.samples[0].pos_mm, plain.samples[0].pos_mm);
+    assert_eq!(smooth.samples()[0].pos_mm, plain.samples()[0].pos_mm);
     assert_eq!(
-        smooth.samples.last().unwrap().pos_mm,
-        plain.samples.last().unwrap().pos_mm
+        smooth.samples().last().unwrap().pos_mm,
+        plain.samples().last().unwrap().pos_mm
     );
     let (a, b) = (
         common::max_speed_step(&plain),

@@ -84,12 +84,12 @@ fn moving_a_slider_replans_and_changes_the_picture() {
     let mut h = headless::harness(start(Params::default()), W, H, rs);
     settle(&mut h);
     let before_img = headless::image(&mut h).unwrap();
-    let before = h.state().plan().unwrap().metrics.clone();
+    let before = h.state().plan().unwrap().metrics().clone();
     // Move the Velocity slider to its top, as a screen reader or the keyboard would.
     h.get_by_role_and_label(egui::accesskit::Role::Slider, "Velocity")
         .set_value_accesskit(5.0);
     settle(&mut h);
-    let after = h.state().plan().unwrap().metrics.clone();
+    let after = h.state().plan().unwrap().metrics().clone();
     assert_eq!(h.state().settings.params.velocity, 5.0);
     assert!(
         after.total_time_s < before.total_time_s * 0.5,
@@ -118,12 +118,12 @@ fn a_bad_file_shows_its_error_and_keeps_the_last_good_plan() {
     let rs = headless::render_state().unwrap();
     let mut h = headless::harness(start(Params::default()), W, H, rs);
     settle(&mut h);
-    let samples = h.state().plan().unwrap().samples.len();
+    let samples = h.state().plan().unwrap().samples().len();
     h.state_mut().load(&bad);
     settle(&mut h);
     let err = h.state().error().unwrap().to_string();
     assert!(err.contains("bad.csv:3: column z"), "{err}");
-    assert_eq!(h.state().plan().unwrap().samples.len(), samples);
+    assert_eq!(h.state().plan().unwrap().samples().len(), samples);
     assert_eq!(h.state().part().via.len(), 70);
     h.get_by_label_contains("bad.csv:3: column z");
 }
@@ -323,7 +323,7 @@ fn hovering_a_plot_marks_the_instant_on_the_path() {
     h.hover_at(egui::Pos2::new(645.0, 680.0));
     settle(&mut h);
     let k = h.state().hovered_sample().expect("a hovered sample");
-    let t = h.state().plan().unwrap().samples[k].t_s;
+    let t = h.state().plan().unwrap().samples()[k].t_s;
     assert!((8.0..20.0).contains(&t), "hovered t = {t} s");
     let after = headless::image(&mut h).unwrap();
     after
@@ -489,7 +489,7 @@ fn picking_via_points_and_marking_a_new_zone_with_undo_redo_and_save() {
     let mut h = headless::harness(start(Params::default()), W, H, rs);
     settle(&mut h);
     let zone = h.state().part().via.zones()[0];
-    assert_eq!(h.state().plan().unwrap().zones.len(), 1);
+    assert_eq!(h.state().plan().unwrap().zones().len(), 1);
     // A click picks one via-point, shift-click adds more, a ctrl-drag box picks a run.
     let at =
         |h: &egui_kittest::Harness<'_, pathtune::app::App>, i| h.state().via_on_screen(i).unwrap();
@@ -522,7 +522,7 @@ fn picking_via_points_and_marking_a_new_zone_with_undo_redo_and_save() {
     h.get_by_label("Mark reorient").click();
     settle(&mut h);
     assert_eq!(h.state().part().via.zones().len(), 2);
-    assert_eq!(h.state().plan().unwrap().zones.len(), 2);
+    assert_eq!(h.state().plan().unwrap().zones().len(), 2);
     egui_kittest::image_snapshot_options(
         &headless::image(&mut h).unwrap(),
         "hood_remarked_zone",
@@ -538,16 +538,16 @@ fn picking_via_points_and_marking_a_new_zone_with_undo_redo_and_save() {
         h.state().settings.params.velocity,
         Params::default().velocity
     );
-    assert_eq!(h.state().plan().unwrap().zones.len(), 2);
+    assert_eq!(h.state().plan().unwrap().zones().len(), 2);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     settle(&mut h);
-    assert_eq!(h.state().plan().unwrap().zones.len(), 1);
+    assert_eq!(h.state().plan().unwrap().zones().len(), 1);
     h.key_press_modifiers(
         egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
         egui::Key::Z,
     );
     settle(&mut h);
-    assert_eq!(h.state().plan().unwrap().zones.len(), 2);
+    assert_eq!(h.state().plan().unwrap().zones().len(), 2);
     h.get_by_label("Redo").click();
     settle(&mut h);
     assert_eq!(h.state().settings.params.velocity, 2.0);
@@ -580,7 +580,7 @@ fn a_part_given_by_normals_is_tipped_by_the_lead_slider_and_undone() {
     settle(&mut h);
     // The tool's z axis (third column of its rotation) of the first sample.
     let z_of = |h: &egui_kittest::Harness<'_, pathtune::app::App>| {
-        let [w, x, y, z] = h.state().plan().unwrap().samples[0].quat;
+        let [w, x, y, z] = h.state().plan().unwrap().samples()[0].quat;
         [
             2.0 * (x * z + w * y),
             2.0 * (y * z - w * x),

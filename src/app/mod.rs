@@ -501,7 +501,7 @@ impl App {
                 frames: self.settings.show_frames,
                 frame_every_s: self.settings.frame_every_s,
                 baseline: self.settings.show_baseline,
-                tolerance_mm: plan.params.tolerance_mm,
+                tolerance_mm: plan.params().tolerance_mm,
                 colour: self.settings.path_colour,
             },
         };
@@ -525,7 +525,7 @@ impl App {
         let zones = self
             .plan
             .as_ref()
-            .map(|p| p.zones.clone())
+            .map(|p| p.zones().to_vec())
             .unwrap_or_default();
         egui::Panel::top("status")
             .frame(panel_frame(ui))
@@ -653,8 +653,8 @@ impl App {
             Some(p) => {
                 metrics_panel::metrics_ui(
                     ui,
-                    &p.metrics,
-                    self.baseline.as_ref().map(|b| &b.metrics),
+                    p.metrics(),
+                    self.baseline.as_ref().map(|b| b.metrics()),
                     !self.ephemeral,
                 );
                 if self.baseline.is_some() {
@@ -670,7 +670,7 @@ impl App {
         if let (Some(j), Some(p)) = (&self.joints, &self.plan) {
             ui.separator();
             ui.heading("Joint space");
-            metrics_panel::joints_ui(ui, &j.metrics, p.params.ts_s);
+            metrics_panel::joints_ui(ui, &j.metrics, p.params().ts_s);
         }
         if let (Some(r), Some(c)) = (&self.recorded, &self.comparison) {
             ui.separator();
@@ -701,7 +701,7 @@ impl App {
             },
             marker: self
                 .hover
-                .and_then(|k| self.plan.as_ref()?.samples.get(k))
+                .and_then(|k| self.plan.as_ref()?.samples().get(k))
                 .map(|s| (s.pos_mm, s.quat)),
             selected: &selected,
         };

@@ -24,10 +24,10 @@ fn stride(n: usize) -> usize {
 }
 
 fn series(plan: &Plan, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
-    let n = plan.samples.len();
+    let n = plan.samples().len();
     (0..n)
         .step_by(stride(n))
-        .map(|k| [plan.samples[k].t_s, f(k)])
+        .map(|k| [plan.samples()[k].t_s, f(k)])
         .collect()
 }
 
@@ -55,8 +55,8 @@ impl Tab<'_> {
         time_hover(
             p,
             self.marker,
-            self.plan.params.ts_s,
-            self.plan.samples.len(),
+            self.plan.params().ts_s,
+            self.plan.samples().len(),
         )
     }
 }
@@ -82,7 +82,7 @@ pub fn plots_ui(
         joints,
         recorded,
         hover,
-        marker: hover.and_then(|k| plan.samples.get(k)).map(|s| s.t_s),
+        marker: hover.and_then(|k| plan.samples().get(k)).map(|s| s.t_s),
     };
     // Every plot alike: a legend, no background fill (a full fill layer is expensive on a
     // software rasteriser; the panel colour shows through), no scroll capture.
@@ -98,7 +98,7 @@ pub fn plots_ui(
         PlotTab::Speed => time_axis("speed")
             .y_axis_label("speed [m/s]")
             // Headroom above the cruise line, which would otherwise sit on the frame.
-            .include_y(plan.metrics.max_velocity_m_s * 1.15)
+            .include_y(plan.metrics().max_velocity_m_s * 1.15)
             .show(ui, |p| speed(p, &t)),
         PlotTab::Acceleration => time_axis("acceleration")
             .y_axis_label("acceleration [m/s^2]")
@@ -139,9 +139,9 @@ pub fn plots_ui(
 /// Fig. 3.16: the speed, the pinned speed and the cruise line.
 fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    t.pinned(p, |b| series(b, |k| b.samples[k].speed_m_s));
+    t.pinned(p, |b| series(b, |k| b.samples()[k].speed_m_s));
     p.line(
-        Line::new("speed", series(plan, |k| plan.samples[k].speed_m_s)).color(CHANNEL_COLOURS[0]),
+        Line::new("speed", series(plan, |k| plan.samples()[k].speed_m_s)).color(CHANNEL_COLOURS[0]),
     );
     if let Some(c) = t.recorded {
         let n = c.speed.len();
@@ -149,7 +149,7 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
     }
     p.hline(
-        HLine::new("cruise", plan.metrics.cruise_velocity_m_s)
+        HLine::new("cruise", plan.metrics().cruise_velocity_m_s)
             .color(Color32::from_rgb(120, 120, 120)),
     );
     t.time_hover(p)
@@ -172,32 +172,33 @@ fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         p.line(Line::new("deviation", pts).color(RECORDED_COLOUR));
         p.hline(HLine::new("RMS", c.recorded_rms_deviation_mm).color(Color32::from_gray(140)));
     }
-    if let Some(k) = t.hover.filter(|k| *k < plan.arc_mm.len()) {
-        p.vline(VLine::new("hover", plan.arc_mm[k] / 1000.0).color(Color32::YELLOW));
+    if let Some(s) = t.hover.and_then(|k| plan.samples().get(k)) {
+        p.vline(VLine::new("hover", s.arc_mm / 1000.0).color(Color32::YELLOW));
     }
     p.pointer_coordinate()
-        .map(|c| sample_at_arc(plan, c.x * 1000.0))
+        .map(|c| plan.sample_at_arc(c.x * 1000.0))
 }
 
 /// |a| along time, and the pinned plan's.
 fn acceleration(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    t.pinned(p, |b| series(b, |k| b.accel_m_s2[k]));
-    p.line(Line::new("|a|", series(plan, |k| plan.accel_m_s2[k])).color(CHANNEL_COLOURS[1]));
+    t.pinned(p, |b| series(b, |k| b.samples()[k].accel_m_s2));
+    let accel = series(plan, |k| plan.samples()[k].accel_m_s2);
+    p.line(Line::new("|a|", accel).color(CHANNEL_COLOURS[1]));
     t.time_hover(p)
 }
 
 /// Fig. 3.18: the quaternion channels' first differences over Ts.
 fn quaternion_velocity(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    let (n, ts) = (plan.samples.len(), plan.params.ts_s);
+    let (n, ts) = (plan.samples().len(), plan.params().ts_s);
     for (c, name) in ["dqw/dt", "dqx/dt", "dqy/dt", "dqz/dt"].iter().enumerate() {
         let pts: PlotPoints = (1..n)
             .step_by(stride(n))
             .map(|k| {
                 [
-                    plan.samples[k].t_s,
-                    (plan.samples[k].quat[c] - plan.samples[k - 1].quat[c]) / ts,
+                    plan.samples()[k].t_s,
+                    (plan.samples()[k].quat[c] - plan.samples()[k - 1].quat[c]) / ts,
                 ]
             })
             .collect();
@@ -209,15 +210,15 @@ fn quaternion_velocity(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 /// Figs. 4.7-4.9: the continuous ZYZ angles.
 fn euler(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    let n = plan.samples.len();
+    let n = plan.samples().len();
     let idx: Vec<usize> = (0..n).step_by(stride(n)).collect();
-    let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples[*k].quat).collect();
+    let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples()[*k].quat).collect();
     let e = crate::frames::euler::zyz_sequence(&quats);
     for (c, name) in ["phi (Z)", "theta (Y)", "psi (Z)"].iter().enumerate() {
         let pts: PlotPoints = idx
             .iter()
             .zip(&e)
-            .map(|(k, a)| [plan.samples[*k].t_s, a[c].to_degrees()])
+            .map(|(k, a)| [plan.samples()[*k].t_s, a[c].to_degrees()])
             .collect();
         p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
     }
@@ -228,7 +229,7 @@ fn euler(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     if let Some(j) = t.joints {
-        let n = plan.samples.len();
+        let n = plan.samples().len();
         let colours = [
             CHANNEL_COLOURS[0],
             CHANNEL_COLOURS[1],
@@ -241,7 +242,7 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
             let limit = j.limits_rad_s[a];
             let pts: PlotPoints = (0..n)
                 .step_by(stride(n))
-                .map(|k| [plan.samples[k].t_s, 100.0 * j.speed[k][a].abs() / limit])
+                .map(|k| [plan.samples()[k].t_s, 100.0 * j.speed[k][a].abs() / limit])
                 .collect();
             p.line(Line::new(format!("axis {}", a + 1), pts).color(*colour));
         }
@@ -255,49 +256,40 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 fn error(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     let pts = |pl: &Plan| -> PlotPoints<'static> {
-        pl.via_arc_mm
+        pl.via()
             .iter()
-            .zip(&pl.via_error_mm)
-            .map(|(s, e)| [s / 1000.0, *e])
+            .map(|v| [v.arc_mm / 1000.0, v.error_mm])
             .collect()
     };
     t.pinned(p, pts);
     p.line(Line::new("error at via-points", pts(plan)).color(CHANNEL_COLOURS[1]));
     p.hline(
-        HLine::new("tolerance", plan.params.tolerance_mm).color(Color32::from_rgb(255, 60, 60)),
+        HLine::new("tolerance", plan.params().tolerance_mm).color(Color32::from_rgb(255, 60, 60)),
     );
-    if let Some(k) = t.hover.filter(|k| *k < plan.arc_mm.len()) {
-        p.vline(VLine::new("hover", plan.arc_mm[k] / 1000.0).color(Color32::YELLOW));
+    if let Some(s) = t.hover.and_then(|k| plan.samples().get(k)) {
+        p.vline(VLine::new("hover", s.arc_mm / 1000.0).color(Color32::YELLOW));
     }
     p.pointer_coordinate()
-        .map(|c| sample_at_arc(plan, c.x * 1000.0))
+        .map(|c| plan.sample_at_arc(c.x * 1000.0))
 }
 
 /// Fig. 3.14: the quaternion channels at the resampled points, as taught and smoothed.
 fn quaternions(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    let total = plan
-        .resampled_arc_mm
-        .last()
-        .copied()
-        .unwrap_or(1.0)
-        .max(1e-9);
-    let m = plan.resampled_arc_mm.len();
+    let resampled = plan.resampled();
+    let total = resampled.last().map_or(1.0, |r| r.arc_mm).max(1e-9);
+    let m = resampled.len();
     for c in 0..4 {
         let name = ["qw", "qx", "qy", "qz"][c];
-        let before: PlotPoints = (0..m)
-            .step_by(stride(m))
-            .map(|k| {
-                [
-                    plan.resampled_arc_mm[k] / total,
-                    plan.resampled_quat_taught[k][c],
-                ]
-            })
-            .collect();
-        let after: PlotPoints = (0..m)
-            .step_by(stride(m))
-            .map(|k| [plan.resampled_arc_mm[k] / total, plan.resampled_quat[k][c]])
-            .collect();
+        let points = |quat: fn(&crate::planner::Resampled) -> [f64; 4]| -> PlotPoints<'static> {
+            resampled
+                .iter()
+                .step_by(stride(m))
+                .map(|r| [r.arc_mm / total, quat(r)[c]])
+                .collect()
+        };
+        let before = points(|r| r.quat_taught);
+        let after = points(|r| r.quat);
         // One legend entry for the four faint taught lines.
         p.line(Line::new("taught (faint)", before).color(CHANNEL_COLOURS[c].gamma_multiply(0.45)));
         p.line(
@@ -306,12 +298,12 @@ fn quaternions(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
                 .width(2.0),
         );
     }
-    let path_total = plan.arc_mm.last().copied().unwrap_or(1.0).max(1e-9);
-    if let Some(k) = t.hover.filter(|k| *k < plan.arc_mm.len()) {
-        p.vline(VLine::new("hover", plan.arc_mm[k] / path_total).color(Color32::YELLOW));
+    let path_total = plan.samples().last().map_or(1.0, |s| s.arc_mm).max(1e-9);
+    if let Some(s) = t.hover.and_then(|k| plan.samples().get(k)) {
+        p.vline(VLine::new("hover", s.arc_mm / path_total).color(Color32::YELLOW));
     }
     p.pointer_coordinate()
-        .map(|c| sample_at_arc(plan, c.x * path_total))
+        .map(|c| plan.sample_at_arc(c.x * path_total))
 }
 
 /// Marks the hovered instant `marker` (s) and returns the sample under the pointer.
@@ -326,11 +318,4 @@ fn time_hover(
     }
     p.pointer_coordinate()
         .map(|c| ((c.x / ts).round().max(0.0) as usize).min(n.saturating_sub(1)))
-}
-
-/// The sample nearest to arc length `s_mm`.
-fn sample_at_arc(plan: &Plan, s_mm: f64) -> usize {
-    plan.arc_mm
-        .partition_point(|a| *a < s_mm)
-        .min(plan.samples.len().saturating_sub(1))
 }

@@ -53,7 +53,7 @@ fn run(job: Job) -> Outcome {
     let start = Instant::now();
     let mut result = planner::plan(&job.via, &job.params);
     if let Ok(p) = &mut result {
-        p.metrics.plan_ms = start.elapsed().as_secs_f64() * 1e3;
+        p.set_plan_ms(start.elapsed().as_secs_f64() * 1e3);
     }
     let joints = match (&result, &job.robot) {
         (Ok(p), Some(r)) => Some(joint_path::solve(p, r)),

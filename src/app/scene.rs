@@ -62,7 +62,7 @@ pub fn speed_colour(t: f64) -> Color32 {
 
 /// The speed range the colours span, m/s: 0 to the plan's largest speed.
 pub fn speed_range(plan: &Plan) -> (f64, f64) {
-    (0.0, plan.metrics.max_velocity_m_s.max(1e-9))
+    (0.0, plan.metrics().max_velocity_m_s.max(1e-9))
 }
 
 fn f3(p: [f64; 3]) -> [f32; 3] {
@@ -87,7 +87,7 @@ pub fn joint_range(j: &JointPath) -> f64 {
 pub fn bounds(plan: &Plan) -> ([f32; 3], [f32; 3]) {
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
-    for p in &plan.via_pos_mm {
+    for p in plan.via().iter().map(|v| v.pos_mm) {
         for c in 0..3 {
             lo[c] = lo[c].min(p[c] as f32);
             hi[c] = hi[c].max(p[c] as f32);
@@ -102,14 +102,14 @@ fn path_segments(
     width: f32,
     colour: impl Fn(usize) -> Color32,
 ) {
-    let n = plan.samples.len();
+    let n = plan.samples().len();
     let stride = n.div_ceil(MAX_PATH_SEGMENTS).max(1);
     let mut k = 0;
     while k + 1 < n {
         let next = (k + stride).min(n - 1);
         out.push(Segment::new(
-            f3(plan.samples[k].pos_mm),
-            f3(plan.samples[next].pos_mm),
+            f3(plan.samples()[k].pos_mm),
+            f3(plan.samples()[next].pos_mm),
             width,
             colour(k),
         ));
@@ -147,7 +147,7 @@ fn path_colours(
         _ => {
             let (v0, v1) = speed_range(plan);
             path_segments(out, plan, 3.0, |k| {
-                speed_colour((plan.samples[k].speed_m_s - v0) / (v1 - v0))
+                speed_colour((plan.samples()[k].speed_m_s - v0) / (v1 - v0))
             });
         }
     }
@@ -155,7 +155,7 @@ fn path_colours(
 
 /// Tool frame axes at sample `k`: x red, y green, z blue.
 fn frame(out: &mut Vec<Segment>, plan: &Plan, k: usize) {
-    let s = &plan.samples[k];
+    let s = &plan.samples()[k];
     let r = crate::frames::euler::matrix_from_quat(s.quat);
     for (axis, colour) in AXIS_COLOURS.iter().enumerate() {
         let dir = [r[0][axis], r[1][axis], r[2][axis]];
@@ -187,7 +187,7 @@ pub fn build(
     }
     // Re-orientation zones: a wide translucent band under the path.
     path_segments(&mut out, plan, 12.0, |k| {
-        if plan.samples[k].region == Region::Reorient {
+        if plan.samples()[k].region == Region::Reorient {
             Color32::from_rgba_unmultiplied(255, 140, 0, 90)
         } else {
             Color32::TRANSPARENT
@@ -198,9 +198,9 @@ pub fn build(
     if opts.arrows {
         curvature_arrows(&mut out, plan);
     }
-    if opts.frames && plan.samples.len() > 1 {
-        let every = ((opts.frame_every_s / plan.params.ts_s).round() as usize).max(1);
-        for k in (0..plan.samples.len()).step_by(every) {
+    if opts.frames && plan.samples().len() > 1 {
+        let every = ((opts.frame_every_s / plan.params().ts_s).round() as usize).max(1);
+        for k in (0..plan.samples().len()).step_by(every) {
             frame(&mut out, plan, k);
         }
     }
@@ -232,21 +232,20 @@ fn grid(out: &mut Vec<Segment>, plan: &Plan) {
 /// Figure 3.9: an arrow at each via-point along its curvature direction, as long as its
 /// curvature (the longest [`ARROW_MAX_MM`]).
 fn curvature_arrows(out: &mut Vec<Segment>, plan: &Plan) {
-    let kmax = plan.curvature_per_mm.iter().copied().fold(0.0, f64::max);
+    let kmax = plan
+        .via()
+        .iter()
+        .map(|v| v.curvature_per_mm)
+        .fold(0.0, f64::max);
     if kmax > 0.0 {
         let colour = Color32::from_rgb(190, 120, 255);
-        for ((p, k), dir) in plan
-            .via_pos_mm
-            .iter()
-            .zip(&plan.curvature_per_mm)
-            .zip(&plan.curvature_dir)
-        {
-            let len = ARROW_MAX_MM * k / kmax;
+        for v in plan.via() {
+            let len = ARROW_MAX_MM * v.curvature_per_mm / kmax;
             if len < 2.0 {
                 continue;
             }
-            let tip = add(*p, *dir, len);
-            out.push(Segment::new(f3(*p), f3(tip), 2.0, colour));
+            let tip = add(v.pos_mm, v.curvature_dir, len);
+            out.push(Segment::new(f3(v.pos_mm), f3(tip), 2.0, colour));
             out.push(Segment::new(f3(tip), f3(tip), 6.0, colour));
         }
     }
@@ -255,20 +254,15 @@ fn curvature_arrows(out: &mut Vec<Segment>, plan: &Plan) {
 /// The via-points as dots: white, orange in re-orientation zones, red and large when
 /// farther than `tolerance_mm` from the path.
 fn via_points(out: &mut Vec<Segment>, plan: &Plan, tolerance_mm: f64) {
-    for ((p, region), err) in plan
-        .via_pos_mm
-        .iter()
-        .zip(&plan.via_region)
-        .zip(&plan.via_error_mm)
-    {
-        let (colour, width) = if *err > tolerance_mm {
+    for v in plan.via() {
+        let (colour, width) = if v.error_mm > tolerance_mm {
             (VIOLATION_COLOUR, 11.0)
-        } else if *region == Region::Reorient {
+        } else if v.region == Region::Reorient {
             (Color32::from_rgb(255, 150, 20), 6.0)
         } else {
             (Color32::from_rgb(235, 235, 235), 6.0)
         };
-        out.push(Segment::new(f3(*p), f3(*p), width, colour));
+        out.push(Segment::new(f3(v.pos_mm), f3(v.pos_mm), width, colour));
     }
 }
 
@@ -311,11 +305,10 @@ mod tests {
         };
         // Every via-point off the path by more than 1e-9 mm is marked, and only those.
         let off: Vec<[f32; 3]> = plan
-            .via_pos_mm
+            .via()
             .iter()
-            .zip(&plan.via_error_mm)
-            .filter(|(_, e)| **e > 1e-9)
-            .map(|(p, _)| f3(*p))
+            .filter(|v| v.error_mm > 1e-9)
+            .map(|v| f3(v.pos_mm))
             .collect();
         assert!(!off.is_empty());
         assert_eq!(red_dots(&build(&plan, None, None, None, &tight)), off);

@@ -106,7 +106,7 @@ impl ExportOptions {
 
 /// Continuous ZYZ angles of every sample, degrees.
 pub fn sample_angles_deg(plan: &Plan) -> Vec<[f64; 3]> {
-    let q: Vec<[f64; 4]> = plan.samples.iter().map(|s| s.quat).collect();
+    let q: Vec<[f64; 4]> = plan.samples().iter().map(|s| s.quat).collect();
     crate::frames::euler::zyz_sequence(&q)
         .into_iter()
         .map(|a| a.map(f64::to_degrees))
@@ -121,7 +121,7 @@ fn pose_at(plan: &Plan, angles_deg: &[[f64; 3]], k: usize) -> Pos {
         if w <= -180.0 { w + 360.0 } else { w }
     };
     Pos {
-        xyz_mm: plan.samples[k].pos_mm,
+        xyz_mm: plan.samples()[k].pos_mm,
         zyz_deg: angles_deg[k].map(wrap),
     }
 }
@@ -129,10 +129,10 @@ fn pose_at(plan: &Plan, angles_deg: &[[f64; 3]], k: usize) -> Pos {
 /// The moni log of a plan.
 pub fn moni_log(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
     let angles = sample_angles_deg(plan);
-    let n = plan.samples.len();
-    let period_ms = (plan.params.ts_s * 1000.0).round() as i8;
+    let n = plan.samples().len();
+    let period_ms = (plan.params().ts_s * 1000.0).round() as i8;
     let records = plan
-        .samples
+        .samples()
         .iter()
         .zip(&angles)
         .map(|(s, a)| moni::Record {
@@ -153,7 +153,7 @@ pub fn moni_log(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
         + m * 6000
         + sec * 100
         + hs
-        + (plan.metrics.total_time_s * 100.0).round() as u64)
+        + (plan.metrics().total_time_s * 100.0).round() as u64)
         % 8_640_000;
     let stop = [
         (stop_hs / 360_000) as u8,
@@ -178,9 +178,9 @@ pub fn moni_log(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
             (pose_at(plan, &angles, 0), 0),
             (pose_at(plan, &angles, n - 1), 0),
         ],
-        start_speed_m_s: plan.samples[0].speed_m_s as f32,
-        max_speed_m_s: plan.metrics.max_velocity_m_s as f32,
-        end_speed_m_s: plan.samples[n - 1].speed_m_s as f32,
+        start_speed_m_s: plan.samples()[0].speed_m_s as f32,
+        max_speed_m_s: plan.metrics().max_velocity_m_s as f32,
+        end_speed_m_s: plan.samples()[n - 1].speed_m_s as f32,
         checksum: 0,
         robot_name: opts.robot_name.clone(),
         records,
@@ -234,7 +234,7 @@ pub fn file_bytes(
         }
         // The first sample's angles start the continuous sequence: no need for the rest.
         let first_deg =
-            crate::frames::euler::zyz_sequence(&[plan.samples[0].quat])[0].map(f64::to_degrees);
+            crate::frames::euler::zyz_sequence(&[plan.samples()[0].quat])[0].map(f64::to_degrees);
         let first = pose_at(plan, &[first_deg], 0);
         files.push((
             p.clone(),

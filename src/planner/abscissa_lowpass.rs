@@ -64,6 +64,7 @@ pub fn smooth(samples: &[Sample], arc_mm: &[f64], span_s: f64, ts: f64) -> Vec<S
             speed_m_s: 0.0,
             region: near.region,
             zone: near.zone,
+            ..Sample::default()
         });
     }
     let m = out.len();
@@ -108,6 +109,7 @@ mod tests {
                     speed_m_s: 0.0,
                     region: Region::Tech,
                     zone: None,
+                    ..Sample::default()
                 }
             })
             .collect();

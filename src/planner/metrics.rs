@@ -46,14 +46,6 @@ pub struct Metrics {
     pub plan_ms: f64,
 }
 
-/// Per-sample derived values (m/s, m/s^2, deg/s) and the per-via-point errors.
-pub struct Derived {
-    pub accel_m_s2: Vec<f64>,
-    pub angular_velocity_deg_s: Vec<f64>,
-    pub arc_mm: Vec<f64>,
-    pub via_error_mm: Vec<f64>,
-}
-
 /// Arc length at each sample, mm, from the speeds (already |p_k - p_(k-1)| / Ts).
 pub fn arc_of(samples: &[Sample], ts: f64) -> Vec<f64> {
     let mut arc = Vec::with_capacity(samples.len());
@@ -65,35 +57,37 @@ pub fn arc_of(samples: &[Sample], ts: f64) -> Vec<f64> {
     arc
 }
 
-/// Acceleration, angular velocity, arc length along the samples, via-point errors.
-pub fn derive(samples: &[Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f64]) -> Derived {
+/// Fills each sample's acceleration, angular velocity and arc length; returns each
+/// via-point's distance from the trajectory.
+pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f64> {
     let n = samples.len();
-    let mut accel = vec![0.0; n];
-    for k in 1..n.saturating_sub(1) {
-        let (a, b, c) = (
-            samples[k - 1].pos_mm,
-            samples[k].pos_mm,
-            samples[k + 1].pos_mm,
-        );
-        let d2 = [
-            a[0] - 2.0 * b[0] + c[0],
-            a[1] - 2.0 * b[1] + c[1],
-            a[2] - 2.0 * b[2] + c[2],
-        ];
-        accel[k] = (d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2]).sqrt() / (ts * ts) / 1000.0;
+    let mut arc = 0.0;
+    for k in 0..n {
+        arc += samples[k].speed_m_s * ts * 1000.0;
+        samples[k].arc_mm = arc;
+        samples[k].accel_m_s2 = if k == 0 || k + 1 == n {
+            0.0
+        } else {
+            let (a, b, c) = (
+                samples[k - 1].pos_mm,
+                samples[k].pos_mm,
+                samples[k + 1].pos_mm,
+            );
+            let d2 = [
+                a[0] - 2.0 * b[0] + c[0],
+                a[1] - 2.0 * b[1] + c[1],
+                a[2] - 2.0 * b[2] + c[2],
+            ];
+            (d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2]).sqrt() / (ts * ts) / 1000.0
+        };
+        samples[k].angular_velocity_deg_s = if k == 0 {
+            0.0
+        } else {
+            rotation_angle(samples[k - 1].quat, samples[k].quat).to_degrees() / ts
+        };
     }
-    let mut omega = vec![0.0; n];
-    for k in 1..n {
-        omega[k] = rotation_angle(samples[k - 1].quat, samples[k].quat).to_degrees() / ts;
-    }
-    let arc = arc_of(samples, ts);
-    let via_error_mm = via_errors(samples, &arc, via, via_arc_mm);
-    Derived {
-        accel_m_s2: accel,
-        angular_velocity_deg_s: omega,
-        arc_mm: arc,
-        via_error_mm,
-    }
+    let arc: Vec<f64> = samples.iter().map(|s| s.arc_mm).collect();
+    via_errors(samples, &arc, via, via_arc_mm)
 }
 
 /// Distance of each via-point to the trajectory, matched in path order: via-point i is
@@ -216,13 +210,13 @@ pub fn rotation_angle(q0: [f64; 4], q1: [f64; 4]) -> f64 {
 
 /// Distance from `p` to the polyline of `samples`, over segments within the arc window
 /// around `arc_hint`.
-pub fn distance_to_path(samples: &[Sample], arc: &[f64], p: [f64; 3], arc_hint: f64) -> f64 {
+pub fn distance_to_path(samples: &[Sample], p: [f64; 3], arc_hint: f64) -> f64 {
     let half = ERROR_WINDOW_MM + ERROR_WINDOW_FRACTION * arc_hint;
-    let lo = arc
-        .partition_point(|s| *s < arc_hint - half)
+    let lo = samples
+        .partition_point(|s| s.arc_mm < arc_hint - half)
         .saturating_sub(1);
-    let hi = arc
-        .partition_point(|s| *s <= arc_hint + half)
+    let hi = samples
+        .partition_point(|s| s.arc_mm <= arc_hint + half)
         .min(samples.len() - 1);
     let mut best = f64::INFINITY;
     for k in lo..hi.max(lo + 1).min(samples.len() - 1) {
@@ -257,7 +251,7 @@ pub struct Context<'a> {
 }
 
 /// The table's figures.
-pub fn compute(samples: &[Sample], d: &Derived, ctx: &Context<'_>) -> Metrics {
+pub fn compute(samples: &[Sample], via_error_mm: &[f64], ctx: &Context<'_>) -> Metrics {
     let ts = ctx.ts;
     let n = samples.len();
     let mut tech_speeds: Vec<f64> = samples
@@ -287,7 +281,7 @@ pub fn compute(samples: &[Sample], d: &Derived, ctx: &Context<'_>) -> Metrics {
         jerk = jerk.max((d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]).sqrt());
     }
     let err = |tech_only: bool| {
-        d.via_error_mm
+        via_error_mm
             .iter()
             .zip(ctx.via_regions)
             .filter(|(_, r)| !tech_only || **r == Region::Tech)
@@ -298,20 +292,22 @@ pub fn compute(samples: &[Sample], d: &Derived, ctx: &Context<'_>) -> Metrics {
         samples: n,
         ts_s: ts,
         total_time_s: n.saturating_sub(1) as f64 * ts,
-        path_length_mm: d.arc_mm.last().copied().unwrap_or(0.0),
+        path_length_mm: samples.last().map_or(0.0, |s| s.arc_mm),
         max_path_error_mm: err(false),
         max_path_error_tech_mm: err(true),
         cruise_velocity_m_s: cruise,
         max_velocity_m_s: samples.iter().map(|s| s.speed_m_s).fold(0.0, f64::max),
         max_velocity_tech_m_s,
-        max_acceleration_m_s2: d.accel_m_s2.iter().copied().fold(0.0, f64::max),
+        max_acceleration_m_s2: samples.iter().map(|s| s.accel_m_s2).fold(0.0, f64::max),
         max_jerk_m_s3: jerk / (ts * ts * ts) / 1000.0,
         max_quat_norm_error: ctx.max_quat_norm_error,
-        max_angular_velocity_deg_s: d.angular_velocity_deg_s.iter().copied().fold(0.0, f64::max),
+        max_angular_velocity_deg_s: samples
+            .iter()
+            .map(|s| s.angular_velocity_deg_s)
+            .fold(0.0, f64::max),
         n_samp: ctx.n_samp,
         resampled_points: ctx.resampled_points,
-        via_points_out_of_tolerance: d
-            .via_error_mm
+        via_points_out_of_tolerance: via_error_mm
             .iter()
             .filter(|e| **e > ctx.tolerance_mm)
             .count(),
@@ -360,6 +356,7 @@ mod tests {
                 speed_m_s: step / 1000.0,
                 region: Region::Tech,
                 zone: None,
+                ..Sample::default()
             });
         }
         let arc = arc_of(&samples, 1.0);

@@ -13,6 +13,7 @@ pub mod knots;
 pub mod metrics;
 pub mod nurbs;
 pub mod orientation_smoothing;
+mod output;
 pub mod params;
 pub mod redistribution;
 pub mod reshaping;
@@ -22,6 +23,7 @@ pub mod time_law;
 pub mod via_points;
 
 pub use metrics::Metrics;
+pub use output::{Plan, PlannedVia, Resampled, Sample, ZoneInfo};
 pub use params::{Params, samples_per_knot};
 pub use via_points::{Region, ViaPoint, ViaPoints, Zone};
 
@@ -68,77 +70,6 @@ pub enum PlanError {
     NotFinite { sample: usize },
 }
 
-/// One output sample, every Ts.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
-    pub t_s: f64,
-    pub pos_mm: [f64; 3],
-    /// Unit quaternion `[w, x, y, z]`, on the hemisphere of the previous sample.
-    pub quat: [f64; 4],
-    /// |p_k - p_{k-1}| / Ts, m/s (0 at the first sample).
-    pub speed_m_s: f64,
-    pub region: Region,
-    /// Re-orientation zone index, if the sample is in one.
-    pub zone: Option<usize>,
-}
-
-/// A re-orientation zone with the frequency the plan gave it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ZoneInfo {
-    pub first: usize,
-    pub last: usize,
-    pub freq_hz: f64,
-}
-
-/// A finished plan: samples and everything the UI, the exporters and the tests query.
-#[derive(Clone, Debug)]
-pub struct Plan {
-    pub params: Params,
-    pub samples: Vec<Sample>,
-    /// Per sample, m/s^2 and deg/s.
-    pub accel_m_s2: Vec<f64>,
-    pub angular_velocity_deg_s: Vec<f64>,
-    /// Arc length along the samples, mm.
-    pub arc_mm: Vec<f64>,
-    pub via_pos_mm: Vec<[f64; 3]>,
-    pub via_region: Vec<Region>,
-    /// Arc length of each via-point along the planned curve, mm.
-    pub via_arc_mm: Vec<f64>,
-    /// Distance of each via-point from the trajectory, mm.
-    pub via_error_mm: Vec<f64>,
-    /// Curvature at each via-point (1/mm) and the unit vector towards its centre.
-    pub curvature_per_mm: Vec<f64>,
-    pub curvature_dir: Vec<[f64; 3]>,
-    /// Arc length of the reshaped, redistributed points fed to the solver, mm.
-    pub resampled_arc_mm: Vec<f64>,
-    /// Orientation at the resampled points before and after smoothing (figure 3.14).
-    pub resampled_quat_taught: Vec<[f64; 4]>,
-    pub resampled_quat: Vec<[f64; 4]>,
-    pub zones: Vec<ZoneInfo>,
-    /// Duration of the start ramp, and of the stop ramp, s (0 with `raw`).
-    pub end_ramp_s: f64,
-    pub metrics: Metrics,
-}
-
-impl Plan {
-    /// The via-points (0-based, first and last) around samples `first..=last`: the last
-    /// via-point at or before the first sample's arc and the first at or after the last's.
-    pub fn via_span(&self, first: usize, last: usize) -> (usize, usize) {
-        let n = self.via_arc_mm.len();
-        if n == 0 || self.arc_mm.is_empty() {
-            return (0, 0);
-        }
-        let arc = |k: usize| self.arc_mm[k.min(self.arc_mm.len() - 1)];
-        let (a, b) = (arc(first), arc(last));
-        let before = self
-            .via_arc_mm
-            .partition_point(|s| *s <= a)
-            .saturating_sub(1);
-        let after = self.via_arc_mm.partition_point(|s| *s < b).min(n - 1);
-        (before, after.max(before))
-    }
-}
-
 /// Runs every stage: pre-pass, reshaping, redistribution, orientation smoothing, solver,
 /// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
@@ -153,10 +84,10 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         let arc = metrics::arc_of(&samples, ts);
         samples = abscissa_lowpass::smooth(&samples, &arc, params.abscissa_smoothing_s, ts);
     }
-    let derived = metrics::derive(&samples, ts, &input.pos, &pre.via_arc_mm);
+    let via_error_mm = metrics::derive(&mut samples, ts, &input.pos, &pre.via_arc_mm);
     let metrics = metrics::compute(
         &samples,
-        &derived,
+        &via_error_mm,
         &metrics::Context {
             ts,
             via_regions: &input.regions,
@@ -166,21 +97,28 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
             resampled_points: pre.points.len(),
         },
     );
+    let via = (0..input.pos.len())
+        .map(|i| PlannedVia {
+            pos_mm: input.pos[i],
+            region: input.regions[i],
+            arc_mm: pre.via_arc_mm[i],
+            error_mm: via_error_mm[i],
+            curvature_per_mm: pre.shaped.curvature_per_mm[i],
+            curvature_dir: pre.shaped.curvature_dir[i],
+        })
+        .collect();
+    let resampled = (0..pre.arc_mm.len())
+        .map(|k| Resampled {
+            arc_mm: pre.arc_mm[k],
+            quat_taught: pre.quat_taught[k],
+            quat: pre.quat[k],
+        })
+        .collect();
     Ok(Plan {
         params: params.clone(),
         samples,
-        accel_m_s2: derived.accel_m_s2,
-        angular_velocity_deg_s: derived.angular_velocity_deg_s,
-        arc_mm: derived.arc_mm,
-        via_pos_mm: input.pos,
-        via_region: input.regions,
-        via_arc_mm: pre.via_arc_mm,
-        via_error_mm: derived.via_error_mm,
-        curvature_per_mm: pre.shaped.curvature_per_mm,
-        curvature_dir: pre.shaped.curvature_dir,
-        resampled_arc_mm: pre.arc_mm,
-        resampled_quat_taught: pre.quat_taught,
-        resampled_quat: pre.quat,
+        via,
+        resampled,
         zones: input.zones,
         end_ramp_s: timed.end_ramp_s,
         metrics,
@@ -670,6 +608,7 @@ fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError>
                 Region::Tech
             },
             zone,
+            ..Sample::default()
         });
     }
     Ok((samples, max_quat_norm_error))

@@ -158,10 +158,10 @@ fn freq_of(n: usize, ts: f64) -> f64 {
 
 /// Violating samples per zone (index zones.len(): outside every zone).
 pub fn violations_by_zone(plan: &Plan, jp: &joint_path::JointPath) -> Vec<usize> {
-    let mut by = vec![0; plan.zones.len() + 1];
-    for (s, v) in plan.samples.iter().zip(&jp.violation) {
+    let mut by = vec![0; plan.zones().len() + 1];
+    for (s, v) in plan.samples().iter().zip(&jp.violation) {
         if *v {
-            by[s.zone.unwrap_or(plan.zones.len())] += 1;
+            by[s.zone.unwrap_or(plan.zones().len())] += 1;
         }
     }
     by
@@ -170,8 +170,8 @@ pub fn violations_by_zone(plan: &Plan, jp: &joint_path::JointPath) -> Vec<usize>
 /// Per zone: whether a sample in it is unreachable or outside a joint range. Slowing the
 /// zone does not move its path, so such a zone is not searched: it only gets longer.
 fn out_of_reach_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<bool> {
-    let mut out = vec![false; plan.zones.len()];
-    for (k, s) in plan.samples.iter().enumerate() {
+    let mut out = vec![false; plan.zones().len()];
+    for (k, s) in plan.samples().iter().enumerate() {
         let Some(z) = s.zone else { continue };
         if out[z] || !jp.violation[k] {
             continue;
@@ -206,8 +206,8 @@ const TARGET_USE: f64 = 0.99;
 /// runs N_fast / N slower scales its joint speeds by that factor and its accelerations by
 /// its square, so this use scales with 1 / N.
 fn use_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<f64> {
-    let mut out = vec![0.0f64; plan.zones.len()];
-    for (k, s) in plan.samples.iter().enumerate() {
+    let mut out = vec![0.0f64; plan.zones().len()];
+    for (k, s) in plan.samples().iter().enumerate() {
         let Some(z) = s.zone else { continue };
         for (a, l) in robot.joints.iter().enumerate() {
             let speed = jp.speed[k][a].abs().to_degrees() / l.max_speed_deg_s;
@@ -382,7 +382,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
                 out_of_reach: out_of_reach[z],
             })
             .collect(),
-        total_time_s: plan.metrics.total_time_s,
+        total_time_s: plan.metrics().total_time_s,
         params: p,
         seed_setting_total_time_s,
         violations: by.iter().sum(),
@@ -397,16 +397,16 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
 
 /// Runs of violating samples outside the zones, with their via-points and first limit.
 fn stretches(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<Stretch> {
-    let outside = |k: usize| jp.violation[k] && plan.samples[k].zone.is_none();
-    joint_path::runs(plan.samples.len(), outside)
+    let outside = |k: usize| jp.violation[k] && plan.samples()[k].zone.is_none();
+    joint_path::runs(plan.samples().len(), outside)
         .into_iter()
         .map(|(first, last)| {
             let (first_via, last_via) = plan.via_span(first, last);
             Stretch {
                 first_sample: first,
                 last_sample: last,
-                from_s: plan.samples[first].t_s,
-                to_s: plan.samples[last].t_s,
+                from_s: plan.samples()[first].t_s,
+                to_s: plan.samples()[last].t_s,
                 first_via,
                 last_via,
                 limit: (first..=last)

@@ -298,7 +298,7 @@ impl JointPath {
 
 /// The joint path of `plan` on `robot`.
 pub fn solve(plan: &Plan, robot: &Robot) -> JointPath {
-    solve_samples(&plan.samples, plan.params.ts_s, robot)
+    solve_samples(plan.samples(), plan.params().ts_s, robot)
 }
 
 /// The joint path of `samples`, `ts` s apart, on `robot`.
@@ -390,10 +390,10 @@ mod tests {
         let plan = crate::planner::plan(&hood.via, &params).unwrap();
         let robot = Robot::nj130().unwrap();
         let home = robot.home_deg.map(f64::to_radians);
-        assert!(plan.samples.len() >= PARALLEL_MIN_SAMPLES);
+        assert!(plan.samples().len() >= PARALLEL_MIN_SAMPLES);
         let par =
-            walk_parallel(&plan.samples, &robot, home).expect("the hood takes the parallel path");
-        let seq = walk(&plan.samples, &robot, home, None, 0);
+            walk_parallel(plan.samples(), &robot, home).expect("the hood takes the parallel path");
+        let seq = walk(plan.samples(), &robot, home, None, 0);
         assert_eq!(par.q.len(), seq.q.len());
         let d = par
             .q

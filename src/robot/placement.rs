@@ -73,10 +73,10 @@ fn better(a: &(bool, f64, f64), b: &(bool, f64, f64)) -> bool {
 
 /// Every `count`-th sample of the plan, and their spacing in seconds.
 fn spread(plan: &Plan, count: usize) -> (Vec<Sample>, f64) {
-    let n = plan.samples.len();
+    let n = plan.samples().len();
     let step = (n / count.max(1)).max(1);
-    let picked = plan.samples.iter().step_by(step).copied().collect();
-    (picked, step as f64 * plan.params.ts_s)
+    let picked = plan.samples().iter().step_by(step).copied().collect();
+    (picked, step as f64 * plan.params().ts_s)
 }
 
 /// The part's frame placed with its centre at `centre` (base frame, mm) and turned by
@@ -101,9 +101,9 @@ fn wrap_deg(a: f64) -> f64 {
 
 /// Searches a placement for `plan` on `robot`; None if no candidate reaches the whole path.
 pub fn search(plan: &Plan, robot: &Robot) -> Option<Placement> {
-    let n = plan.samples.len() as f64;
+    let n = plan.samples().len() as f64;
     let centre_part: [f64; 3] =
-        std::array::from_fn(|i| plan.samples.iter().map(|s| s.pos_mm[i]).sum::<f64>() / n);
+        std::array::from_fn(|i| plan.samples().iter().map(|s| s.pos_mm[i]).sum::<f64>() / n);
     let reach = robot.kinematics.c2 + robot.kinematics.c3 + robot.kinematics.a1;
     let (coarse, dt_coarse) = spread(plan, COARSE_SAMPLES);
     let (fine, dt_fine) = spread(plan, FINE_SAMPLES);
@@ -169,7 +169,7 @@ pub fn search(plan: &Plan, robot: &Robot) -> Option<Placement> {
     }
     let (x, _) = best?;
     let placed = at(&x);
-    let (_, ratio, wrist) = score(&plan.samples, plan.params.ts_s, &placed)?;
+    let (_, ratio, wrist) = score(plan.samples(), plan.params().ts_s, &placed)?;
     Some(Placement {
         uframe: placed.uframe,
         max_joint_speed_ratio: ratio,

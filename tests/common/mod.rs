@@ -20,18 +20,15 @@ pub fn hood_plan(params: &Params) -> Plan {
 
 /// Largest distance from a sample of `b` to the trajectory of `a`.
 pub fn max_distance(a: &Plan, b: &Plan) -> f64 {
-    b.samples
+    b.samples()
         .iter()
-        .zip(&b.arc_mm)
-        .map(|(s, arc)| {
-            pathtune::planner::metrics::distance_to_path(&a.samples, &a.arc_mm, s.pos_mm, *arc)
-        })
+        .map(|s| pathtune::planner::metrics::distance_to_path(a.samples(), s.pos_mm, s.arc_mm))
         .fold(0.0, f64::max)
 }
 
 /// Largest change of speed between two consecutive samples, m/s.
 pub fn max_speed_step(p: &Plan) -> f64 {
-    p.samples
+    p.samples()
         .windows(2)
         .map(|w| (w[1].speed_m_s - w[0].speed_m_s).abs())
         .fold(0.0, f64::max)
@@ -58,11 +55,11 @@ pub fn recorded_log(plan: &Plan, delay: usize, offset_mm: [f32; 3], lag_s2: f64)
     use pathtune::export::{ExportOptions, moni};
     let stamp = moni::Stamp::from_unix(1_797_221_975.0);
     let mut log = pathtune::export::moni_log(plan, &ExportOptions::default(), stamp);
-    let ts = plan.params.ts_s;
-    let p = |k: usize| plan.samples[k.min(plan.samples.len() - 1)].pos_mm;
+    let ts = plan.params().ts_s;
+    let p = |k: usize| plan.samples()[k.min(plan.samples().len() - 1)].pos_mm;
     let first = log.records[0];
     let mut records = vec![first; delay];
-    for k in 0..plan.samples.len() {
+    for k in 0..plan.samples().len() {
         let (a, b, c) = (p(k.saturating_sub(1)), p(k), p(k + 1));
         let mut r = log.records[k];
         for i in 0..3 {

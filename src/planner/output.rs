@@ -1,0 +1,140 @@
+//! What a plan gives: its samples every Ts, what became of each via-point, the resampled
+//! points fed to the solver, the zones. Three index spaces, one `Vec` of structs each, so
+//! their lengths cannot disagree; [`Plan`] is read through its accessors, in the way
+//! ruckig's `Trajectory` is queried.
+
+use super::{Metrics, Params, Region};
+
+/// One output sample, every Ts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample {
+    pub t_s: f64,
+    pub pos_mm: [f64; 3],
+    /// Unit quaternion `[w, x, y, z]`, on the hemisphere of the previous sample.
+    pub quat: [f64; 4],
+    /// |p_k - p_{k-1}| / Ts, m/s (0 at the first sample).
+    pub speed_m_s: f64,
+    pub region: Region,
+    /// Re-orientation zone index, if the sample is in one.
+    pub zone: Option<usize>,
+    /// Arc length along the samples up to this one, mm.
+    pub arc_mm: f64,
+    /// |second difference of the position| / Ts^2, m/s^2 (0 at both ends).
+    pub accel_m_s2: f64,
+    /// Rotation from the previous sample over Ts, deg/s (0 at the first).
+    pub angular_velocity_deg_s: f64,
+}
+
+/// What the plan says of one via-point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannedVia {
+    pub pos_mm: [f64; 3],
+    pub region: Region,
+    /// Arc length of the via-point along the planned curve, mm.
+    pub arc_mm: f64,
+    /// Distance of the via-point from the trajectory, mm.
+    pub error_mm: f64,
+    /// Curvature at the via-point (1/mm), and the unit vector towards its centre.
+    pub curvature_per_mm: f64,
+    pub curvature_dir: [f64; 3],
+}
+
+/// A point of the reshaped, redistributed sequence fed to the solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resampled {
+    /// Arc length, mm.
+    pub arc_mm: f64,
+    /// Orientation before and after smoothing (figure 3.14).
+    pub quat_taught: [f64; 4],
+    pub quat: [f64; 4],
+}
+
+/// A re-orientation zone with the frequency the plan gave it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZoneInfo {
+    pub first: usize,
+    pub last: usize,
+    pub freq_hz: f64,
+}
+
+/// A finished plan.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub(super) params: Params,
+    pub(super) samples: Vec<Sample>,
+    pub(super) via: Vec<PlannedVia>,
+    pub(super) resampled: Vec<Resampled>,
+    pub(super) zones: Vec<ZoneInfo>,
+    pub(super) end_ramp_s: f64,
+    pub(super) metrics: Metrics,
+}
+
+impl Plan {
+    /// The parameters it was planned with.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The samples, one every Ts, from rest to rest.
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// One entry a via-point of the part, in order.
+    pub fn via(&self) -> &[PlannedVia] {
+        &self.via
+    }
+
+    /// The points fed to the solver, in order.
+    pub fn resampled(&self) -> &[Resampled] {
+        &self.resampled
+    }
+
+    pub fn zones(&self) -> &[ZoneInfo] {
+        &self.zones
+    }
+
+    /// Duration of the start ramp, and of the stop ramp, s (0 with `raw`).
+    pub fn end_ramp_s(&self) -> f64 {
+        self.end_ramp_s
+    }
+
+    pub fn metrics(&self) -> &Metrics {
+        &self.metrics
+    }
+
+    /// Records how long planning took (the planner has no clock; its caller times it).
+    pub fn set_plan_ms(&mut self, ms: f64) {
+        self.metrics.plan_ms = ms;
+    }
+
+    /// The sample at (or just before) time `t_s`, clamped to the plan.
+    pub fn sample_at_time(&self, t_s: f64) -> usize {
+        let k = (t_s / self.params.ts_s).round().max(0.0) as usize;
+        k.min(self.samples.len().saturating_sub(1))
+    }
+
+    /// The first sample at or after arc length `s_mm`, clamped to the plan.
+    pub fn sample_at_arc(&self, s_mm: f64) -> usize {
+        self.samples
+            .partition_point(|s| s.arc_mm < s_mm)
+            .min(self.samples.len().saturating_sub(1))
+    }
+
+    /// The via-points (0-based, first and last) around samples `first..=last`: the last
+    /// via-point at or before the first sample's arc and the first at or after the last's.
+    pub fn via_span(&self, first: usize, last: usize) -> (usize, usize) {
+        let n = self.via.len();
+        if n == 0 || self.samples.is_empty() {
+            return (0, 0);
+        }
+        let arc = |k: usize| self.samples[k.min(self.samples.len() - 1)].arc_mm;
+        let (a, b) = (arc(first), arc(last));
+        let before = self
+            .via
+            .partition_point(|v| v.arc_mm <= a)
+            .saturating_sub(1);
+        let after = self.via.partition_point(|v| v.arc_mm < b).min(n - 1);
+        (before, after.max(before))
+    }
+}
