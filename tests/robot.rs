@@ -10,8 +10,8 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
 fn close_pose(a: &Pose, b: &Pose, tol_mm: f64, tol_r: f64) -> bool {
-    (0..3).all(|i| (a.p[i] - b.p[i]).abs() < tol_mm)
-        && (0..3).all(|i| (0..3).all(|j| (a.r[i][j] - b.r[i][j]).abs() < tol_r))
+    (a.translation.vector - b.translation.vector).amax() < tol_mm
+        && (a.rotation.matrix() - b.rotation.matrix()).amax() < tol_r
 }
 
 #[test]
@@ -89,9 +89,9 @@ fn the_controller_axes_match_the_published_urdf() {
     let k = Robot::nj130().unwrap().kinematics;
     let opw = |q_deg: [f64; 6]| {
         let pose = k.forward(q_deg.map(f64::to_radians));
-        let z = [pose.r[0][2], pose.r[1][2], pose.r[2][2]];
-        let c: [f64; 3] = std::array::from_fn(|i| pose.p[i] - k.c4 * z[i]);
-        (c, z)
+        let z = pose.rotation.matrix().column(2).into_owned();
+        let c = pose.translation.vector - k.c4 * z;
+        (<[f64; 3]>::from(c), <[f64; 3]>::from(z))
     };
     // The pinned poses: forearm horizontal, wrist centre at (1455.6, 0, 2240) mm;
     // with axis 5 at 90 the flange points down.

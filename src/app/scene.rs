@@ -1,6 +1,7 @@
 //! From a plan to the 3-D view's segments, and the speed colour scale.
 
 use egui::Color32;
+use nalgebra::Vector3;
 
 use super::settings::PathColour;
 use crate::planner::{Plan, Region};
@@ -69,8 +70,9 @@ fn f3(p: [f64; 3]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, p[2] as f32]
 }
 
+/// `a + s b`.
 fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] + b[0] * s, a[1] + b[1] * s, a[2] + b[2] * s]
+    (Vector3::from(a) + Vector3::from(b) * s).into()
 }
 
 /// Top of the deviation colour scale, mm: the largest deviation (at least 0.01 mm).

@@ -5,7 +5,7 @@
 pub mod euler;
 pub mod normal;
 mod pos;
-mod pose;
+pub mod pose;
 
 pub use pos::{ANGLE_LIMIT_DEG, JointPose, POS_LIMIT_MM, Pos, parse_six, short};
 pub use pose::Pose;

@@ -3,37 +3,31 @@
 //! curvature over its buffer of dense samples (the seed keeps the maximum per buffer of
 //! `multi` elements).
 
+use nalgebra::Vector3;
+
 /// Curvature (1/mm) of the circle through `a`, `b`, `c`, and the unit vector from `b` towards
 /// its centre (zero for collinear points): kappa = 2 |(a - b) x (c - b)| / (|a-b| |c-b| |a-c|).
 pub fn circumcircle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> (f64, [f64; 3]) {
-    let u = sub(a, b);
-    let v = sub(c, b);
-    let w = sub(a, c);
-    let cr = cross(u, v);
-    let area2 = norm(cr);
-    let denom = norm(u) * norm(v) * norm(w);
+    let (a, b, c) = (Vector3::from(a), Vector3::from(b), Vector3::from(c));
+    let (u, v, w) = (a - b, c - b, a - c);
+    let area2 = u.cross(&v).norm();
+    let denom = u.norm() * v.norm() * w.norm();
     if denom <= f64::EPSILON || area2 <= 1e-12 * denom.cbrt().powi(2) {
         return (0.0, [0.0; 3]);
     }
     let kappa = 2.0 * area2 / denom;
     // Centre direction: the in-plane normal towards the concave side, (u + v) projected
     // orthogonally to the chord a - c.
-    let mid = [u[0] + v[0], u[1] + v[1], u[2] + v[2]];
-    let wn = norm(w);
-    let wu = [w[0] / wn, w[1] / wn, w[2] / wn];
-    let along = mid[0] * wu[0] + mid[1] * wu[1] + mid[2] * wu[2];
-    let perp = [
-        mid[0] - along * wu[0],
-        mid[1] - along * wu[1],
-        mid[2] - along * wu[2],
-    ];
-    let pn = norm(perp);
+    let mid = u + v;
+    let wu = w / w.norm();
+    let perp = mid - wu * mid.dot(&wu);
+    let pn = perp.norm();
     let dir = if pn > 0.0 {
-        perp.map(|x| x / pn)
+        perp / pn
     } else {
-        [0.0; 3]
+        Vector3::zeros()
     };
-    (kappa, dir)
+    (kappa, dir.into())
 }
 
 /// Per via-point curvature from a curve sampled `per_span` times per span
@@ -61,22 +55,6 @@ pub fn at_via_points(dense: &[[f64; 3]], per_span: usize, n: usize) -> Vec<(f64,
         .collect()
 }
 
-pub fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,9 +66,8 @@ mod tests {
         let (k, dir) = circumcircle(pt(0.1), pt(0.3), pt(0.45));
         approx::assert_abs_diff_eq!(k, 1.0 / r, epsilon = 1e-12);
         // Direction points from pt(0.3) to the centre (5, -2, 3).
-        let b = pt(0.3);
-        let to_c = [5.0 - b[0], -2.0 - b[1], 0.0];
-        let cos = (dir[0] * to_c[0] + dir[1] * to_c[1]) / norm(to_c);
+        let to_c = Vector3::new(5.0, -2.0, 3.0) - Vector3::from(pt(0.3));
+        let cos = Vector3::from(dir).dot(&to_c) / to_c.norm();
         assert!(cos > 0.99, "{cos}");
     }
 

@@ -7,13 +7,12 @@
 
 /// Normalises `q` (`[w, x, y, z]`). The caller guarantees a non-zero norm.
 pub fn normalised(q: [f64; 4]) -> [f64; 4] {
-    let n = dot(q, q).sqrt();
-    [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+    nalgebra::Vector4::from(q).normalize().into()
 }
 
-/// 4-D dot product.
+/// 4-D dot product of two quaternions stored as `[w, x, y, z]` arrays.
 pub fn dot(a: [f64; 4], b: [f64; 4]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+    nalgebra::Vector4::from(a).dot(&nalgebra::Vector4::from(b))
 }
 
 /// Normalises every quaternion and flips signs so that consecutive ones have a non-negative

@@ -6,6 +6,7 @@
 //! a window of arc length after the previous via-point's match, so a path that passes near
 //! itself is not matched against the wrong pass.
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::Sample;
@@ -228,16 +229,17 @@ pub fn distance_to_path(samples: &[Sample], p: [f64; 3], arc_hint: f64) -> f64 {
     best
 }
 
+/// Distance from `p` to the segment from `a` to `b`.
 fn point_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
-    let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    let ap = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
-    let l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    let (p, a, b) = (Vector3::from(p), Vector3::from(a), Vector3::from(b));
+    let (ab, ap) = (b - a, p - a);
+    let l2 = ab.norm_squared();
     let t = if l2 > 0.0 {
-        ((ap[0] * ab[0] + ap[1] * ab[1] + ap[2] * ab[2]) / l2).clamp(0.0, 1.0)
+        (ap.dot(&ab) / l2).clamp(0.0, 1.0)
     } else {
         0.0
     };
-    dist(p, [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]])
+    (ap - ab * t).norm()
 }
 
 /// Inputs of [`compute`] that are not samples.

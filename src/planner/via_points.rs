@@ -156,9 +156,10 @@ impl ViaPoints {
     }
 }
 
-/// Euclidean distance, mm.
+/// Euclidean distance, mm, of two positions as the planner stores them (plain arrays:
+/// `Copy`, serde, one layout with the CSV); nalgebra does the geometry.
 pub fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    nalgebra::distance(&nalgebra::Point3::from(a), &nalgebra::Point3::from(b))
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@
 use std::f64::consts::TAU;
 
 use super::Robot;
-use crate::frames::Pose;
+use crate::frames::{Pose, pose};
 use crate::planner::Plan;
 
 /// A step larger than this on one axis between two samples counts as a branch jump, rad.
@@ -105,8 +105,7 @@ fn walk(
     mut branch: usize,
 ) -> Walk {
     let k = &robot.kinematics;
-    let base_from_part = Pose::from_pos(&robot.uframe);
-    let tool_inv = Pose::from_pos(&robot.tool).inverse();
+    let frames = Frames::of(robot);
     let sin_singular = WRIST_SINGULAR_DEG.to_radians().sin();
     let psi3 = k.psi3();
     let mut w = Walk {
@@ -118,9 +117,7 @@ fn walk(
         branch_changes: 0,
     };
     for (i, s) in samples.iter().enumerate() {
-        let flange = base_from_part
-            .then(&Pose::from_quat(s.pos_mm, s.quat))
-            .then(&tool_inv);
+        let flange = frames.flange(s);
         let reference = prev.unwrap_or(home);
         let hint = k.model_t4(reference);
         let on_branch = prev
@@ -164,12 +161,31 @@ fn walk(
     w
 }
 
+/// The part's frame in the base ([uframe]) and the tool's inverse: what turns a sample's
+/// tool pose into the flange pose the inverse kinematics solves.
+struct Frames {
+    base_from_part: Pose,
+    tool_inv: Pose,
+}
+
+impl Frames {
+    fn of(robot: &Robot) -> Self {
+        Self {
+            base_from_part: pose::from_pos(&robot.uframe),
+            tool_inv: pose::from_pos(&robot.tool).inverse(),
+        }
+    }
+
+    /// The flange pose in the base frame of `s`'s tool pose in the part's frame.
+    fn flange(&self, s: &crate::planner::Sample) -> Pose {
+        self.base_from_part * pose::from_quat(s.pos_mm, s.quat) * self.tool_inv
+    }
+}
+
 /// The branch of a solution: the one of the eight that reproduces it.
 fn branch_of(robot: &Robot, samples: &[crate::planner::Sample], q0: [f64; 6]) -> Option<usize> {
     let k = &robot.kinematics;
-    let flange = Pose::from_pos(&robot.uframe)
-        .then(&Pose::from_quat(samples[0].pos_mm, samples[0].quat))
-        .then(&Pose::from_pos(&robot.tool).inverse());
+    let flange = Frames::of(robot).flange(&samples[0]);
     (0..8).find(|b| {
         k.inverse_branch_psi(&flange, *b, k.model_t4(q0), k.psi3())
             .is_some_and(|x| distance(unwrap_towards(x, q0), q0) < 1e-9)
@@ -190,9 +206,7 @@ fn walk_parallel(
     let b0 = branch_of(robot, samples, q0)?;
     let mid = samples.len() / 2;
     let k = &robot.kinematics;
-    let flange_mid = Pose::from_pos(&robot.uframe)
-        .then(&Pose::from_quat(samples[mid].pos_mm, samples[mid].quat))
-        .then(&Pose::from_pos(&robot.tool).inverse());
+    let flange_mid = Frames::of(robot).flange(&samples[mid]);
     let q_mid = k.inverse_branch_psi(&flange_mid, b0, k.model_t4(q0), k.psi3())?;
     let (a, b) = std::thread::scope(|scope| {
         let second = scope.spawn(|| walk(&samples[mid..], robot, home, Some(q_mid), b0));

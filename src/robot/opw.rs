@@ -17,6 +17,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::frames::Pose;
+use crate::frames::pose;
 
 /// OPW parameters (mm) and the map to the robot's joint conventions.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,7 +49,7 @@ fn ry(t: f64) -> [[f64; 3]; 3] {
 }
 
 fn rot(r: [[f64; 3]; 3]) -> Pose {
-    Pose { r, p: [0.0; 3] }
+    pose::pose(r, [0.0; 3])
 }
 
 impl Opw {
@@ -87,18 +88,15 @@ impl Opw {
         let cz1 = self.c2 * t[1].cos() + k * (t[1] + t[2] + psi3).cos();
         let (s1, c1) = t[0].sin_cos();
         let c = [cx1 * c1 - cy1 * s1, cx1 * s1 + cy1 * c1, cz1 + self.c1];
-        let r = rot(rz(t[0]))
-            .then(&rot(ry(t[1] + t[2])))
-            .then(&rot(rz(t[3])))
-            .then(&rot(ry(t[4])))
-            .then(&rot(rz(t[5])))
-            .r;
+        let r = pose::rows(
+            &(rot(rz(t[0])) * rot(ry(t[1] + t[2])) * rot(rz(t[3])) * rot(ry(t[4])) * rot(rz(t[5]))),
+        );
         let p = [
             c[0] + self.c4 * r[0][2],
             c[1] + self.c4 * r[1][2],
             c[2] + self.c4 * r[2][2],
         ];
-        Pose { r, p }
+        pose::pose(r, p)
     }
 
     /// Arm angles (t1, t2, t3) of branch `arm` (0..4) for wrist centre `c`, if reachable.
@@ -159,11 +157,12 @@ impl Opw {
         t4_hint: f64,
         psi3: f64,
     ) -> Option<[f64; 6]> {
-        let r = pose.r;
+        let r = pose::rows(pose);
+        let p = pose.translation.vector;
         let c = [
-            pose.p[0] - self.c4 * r[0][2],
-            pose.p[1] - self.c4 * r[1][2],
-            pose.p[2] - self.c4 * r[2][2],
+            p[0] - self.c4 * r[0][2],
+            p[1] - self.c4 * r[1][2],
+            p[2] - self.c4 * r[2][2],
         ];
         let [t1, t2, t3] = self.arm(c, branch / 2, psi3)?;
         let (s1, c1) = t1.sin_cos();
@@ -176,11 +175,8 @@ impl Opw {
         if s5 < 1e-9 {
             // Wrist singular: only t4 + t6 is defined; keep t4.
             t4 = t4_hint;
-            let w = rot(ry(t2 + t3))
-                .inverse()
-                .then(&rot(rz(t1)).inverse())
-                .then(&rot(r));
-            let sum = w.r[1][0].atan2(w.r[0][0]);
+            let w = pose::rows(&(rot(ry(t2 + t3)).inverse() * rot(rz(t1)).inverse() * rot(r)));
+            let sum = w[1][0].atan2(w[0][0]);
             t6 = sum - t4;
         } else {
             let a4 = (r[1][2] * c1 - r[0][2] * s1)
@@ -229,7 +225,8 @@ mod tests {
     fn zero_pose_is_straight_up() {
         let r = robot();
         let p = r.forward([0.0; 6]);
-        approx::assert_abs_diff_eq!(p.p[0], r.a1 + r.a2, epsilon = 1e-9);
-        approx::assert_abs_diff_eq!(p.p[2], r.c1 + r.c2 + r.c3 + r.c4, epsilon = 1e-9);
+        let t = p.translation.vector;
+        approx::assert_abs_diff_eq!(t[0], r.a1 + r.a2, epsilon = 1e-9);
+        approx::assert_abs_diff_eq!(t[2], r.c1 + r.c2 + r.c3 + r.c4, epsilon = 1e-9);
     }
 }
