@@ -399,6 +399,67 @@ pub fn plan_part(part: &LoadedPoints, params: &Params) -> Result<Plan, Failure> 
     Ok(plan)
 }
 
+/// `--place auto`: searches a placement, applies it to `robot`, and says what it found.
+fn place(part: &LoadedPoints, params: &Params, robot: &mut Robot) -> Result<String, Failure> {
+    let first = plan_part(part, params)?;
+    let placed = robot::placement::search(&first, robot).ok_or_else(|| {
+        Failure::Input(format!(
+            "{}: no placement within the robot's reach makes the whole path reachable",
+            part.name
+        ))
+    })?;
+    robot.uframe = placed.uframe;
+    Ok(format!(
+        "Placement found ({} candidates): largest joint speed {:.0} % of its limit, axis 5 \
+         at least {:.1} deg from its singularity. Paste into the robot file:\n{}",
+        placed.candidates,
+        100.0 * placed.max_joint_speed_ratio,
+        placed.min_wrist_deg,
+        placed.toml()
+    ))
+}
+
+/// Writes every output the command names, whole or not at all; the bytes of the one that
+/// goes to standard output ("-"), if any, in place of the table.
+fn write_outputs(
+    cmd: &PlanCmd,
+    plan: &Plan,
+    joints: &robot::JointPath,
+    json: Option<Vec<u8>>,
+) -> Result<Option<Vec<u8>>, Failure> {
+    let targets = export::Targets {
+        moni: cmd.moni.clone(),
+        pdl: cmd.pdl.clone(),
+        csv: cmd.csv.clone(),
+        joints: cmd.joints.clone(),
+    };
+    let options = cmd.export.options();
+    let files =
+        export::file_bytes(plan, Some(joints), &options, export::now(), &targets).map_err(|e| {
+            match e {
+                export::ExportError::Options(m) => Failure::Input(m),
+                other => Failure::Other(other.to_string()),
+            }
+        })?;
+    // At most one output is "-" (checked up front): it goes to standard output instead of
+    // the table.
+    let (mut stdout, mut files): (Vec<_>, Vec<_>) = files
+        .into_iter()
+        .partition(|(p, _)| output_paths::is_stdout(p));
+    for (p, _) in &files {
+        atomic_write::check(p, cmd.force)?;
+    }
+    if let (Some(path), Some(json)) = (&cmd.json, json) {
+        if output_paths::is_stdout(path) {
+            stdout.push((path.clone(), json));
+        } else {
+            files.push((path.clone(), json));
+        }
+    }
+    atomic_write::write_all(&files, true)?;
+    Ok(stdout.pop().map(|(_, bytes)| bytes))
+}
+
 fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     check_outputs(cmd)?;
     let part = cmd.plan.load()?;
@@ -409,35 +470,21 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     check_zone_count(&cmd.plan.reorient_freq, &part)?;
     let recorded = cmd.plan.load_recorded()?;
     let mut params = cmd.plan.params();
-    let mut auto_note = None;
-    let mut place_note = None;
-    if cmd.place == Some(PlaceMode::Auto) {
-        let first = plan_part(&part, &params)?;
-        let placed = robot::placement::search(&first, &robot).ok_or_else(|| {
-            Failure::Input(format!(
-                "{}: no placement within the robot's reach makes the whole path reachable",
-                part.name
-            ))
-        })?;
-        place_note = Some(format!(
-            "Placement found ({} candidates): largest joint speed {:.0} % of its limit, axis 5 \
-             at least {:.1} deg from its singularity. Paste into the robot file:\n{}",
-            placed.candidates,
-            100.0 * placed.max_joint_speed_ratio,
-            placed.min_wrist_deg,
-            placed.toml()
-        ));
-        robot.uframe = placed.uframe;
-    }
-    if cmd.auto_reorient {
+    let place_note = match cmd.place {
+        Some(PlaceMode::Auto) => Some(place(&part, &params, &mut robot)?),
+        None => None,
+    };
+    let auto_note = if cmd.auto_reorient {
         params
             .validate()
             .map_err(|e| Failure::Input(e.to_string()))?;
         let auto = robot::auto_reorient::search(&part.via, &params, &robot)
             .map_err(|e| Failure::Input(part.describe(&e)))?;
-        auto_note = Some(auto.describe(&|i| part.lines.get(i).copied().unwrap_or(0)));
-        params = auto.params;
-    }
+        params = auto.params.clone();
+        Some(auto.describe(&|i| part.lines.get(i).copied().unwrap_or(0)))
+    } else {
+        None
+    };
     let plan = plan_part(&part, &params)?;
     let joints = robot::joint_path::solve(&plan, &robot);
     let comparison = recorded
@@ -446,38 +493,11 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
             recorded::compare(&plan, &r.log).map_err(|e| Failure::Input(format!("{}: {e}", r.name)))
         })
         .transpose()?;
-    let targets = export::Targets {
-        moni: cmd.moni.clone(),
-        pdl: cmd.pdl.clone(),
-        csv: cmd.csv.clone(),
-        joints: cmd.joints.clone(),
-    };
-    let options = cmd.export.options();
-    let files = export::file_bytes(&plan, Some(&joints), &options, export::now(), &targets)
-        .map_err(|e| match e {
-            export::ExportError::Options(m) => Failure::Input(m),
-            other => Failure::Other(other.to_string()),
-        })?;
-    // At most one output is "-" (checked up front): it goes to standard output instead of
-    // the table.
-    let (mut stdout, mut files): (Vec<_>, Vec<_>) = files
-        .into_iter()
-        .partition(|(p, _)| output_paths::is_stdout(p));
-    for (p, _) in &files {
-        atomic_write::check(p, cmd.force)?;
-    }
-    if let Some(path) = &cmd.json {
-        let json =
-            report::json(plan.metrics(), Some(&joints.metrics), comparison.as_ref()).into_bytes();
-        if output_paths::is_stdout(path) {
-            stdout.push((path.clone(), json));
-        } else {
-            files.push((path.clone(), json));
-        }
-    }
-    atomic_write::write_all(&files, true)?;
-    if let Some((_, bytes)) = stdout.first() {
-        return to_stdout(bytes);
+    let json = cmd.json.as_ref().map(|_| {
+        report::json(plan.metrics(), Some(&joints.metrics), comparison.as_ref()).into_bytes()
+    });
+    if let Some(stdout) = write_outputs(cmd, &plan, &joints, json)? {
+        return to_stdout(&stdout);
     }
     let mut text = report::table(&part.name, plan.params(), plan.metrics());
     text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);

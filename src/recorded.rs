@@ -170,14 +170,39 @@ pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
         pos: &rec_pos,
     };
     let lag = best_lag(&track, &rec);
-    let arc: Vec<f64> = plan.samples().iter().map(|s| s.arc_mm).collect();
-    let on_plan = |t: f64| t >= 0.0 && t <= track.duration();
-    let lerp = |v: &[f64], t: f64| {
-        let x = (t / ts).clamp(0.0, (v.len() - 1) as f64);
-        let j = (x.floor() as usize).min(v.len() - 2);
-        v[j] + (v[j + 1] - v[j]) * (x - j as f64)
+    let mut out = against_the_plan(plan, &track, &rec, lag);
+    let covered = out.recorded_samples as f64 * rec_dt / track.duration().max(ts);
+    if covered < MIN_COVERAGE {
+        return Err(format!(
+            "the log covers {:.0} % of the plan once aligned (at least {:.0} % needed): is it \
+             the log of this part?",
+            100.0 * covered.min(1.0),
+            100.0 * MIN_COVERAGE
+        ));
+    }
+    out.sample_deviation_mm = plan_pos
+        .iter()
+        .enumerate()
+        .map(|(j, p)| {
+            let t = j as f64 * ts + lag;
+            (t >= 0.0 && t <= rec.duration()).then(|| (rec.at(t) - p).norm())
+        })
+        .collect();
+    Ok(out)
+}
+
+/// The figures over the records that fall within the plan at `lag`: deviation, offset,
+/// speed error, and the plots' points.
+fn against_the_plan(plan: &Plan, track: &Track, rec: &Track, lag: f64) -> Comparison {
+    let ts = track.dt;
+    let lerp = |t: f64, v: &dyn Fn(usize) -> f64| {
+        let n = plan.samples().len();
+        let x = (t / ts).clamp(0.0, (n - 1) as f64);
+        let j = (x.floor() as usize).min(n - 2);
+        v(j) + (v(j + 1) - v(j)) * (x - j as f64)
     };
-    let speeds: Vec<f64> = plan.samples().iter().map(|s| s.speed_m_s).collect();
+    let arc = |j: usize| plan.samples()[j].arc_mm;
+    let speed = |j: usize| plan.samples()[j].speed_m_s;
     let mut out = Comparison {
         recorded_time_lag_s: lag,
         recorded_max_deviation_mm: 0.0,
@@ -190,9 +215,10 @@ pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
         sample_deviation_mm: Vec::new(),
     };
     let (mut sum, mut sq) = (Vector3::zeros(), 0.0);
-    for (k, r) in rec_pos.iter().enumerate() {
-        let t = k as f64 * rec_dt - lag;
-        if !on_plan(t) {
+    let n = rec.pos.len();
+    for (k, r) in rec.pos.iter().enumerate() {
+        let t = k as f64 * rec.dt - lag;
+        if !(0.0..=track.duration()).contains(&t) {
             continue;
         }
         let d = r - track.at(t);
@@ -200,35 +226,18 @@ pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
         sq += d.norm_squared();
         out.recorded_samples += 1;
         out.recorded_max_deviation_mm = out.recorded_max_deviation_mm.max(d.norm());
-        out.deviation_by_arc.push([lerp(&arc, t), d.norm()]);
-        if k > 0 && k + 1 < rec_pos.len() {
-            let v = (rec_pos[k + 1] - rec_pos[k - 1]).norm() / (2.0 * rec_dt) * 1e-3;
-            let error = (v - lerp(&speeds, t)).abs();
+        out.deviation_by_arc.push([lerp(t, &arc), d.norm()]);
+        if k > 0 && k + 1 < n {
+            let v = (rec.pos[k + 1] - rec.pos[k - 1]).norm() / (2.0 * rec.dt) * 1e-3;
+            let error = (v - lerp(t, &speed)).abs();
             out.recorded_max_speed_error_m_s = out.recorded_max_speed_error_m_s.max(error);
             out.speed.push([t, v]);
         }
     }
-    let covered = out.recorded_samples as f64 * rec_dt / track.duration().max(ts);
-    if covered < MIN_COVERAGE {
-        return Err(format!(
-            "the log covers {:.0} % of the plan once aligned (at least {:.0} % needed): is it \
-             the log of this part?",
-            100.0 * covered.min(1.0),
-            100.0 * MIN_COVERAGE
-        ));
-    }
-    let n = out.recorded_samples as f64;
-    out.recorded_rms_deviation_mm = (sq / n).sqrt();
-    out.recorded_offset_mm = (sum / n).into();
-    out.sample_deviation_mm = plan_pos
-        .iter()
-        .enumerate()
-        .map(|(j, p)| {
-            let t = j as f64 * ts + lag;
-            (t >= 0.0 && t <= rec.duration()).then(|| (rec.at(t) - p).norm())
-        })
-        .collect();
-    Ok(out)
+    let count = out.recorded_samples.max(1) as f64;
+    out.recorded_rms_deviation_mm = (sq / count).sqrt();
+    out.recorded_offset_mm = (sum / count).into();
+    out
 }
 
 #[cfg(test)]

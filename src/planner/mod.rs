@@ -364,34 +364,19 @@ fn base_and_law(
     let arc =
         redistribution::polygonal_arc(&base.iter().map(|v| [v[0], v[1], v[2]]).collect::<Vec<_>>());
     widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
-    let spans = zone_spans(&arc, &base_zone, zones.len());
     let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
     let cruise_mm_s = spacing / (n_tech as f64 * ts);
-    let hold_mm = TURN_HOLD_KNOTS as f64 * spacing;
-    let mut zone_spans: Vec<time_law::ZoneSpan> = spans
+    let speeds: Vec<f64> = n_zone
         .iter()
-        .enumerate()
-        .filter_map(|(z, span)| {
-            let (from_mm, to_mm) = (*span)?;
-            Some(time_law::ZoneSpan {
-                from_mm,
-                to_mm,
-                speed_mm_s: cruise_mm_s * n_tech as f64 / n_zone[z] as f64,
-                min_ramp_s: n_tech as f64 * ts,
-                turn_from_mm: (from_mm - hold_mm).max(0.0),
-                turn_to_mm: (to_mm + hold_mm).min(arc[arc.len() - 1]),
-            })
-        })
+        .map(|n| cruise_mm_s * n_tech as f64 / *n as f64)
         .collect();
-    // Neighbouring zones share the technological stretch between them.
-    for z in 1..zone_spans.len() {
-        let (before, after) = zone_spans.split_at_mut(z);
-        let (a, b) = (&mut before[z - 1], &mut after[0]);
-        if a.turn_to_mm > b.turn_from_mm {
-            let mid = (0.5 * (a.to_mm + b.from_mm)).clamp(a.to_mm, b.from_mm);
-            (a.turn_to_mm, b.turn_from_mm) = (mid, mid);
-        }
-    }
+    let zone_spans = law_zones(
+        &zone_spans(&arc, &base_zone, zones.len()),
+        &speeds,
+        n_tech as f64 * ts,
+        TURN_HOLD_KNOTS as f64 * spacing,
+        arc[arc.len() - 1],
+    );
     let timing = time_law::solve(&time_law::Law {
         max_samples: MAX_SAMPLES,
         arc_mm: &arc,
@@ -559,6 +544,43 @@ fn widen_zones_to_the_turn(
             zone[a] = Some(z);
         }
     }
+}
+
+/// The time law's zones from their arc spans along the base: each at its own speed, with
+/// its ramps at least `min_ramp_s` long and its turn held `hold_mm` on either side (within
+/// the part's `length_mm`); neighbouring zones share the technological stretch between
+/// them, split at its middle.
+fn law_zones(
+    spans: &[Option<(f64, f64)>],
+    speed_mm_s: &[f64],
+    min_ramp_s: f64,
+    hold_mm: f64,
+    length_mm: f64,
+) -> Vec<time_law::ZoneSpan> {
+    let mut out: Vec<time_law::ZoneSpan> = spans
+        .iter()
+        .enumerate()
+        .filter_map(|(z, span)| {
+            let (from_mm, to_mm) = (*span)?;
+            Some(time_law::ZoneSpan {
+                from_mm,
+                to_mm,
+                speed_mm_s: speed_mm_s[z],
+                min_ramp_s,
+                turn_from_mm: (from_mm - hold_mm).max(0.0),
+                turn_to_mm: (to_mm + hold_mm).min(length_mm),
+            })
+        })
+        .collect();
+    for z in 1..out.len() {
+        let (before, after) = out.split_at_mut(z);
+        let (a, b) = (&mut before[z - 1], &mut after[0]);
+        if a.turn_to_mm > b.turn_from_mm {
+            let mid = (0.5 * (a.to_mm + b.from_mm)).clamp(a.to_mm, b.from_mm);
+            (a.turn_to_mm, b.turn_from_mm) = (mid, mid);
+        }
+    }
+    out
 }
 
 /// Arc span (mm) of each zone along the base: from its first base sample to its last.

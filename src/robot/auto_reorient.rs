@@ -229,6 +229,21 @@ struct Bracket {
 }
 
 impl Bracket {
+    /// A zone's bracket after the plan with every zone at `n_fast`: an `open` zone (over a
+    /// limit there) aims its first trial by its use `u`; a closed one stays at `n_fast`.
+    fn start(n_fast: usize, open: bool, u: f64, n_floor: usize) -> Self {
+        let mut b = Bracket {
+            lo: n_fast,
+            hi: (!open).then_some(n_fast),
+            trial: n_fast,
+            open,
+        };
+        if open {
+            b.update(false, u, n_floor);
+        }
+        b
+    }
+
     /// Two N closer than this (2 %, at least one sample) are one answer.
     fn settled(&self, hi: usize) -> bool {
         hi - self.lo <= (hi / 50).max(1)
@@ -271,101 +286,148 @@ impl Bracket {
     }
 }
 
+/// A plan, its joint path and its violations per zone, with the zones' N it was made at.
+struct Evaluation {
+    n: Vec<usize>,
+    plan: Plan,
+    jp: joint_path::JointPath,
+    by: Vec<usize>,
+}
+
+/// The search's state: the part, the robot, the parameters being tuned, the N range, the
+/// plans made so far and the last of them (the final check reuses it when nothing changed).
+struct Search<'a> {
+    via: &'a ViaPoints,
+    robot: &'a Robot,
+    p: Params,
+    n_fast: usize,
+    n_floor: usize,
+    evaluated: usize,
+}
+
+impl Search<'_> {
+    fn freqs(&self, n: &[usize]) -> Vec<f64> {
+        n.iter().map(|n| freq_of(*n, self.p.ts_s)).collect()
+    }
+
+    /// Plans with zone z at `n[z]` samples a knot.
+    fn eval(&mut self, n: Vec<usize>) -> Result<Evaluation, PlanError> {
+        self.p.reorient_freq_hz = self.freqs(&n);
+        self.evaluated += 1;
+        let (plan, jp, by) = evaluate(self.via, &self.p, self.robot)?;
+        Ok(Evaluation { n, plan, jp, by })
+    }
+
+    /// Rounds of one plan with every open zone at its trial, until every bracket closes;
+    /// `safe[z]` turns false for a zone no N clears. Returns the last plan made.
+    fn narrow(
+        &mut self,
+        brackets: &mut [Bracket],
+        fast: &[usize],
+        safe: &mut [bool],
+        mut last: Evaluation,
+    ) -> Result<Evaluation, PlanError> {
+        while brackets.iter().any(|b| b.open) {
+            let n_fast = self.n_fast;
+            let try_n = brackets
+                .iter()
+                .map(|b| {
+                    if b.open {
+                        b.trial
+                    } else {
+                        b.hi.unwrap_or(n_fast)
+                    }
+                })
+                .collect();
+            last = self.eval(try_n)?;
+            let used = use_by_zone(&last.plan, &last.jp, self.robot);
+            for (z, b) in brackets.iter_mut().enumerate() {
+                if b.open && b.update(last.by[z] == 0, used[z], self.n_floor) == Some(false) {
+                    // No frequency clears it (a joint range or reach, which slowing only
+                    // prolongs): keep whichever end leaves fewer samples over a limit.
+                    safe[z] = false;
+                    b.hi = Some(if fast[z] <= last.by[z] {
+                        n_fast
+                    } else {
+                        self.n_floor
+                    });
+                }
+            }
+        }
+        Ok(last)
+    }
+
+    /// The plan at `hi`, checked: the zones were narrowed together, and a neighbour's
+    /// choice can still tip a sample at a zone's edge over a limit. Such a zone is slowed
+    /// by a tenth until it holds, at most [`REPAIR_ROUNDS`] times.
+    fn repair(
+        &mut self,
+        mut hi: Vec<usize>,
+        safe: &[bool],
+        last: Evaluation,
+    ) -> Result<Evaluation, PlanError> {
+        let mut e = if last.n == hi {
+            self.p.reorient_freq_hz = self.freqs(&hi);
+            last
+        } else {
+            self.eval(hi.clone())?
+        };
+        for _ in 0..REPAIR_ROUNDS {
+            let tipped: Vec<usize> = (0..hi.len())
+                .filter(|z| safe[*z] && e.by[*z] > 0 && hi[*z] < self.n_floor)
+                .collect();
+            if tipped.is_empty() {
+                break;
+            }
+            for z in tipped {
+                hi[z] = (hi[z] + hi[z].div_ceil(10)).min(self.n_floor);
+            }
+            e = self.eval(hi.clone())?;
+        }
+        Ok(e)
+    }
+}
+
 /// Searches every zone's frequency, starting from `params` (its technological frequency is
 /// the ceiling).
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
-    let mut p = params.clone();
     let zones = via.zones().len();
-    let ts = p.ts_s;
-    let n_fast = planner::samples_per_knot(p.freq_hz, ts).max(1);
-    let n_floor = planner::samples_per_knot(FLOOR_HZ.min(p.freq_hz), ts).max(n_fast);
-    let mut evaluated = 0;
-    let mut eval = |n: &[usize], p: &mut Params| {
-        p.reorient_freq_hz = n.iter().map(|n| freq_of(*n, ts)).collect();
-        evaluated += 1;
-        evaluate(via, p, robot)
+    let ts = params.ts_s;
+    let n_fast = planner::samples_per_knot(params.freq_hz, ts).max(1);
+    let mut s = Search {
+        via,
+        robot,
+        p: params.clone(),
+        n_fast,
+        n_floor: planner::samples_per_knot(FLOOR_HZ.min(params.freq_hz), ts).max(n_fast),
+        evaluated: 0,
     };
-    let all_fast = vec![n_fast; zones];
-    let (fast_plan, fast_jp, fast) = eval(&all_fast, &mut p)?;
-    let out_of_reach = out_of_reach_by_zone(&fast_plan, &fast_jp, robot);
-    let fast_use = use_by_zone(&fast_plan, &fast_jp, robot);
-    // The last plan made, with the N it was made at: the final check reuses it.
-    let mut last = (all_fast, fast_plan, fast_jp, fast.clone());
-    let violations_before = fast.iter().sum();
-    let mut safe: Vec<bool> = (0..zones).map(|z| !out_of_reach[z]).collect();
+    let first = s.eval(vec![n_fast; zones])?;
+    let fast = first.by.clone();
+    let out_of_reach = out_of_reach_by_zone(&first.plan, &first.jp, robot);
+    let fast_use = use_by_zone(&first.plan, &first.jp, robot);
+    let mut safe: Vec<bool> = out_of_reach.iter().map(|o| !o).collect();
     let mut brackets: Vec<Bracket> = (0..zones)
         .map(|z| {
-            let open = fast[z] > 0 && !out_of_reach[z];
-            let mut b = Bracket {
-                lo: n_fast,
-                hi: (!open).then_some(n_fast),
-                trial: n_fast,
-                open,
-            };
-            if open {
-                b.update(false, fast_use[z], n_floor);
-            }
-            b
+            Bracket::start(
+                n_fast,
+                fast[z] > 0 && !out_of_reach[z],
+                fast_use[z],
+                s.n_floor,
+            )
         })
         .collect();
-    while brackets.iter().any(|b| b.open) {
-        let try_n: Vec<usize> = brackets
-            .iter()
-            .map(|b| {
-                if b.open {
-                    b.trial
-                } else {
-                    b.hi.unwrap_or(n_fast)
-                }
-            })
-            .collect();
-        let (plan, jp, v) = eval(&try_n, &mut p)?;
-        let used = use_by_zone(&plan, &jp, robot);
-        last = (try_n, plan, jp, v.clone());
-        for (z, b) in brackets.iter_mut().enumerate() {
-            if !b.open {
-                continue;
-            }
-            if b.update(v[z] == 0, used[z], n_floor) == Some(false) {
-                // No frequency clears it (a joint range or reach, which slowing only
-                // prolongs): keep whichever end leaves fewer samples over a limit.
-                safe[z] = false;
-                b.hi = Some(if fast[z] <= v[z] { n_fast } else { n_floor });
-            }
-        }
-    }
-    let mut hi: Vec<usize> = brackets.iter().map(|b| b.hi.unwrap_or(n_fast)).collect();
-    // The zones were bisected together; a neighbour's choice can still tip a sample at a
-    // zone's edge over a limit. Slow such a zone down by a tenth until it holds.
-    let mut repairs = 0;
-    let (plan, jp, by) = loop {
-        p.reorient_freq_hz = hi.iter().map(|n| freq_of(*n, ts)).collect();
-        let (plan, jp, by) = if last.0 == hi {
-            (last.1, last.2, last.3)
-        } else {
-            evaluated += 1;
-            evaluate(via, &p, robot)?
-        };
-        let tipped: Vec<usize> = (0..zones)
-            .filter(|z| safe[*z] && by[*z] > 0 && hi[*z] < n_floor)
-            .collect();
-        if tipped.is_empty() || repairs == REPAIR_ROUNDS {
-            break (plan, jp, by);
-        }
-        repairs += 1;
-        for z in tipped {
-            hi[z] = (hi[z] + hi[z].div_ceil(10)).min(n_floor);
-        }
-        last = (Vec::new(), plan, jp, by);
-    };
-    let outside = stretches(&plan, &jp, robot);
+    let last = s.narrow(&mut brackets, &fast, &mut safe, first)?;
+    let hi = brackets.iter().map(|b| b.hi.unwrap_or(n_fast)).collect();
+    let Evaluation { plan, jp, by, .. } = s.repair(hi, &safe, last)?;
+    let p = s.p.clone();
     let n_tech_floor = planner::samples_per_knot(TECH_FLOOR_HZ.min(p.freq_hz), ts);
     let seed_setting = Params {
         reorient_freq_hz: vec![freq_of(n_tech_floor, ts); zones],
         ..p.clone()
     };
     let seed_setting_total_time_s = planner::duration_s(via, &seed_setting)?;
-    let mut plans = evaluated + 1;
+    let mut plans = s.evaluated + 1;
     let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
         let (v, f, n) = what_passes(via, &p, robot, n_tech_floor)?;
         plans += n;
@@ -383,12 +445,12 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
             })
             .collect(),
         total_time_s: plan.metrics().total_time_s,
+        outside: stretches(&plan, &jp, robot),
         params: p,
         seed_setting_total_time_s,
         violations: by.iter().sum(),
-        violations_before,
+        violations_before: fast.iter().sum(),
         violations_outside_zones: by[zones],
-        outside,
         passing_velocity,
         passing_freq_hz,
         plans_evaluated: plans,
