@@ -81,6 +81,15 @@ impl LoadedPoints {
                 let line = self.lines.get(*index).copied().unwrap_or(0);
                 format!("{}:{line}: {message}", self.name)
             }
+            PlanError::Segment { index, message } => {
+                let line = |i: usize| self.lines.get(i).copied().unwrap_or(0);
+                format!(
+                    "{}: lines {}-{}: {message}",
+                    self.name,
+                    line(*index),
+                    line(index + 1)
+                )
+            }
             other => format!("{}: {other}", self.name),
         }
     }

@@ -348,3 +348,35 @@ fn a_full_standard_output_is_exit_1_with_a_message() {
         err(&o)
     );
 }
+
+/// Parts whose cost follows from their spacing and length alone are refused before any
+/// stage runs, naming the segment (before: 70 s and 24 GB for the first of them).
+#[test]
+fn absurd_parts_are_refused_before_any_work_naming_their_segment() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |name: &str, rows: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("x,y,z,qw,qx,qy,qz\n{rows}")).unwrap();
+        p.display().to_string()
+    };
+    let crowded = part(
+        "crowded.csv",
+        "0,0,0,1,0,0,0\n0.001,0,0,1,0,0,0\n99999,0,0,1,0,0,0\n-99999,5,0,1,0,0,0\n",
+    );
+    let o = pathtune(&["plan", "--points", &crowded]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(
+        err(&o).contains("crowded.csv: lines 2-3: a segment of 0.001 mm in a path of 300.0 m"),
+        "{}",
+        err(&o)
+    );
+    let zigzag: String = (0..300)
+        .map(|i| format!("{},{i},0,1,0,0,0\n", if i % 2 == 0 { -1e5 } else { 1e5 }))
+        .collect();
+    let long = part("long.csv", &zigzag);
+    for extra in [&[][..], &["--raw"][..]] {
+        let o = pathtune(&[&["plan", "--points", &long][..], extra].concat());
+        assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+        assert!(err(&o).contains("the path is 59.8 km long"), "{}", err(&o));
+    }
+}

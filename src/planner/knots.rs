@@ -62,17 +62,28 @@ impl Graded {
     }
 }
 
-/// Graded knots through `via` (at least two points, none coincident).
-pub fn grade(via: &[[f64; 3]]) -> Graded {
-    let n = via.len();
-    let spans: Vec<f64> = via.windows(2).map(|w| dist(w[0], w[1])).collect();
-    let mut target = spans.clone();
+/// How many pieces each span of lengths `spans` is cut into: the targets t_i <= L_i
+/// limited by t_i <= GRADING t_(i+-1) (module doc), ceil(L_i / t_i) pieces.
+pub fn pieces(spans: &[f64]) -> Vec<usize> {
+    let mut target = spans.to_vec();
     for i in 1..target.len() {
         target[i] = target[i].min(GRADING * target[i - 1]);
     }
     for i in (0..target.len().saturating_sub(1)).rev() {
         target[i] = target[i].min(GRADING * target[i + 1]);
     }
+    spans
+        .iter()
+        .zip(&target)
+        .map(|(l, t)| (l / t).ceil().max(1.0) as usize)
+        .collect()
+}
+
+/// Graded knots through `via` (at least two points, none coincident).
+pub fn grade(via: &[[f64; 3]]) -> Graded {
+    let n = via.len();
+    let spans: Vec<f64> = via.windows(2).map(|w| dist(w[0], w[1])).collect();
+    let pieces = pieces(&spans);
     let mut points = Vec::with_capacity(n);
     let mut via_knot = Vec::with_capacity(n);
     for i in 0..n {
@@ -81,7 +92,7 @@ pub fn grade(via: &[[f64; 3]]) -> Graded {
         if i + 1 == n {
             break;
         }
-        let pieces = (spans[i] / target[i]).ceil().max(1.0) as usize;
+        let pieces = pieces[i];
         if pieces > 1 {
             let p0 = if i > 0 {
                 via[i - 1]

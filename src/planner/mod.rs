@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod abscissa_lowpass;
+pub mod bounds;
 pub mod curvature;
 pub mod filters;
 pub mod fir_cascade;
@@ -51,6 +52,9 @@ pub enum PlanError {
     TooFewPoints { got: usize, need: usize },
     #[error("via-point {}: {message}", index + 1)]
     ViaPoint { index: usize, message: String },
+    /// About the segment from via-point `index` to the next.
+    #[error("via-points {}-{}: {message}", index + 1, index + 2)]
+    Segment { index: usize, message: String },
     #[error(
         "the plan would need {resampled} resampled points (more than {max}): the via-points \
          are too close together for their length; raise velocity or thin the points"
@@ -74,6 +78,7 @@ pub enum PlanError {
 /// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     params.validate()?;
+    check_bounds(via, params)?;
     let input = Input::of(via, params);
     let pre = pre_elaborate(&input, params)?;
     let point_zone = zone_of_points(&pre.u, &input.zones);
@@ -130,6 +135,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
 /// `raw` or the abscissa low-pass, which re-time the samples, the whole plan.
 pub fn duration_s(via: &ViaPoints, params: &Params) -> Result<f64, PlanError> {
     params.validate()?;
+    check_bounds(via, params)?;
     if params.raw || params.abscissa_smoothing_s > 0.0 {
         return Ok(plan(via, params)?.metrics.total_time_s);
     }
@@ -139,6 +145,12 @@ pub fn duration_s(via: &ViaPoints, params: &Params) -> Result<f64, PlanError> {
     let lawful = base_and_law(&pre, &point_zone, &input.zones, params)?;
     let n = lawful.timing.map_or(lawful.base.len(), |t| t.s_mm.len());
     Ok(n.saturating_sub(1) as f64 * params.ts_s)
+}
+
+/// [`bounds::check`] on the part at these parameters, before any stage.
+fn check_bounds(via: &ViaPoints, params: &Params) -> Result<bounds::Cost, PlanError> {
+    let pos: Vec<[f64; 3]> = via.points().iter().map(|p| p.pos_mm).collect();
+    bounds::check(&pos, (!params.raw).then_some(params.velocity))
 }
 
 /// The via-points as the stages read them: positions, quaternions on one hemisphere
