@@ -374,9 +374,10 @@ fn absurd_parts_are_refused_before_any_work_naming_their_segment() {
         .map(|i| format!("{},{i},0,1,0,0,0\n", if i % 2 == 0 { -1e5 } else { 1e5 }))
         .collect();
     let long = part("long.csv", &zigzag);
-    for extra in [&[][..], &["--raw"][..]] {
-        let o = pathtune(&[&["plan", "--points", &long][..], extra].concat());
-        assert_eq!(o.status.code(), Some(2), "{}", err(&o));
-        assert!(err(&o).contains("the path is 59.8 km long"), "{}", err(&o));
-    }
+    let o = pathtune(&["plan", "--points", &long]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("the path is 59.8 km long"), "{}", err(&o));
+    // Raw, the via-points are the knots: 300 of them cost what 300 cost, however long.
+    let o = pathtune(&["plan", "--points", &long, "--raw"]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
 }

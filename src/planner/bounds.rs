@@ -26,8 +26,9 @@ pub struct Cost {
     pub knots: usize,
 }
 
-/// The part's cost at `velocity` (None: `raw`, the via-points themselves), or why it is
-/// refused: an error that names a segment by its first via-point.
+/// The part's cost at `velocity` (None: `raw`, the via-points themselves, whose cost is a
+/// via-point's, whatever its length), or why it is refused: an error that names a segment
+/// by its first via-point.
 pub fn check(pos: &[[f64; 3]], velocity: Option<f64>) -> Result<Cost, PlanError> {
     let spans: Vec<f64> = pos
         .windows(2)
@@ -38,6 +39,13 @@ pub fn check(pos: &[[f64; 3]], velocity: Option<f64>) -> Result<Cost, PlanError>
         (0..spans.len()).fold(0, |b, i| if better(spans[i], spans[b]) { i } else { b })
     };
     let (longest, shortest) = (arg(|a, b| a > b), arg(|a, b| a < b));
+    let Some(velocity) = velocity else {
+        return Ok(Cost {
+            length_mm,
+            resampled: pos.len(),
+            knots: pos.len(),
+        });
+    };
     if length_mm > MAX_PATH_MM {
         return Err(PlanError::Segment {
             index: longest,
@@ -49,13 +57,6 @@ pub fn check(pos: &[[f64; 3]], velocity: Option<f64>) -> Result<Cost, PlanError>
             ),
         });
     }
-    let Some(velocity) = velocity else {
-        return Ok(Cost {
-            length_mm,
-            resampled: pos.len(),
-            knots: pos.len(),
-        });
-    };
     let n_samp = (length_mm / spans[shortest]).round();
     let resampled = (n_samp / velocity).round();
     if resampled > MAX_RESAMPLED_POINTS as f64 {
@@ -130,7 +131,10 @@ mod tests {
             check(&long, Some(1.2)),
             Err(PlanError::Segment { .. })
         ));
-        assert!(matches!(check(&long, None), Err(PlanError::Segment { .. })));
+        assert!(
+            check(&long, None).is_ok(),
+            "raw costs a via-point, not a millimetre"
+        );
         // The hood is far inside every bound.
         let hood = crate::hood::hood().unwrap();
         let pos: Vec<[f64; 3]> = hood.via.points().iter().map(|p| p.pos_mm).collect();

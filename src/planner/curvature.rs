@@ -12,7 +12,8 @@ pub fn circumcircle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> (f64, [f64; 3]) {
     let (u, v, w) = (a - b, c - b, a - c);
     let area2 = u.cross(&v).norm();
     let denom = u.norm() * v.norm() * w.norm();
-    if denom <= f64::EPSILON || area2 <= 1e-12 * denom.cbrt().powi(2) {
+    // Collinear to rounding: area2 <= 1e-12 denom^(2/3), cubed to spare a cube root.
+    if denom <= f64::EPSILON || area2.powi(3) <= 1e-36 * denom * denom {
         return (0.0, [0.0; 3]);
     }
     let kappa = 2.0 * area2 / denom;

@@ -11,50 +11,101 @@
 /// Degree of the B-spline, i.e. the number of moving-average filters (seed: p = 3).
 pub const DEGREE: usize = 3;
 
-/// The cascade of [`DEGREE`] moving averages of length `n` over the held sequence `held`,
-/// extended at the end by its last value until the output has settled (DEGREE * (n - 1)
-/// samples). The output has `held.len() + DEGREE * (n - 1)` samples.
+/// The cascade of [`DEGREE`] moving averages of length `n` (3.16) over the sequencer's held
+/// sequence of `ctrl` (3.17: each point held `n` samples), extended at the end by the last
+/// point until the output has settled: `ctrl.len() * n + DEGREE * (n - 1)` samples, at rest
+/// on the first point before the start (every past input equal to it) and on the last at
+/// the end.
 ///
-/// All filters run in one pass over the samples, each with a ring buffer of its last `n`
-/// inputs and a running sum, in place. Each update of a running sum rounds by at most
-/// eps * |sum| = eps * n * |x|, so after k samples the average drifts by at most
-/// k * eps * |x|: about 2e-7 mm after a million samples of a metre-sized path
-/// (1e6 * 2.2e-16 * 1000 mm), far below the 1e-6 mm of the exactness tests.
-pub fn cascade<const D: usize>(held: Vec<[f64; D]>, n: usize) -> Vec<[f64; D]> {
-    let Some(last) = held.last().copied() else {
+/// Computed in closed form rather than by running sums. The held sequence is
+/// x_k = sum_b ctrl_b box(k - b n), box the indicator of 0..n, so the output is
+/// y_k = sum_b ctrl_b w(k - b n) with w = box^(*4) / n^3, the box convolved with itself four
+/// times (its support 4n - 3 samples, integers over n^3). At k = b0 n + j only ctrl_(b0-3)
+/// ..= ctrl_b0 weigh, by w(j + m n), m = 0..4: four multiply-adds a channel, no dependence
+/// from one sample to the next and no drift (the running sums of listing A.6 drift by
+/// about k eps |x|), in one pass that writes each output once.
+pub fn held_cascade<const D: usize>(ctrl: &[[f64; D]], n: usize) -> Vec<[f64; D]> {
+    let (Some(&first), Some(&last)) = (ctrl.first(), ctrl.last()) else {
         return Vec::new();
     };
-    let first = held[0];
     let n = n.max(1);
-    let mut x = held;
-    x.extend(std::iter::repeat_n(last, DEGREE * (n - 1)));
-    let inv = 1.0 / n as f64;
-    let mut rings: [Vec<[f64; D]>; DEGREE] = std::array::from_fn(|_| vec![first; n]);
-    let mut y = [first; DEGREE];
-    let mut slot = 0;
-    for v in x.iter_mut() {
-        let mut input = *v;
-        for (stage, ring) in rings.iter_mut().enumerate() {
-            let old = ring[slot];
-            ring[slot] = input;
-            let acc = &mut y[stage];
-            for c in 0..D {
-                acc[c] += (input[c] - old[c]) * inv;
-            }
-            input = *acc;
+    let weights = phase_weights(n);
+    let len = ctrl.len() as isize;
+    let at = |b: isize| match b {
+        b if b < 0 => first,
+        b if b >= len => last,
+        b => ctrl[b as usize],
+    };
+    let total = ctrl.len() * n + DEGREE * (n - 1);
+    let mut out = Vec::with_capacity(total);
+    let mut b0 = 0isize;
+    while out.len() < total {
+        let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
+        for w in weights.iter().take(total - out.len()) {
+            out.push(std::array::from_fn(|c| {
+                w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
+            }));
         }
-        *v = input;
-        slot += 1;
-        if slot == n {
-            slot = 0;
-        }
+        b0 += 1;
     }
-    x
+    out
+}
+
+/// w(j + m n) of [`held_cascade`] for each phase j in 0..n and m in 0..4.
+fn phase_weights(n: usize) -> Vec<[f64; 4]> {
+    let mut w = vec![1.0f64; n];
+    for _ in 0..DEGREE {
+        let mut next = vec![0.0; w.len() + n - 1];
+        for (i, v) in w.iter().enumerate() {
+            for slot in &mut next[i..i + n] {
+                *slot += v;
+            }
+        }
+        w = next;
+    }
+    let scale = (n as f64).powi(DEGREE as i32);
+    (0..n)
+        .map(|j| std::array::from_fn(|m| w.get(j + m * n).map_or(0.0, |v| v / scale)))
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The seed's running-sum form (listing A.6), the reference of [`held_cascade`]: each
+    /// filter a ring buffer of its last `n` inputs and a running sum.
+    fn cascade<const D: usize>(held: Vec<[f64; D]>, n: usize) -> Vec<[f64; D]> {
+        let Some(last) = held.last().copied() else {
+            return Vec::new();
+        };
+        let first = held[0];
+        let n = n.max(1);
+        let mut x = held;
+        x.extend(std::iter::repeat_n(last, DEGREE * (n - 1)));
+        let inv = 1.0 / n as f64;
+        let mut rings: [Vec<[f64; D]>; DEGREE] = std::array::from_fn(|_| vec![first; n]);
+        let mut y = [first; DEGREE];
+        let mut slot = 0;
+        for v in x.iter_mut() {
+            let mut input = *v;
+            for (stage, ring) in rings.iter_mut().enumerate() {
+                let old = ring[slot];
+                ring[slot] = input;
+                let acc = &mut y[stage];
+                for c in 0..D {
+                    acc[c] += (input[c] - old[c]) * inv;
+                }
+                input = *acc;
+            }
+            *v = input;
+            slot += 1;
+            if slot == n {
+                slot = 0;
+            }
+        }
+        x
+    }
 
     /// Direct convolution with the box kernel, past inputs equal to the first.
     fn direct(x: &[f64], n: usize) -> Vec<f64> {
@@ -70,9 +121,10 @@ mod tests {
 
     #[test]
     fn matches_direct_convolution() {
-        let held: Vec<[f64; 1]> = (0..40).map(|k| [((k / 4) as f64).sin() * 7.0]).collect();
         let n = 4;
-        let out = cascade(held.clone(), n);
+        let ctrl: Vec<[f64; 1]> = (0..10).map(|k| [(k as f64).sin() * 7.0]).collect();
+        let held = crate::planner::sequencer::hold(&ctrl, n);
+        let out = held_cascade(&ctrl, n);
         let mut x: Vec<f64> = held.iter().map(|v| v[0]).collect();
         x.extend(std::iter::repeat_n(x[x.len() - 1], DEGREE * (n - 1)));
         for _ in 0..DEGREE {
@@ -86,13 +138,31 @@ mod tests {
 
     #[test]
     fn unit_dc_gain_and_rest_at_both_ends() {
-        let held = vec![[3.5]; 50];
-        assert!(cascade(held, 7).iter().all(|v| (v[0] - 3.5).abs() < 1e-12));
-        let mut held = vec![[0.0]; 10];
-        held.extend(vec![[1.0]; 10]);
-        let out = cascade(held, 5);
+        assert!(
+            held_cascade(&[[3.5]; 8], 7)
+                .iter()
+                .all(|v| (v[0] - 3.5).abs() < 1e-12)
+        );
+        let out = held_cascade(&[[0.0], [0.0], [1.0], [1.0]], 5);
         assert_eq!(out[0][0], 0.0);
         approx::assert_abs_diff_eq!(out[out.len() - 1][0], 1.0, epsilon = 1e-12);
         approx::assert_abs_diff_eq!(out[out.len() - 2][0], 1.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_closed_form_is_the_running_sums_of_the_held_sequence() {
+        let ctrl: Vec<[f64; 2]> = (0..50)
+            .map(|k| [(k as f64 * 0.7).sin() * 300.0, (k as f64).sqrt()])
+            .collect();
+        for n in [1, 2, 5, 13] {
+            let a = held_cascade(&ctrl, n);
+            let b = cascade(crate::planner::sequencer::hold(&ctrl, n), n);
+            assert_eq!(a.len(), b.len());
+            for (x, y) in a.iter().zip(&b) {
+                for c in 0..2 {
+                    approx::assert_abs_diff_eq!(x[c], y[c], epsilon = 1e-9);
+                }
+            }
+        }
     }
 }

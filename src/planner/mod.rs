@@ -108,8 +108,8 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
             region: input.regions[i],
             arc_mm: pre.via_arc_mm[i],
             error_mm: via_error_mm[i],
-            curvature_per_mm: pre.shaped.curvature_per_mm[i],
-            curvature_dir: pre.shaped.curvature_dir[i],
+            curvature_per_mm: pre.curvature[i].0,
+            curvature_dir: pre.curvature[i].1,
         })
         .collect();
     let resampled = (0..pre.arc_mm.len())
@@ -204,7 +204,8 @@ struct PreElaborated {
     /// Curve parameter of each point (u = i at via-point i).
     u: Vec<f64>,
     via_arc_mm: Vec<f64>,
-    shaped: reshaping::Reshaped,
+    /// Curvature at each via-point (1/mm) and the unit vector towards its centre.
+    curvature: Vec<(f64, [f64; 3])>,
 }
 
 /// Reshaping (Acc_pos), redistribution (Velocity) and orientation smoothing (Acc_or); with
@@ -225,8 +226,14 @@ fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanEr
             arc_mm: poly_arc.clone(),
             u: (0..pos.len()).map(|i| i as f64).collect(),
             via_arc_mm: poly_arc.clone(),
-            // Unreshaped (Acc_pos = 1), for the curvature the window shows.
-            shaped: reshaping::reshape(pos, 1.0, params.curvature_oversampling),
+            // The raw path is the solver's spline through the via-points: the curvature the
+            // window shows is the circle through each via-point and its neighbours.
+            curvature: (0..pos.len())
+                .map(|i| match (i.checked_sub(1), pos.get(i + 1)) {
+                    (Some(a), Some(c)) => curvature::circumcircle(pos[a], pos[i], *c),
+                    _ => (0.0, [0.0; 3]),
+                })
+                .collect(),
         });
     }
     let shaped = reshaping::reshape(pos, params.acc_pos, params.curvature_oversampling);
@@ -253,7 +260,12 @@ fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanEr
         arc_mm,
         u: r.u,
         via_arc_mm: r.via_arc_mm,
-        shaped,
+        curvature: shaped
+            .curvature_per_mm
+            .iter()
+            .copied()
+            .zip(shaped.curvature_dir.iter().copied())
+            .collect(),
     })
 }
 
@@ -359,7 +371,8 @@ fn base_and_law(
             ts_s: ts,
         });
     }
-    let mut base = fir_cascade::cascade(sequencer::hold(&ctrl, n_base), n_base);
+    // The sequencer's hold (3.17) feeds the cascade directly.
+    let mut base = fir_cascade::held_cascade(&ctrl, n_base);
     // The first N - 1 samples repeat the first point at rest; keep one of them.
     base.drain(..n_base - 1);
     let mut base_zone: Vec<Option<usize>> = (0..base.len())
