@@ -17,7 +17,7 @@
 //! `p` is the plan's positions interpolated linearly between samples and held at rest
 //! before the start and after the end. `J` is searched on a 10 ms grid over every lag at
 //! which the log and the plan overlap, with at most [`COARSE_RECORDS`] records, and then
-//! refined on every record by golden-section search over two grid steps.
+//! refined on up to 4000 records by golden-section search over two grid steps.
 //!
 //! **Metrics** (over the records that fall within the plan once aligned): the deviation
 //! `|d_k(τ)|` (the offset included: it is where the robot was), its mean vector (the
@@ -32,9 +32,12 @@ use crate::export::moni::{self, MoniLog};
 use crate::planner::Plan;
 
 /// The coarse search uses at most this many records (every k-th).
-pub const COARSE_RECORDS: usize = 1000;
+pub const COARSE_RECORDS: usize = 400;
 /// The coarse search's grid step, s.
 pub const COARSE_STEP_S: f64 = 0.01;
+/// With a lag found before (the window, replanning the same part), the coarse search spans
+/// this much on either side of it, s.
+pub const NEAR_S: f64 = 1.0;
 /// The log must cover at least this share of the plan once aligned.
 pub const MIN_COVERAGE: f64 = 0.5;
 
@@ -93,7 +96,8 @@ impl Track<'_> {
     fn at(&self, t: f64) -> Vector3<f64> {
         let last = self.pos.len() - 1;
         let x = (t / self.dt).clamp(0.0, last as f64);
-        let j = (x.floor() as usize).min(last.saturating_sub(1));
+        // x >= 0: truncation is the floor, without a libm call in the hot loop.
+        let j = (x as usize).min(last.saturating_sub(1));
         let f = x - j as f64;
         self.pos[j] * (1.0 - f) + self.pos[(j + 1).min(last)] * f
     }
@@ -116,22 +120,27 @@ fn spread(plan: &Track, rec: &Track, lag: f64, step: usize) -> f64 {
 }
 
 /// The lag minimising `J` (module doc).
-fn best_lag(plan: &Track, rec: &Track) -> f64 {
+fn best_lag(plan: &Track, rec: &Track, near: Option<f64>) -> f64 {
     let step = rec.pos.len().div_ceil(COARSE_RECORDS).max(1);
-    let (lo, hi) = (-plan.duration(), rec.duration());
+    let (lo, hi) = match near {
+        Some(lag) => (lag - NEAR_S, lag + NEAR_S),
+        None => (-plan.duration(), rec.duration()),
+    };
     let cells = ((hi - lo) / COARSE_STEP_S).ceil() as usize;
     let coarse = (0..=cells)
         .map(|i| lo + i as f64 * COARSE_STEP_S)
         .map(|lag| (lag, spread(plan, rec, lag, step)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(0.0, |(lag, _)| lag);
-    // Golden-section search on every record over the two grid cells about the best.
+    // Golden-section search over the two grid cells about the best.
     let golden = (5f64.sqrt() - 1.0) / 2.0;
     let (mut a, mut b) = (coarse - COARSE_STEP_S, coarse + COARSE_STEP_S);
-    let j = |lag| spread(plan, rec, lag, 1);
+    // Every record up to 4000 of them (every k-th beyond): the lag to a few microseconds.
+    let fine = rec.pos.len().div_ceil(4000).max(1);
+    let j = |lag| spread(plan, rec, lag, fine);
     let (mut c, mut d) = (b - golden * (b - a), a + golden * (b - a));
     let (mut jc, mut jd) = (j(c), j(d));
-    while b - a > 1e-7 {
+    while b - a > 1e-5 {
         if jc < jd {
             (b, d, jd) = (d, c, jc);
             c = b - golden * (b - a);
@@ -147,6 +156,13 @@ fn best_lag(plan: &Track, rec: &Track) -> f64 {
 
 /// Compares a recorded log with the plan it replayed (module doc).
 pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
+    compare_near(plan, log, None)
+}
+
+/// [`compare`], the lag searched within [`NEAR_S`] of `near` when given: the window
+/// compares each new plan of a part with its log, a few milliseconds instead of a
+/// search over every lag (hundreds of milliseconds at the hood's length).
+pub fn compare_near(plan: &Plan, log: &MoniLog, near: Option<f64>) -> Result<Comparison, String> {
     let rec_dt = f64::from(log.period_ms) * f64::from(log.decimation.max(1)) * 1e-3;
     if log.records.len() < 3 {
         return Err(format!(
@@ -169,7 +185,7 @@ pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
         dt: rec_dt,
         pos: &rec_pos,
     };
-    let lag = best_lag(&track, &rec);
+    let lag = best_lag(&track, &rec, near);
     let mut out = against_the_plan(plan, &track, &rec, lag);
     let covered = out.recorded_samples as f64 * rec_dt / track.duration().max(ts);
     if covered < MIN_COVERAGE {

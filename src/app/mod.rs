@@ -254,11 +254,11 @@ impl App {
     /// The recorded log against the current plan; a log that does not fit it is shown as
     /// the error, and kept for the next plan.
     fn compare_recorded(&mut self) {
-        self.comparison = None;
+        let near = self.comparison.take().map(|c| c.recorded_time_lag_s);
         let (Some(r), Some(plan)) = (&self.recorded, &self.plan) else {
             return;
         };
-        match crate::recorded::compare(plan, &r.log) {
+        match crate::recorded::compare_near(plan, &r.log, near) {
             Ok(c) => self.comparison = Some(Arc::new(c)),
             Err(e) => self.error = Some(format!("{}: {e}", r.name)),
         }
@@ -277,6 +277,8 @@ impl App {
                 });
                 self.recorded = Some(r);
                 self.error = None;
+                // A new log: search every lag, not near the last log's.
+                self.comparison = None;
                 self.compare_recorded();
                 if self.comparison.is_some() {
                     self.settings.path_colour = settings::PathColour::Deviation;
@@ -315,6 +317,8 @@ impl App {
         match points_csv::load(path, self.settings.tip) {
             Ok(part) => {
                 self.set_part(part);
+                // A new part: its log's lag is searched afresh.
+                self.comparison = None;
                 self.settings.params.reorient_freq_hz.clear();
                 self.selection.clear();
                 self.history = History::new(self.edit_state());
