@@ -126,7 +126,12 @@ impl App {
                 }
             }
         }
-        if !ctx.input(|i| i.pointer.any_down()) {
+        let regions = self.part.via.points().iter().map(|p| p.region);
+        if !ctx.input(|i| i.pointer.any_down())
+            && !self
+                .history
+                .is_current(&self.settings.params, regions, self.settings.tip)
+        {
             self.history.record(self.edit_state());
         }
     }

@@ -46,6 +46,21 @@ impl History {
         self.redo.clear();
     }
 
+    /// Whether these are the current step's values (checked every frame, so without
+    /// building a state to compare).
+    pub fn is_current(
+        &self,
+        params: &Params,
+        mut regions: impl ExactSizeIterator<Item = Region>,
+        tip: ToolTip,
+    ) -> bool {
+        let c = &self.current;
+        c.params == *params
+            && c.tip == tip
+            && regions.len() == c.regions.len()
+            && c.regions.iter().all(|r| regions.next() == Some(*r))
+    }
+
     /// Steps back; the state to apply, if there was one.
     pub fn undo(&mut self) -> Option<&EditState> {
         let previous = self.undo.pop()?;
@@ -100,5 +115,10 @@ mod tests {
         h.record(state(4.0));
         assert!(!h.can_redo());
         assert_eq!(h.undo().unwrap().params.velocity, 2.0);
+        let s2 = state(2.0);
+        assert!(h.is_current(&s2.params, s2.regions.iter().copied(), s2.tip));
+        let reoriented = [Region::Tech, Region::Reorient, Region::Tech];
+        assert!(!h.is_current(&s2.params, reoriented.into_iter(), s2.tip));
+        assert!(!h.is_current(&state(4.0).params, s2.regions.iter().copied(), s2.tip));
     }
 }

@@ -52,12 +52,22 @@ impl Tab<'_> {
 
     /// The hovered instant marked, and the sample under the pointer, on a time axis.
     fn time_hover(&self, p: &mut PlotUi<'_>) -> Option<usize> {
-        time_hover(
-            p,
-            self.marker,
-            self.plan.params().ts_s,
-            self.plan.samples().len(),
-        )
+        if let Some(t) = self.marker {
+            p.vline(VLine::new("hover", t).color(Color32::YELLOW));
+        }
+        p.pointer_coordinate()
+            .map(|c| self.plan.sample_at_time(c.x))
+    }
+
+    /// The same on an arc-length axis whose unit is `unit_mm` (1000: metres; the path's
+    /// length: the abscissa s / L).
+    fn arc_hover(&self, p: &mut PlotUi<'_>, unit_mm: f64) -> Option<usize> {
+        let plan = self.plan;
+        if let Some(s) = self.hover.and_then(|k| plan.samples().get(k)) {
+            p.vline(VLine::new("hover", s.arc_mm / unit_mm).color(Color32::YELLOW));
+        }
+        p.pointer_coordinate()
+            .map(|c| plan.sample_at_arc(c.x * unit_mm))
     }
 }
 
@@ -160,7 +170,6 @@ const RECORDED_COLOUR: Color32 = Color32::from_rgb(255, 120, 200);
 
 /// The recorded log's distance from the plan at the same instant, against arc length.
 fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
-    let plan = t.plan;
     if let Some(c) = t.recorded {
         let n = c.deviation_by_arc.len();
         let pts: PlotPoints = c
@@ -172,11 +181,7 @@ fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         p.line(Line::new("deviation", pts).color(RECORDED_COLOUR));
         p.hline(HLine::new("RMS", c.recorded_rms_deviation_mm).color(Color32::from_gray(140)));
     }
-    if let Some(s) = t.hover.and_then(|k| plan.samples().get(k)) {
-        p.vline(VLine::new("hover", s.arc_mm / 1000.0).color(Color32::YELLOW));
-    }
-    p.pointer_coordinate()
-        .map(|c| plan.sample_at_arc(c.x * 1000.0))
+    t.arc_hover(p, 1000.0)
 }
 
 /// |a| along time, and the pinned plan's.
@@ -266,11 +271,7 @@ fn error(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     p.hline(
         HLine::new("tolerance", plan.params().tolerance_mm).color(Color32::from_rgb(255, 60, 60)),
     );
-    if let Some(s) = t.hover.and_then(|k| plan.samples().get(k)) {
-        p.vline(VLine::new("hover", s.arc_mm / 1000.0).color(Color32::YELLOW));
-    }
-    p.pointer_coordinate()
-        .map(|c| plan.sample_at_arc(c.x * 1000.0))
+    t.arc_hover(p, 1000.0)
 }
 
 /// Fig. 3.14: the quaternion channels at the resampled points, as taught and smoothed.
@@ -299,23 +300,5 @@ fn quaternions(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         );
     }
     let path_total = plan.samples().last().map_or(1.0, |s| s.arc_mm).max(1e-9);
-    if let Some(s) = t.hover.and_then(|k| plan.samples().get(k)) {
-        p.vline(VLine::new("hover", s.arc_mm / path_total).color(Color32::YELLOW));
-    }
-    p.pointer_coordinate()
-        .map(|c| plan.sample_at_arc(c.x * path_total))
-}
-
-/// Marks the hovered instant `marker` (s) and returns the sample under the pointer.
-fn time_hover(
-    p: &mut egui_plot::PlotUi<'_>,
-    marker: Option<f64>,
-    ts: f64,
-    n: usize,
-) -> Option<usize> {
-    if let Some(t) = marker {
-        p.vline(VLine::new("hover", t).color(Color32::YELLOW));
-    }
-    p.pointer_coordinate()
-        .map(|c| ((c.x / ts).round().max(0.0) as usize).min(n.saturating_sub(1)))
+    t.arc_hover(p, path_total)
 }

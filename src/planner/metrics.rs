@@ -87,8 +87,7 @@ pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f
             rotation_angle(samples[k - 1].quat, samples[k].quat).to_degrees() / ts
         };
     }
-    let arc: Vec<f64> = samples.iter().map(|s| s.arc_mm).collect();
-    via_errors(samples, &arc, via, via_arc_mm)
+    via_errors(samples, via, via_arc_mm)
 }
 
 /// Distance of each via-point to the trajectory, matched in path order: via-point i is
@@ -96,7 +95,7 @@ pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f
 /// via-point i - 1 plus their spacing, so the arc lost to cut corners never accumulates and
 /// the cost stays linear. Within the window the nearest sample is found by squared distance,
 /// then the two segments beside it give the exact distance.
-fn via_errors(samples: &[Sample], arc: &[f64], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f64> {
+fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f64> {
     let n = samples.len();
     let mut out = Vec::with_capacity(via.len());
     let mut matched = 0usize;
@@ -114,12 +113,12 @@ fn via_errors(samples: &[Sample], arc: &[f64], via: &[[f64; 3]], via_arc_mm: &[f
         } else {
             (via_arc_mm[i] - via_arc_mm[i - 1]).max(0.0)
         };
-        let centre = arc[matched] + advance;
-        let lo = arc
-            .partition_point(|s| *s < centre - ERROR_WINDOW_MM)
+        let centre = samples[matched].arc_mm + advance;
+        let lo = samples
+            .partition_point(|s| s.arc_mm < centre - ERROR_WINDOW_MM)
             .saturating_sub(1);
-        let hi = (arc.partition_point(|s| *s <= centre + ERROR_WINDOW_MM) + 1).min(n);
-        let (k, d2) = nearest_sample(samples, arc, *p, lo, hi);
+        let hi = (samples.partition_point(|s| s.arc_mm <= centre + ERROR_WINDOW_MM) + 1).min(n);
+        let (k, d2) = nearest_sample(samples, *p, lo, hi);
         let before = if k > 0 {
             point_segment(*p, samples[k - 1].pos_mm, samples[k].pos_mm)
         } else {
@@ -146,13 +145,8 @@ const COARSE_ARC_MM: f64 = 0.5;
 /// sample's distance minus h. Only the cells beside coarse samples within h of the coarse
 /// best are scanned sample by sample. In a slow zone samples lie a few hundredths of a
 /// millimetre apart, and this skips most of them.
-fn nearest_sample(
-    samples: &[Sample],
-    arc: &[f64],
-    p: [f64; 3],
-    lo: usize,
-    hi: usize,
-) -> (usize, f64) {
+fn nearest_sample(samples: &[Sample], p: [f64; 3], lo: usize, hi: usize) -> (usize, f64) {
+    let arc = |k: usize| samples[k].arc_mm;
     let d2 = |k: usize| {
         let q = samples[k].pos_mm;
         (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)
@@ -164,10 +158,10 @@ fn nearest_sample(
     let mut stride = 1usize;
     while k < hi {
         coarse.push((k, d2(k).sqrt()));
-        while stride > 1 && k + stride < hi && arc[k + stride] - arc[k] > h {
+        while stride > 1 && k + stride < hi && arc(k + stride) - arc(k) > h {
             stride /= 2;
         }
-        while k + 2 * stride < hi && arc[k + 2 * stride] - arc[k] <= h {
+        while k + 2 * stride < hi && arc(k + 2 * stride) - arc(k) <= h {
             stride *= 2;
         }
         k += stride;
@@ -342,7 +336,7 @@ mod tests {
     fn the_coarse_nearest_sample_is_the_scan_s_on_hairpins_and_uneven_spacing() {
         // A path that doubles back on itself (a hairpin) with spacing from 0.01 to 2 mm.
         let mut samples = Vec::new();
-        let mut t = 0.0f64;
+        let (mut t, mut arc) = (0.0f64, 0.0);
         for k in 0..6000 {
             let spacing = 0.01 + 2.0 * ((k as f64 * 0.013).sin().abs()).powi(3);
             t += spacing;
@@ -351,17 +345,18 @@ mod tests {
             let pos = [x, y, 0.3 * (k as f64 * 0.05).sin()];
             let prev: [f64; 3] = samples.last().map_or(pos, |s: &Sample| s.pos_mm);
             let step = dist(pos, prev);
+            arc += step;
             samples.push(Sample {
                 t_s: k as f64,
                 pos_mm: pos,
                 quat: [1.0, 0.0, 0.0, 0.0],
                 speed_m_s: step / 1000.0,
+                arc_mm: arc,
                 region: Region::Tech,
                 zone: None,
                 ..Sample::default()
             });
         }
-        let arc = arc_of(&samples, 1.0);
         for i in 0..400 {
             let p = [(i as f64 * 7.3) % 320.0, (i as f64 * 0.37) % 1.5 - 0.3, 0.2];
             let (lo, hi) = ((i * 13) % 3000, 3000 + (i * 7) % 3000);
@@ -375,7 +370,7 @@ mod tests {
                 })
                 .fold((f64::INFINITY, lo), |a, b| if b.0 < a.0 { b } else { a });
             assert_eq!(
-                nearest_sample(&samples, &arc, p, lo, hi),
+                nearest_sample(&samples, p, lo, hi),
                 (scan.1, scan.0),
                 "{p:?}"
             );

@@ -77,12 +77,8 @@ pub enum PlanError {
 /// Runs every stage: pre-pass, reshaping, redistribution, orientation smoothing, solver,
 /// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
-    params.validate()?;
-    check_bounds(via, params)?;
-    let input = Input::of(via, params);
-    let pre = pre_elaborate(&input, params)?;
-    let point_zone = zone_of_points(&pre.u, &input.zones);
-    let timed = filter_and_time(&pre, &point_zone, &input.zones, params)?;
+    let (input, pre, lawful) = up_to_the_law(via, params)?;
+    let timed = sampled(lawful);
     let (mut samples, max_quat_norm_error) = make_samples(&timed, params.ts_s)?;
     let ts = params.ts_s;
     if params.abscissa_smoothing_s > 0.0 && !params.raw {
@@ -134,23 +130,28 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
 /// law alone: no output samples, no metrics (a search that compares cycle times). With
 /// `raw` or the abscissa low-pass, which re-time the samples, the whole plan.
 pub fn duration_s(via: &ViaPoints, params: &Params) -> Result<f64, PlanError> {
-    params.validate()?;
-    check_bounds(via, params)?;
     if params.raw || params.abscissa_smoothing_s > 0.0 {
         return Ok(plan(via, params)?.metrics.total_time_s);
     }
-    let input = Input::of(via, params);
-    let pre = pre_elaborate(&input, params)?;
-    let point_zone = zone_of_points(&pre.u, &input.zones);
-    let lawful = base_and_law(&pre, &point_zone, &input.zones, params)?;
+    let (_, _, lawful) = up_to_the_law(via, params)?;
     let n = lawful.timing.map_or(lawful.base.len(), |t| t.s_mm.len());
     Ok(n.saturating_sub(1) as f64 * params.ts_s)
 }
 
-/// [`bounds::check`] on the part at these parameters, before any stage.
-fn check_bounds(via: &ViaPoints, params: &Params) -> Result<bounds::Cost, PlanError> {
-    let pos: Vec<[f64; 3]> = via.points().iter().map(|p| p.pos_mm).collect();
-    bounds::check(&pos, (!params.raw).then_some(params.velocity))
+/// Every stage up to the time law: the parameters and the part's cost checked
+/// ([`bounds::check`]) before any of them, then the pre-elaboration, the zones, the
+/// filtered base and the time law along it.
+fn up_to_the_law(
+    via: &ViaPoints,
+    params: &Params,
+) -> Result<(Input, PreElaborated, Lawful), PlanError> {
+    params.validate()?;
+    let input = Input::of(via, params);
+    bounds::check(&input.pos, (!params.raw).then_some(params.velocity))?;
+    let pre = pre_elaborate(&input, params)?;
+    let point_zone = zone_of_points(&pre.u, &input.zones);
+    let lawful = base_and_law(&pre, &point_zone, &input.zones, params)?;
+    Ok((input, pre, lawful))
 }
 
 /// The via-points as the stages read them: positions, quaternions on one hemisphere
@@ -306,17 +307,10 @@ struct Lawful {
     timing: Option<time_law::Timing>,
 }
 
-/// Solver (3.23), sequencer (3.17) and cascade (3.16) on all seven channels at once, at the
-/// slowest frequency of the plan, then the time law along that geometry ([`time_law`]),
-/// then the output samples taken along it ([`warp`]).
-fn filter_and_time(
-    pre: &PreElaborated,
-    point_zone: &[Option<usize>],
-    zones: &[ZoneInfo],
-    params: &Params,
-) -> Result<Timed, PlanError> {
-    let lawful = base_and_law(pre, point_zone, zones, params)?;
-    Ok(match lawful.timing {
+/// The output samples: with `raw` the base itself, else taken along the base at the arcs
+/// the time law chose ([`warp`]).
+fn sampled(lawful: Lawful) -> Timed {
+    match lawful.timing {
         None => Timed {
             at: (0..lawful.base.len()).map(|k| k as f64).collect(),
             out: lawful.base,
@@ -332,12 +326,12 @@ fn filter_and_time(
                 base_zone: lawful.base_zone,
             }
         }
-    })
+    }
 }
 
-/// The base geometry at the slowest frequency of the plan (capped at
-/// [`BASE_SAMPLES_PER_KNOT`] samples a knot unless `raw`), its zones widened to the turn,
-/// and the time law along it.
+/// Solver (3.23), sequencer (3.17) and cascade (3.16) on all seven channels at once: the
+/// base geometry at the slowest frequency of the plan (capped at [`BASE_SAMPLES_PER_KNOT`]
+/// samples a knot unless `raw`), its zones widened to the turn, and the time law along it.
 fn base_and_law(
     pre: &PreElaborated,
     point_zone: &[Option<usize>],
