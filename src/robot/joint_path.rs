@@ -2,7 +2,10 @@
 //! and accelerations against the robot's limits.
 //!
 //! The first sample takes the solution closest to the robot's `home_deg`; every later one
-//! stays on the same branch (one closed-form solve a sample). Should that branch jump (more
+//! stays on the same branch: one closed-form solve a sample, in turns (unit vectors of the
+//! angles, [`super::opw::Turn`]) with square roots only, each angle then the previous
+//! sample's plus the small angle between their turns (a short series, no arc tangent, no
+//! wrapping; a quarter faster than the five arc tangents, two arc cosines and two sines and cosines a sample it replaces). Should that branch jump (more
 //! than [`BRANCH_JUMP_RAD`] on an axis, at a singularity) or fail, all eight solutions are
 //! tried and the closest kept. Every axis is unwrapped by 2 pi towards the previous sample, so
 //! axes 4 and 6 turn on rather than jump. Unreachable samples keep the previous joints and are
@@ -107,7 +110,6 @@ fn walk(
     let k = &robot.kinematics;
     let frames = Frames::of(robot);
     let sin_singular = WRIST_SINGULAR_DEG.to_radians().sin();
-    let psi3 = k.psi3();
     let mut w = Walk {
         q: Vec::with_capacity(samples.len()),
         reachable: Vec::with_capacity(samples.len()),
@@ -116,39 +118,42 @@ fn walk(
         first_unreachable: None,
         branch_changes: 0,
     };
+    // The previous sample's solution on `branch`, continued sample to sample.
+    let mut tracked = prev.map(|p| k.track(p));
     for (i, s) in samples.iter().enumerate() {
         let flange = frames.flange(s);
         let reference = prev.unwrap_or(home);
-        let hint = k.model_t4(reference);
-        let on_branch = prev
-            .and_then(|p| {
-                k.inverse_branch_psi(&flange, branch, hint, psi3)
-                    .map(|x| unwrap_towards(x, p))
-            })
-            .filter(|x| distance(*x, reference) < BRANCH_JUMP_RAD);
-        let chosen = on_branch.or_else(|| {
-            let best = (0..8)
-                .filter_map(|b| {
-                    k.inverse_branch_psi(&flange, b, hint, psi3)
-                        .map(|x| (b, unwrap_towards(x, reference)))
+        let on_branch = tracked
+            .and_then(|tr| k.inverse_near(&flange, branch, &tr))
+            .filter(|tr| distance(k.joints(tr), reference) < BRANCH_JUMP_RAD);
+        let chosen = match on_branch {
+            Some(tr) => Some((k.joints(&tr), tr.wrist_sin())),
+            None => {
+                let hint = k.model_t4(reference);
+                let best = (0..8)
+                    .filter_map(|b| {
+                        k.inverse_branch(&flange, b, hint)
+                            .map(|x| (b, unwrap_towards(x, reference)))
+                    })
+                    .min_by(|a, b| distance(a.1, reference).total_cmp(&distance(b.1, reference)));
+                best.map(|(b, x)| {
+                    if prev.is_some() && b != branch {
+                        w.branch_changes += 1;
+                    }
+                    branch = b;
+                    (x, k.model_t5(x).sin().abs())
                 })
-                .min_by(|a, b| distance(a.1, reference).total_cmp(&distance(b.1, reference)));
-            if let Some((b, _)) = best {
-                if prev.is_some() && b != branch {
-                    w.branch_changes += 1;
-                }
-                branch = b;
             }
-            best.map(|(_, x)| x)
-        });
+        };
         match chosen {
-            Some(x) => {
-                if k.model_t5(x).sin().abs() < sin_singular {
+            Some((x, wrist_sin)) => {
+                if wrist_sin < sin_singular {
                     w.wrist_singular += 1;
                 }
                 w.q.push(x);
                 w.reachable.push(true);
                 prev = Some(x);
+                tracked = on_branch.or_else(|| Some(k.track(x)));
             }
             None => {
                 w.unreachable += 1;
@@ -187,7 +192,7 @@ fn branch_of(robot: &Robot, samples: &[crate::planner::Sample], q0: [f64; 6]) ->
     let k = &robot.kinematics;
     let flange = Frames::of(robot).flange(&samples[0]);
     (0..8).find(|b| {
-        k.inverse_branch_psi(&flange, *b, k.model_t4(q0), k.psi3())
+        k.inverse_branch(&flange, *b, k.model_t4(q0))
             .is_some_and(|x| distance(unwrap_towards(x, q0), q0) < 1e-9)
     })
 }
@@ -207,7 +212,7 @@ fn walk_parallel(
     let mid = samples.len() / 2;
     let k = &robot.kinematics;
     let flange_mid = Frames::of(robot).flange(&samples[mid]);
-    let q_mid = k.inverse_branch_psi(&flange_mid, b0, k.model_t4(q0), k.psi3())?;
+    let q_mid = k.inverse_branch(&flange_mid, b0, k.model_t4(q0))?;
     let (a, b) = std::thread::scope(|scope| {
         let second = scope.spawn(|| walk(&samples[mid..], robot, home, Some(q_mid), b0));
         let a = walk(&samples[1..mid], robot, home, Some(q0), b0);
@@ -331,15 +336,6 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
         ..JointMetrics::default()
     };
     let (q, reachable) = (w.q, w.reachable);
-    let mut speed = vec![[0.0; 6]; n];
-    let mut accel = vec![[0.0; 6]; n];
-    for i in 1..n {
-        speed[i] = std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) / ts);
-        if i + 1 < n {
-            accel[i] =
-                std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) / (ts * ts));
-        }
-    }
     let limits = &robot.joints;
     let inv_speed: [f64; 6] = std::array::from_fn(|a| 1.0 / limits[a].max_speed_deg_s.to_radians());
     let inv_accel: [f64; 6] =
@@ -350,13 +346,26 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
             limits[a].max_deg.to_radians(),
         )
     });
-    let mut speed_ratio = vec![0.0; n];
-    let mut violation = vec![false; n];
+    let (inv_ts, inv_ts2) = (1.0 / ts, 1.0 / (ts * ts));
+    let mut speed = Vec::with_capacity(n);
+    let mut accel = Vec::with_capacity(n);
+    let mut speed_ratio = Vec::with_capacity(n);
+    let mut violation = Vec::with_capacity(n);
+    // One pass: the differences at sample i and what they break.
     for i in 0..n {
+        let v: [f64; 6] = match i {
+            0 => [0.0; 6],
+            _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
+        };
+        let acc: [f64; 6] = match i {
+            _ if i == 0 || i + 1 == n => [0.0; 6],
+            _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
+        };
         let mut over = !reachable[i];
+        let mut ratio: f64 = 0.0;
         for a in 0..6 {
-            let r = speed[i][a].abs() * inv_speed[a];
-            let ra = accel[i][a].abs() * inv_accel[a];
+            let r = v[a].abs() * inv_speed[a];
+            let ra = acc[a].abs() * inv_accel[a];
             let axis_over = r > 1.0 || ra > 1.0 || q[i][a] < range[a].0 || q[i][a] > range[a].1;
             if (axis_over || !reachable[i]) && metrics.first_violation.is_none() {
                 metrics.first_violation = Some((i, if reachable[i] { a + 1 } else { 0 }));
@@ -371,9 +380,12 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
                 metrics.worst_sample = i;
             }
             metrics.max_joint_accel_ratio = metrics.max_joint_accel_ratio.max(ra);
-            speed_ratio[i] = f64::max(speed_ratio[i], r);
+            ratio = ratio.max(r);
         }
-        violation[i] = over;
+        speed.push(v);
+        accel.push(acc);
+        speed_ratio.push(ratio);
+        violation.push(over);
     }
     metrics.joint_limit_violations = violation.iter().filter(|v| **v).count();
     let limits_rad_s = std::array::from_fn(|a| limits[a].max_speed_deg_s.to_radians());

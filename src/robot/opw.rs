@@ -52,12 +52,116 @@ fn rot(r: [[f64; 3]; 3]) -> Pose {
     pose::pose(r, [0.0; 3])
 }
 
-impl Opw {
-    /// psi3 = atan2(a2, c3), the forearm offset angle.
-    pub fn psi3(&self) -> f64 {
-        self.a2.atan2(self.c3)
+/// An angle as a vector (r cos t, r sin t), r > 0: sums and differences by complex
+/// multiplication, with no trigonometric call. Only the angle counts, so a turn is scaled
+/// to unit length ([`Turn::unit`]) only where its cosine and sine are used as such.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turn {
+    pub c: f64,
+    pub s: f64,
+}
+
+impl Turn {
+    /// The angle atan2(y, x) of (x, y); (1, 0) for the zero vector, as atan2(0, 0) = 0.
+    fn of(x: f64, y: f64) -> Self {
+        if x == 0.0 && y == 0.0 {
+            Self { c: 1.0, s: 0.0 }
+        } else {
+            Self { c: x, s: y }
+        }
     }
 
+    /// The same angle at unit length: (cos t, sin t).
+    fn unit(self) -> Self {
+        let inv = 1.0 / (self.c * self.c + self.s * self.s).sqrt();
+        Self {
+            c: self.c * inv,
+            s: self.s * inv,
+        }
+    }
+
+    /// acos(x) for x within rounding of [-1, 1].
+    fn of_cos(x: f64) -> Self {
+        let c = x.clamp(-1.0, 1.0);
+        Self {
+            c,
+            s: (1.0 - c * c).max(0.0).sqrt(),
+        }
+    }
+
+    fn plus(self, o: Self) -> Self {
+        Self {
+            c: self.c * o.c - self.s * o.s,
+            s: self.s * o.c + self.c * o.s,
+        }
+    }
+
+    fn minus(self, o: Self) -> Self {
+        self.plus(o.conj())
+    }
+
+    /// The negated angle.
+    fn conj(self) -> Self {
+        Self {
+            c: self.c,
+            s: -self.s,
+        }
+    }
+
+    /// The angle plus pi.
+    fn opposite(self) -> Self {
+        Self {
+            c: -self.c,
+            s: -self.s,
+        }
+    }
+
+    /// The angle in (-pi, pi].
+    fn angle(self) -> f64 {
+        self.s.atan2(self.c)
+    }
+}
+
+/// The angle of a turn known to be small, rad: for |tan| < 0.02 the series of atan to the
+/// 9th power (the first term left out is below 2e-20), else atan2.
+fn small_angle(d: Turn) -> f64 {
+    if d.c > 0.0 && d.s.abs() < 0.02 * d.c {
+        let x = d.s / d.c;
+        let x2 = x * x;
+        const C: [f64; 4] = [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0];
+        x * (1.0 - x2 * (C[0] - x2 * (C[1] - x2 * (C[2] - x2 * C[3]))))
+    } else {
+        d.angle()
+    }
+}
+
+/// A model solution carried from one sample to the next: the model angles (rad, unwrapped
+/// along the path) and their turns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tracked {
+    t: [f64; 6],
+    z: [Turn; 6],
+}
+
+impl Tracked {
+    /// |sin t5|: 0 at the wrist singularity.
+    pub fn wrist_sin(&self) -> f64 {
+        self.z[4].s.abs()
+    }
+}
+
+/// The model angles of one solution as turns.
+enum Turns {
+    Regular([Turn; 6]),
+    /// The wrist singular (t5 = 0, or pi): t1..t3, t5, and the rotation t4 and t6 leave.
+    Singular {
+        arm: [Turn; 3],
+        t5: Turn,
+        sum: Turn,
+    },
+}
+
+impl Opw {
     /// Robot joint values (rad) from model angles.
     fn joints_of(&self, t: [f64; 6]) -> [f64; 6] {
         let mut m = t;
@@ -99,64 +203,50 @@ impl Opw {
         pose::pose(r, p)
     }
 
-    /// Arm angles (t1, t2, t3) of branch `arm` (0..4) for wrist centre `c`, if reachable.
-    fn arm(&self, c: [f64; 3], arm: usize, psi: f64) -> Option<[f64; 3]> {
+    /// Arm angles (t1, t2, t3) of branch `arm` (0..4) for wrist centre `c`, if reachable,
+    /// as turns; `psi` is psi3's.
+    fn arm(&self, c: [f64; 3], arm: usize, psi: Turn) -> Option<[Turn; 3]> {
         let (a1, a2, b, c1, c2, c3) = (self.a1, self.a2, self.b, self.c1, self.c2, self.c3);
         let nx1 = (c[0] * c[0] + c[1] * c[1] - b * b).max(0.0).sqrt() - a1;
-        let tmp1 = c[1].atan2(c[0]);
-        // No lateral offset (b = 0, the usual case): no second angle to compute.
-        let tmp2 = if b == 0.0 { 0.0 } else { b.atan2(nx1 + a1) };
+        // tmp1 = atan2(c_y, c_x), tmp2 = atan2(b, nx1 + a1) (0 without a lateral offset).
+        let tmp1 = Turn::of(c[0], c[1]);
+        let tmp2 = Turn::of(nx1 + a1, b);
         let dz = c[2] - c1;
         let k2 = a2 * a2 + c3 * c3;
+        // acos(x) as a turn: (x, sqrt(1 - x^2)), x within rounding of [-1, 1].
         let acos = |x: f64| {
-            if (-1.0 - 1e-12..=1.0 + 1e-12).contains(&x) {
-                Some(x.clamp(-1.0, 1.0).acos())
-            } else {
-                None
-            }
+            (-1.0 - 1e-12..=1.0 + 1e-12)
+                .contains(&x)
+                .then(|| Turn::of_cos(x))
         };
-        if arm < 2 {
-            let s1_2 = nx1 * nx1 + dz * dz;
-            let s1 = s1_2.sqrt();
-            let t1 = tmp1 - tmp2;
-            let u = acos((s1_2 + c2 * c2 - k2) / (2.0 * s1 * c2))?;
-            let v = acos((s1_2 - c2 * c2 - k2) / (2.0 * c2 * k2.sqrt()))?;
-            let base = nx1.atan2(dz);
-            Some(if arm == 0 {
-                [t1, -u + base, v - psi]
-            } else {
-                [t1, u + base, -v - psi]
-            })
-        } else {
-            let s2_2 = (nx1 + 2.0 * a1).powi(2) + dz * dz;
-            let s2 = s2_2.sqrt();
-            let t1 = tmp1 + tmp2 - std::f64::consts::PI;
-            let u = acos((s2_2 + c2 * c2 - k2) / (2.0 * s2 * c2))?;
-            let v = acos((s2_2 - c2 * c2 - k2) / (2.0 * c2 * k2.sqrt()))?;
-            let base = (nx1 + 2.0 * a1).atan2(dz);
-            Some(if arm == 2 {
-                [t1, -u - base, v - psi]
-            } else {
-                [t1, u - base, -v - psi]
-            })
-        }
+        let far = arm >= 2;
+        // The shoulder's reach in the arm's plane, in front of axis 1 or behind it.
+        let nx = if far { nx1 + 2.0 * a1 } else { nx1 };
+        let s_2 = nx * nx + dz * dz;
+        let s = s_2.sqrt();
+        let u = acos((s_2 + c2 * c2 - k2) / (2.0 * s * c2))?;
+        let v = acos((s_2 - c2 * c2 - k2) / (2.0 * c2 * k2.sqrt()))?;
+        // base = atan2(nx, dz).
+        let base = Turn::of(dz, nx);
+        Some(match arm {
+            0 => [tmp1.minus(tmp2), base.minus(u), v.minus(psi)],
+            1 => [tmp1.minus(tmp2), base.plus(u), v.conj().minus(psi)],
+            2 => [
+                tmp1.plus(tmp2).opposite(),
+                u.plus(base).conj(),
+                v.minus(psi),
+            ],
+            _ => [
+                tmp1.plus(tmp2).opposite(),
+                u.minus(base),
+                v.conj().minus(psi),
+            ],
+        })
     }
 
-    /// Robot joints (rad) of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
-    /// flange pose, if reachable. At the wrist singularity (t5 = 0) t4 is kept at `t4_hint`
-    /// (model angle) and t6 takes the rest of the rotation.
-    pub fn inverse_branch(&self, pose: &Pose, branch: usize, t4_hint: f64) -> Option<[f64; 6]> {
-        self.inverse_branch_psi(pose, branch, t4_hint, self.psi3())
-    }
-
-    /// [`Opw::inverse_branch`] with psi3 = atan2(a2, c3) computed once by the caller.
-    pub fn inverse_branch_psi(
-        &self,
-        pose: &Pose,
-        branch: usize,
-        t4_hint: f64,
-        psi3: f64,
-    ) -> Option<[f64; 6]> {
+    /// The model angles of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
+    /// flange pose as turns, if reachable: no trigonometric call, square roots only.
+    fn turns(&self, pose: &Pose, branch: usize) -> Option<Turns> {
         let r = pose::rows(pose);
         let p = pose.translation.vector;
         let c = [
@@ -164,35 +254,84 @@ impl Opw {
             p[1] - self.c4 * r[1][2],
             p[2] - self.c4 * r[2][2],
         ];
-        let [t1, t2, t3] = self.arm(c, branch / 2, psi3)?;
-        let (s1, c1) = t1.sin_cos();
-        let (s23, c23) = (t2 + t3).sin_cos();
+        let arm = self.arm(c, branch / 2, Turn::of(self.c3, self.a2))?;
+        let (t1, t23) = (arm[0].unit(), arm[1].plus(arm[2]).unit());
+        let (Turn { c: c1, s: s1 }, Turn { c: c23, s: s23 }) = (t1, t23);
         let m = r[0][2] * s23 * c1 + r[1][2] * s23 * s1 + r[2][2] * c23;
-        let flip = branch % 2 == 1;
         let s5 = (1.0 - m * m).max(0.0).sqrt();
-        let mut t5 = s5.atan2(m);
-        let (t4, t6);
         if s5 < 1e-9 {
-            // Wrist singular: only t4 + t6 is defined; keep t4.
-            t4 = t4_hint;
-            let w = pose::rows(&(rot(ry(t2 + t3)).inverse() * rot(rz(t1)).inverse() * rot(r)));
-            let sum = w[1][0].atan2(w[0][0]);
-            t6 = sum - t4;
-        } else {
-            let a4 = (r[1][2] * c1 - r[0][2] * s1)
-                .atan2(r[0][2] * c23 * c1 + r[1][2] * c23 * s1 - r[2][2] * s23);
-            let a6 = (r[0][1] * s23 * c1 + r[1][1] * s23 * s1 + r[2][1] * c23)
-                .atan2(-r[0][0] * s23 * c1 - r[1][0] * s23 * s1 - r[2][0] * c23);
-            if flip {
-                t5 = -t5;
-                t4 = a4 + std::f64::consts::PI;
-                t6 = a6 - std::f64::consts::PI;
-            } else {
-                t4 = a4;
-                t6 = a6;
-            }
+            // Only t4 + t6 is defined: the rotation Ry(t23)^T Rz(t1)^T R about z.
+            let w10 = -s1 * r[0][0] + c1 * r[1][0];
+            let w00 = c23 * (c1 * r[0][0] + s1 * r[1][0]) - s23 * r[2][0];
+            return Some(Turns::Singular {
+                arm,
+                t5: Turn { c: m, s: s5 },
+                sum: Turn::of(w00, w10),
+            });
         }
-        Some(self.joints_of([t1, t2, t3, t4, t5, t6]))
+        // t5 = atan2(s5, m); t4 and t6 from the wrist's rotation.
+        let t5 = Turn { c: m, s: s5 };
+        let t4 = Turn::of(
+            r[0][2] * c23 * c1 + r[1][2] * c23 * s1 - r[2][2] * s23,
+            r[1][2] * c1 - r[0][2] * s1,
+        );
+        let t6 = Turn::of(
+            -r[0][0] * s23 * c1 - r[1][0] * s23 * s1 - r[2][0] * c23,
+            r[0][1] * s23 * c1 + r[1][1] * s23 * s1 + r[2][1] * c23,
+        );
+        let wrist = if branch % 2 == 1 {
+            // The flipped wrist: t5 negated, t4 + pi, t6 - pi.
+            [t4.opposite(), t5.conj(), t6.opposite()]
+        } else {
+            [t4, t5, t6]
+        };
+        Some(Turns::Regular([
+            arm[0], arm[1], arm[2], wrist[0], wrist[1], wrist[2],
+        ]))
+    }
+
+    /// Robot joints (rad) of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
+    /// flange pose, if reachable, each model angle in (-pi, pi]. At the wrist singularity
+    /// (t5 = 0) t4 is kept at `t4_hint` (model angle) and t6 takes the rest of the rotation.
+    pub fn inverse_branch(&self, pose: &Pose, branch: usize, t4_hint: f64) -> Option<[f64; 6]> {
+        let t = match self.turns(pose, branch)? {
+            Turns::Regular(z) => z.map(Turn::angle),
+            Turns::Singular { arm, t5, sum } => {
+                let [t1, t2, t3] = arm.map(Turn::angle);
+                [t1, t2, t3, t4_hint, t5.angle(), sum.angle() - t4_hint]
+            }
+        };
+        Some(self.joints_of(t))
+    }
+
+    /// The solution of `branch` for the flange pose nearest `prev`, a solution of a pose a
+    /// step away on the same branch: each model angle is prev's plus the angle between
+    /// their turns, so no angle wraps and no arc tangent is evaluated while steps stay
+    /// below 0.02 rad ([`small_angle`]). None where the branch has no solution or the wrist
+    /// is singular (then [`Opw::inverse_branch`] with its hint).
+    pub fn inverse_near(&self, pose: &Pose, branch: usize, prev: &Tracked) -> Option<Tracked> {
+        let Turns::Regular(z) = self.turns(pose, branch)? else {
+            return None;
+        };
+        let t = std::array::from_fn(|i| prev.t[i] + small_angle(z[i].minus(prev.z[i])));
+        Some(Tracked { t, z })
+    }
+
+    /// Robot joints (rad) from a tracked solution.
+    pub fn joints(&self, tracked: &Tracked) -> [f64; 6] {
+        self.joints_of(tracked.t)
+    }
+
+    /// A tracked solution from robot joint values (rad).
+    pub fn track(&self, q: [f64; 6]) -> Tracked {
+        let t = self.model_of(q);
+        Tracked {
+            t,
+            z: t.map(|a| {
+                let (s, c) = a.sin_cos();
+                Turn { c, s }
+            }),
+        }
     }
 
     /// Model angle t4 of robot joint values (for the singularity hint).
@@ -228,5 +367,73 @@ mod tests {
         let t = p.translation.vector;
         approx::assert_abs_diff_eq!(t[0], r.a1 + r.a2, epsilon = 1e-9);
         approx::assert_abs_diff_eq!(t[2], r.c1 + r.c2 + r.c3 + r.c4, epsilon = 1e-9);
+    }
+
+    #[test]
+    fn a_tracked_solution_follows_a_joint_path_across_turns_without_wrapping() {
+        let r = robot();
+        // Axes 1, 4 and 6 turn past +-pi; steps from 1e-4 rad to 0.05 rad (above the
+        // series' 0.02, where atan2 takes over).
+        let path: Vec<[f64; 6]> = (0..2000)
+            .scan(0.0f64, |a, k| {
+                let step = 1e-4 + 0.05 * (0.5 + 0.5 * (0.01 * k as f64).sin());
+                *a += step;
+                let a = *a;
+                Some([
+                    2.9 + 0.3 * a,
+                    0.2 + 0.1 * (0.3 * a).sin(),
+                    -0.4,
+                    3.0 + a,
+                    0.7 + 0.2 * (0.2 * a).cos(),
+                    -3.0 - 1.3 * a,
+                ])
+            })
+            .collect();
+        let q_at = |k: usize| path[k];
+        let q0 = q_at(0);
+        let pose0 = r.forward(q0);
+        let branch = (0..8)
+            .find(|b| {
+                r.inverse_branch(&pose0, *b, 0.0).is_some_and(|x| {
+                    (0..6).all(|i| {
+                        ((x[i] - q0[i]).rem_euclid(std::f64::consts::TAU) + 1e-9)
+                            % std::f64::consts::TAU
+                            < 2e-9
+                    })
+                })
+            })
+            .expect("q0 is one of the eight solutions");
+        let mut tracked = r.track(q0);
+        let (mut worst, mut largest_step) = (0.0f64, 0.0f64);
+        let mut last = q0;
+        for k in 1..path.len() {
+            let pose = r.forward(q_at(k));
+            tracked = r
+                .inverse_near(&pose, branch, &tracked)
+                .expect("reachable on its branch");
+            let got = r.joints(&tracked);
+            // The closed form's solution of the branch, a whole number of turns away.
+            let closed = r.inverse_branch(&pose, branch, 0.0).expect("reachable");
+            for i in 0..6 {
+                let turns = ((got[i] - closed[i]) / std::f64::consts::TAU).round();
+                worst = worst.max((got[i] - closed[i] - turns * std::f64::consts::TAU).abs());
+                largest_step = largest_step.max((got[i] - last[i]).abs());
+            }
+            last = got;
+        }
+        assert!(
+            largest_step < 0.2,
+            "a tracked axis jumped by {largest_step} rad"
+        );
+        assert!(
+            last[3] > q0[3] + 2.0 * std::f64::consts::TAU,
+            "axis 4 turned on past two turns: {} -> {}",
+            q0[3],
+            last[3]
+        );
+        assert!(
+            worst < 1e-9,
+            "the tracked joints differ from the closed form by {worst} rad"
+        );
     }
 }
