@@ -25,6 +25,16 @@ pub const DEGREE: usize = 3;
 /// from one sample to the next and no drift (the running sums of listing A.6 drift by
 /// about k eps |x|), in one pass that writes each output once.
 pub fn held_cascade<const D: usize>(ctrl: &[[f64; D]], n: usize) -> Vec<[f64; D]> {
+    held_cascade_from(ctrl, n, 0)
+}
+
+/// [`held_cascade`] without its first `skip` samples (the planner drops the first N - 1,
+/// which repeat the first point at rest), computed from there rather than moved.
+pub fn held_cascade_from<const D: usize>(
+    ctrl: &[[f64; D]],
+    n: usize,
+    skip: usize,
+) -> Vec<[f64; D]> {
     let (Some(&first), Some(&last)) = (ctrl.first(), ctrl.last()) else {
         return Vec::new();
     };
@@ -36,17 +46,19 @@ pub fn held_cascade<const D: usize>(ctrl: &[[f64; D]], n: usize) -> Vec<[f64; D]
         b if b >= len => last,
         b => ctrl[b as usize],
     };
-    let total = ctrl.len() * n + DEGREE * (n - 1);
+    let total = (ctrl.len() * n + DEGREE * (n - 1)).saturating_sub(skip);
     let mut out = Vec::with_capacity(total);
-    let mut b0 = 0isize;
+    let mut b0 = (skip / n) as isize;
+    let mut phase = skip % n;
     while out.len() < total {
         let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
-        for w in weights.iter().take(total - out.len()) {
+        for w in weights[phase..].iter().take(total - out.len()) {
             out.push(std::array::from_fn(|c| {
                 w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
             }));
         }
         b0 += 1;
+        phase = 0;
     }
     out
 }

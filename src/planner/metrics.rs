@@ -58,14 +58,36 @@ pub fn arc_of(samples: &[Sample], ts: f64) -> Vec<f64> {
     arc
 }
 
-/// Fills each sample's acceleration, angular velocity and arc length; returns each
-/// via-point's distance from the trajectory.
-pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f64> {
+/// What [`derive`] found along the samples besides their own fields: each via-point's
+/// distance from the trajectory and the largest differences, for [`compute`].
+pub struct Derived {
+    pub via_error_mm: Vec<f64>,
+    max_speed_m_s: f64,
+    max_accel_m_s2: f64,
+    max_angular_deg_s: f64,
+    /// Largest |third difference of the position|, mm.
+    max_d3_mm: f64,
+}
+
+/// Fills each sample's acceleration, angular velocity and arc length, and takes the largest
+/// speed, acceleration, angular velocity and jerk on the way (one pass: the samples are
+/// read once); then each via-point's distance from the trajectory.
+pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f64]) -> Derived {
     let n = samples.len();
+    // Scales as products: a division a sample is the loop's cost otherwise.
+    let (mm_per_speed, accel_scale, angular_scale) = (
+        ts * 1000.0,
+        1.0 / (ts * ts * 1000.0),
+        1.0f64.to_degrees() / ts,
+    );
+    let (mut max_speed, mut max_accel, mut max_angular, mut max_d3) =
+        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut arc = 0.0;
+    let mut d2_prev = [0.0; 3];
     for k in 0..n {
-        arc += samples[k].speed_m_s * ts * 1000.0;
+        arc += samples[k].speed_m_s * mm_per_speed;
         samples[k].arc_mm = arc;
+        max_speed = max_speed.max(samples[k].speed_m_s);
         samples[k].accel_m_s2 = if k == 0 || k + 1 == n {
             0.0
         } else {
@@ -79,15 +101,30 @@ pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f
                 a[1] - 2.0 * b[1] + c[1],
                 a[2] - 2.0 * b[2] + c[2],
             ];
-            (d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2]).sqrt() / (ts * ts) / 1000.0
+            // The third difference at k - 1: d2(k) - d2(k - 1).
+            if k >= 2 {
+                let d3: [f64; 3] = std::array::from_fn(|i| d2[i] - d2_prev[i]);
+                max_d3 = max_d3.max(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
+            }
+            d2_prev = d2;
+            (d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2]).sqrt() * accel_scale
         };
+        max_accel = max_accel.max(samples[k].accel_m_s2);
         samples[k].angular_velocity_deg_s = if k == 0 {
             0.0
         } else {
-            rotation_angle(samples[k - 1].quat, samples[k].quat).to_degrees() / ts
+            rotation_angle(samples[k - 1].quat, samples[k].quat) * angular_scale
         };
+        max_angular = max_angular.max(samples[k].angular_velocity_deg_s);
     }
-    via_errors(samples, via, via_arc_mm)
+    let via_error_mm = via_errors(samples, via, via_arc_mm);
+    Derived {
+        via_error_mm,
+        max_speed_m_s: max_speed,
+        max_accel_m_s2: max_accel,
+        max_angular_deg_s: max_angular,
+        max_d3_mm: max_d3.sqrt(),
+    }
 }
 
 /// Distance of each via-point to the trajectory, matched in path order: via-point i is
@@ -118,7 +155,8 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
             .partition_point(|s| s.arc_mm < centre - ERROR_WINDOW_MM)
             .saturating_sub(1);
         let hi = (samples.partition_point(|s| s.arc_mm <= centre + ERROR_WINDOW_MM) + 1).min(n);
-        let (k, d2) = nearest_sample(samples, *p, lo, hi);
+        let guess = samples.partition_point(|s| s.arc_mm < centre);
+        let (k, d2) = nearest_sample(samples, *p, lo, hi, guess);
         let before = if k > 0 {
             point_segment(*p, samples[k - 1].pos_mm, samples[k].pos_mm)
         } else {
@@ -135,54 +173,47 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
     out
 }
 
-/// Arc step of the coarse pass of [`nearest_sample`], mm.
-const COARSE_ARC_MM: f64 = 0.5;
-
-/// The sample of `lo..hi` nearest to `p` and its squared distance, exactly as a scan of every sample would find it,
-/// at the cost of a coarse pass. The distance from `p` changes by at most the arc between
-/// two samples (it is 1-Lipschitz in arc length), so with coarse samples at most h of arc
-/// apart, no sample within h of arc of a coarse one can be nearer than that coarse
-/// sample's distance minus h. Only the cells beside coarse samples within h of the coarse
-/// best are scanned sample by sample. In a slow zone samples lie a few hundredths of a
-/// millimetre apart, and this skips most of them.
-fn nearest_sample(samples: &[Sample], p: [f64; 3], lo: usize, hi: usize) -> (usize, f64) {
-    let arc = |k: usize| samples[k].arc_mm;
+/// The sample of `lo..hi` nearest to `p` and its squared distance, exactly as a scan of
+/// every sample would find it (the first of equally near ones), evaluating few of them.
+/// The distance from `p` is 1-Lipschitz in arc length along the samples (a chord is no
+/// longer than the arc), so after a sample at distance e, with b the best so far, no
+/// sample less than e - b of arc further on can be nearer than b: the scan jumps there.
+/// It starts from `guess`'s distance, so away from `p` it jumps at once and only the
+/// samples within the best distance plus a spacing of `p` are read one by one.
+fn nearest_sample(
+    samples: &[Sample],
+    p: [f64; 3],
+    lo: usize,
+    hi: usize,
+    guess: usize,
+) -> (usize, f64) {
     let d2 = |k: usize| {
         let q = samples[k].pos_mm;
         (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)
     };
-    let h = COARSE_ARC_MM;
-    // Coarse samples: each at most h of arc after the one before.
-    let mut coarse = Vec::with_capacity(128);
+    // Less than any rounding of the arcs and distances could make up, mm.
+    const MARGIN_MM: f64 = 1e-9;
+    let g = guess.clamp(lo, hi - 1);
+    let mut best = (d2(g), g);
+    let mut best_d = best.0.sqrt();
     let mut k = lo;
-    let mut stride = 1usize;
     while k < hi {
-        coarse.push((k, d2(k).sqrt()));
-        while stride > 1 && k + stride < hi && arc(k + stride) - arc(k) > h {
-            stride /= 2;
+        let e2 = d2(k);
+        if e2 < best.0 || (e2 == best.0 && k < best.1) {
+            best = (e2, k);
+            best_d = e2.sqrt();
         }
-        while k + 2 * stride < hi && arc(k + 2 * stride) - arc(k) <= h {
-            stride *= 2;
-        }
-        k += stride;
-    }
-    let best_coarse = coarse.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
-    let mut best = (f64::INFINITY, lo);
-    let mut scanned = lo;
-    for (i, &(_, d)) in coarse.iter().enumerate() {
-        if d > best_coarse + h {
-            continue;
-        }
-        let from = if i == 0 { lo } else { coarse[i - 1].0 };
-        let to = coarse.get(i + 1).map_or(hi, |c| c.0 + 1).min(hi);
-        // In path order, each sample once: the first of equally near ones wins.
-        for j in from.max(scanned)..to {
-            let e = d2(j);
-            if e < best.0 {
-                best = (e, j);
+        let reach = samples[k].arc_mm + (e2.sqrt() - best_d) - MARGIN_MM;
+        k += 1;
+        if k < hi && samples[k].arc_mm < reach {
+            // Gallop, then bisect, to the first sample at or beyond `reach`.
+            let mut step = 1;
+            while k + step < hi && samples[k + step].arc_mm < reach {
+                step *= 2;
             }
+            let end = (k + step).min(hi);
+            k += samples[k..end].partition_point(|s| s.arc_mm < reach);
         }
-        scanned = scanned.max(to);
     }
     (best.1, best.0)
 }
@@ -246,8 +277,8 @@ pub struct Context<'a> {
     pub resampled_points: usize,
 }
 
-/// The table's figures.
-pub fn compute(samples: &[Sample], via_error_mm: &[f64], ctx: &Context<'_>) -> Metrics {
+/// The table's figures, from the samples and what [`derive`] found along them.
+pub fn compute(samples: &[Sample], derived: &Derived, ctx: &Context<'_>) -> Metrics {
     let ts = ctx.ts;
     let n = samples.len();
     let mut tech_speeds: Vec<f64> = samples
@@ -265,17 +296,7 @@ pub fn compute(samples: &[Sample], via_error_mm: &[f64], ctx: &Context<'_>) -> M
     } else {
         *tech_speeds.select_nth_unstable_by(mid, f64::total_cmp).1
     };
-    let mut jerk: f64 = 0.0;
-    for k in 1..n.saturating_sub(2) {
-        let (a, b, c, e) = (
-            samples[k - 1].pos_mm,
-            samples[k].pos_mm,
-            samples[k + 1].pos_mm,
-            samples[k + 2].pos_mm,
-        );
-        let d3: [f64; 3] = std::array::from_fn(|i| e[i] - 3.0 * c[i] + 3.0 * b[i] - a[i]);
-        jerk = jerk.max((d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]).sqrt());
-    }
+    let via_error_mm = &derived.via_error_mm;
     let err = |tech_only: bool| {
         via_error_mm
             .iter()
@@ -292,15 +313,12 @@ pub fn compute(samples: &[Sample], via_error_mm: &[f64], ctx: &Context<'_>) -> M
         max_path_error_mm: err(false),
         max_path_error_tech_mm: err(true),
         cruise_velocity_m_s: cruise,
-        max_velocity_m_s: samples.iter().map(|s| s.speed_m_s).fold(0.0, f64::max),
+        max_velocity_m_s: derived.max_speed_m_s,
         max_velocity_tech_m_s,
-        max_acceleration_m_s2: samples.iter().map(|s| s.accel_m_s2).fold(0.0, f64::max),
-        max_jerk_m_s3: jerk / (ts * ts * ts) / 1000.0,
+        max_acceleration_m_s2: derived.max_accel_m_s2,
+        max_jerk_m_s3: derived.max_d3_mm / (ts * ts * ts) / 1000.0,
         max_quat_norm_error: ctx.max_quat_norm_error,
-        max_angular_velocity_deg_s: samples
-            .iter()
-            .map(|s| s.angular_velocity_deg_s)
-            .fold(0.0, f64::max),
+        max_angular_velocity_deg_s: derived.max_angular_deg_s,
         n_samp: ctx.n_samp,
         resampled_points: ctx.resampled_points,
         via_points_out_of_tolerance: via_error_mm
@@ -333,7 +351,7 @@ mod tests {
     }
 
     #[test]
-    fn the_coarse_nearest_sample_is_the_scan_s_on_hairpins_and_uneven_spacing() {
+    fn the_nearest_sample_is_the_scan_s_on_hairpins_and_uneven_spacing() {
         // A path that doubles back on itself (a hairpin) with spacing from 0.01 to 2 mm.
         let mut samples = Vec::new();
         let (mut t, mut arc) = (0.0f64, 0.0);
@@ -369,11 +387,13 @@ mod tests {
                     )
                 })
                 .fold((f64::INFINITY, lo), |a, b| if b.0 < a.0 { b } else { a });
-            assert_eq!(
-                nearest_sample(&samples, p, lo, hi),
-                (scan.1, scan.0),
-                "{p:?}"
-            );
+            for guess in [lo, (lo + hi) / 2, hi - 1, scan.1] {
+                assert_eq!(
+                    nearest_sample(&samples, p, lo, hi, guess),
+                    (scan.1, scan.0),
+                    "{p:?} from {guess}"
+                );
+            }
         }
     }
 }

@@ -37,7 +37,8 @@ pub const MAX_SAMPLES: usize = 3_000_000;
 /// 2 ms). The cascade of a held sequence is
 /// the uniform cubic B-spline of the control points whatever N, so N only sets how densely
 /// the base samples that one geometry; a region slower than this is sampled between base
-/// samples by [`between_base_samples`], and its cost stays that of the base.
+/// samples by [`position_between`] and [`orientation_between`], and its cost stays that of
+/// the base.
 pub const BASE_SAMPLES_PER_KNOT: usize = 50;
 
 /// Why a plan could not be made. Via-point indices are 0-based; messages count from 1.
@@ -85,10 +86,10 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         let arc = metrics::arc_of(&samples, ts);
         samples = abscissa_lowpass::smooth(&samples, &arc, params.abscissa_smoothing_s, ts);
     }
-    let via_error_mm = metrics::derive(&mut samples, ts, &input.pos, &pre.via_arc_mm);
+    let derived = metrics::derive(&mut samples, ts, &input.pos, &pre.via_arc_mm);
     let metrics = metrics::compute(
         &samples,
-        &via_error_mm,
+        &derived,
         &metrics::Context {
             ts,
             via_regions: &input.regions,
@@ -103,7 +104,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
             pos_mm: input.pos[i],
             region: input.regions[i],
             arc_mm: pre.via_arc_mm[i],
-            error_mm: via_error_mm[i],
+            error_mm: derived.via_error_mm[i],
             curvature_per_mm: pre.curvature[i].0,
             curvature_dir: pre.curvature[i].1,
         })
@@ -365,13 +366,10 @@ fn base_and_law(
             ts_s: ts,
         });
     }
-    // The sequencer's hold (3.17) feeds the cascade directly.
-    let mut base = fir_cascade::held_cascade(&ctrl, n_base);
-    // The first N - 1 samples repeat the first point at rest; keep one of them.
-    base.drain(..n_base - 1);
-    let mut base_zone: Vec<Option<usize>> = (0..base.len())
-        .map(|j| point_zone[knot_of(j as f64, n_base, point_zone.len())])
-        .collect();
+    // The sequencer's hold (3.17) feeds the cascade directly. Its first N - 1 samples
+    // repeat the first point at rest; one of them is kept.
+    let base = fir_cascade::held_cascade_from(&ctrl, n_base, n_base - 1);
+    let mut base_zone = zone_of_base(base.len(), n_base, point_zone);
     if params.raw {
         return Ok(Lawful {
             base,
@@ -380,8 +378,7 @@ fn base_and_law(
             timing: None,
         });
     }
-    let arc =
-        redistribution::polygonal_arc(&base.iter().map(|v| [v[0], v[1], v[2]]).collect::<Vec<_>>());
+    let arc = redistribution::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]));
     widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
     let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
     let cruise_mm_s = spacing / (n_tech as f64 * ts);
@@ -424,34 +421,44 @@ fn base_and_law(
 fn warp(base: &[[f64; 7]], arc: &[f64], timing: &time_law::Timing) -> (Vec<[f64; 7]>, Vec<f64>) {
     let mut out = Vec::with_capacity(timing.s_mm.len());
     let mut at = Vec::with_capacity(timing.s_mm.len());
+    let mut tangents = Tangents::new(arc);
     let (mut j, mut jq) = (0, 0);
     for (s, turn) in timing.s_mm.iter().zip(&timing.turn_mm) {
         let t;
         (j, t) = redistribution::seek(arc, j, *s);
-        let mut v = between_base_samples(base, arc, j, t);
-        if turn != s {
+        let (tq, jq_at) = if turn == s {
+            (t, j)
+        } else {
             let tq;
             (jq, tq) = redistribution::seek(arc, jq, *turn);
-            v[3..].copy_from_slice(&between_base_samples(base, arc, jq, tq)[3..]);
-        }
-        out.push(v);
+            (tq, jq)
+        };
+        let p = position_between(base, arc, j, t, &mut tangents);
+        let q = orientation_between(base, jq_at, tq);
+        out.push([p[0], p[1], p[2], q[0], q[1], q[2], q[3]]);
         at.push(j as f64 + t);
     }
     (out, at)
 }
 
-/// The base at fraction `t` of the arc from sample `j` to `j + 1` (end samples repeated):
-/// the position by a cubic Hermite in arc length whose tangents are the arc-weighted mean
-/// of the neighbouring chords' directions (non-uniform Catmull-Rom), the quaternion by
-/// uniform Catmull-Rom. Both are C1, so velocity and angular velocity have no kink at a
-/// base sample where a slow zone puts several output samples between two base samples;
-/// and the position is exact for a curve quadratic in arc, so the chord of a step is the
-/// arc the time law asked for to about (kappa h)^2 / 24 of it (h the base spacing).
-fn between_base_samples(base: &[[f64; 7]], arc: &[f64], j: usize, t: f64) -> [f64; 7] {
+/// The position along the base at fraction `t` of the arc from sample `j` to `j + 1` (end
+/// samples repeated): a cubic Hermite in arc length whose tangents are the arc-weighted
+/// mean of the neighbouring chords' directions (non-uniform Catmull-Rom). It is C1, so the
+/// velocity has no kink at a base sample where a slow zone puts several output samples
+/// between two base samples, and exact for a curve quadratic in arc, so the chord of a
+/// step is the arc the time law asked for to about (kappa h)^2 / 24 of it (h the base
+/// spacing).
+fn position_between(
+    base: &[[f64; 7]],
+    arc: &[f64],
+    j: usize,
+    t: f64,
+    tangents: &mut Tangents<'_>,
+) -> [f64; 3] {
     let last = base.len() - 1;
     let (i0, i2, i3) = (j.saturating_sub(1), (j + 1).min(last), (j + 2).min(last));
     let (p0, p1, p2, p3) = (&base[i0], &base[j], &base[i2], &base[i3]);
-    let (d01, d12, d23) = (arc[j] - arc[i0], arc[i2] - arc[j], arc[i3] - arc[i2]);
+    let d12 = arc[i2] - arc[j];
     let (t2, t3) = (t * t, t * t * t);
     let (h00, h10, h01, h11) = (
         2.0 * t3 - 3.0 * t2 + 1.0,
@@ -459,46 +466,92 @@ fn between_base_samples(base: &[[f64; 7]], arc: &[f64], j: usize, t: f64) -> [f6
         3.0 * t2 - 2.0 * t3,
         t3 - t2,
     );
-    // Tangent dP/ds at the middle of (a, b, c), times the segment's arc d12, as weights of
-    // the chords: w_ab (b - a) + w_bc (c - b). Computed once a sample, not a channel (the
-    // hot loop of every plan).
-    let weights = |dab: f64, dbc: f64| -> (f64, f64) {
-        match (dab > 0.0, dbc > 0.0) {
-            (true, true) => {
-                let k = d12 / (dab + dbc);
-                (k * dbc / dab, k * dab / dbc)
-            }
-            (false, true) => (0.0, d12 / dbc),
-            (true, false) => (d12 / dab, 0.0),
-            (false, false) => (0.0, 0.0),
-        }
-    };
-    let (a1, b1) = weights(d01, d12);
-    let (a2, b2) = weights(d12, d23);
-    // Uniform Catmull-Rom weights of p0..p3 for the quaternion.
+    // The tangents times the segment's arc d12, as weights of the chords beside each end.
+    let ((a1, b1), (a2, b2)) = (tangents.at(j), tangents.at(i2));
+    let (a1, b1, a2, b2) = (a1 * d12, b1 * d12, a2 * d12, b2 * d12);
+    std::array::from_fn(|c| {
+        let m1 = a1 * (p1[c] - p0[c]) + b1 * (p2[c] - p1[c]);
+        let m2 = a2 * (p2[c] - p1[c]) + b2 * (p3[c] - p2[c]);
+        h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2
+    })
+}
+
+/// The base's (unnormalised) quaternion at fraction `t` from sample `j` to `j + 1`, by
+/// uniform Catmull-Rom (C1: the angular velocity has no kink at a base sample).
+fn orientation_between(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 4] {
+    let last = base.len() - 1;
+    let (p0, p1, p2, p3) = (
+        &base[j.saturating_sub(1)],
+        &base[j],
+        &base[(j + 1).min(last)],
+        &base[(j + 2).min(last)],
+    );
+    let (t2, t3) = (t * t, t * t * t);
     let w = [
         0.5 * (-t + 2.0 * t2 - t3),
         0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
         0.5 * (t + 4.0 * t2 - 3.0 * t3),
         0.5 * (t3 - t2),
     ];
-    let mut out = [0.0; 7];
-    for c in 0..3 {
-        let m1 = a1 * (p1[c] - p0[c]) + b1 * (p2[c] - p1[c]);
-        let m2 = a2 * (p2[c] - p1[c]) + b2 * (p3[c] - p2[c]);
-        out[c] = h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2;
-    }
-    for c in 3..7 {
-        out[c] = w[0] * p0[c] + w[1] * p1[c] + w[2] * p2[c] + w[3] * p3[c];
-    }
-    out
+    std::array::from_fn(|c| {
+        w[0] * p0[c + 3] + w[1] * p1[c + 3] + w[2] * p2[c + 3] + w[3] * p3[c + 3]
+    })
 }
 
-/// Resampled point (knot) of base sample `j` of a cascade at `n_base` samples a knot.
-fn knot_of(j: f64, n_base: usize, points: usize) -> usize {
-    // Non-negative, so adding 0.5 and truncating rounds (no libm call in the hot loop).
-    let s = ((j - (n_base - 1) as f64) / n_base as f64).max(0.0) + 0.5;
-    (s as usize).min(points - 1)
+/// The tangent dP/ds at base sample m as weights of the chords before and after it,
+/// dP/ds = alpha (P_m - P_(m-1)) + beta (P_(m+1) - P_m), with the chords' arcs a and b:
+/// alpha = b / (a (a + b)), beta = a / (b (a + b)) (one-sided where a chord has no arc).
+/// Each is computed once as the output walks the base: the two last are kept.
+struct Tangents<'a> {
+    arc: &'a [f64],
+    kept: [(usize, (f64, f64)); 2],
+}
+
+impl<'a> Tangents<'a> {
+    fn new(arc: &'a [f64]) -> Self {
+        Self {
+            arc,
+            kept: [(usize::MAX, (0.0, 0.0)); 2],
+        }
+    }
+
+    fn at(&mut self, m: usize) -> (f64, f64) {
+        if let Some(k) = self.kept.iter().find(|k| k.0 == m) {
+            return k.1;
+        }
+        let last = self.arc.len() - 1;
+        let (a, b) = (
+            self.arc[m] - self.arc[m.saturating_sub(1)],
+            self.arc[(m + 1).min(last)] - self.arc[m],
+        );
+        let w = match (a > 0.0, b > 0.0) {
+            (true, true) => {
+                let r = 1.0 / (a * b * (a + b));
+                (b * b * r, a * a * r)
+            }
+            (false, true) => (0.0, 1.0 / b),
+            (true, false) => (1.0 / a, 0.0),
+            (false, false) => (0.0, 0.0),
+        };
+        self.kept = [self.kept[1], (m, w)];
+        w
+    }
+}
+
+/// Zone of each of `len` base samples of a cascade at `n_base` samples a knot: that of its
+/// resampled point (knot) m = round(max(0, j - (N - 1)) / N), clamped to the points: knot
+/// m >= 1 starts at j - (N - 1) = N m - floor(N / 2). Counted, not divided, a sample.
+fn zone_of_base(len: usize, n_base: usize, point_zone: &[Option<usize>]) -> Vec<Option<usize>> {
+    let mut out = Vec::with_capacity(len);
+    let (mut knot, mut next) = (0, (n_base - 1) + n_base - n_base / 2);
+    for j in 0..len {
+        if j >= next {
+            knot += 1;
+            next += n_base;
+        }
+        out.push(point_zone[knot.min(point_zone.len() - 1)]);
+    }
+    out
 }
 
 /// A zone's turn ends where the base turns slower than this fraction of the zone's peak
@@ -619,6 +672,7 @@ fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError>
     let mut samples = Vec::with_capacity(timed.out.len());
     let mut max_quat_norm_error: f64 = 0.0;
     let mut prev_q: Option<[f64; 4]> = None;
+    let per_mm = 1.0 / (ts * 1000.0);
     for (k, (v, j)) in timed.out.iter().zip(&timed.at).enumerate() {
         if v.iter().any(|x| !x.is_finite()) {
             return Err(PlanError::NotFinite { sample: k });
@@ -626,7 +680,7 @@ fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError>
         let raw_q = [v[3], v[4], v[5], v[6]];
         let norm = hemisphere::dot(raw_q, raw_q).sqrt();
         max_quat_norm_error = max_quat_norm_error.max((norm - 1.0).abs());
-        let mut q = normalised(raw_q);
+        let mut q = raw_q.map(|x| x * (1.0 / norm));
         if let Some(p) = prev_q
             && hemisphere::dot(p, q) < 0.0
         {
@@ -635,7 +689,7 @@ fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError>
         prev_q = Some(q);
         let pos_mm = [v[0], v[1], v[2]];
         let speed_m_s = samples.last().map_or(0.0, |s: &Sample| {
-            via_points::dist(s.pos_mm, pos_mm) / ts / 1000.0
+            via_points::dist(s.pos_mm, pos_mm) * per_mm
         });
         let zone = timed.base_zone[((*j + 0.5) as usize).min(timed.base_zone.len() - 1)];
         samples.push(Sample {
@@ -653,4 +707,38 @@ fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError>
         });
     }
     Ok((samples, max_quat_norm_error))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_counted_zones_of_the_base_are_those_of_the_rounded_knot() {
+        for n in 1..=60 {
+            let points = 7;
+            let zone: Vec<Option<usize>> = (0..points).map(Some).collect();
+            let len = (points + 3) * n;
+            let counted = zone_of_base(len, n, &zone);
+            for (j, z) in counted.iter().enumerate() {
+                let x = (j as f64 - (n - 1) as f64).max(0.0) / n as f64;
+                let knot = ((x + 0.5).floor() as usize).min(points - 1);
+                assert_eq!(*z, Some(knot), "N = {n}, base sample {j}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_cascade_from_a_sample_is_the_whole_cascade_without_its_head() {
+        let ctrl: Vec<[f64; 2]> = (0..9).map(|i| [i as f64, (i * i) as f64]).collect();
+        for n in [1, 2, 5, 7] {
+            let whole = fir_cascade::held_cascade(&ctrl, n);
+            for skip in [0, 1, n - 1, n, 3 * n + 1] {
+                assert_eq!(
+                    fir_cascade::held_cascade_from(&ctrl, n, skip),
+                    whole[skip..]
+                );
+            }
+        }
+    }
 }

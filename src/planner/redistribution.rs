@@ -18,12 +18,20 @@ pub const MAX_RESAMPLED_POINTS: usize = 2_000_000;
 
 /// Polygonal arc length at each point (A.2), mm, starting at 0.
 pub fn polygonal_arc(points: &[[f64; 3]]) -> Vec<f64> {
+    polygonal_arc_of(points.iter().copied())
+}
+
+/// [`polygonal_arc`] of points as they come.
+pub fn polygonal_arc_of(points: impl ExactSizeIterator<Item = [f64; 3]>) -> Vec<f64> {
     let mut arc = Vec::with_capacity(points.len());
     let mut s = 0.0;
-    arc.push(0.0);
-    for w in points.windows(2) {
-        s += dist(w[0], w[1]);
+    let mut prev = None;
+    for p in points {
+        if let Some(q) = prev {
+            s += dist(q, p);
+        }
         arc.push(s);
+        prev = Some(p);
     }
     arc
 }
