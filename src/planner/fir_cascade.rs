@@ -52,11 +52,13 @@ pub fn held_cascade_from<const D: usize>(
     let mut phase = skip % n;
     while out.len() < total {
         let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
-        for w in weights[phase..].iter().take(total - out.len()) {
-            out.push(std::array::from_fn(|c| {
+        let take = (n - phase).min(total - out.len());
+        // A slice's exact length: `extend` writes without a capacity check a sample.
+        out.extend(weights[phase..phase + take].iter().map(|w| {
+            std::array::from_fn(|c| {
                 w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
-            }));
-        }
+            })
+        }));
         b0 += 1;
         phase = 0;
     }

@@ -17,42 +17,51 @@
 
 /// Control points `p_0 ..= p_l` for the points `q_0 ..= q_l`, every channel at once;
 /// `p_0 = q_0` and `p_l = q_l`.
+///
+/// Scaled by 6, the system has diagonal 4 and off-diagonals 1, so the forward sweep's
+/// coefficient is c'_0 = 1/4, c'_i = 1 / (4 - c'_(i-1)): the same for every channel and every
+/// call, converging to 2 - sqrt(3) by a factor (2 - sqrt(3))^2 ~ 0.07 a row. It is computed
+/// until it stops changing (about 15 rows) and then held, so a row costs multiply-adds
+/// only. The forward sweep writes the output, the back substitution corrects it in place.
 pub fn control_points<const D: usize>(q: &[[f64; D]]) -> Vec<[f64; D]> {
     let n = q.len();
-    let mut p = q.to_vec();
     if n < 3 {
-        return p;
+        return q.to_vec();
     }
     let m = n - 2; // unknowns p_1 .. p_{l-1}
-    // Right-hand side with the known ends moved over.
-    let mut d: Vec<[f64; D]> = q[1..n - 1].to_vec();
-    for c in 0..D {
-        d[0][c] -= q[0][c] / 6.0;
-        d[m - 1][c] -= q[n - 1][c] / 6.0;
+    // Forward sweep on the right-hand side times 6, the known ends moved over:
+    // d_i = (6 q_i - d_(i-1)) c'_i, with c'_i = 1 / (4 - c'_(i-1)), c'_(-1) = 0; `coef`
+    // keeps each row's c'_i for the back substitution until it is constant.
+    let mut p: Vec<[f64; D]> = Vec::with_capacity(n);
+    p.push(q[0]);
+    let mut coef: Vec<f64> = Vec::new();
+    let mut cp = 0.0f64;
+    let mut prev = q[0];
+    for i in 1..=m {
+        let next = 1.0 / (4.0 - cp);
+        let settled = next == cp;
+        cp = next;
+        if !settled {
+            coef.push(cp);
+        }
+        let mut row: [f64; D] = std::array::from_fn(|c| 6.0 * q[i][c] - prev[c]);
+        if i == m {
+            for c in 0..D {
+                row[c] -= q[n - 1][c];
+            }
+        }
+        prev = row.map(|v| v * cp);
+        p.push(prev);
     }
-    // Forward sweep: diagonal b = 4/6, off-diagonals a = c = 1/6.
-    let (a, b, cc) = (1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0);
-    let mut cp = vec![0.0; m];
-    cp[0] = cc / b;
-    for c in 0..D {
-        d[0][c] /= b;
-    }
-    for i in 1..m {
-        let denom = b - a * cp[i - 1];
-        cp[i] = cc / denom;
-        let prev = d[i - 1];
+    p.push(q[n - 1]);
+    // Back substitution: p_i -= c'_i p_(i+1).
+    for i in (1..m).rev() {
+        let c_i = coef.get(i - 1).copied().unwrap_or(cp);
+        let next = p[i + 1];
         for c in 0..D {
-            d[i][c] = (d[i][c] - a * prev[c]) / denom;
+            p[i][c] -= c_i * next[c];
         }
     }
-    // Back substitution.
-    for i in (0..m - 1).rev() {
-        let next = d[i + 1];
-        for c in 0..D {
-            d[i][c] -= cp[i] * next[c];
-        }
-    }
-    p[1..n - 1].copy_from_slice(&d);
     p
 }
 
