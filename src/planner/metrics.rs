@@ -151,11 +151,13 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
             (via_arc_mm[i] - via_arc_mm[i - 1]).max(0.0)
         };
         let centre = samples[matched].arc_mm + advance;
-        let lo = samples
-            .partition_point(|s| s.arc_mm < centre - ERROR_WINDOW_MM)
+        // Searched from the last match: the windows move along the samples with the
+        // via-points, so each search costs the log of how far the window moved.
+        let guess = partition_near(samples, matched, |s| s.arc_mm < centre);
+        let lo = partition_near(samples, guess, |s| s.arc_mm < centre - ERROR_WINDOW_MM)
             .saturating_sub(1);
-        let hi = (samples.partition_point(|s| s.arc_mm <= centre + ERROR_WINDOW_MM) + 1).min(n);
-        let guess = samples.partition_point(|s| s.arc_mm < centre);
+        let hi =
+            (partition_near(samples, guess, |s| s.arc_mm <= centre + ERROR_WINDOW_MM) + 1).min(n);
         let (k, d2) = nearest_sample(samples, *p, lo, hi, guess);
         let before = if k > 0 {
             point_segment(*p, samples[k - 1].pos_mm, samples[k].pos_mm)
@@ -171,6 +173,32 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
         out.push(before.min(after).min(d2.sqrt()));
     }
     out
+}
+
+/// `samples.partition_point(pred)` for a predicate true on a prefix, searched by galloping
+/// out from `hint` and bisecting: the cost is the log of the distance from the hint.
+fn partition_near(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> bool) -> usize {
+    let n = samples.len();
+    let hint = hint.min(n);
+    if hint < n && pred(&samples[hint]) {
+        // The boundary is after `hint`.
+        let (mut lo, mut step) = (hint + 1, 1);
+        while lo + step < n && pred(&samples[lo + step]) {
+            lo += step + 1;
+            step *= 2;
+        }
+        let hi = (lo + step + 1).min(n);
+        lo + samples[lo..hi].partition_point(pred)
+    } else {
+        // At or before `hint`.
+        let (mut hi, mut step) = (hint, 1);
+        while hi > step && !pred(&samples[hi - step]) {
+            hi -= step;
+            step *= 2;
+        }
+        let lo = hi.saturating_sub(step);
+        lo + samples[lo..hi].partition_point(pred)
+    }
 }
 
 /// The sample of `lo..hi` nearest to `p` and its squared distance, exactly as a scan of
@@ -392,6 +420,27 @@ mod tests {
                     nearest_sample(&samples, p, lo, hi, guess),
                     (scan.1, scan.0),
                     "{p:?} from {guess}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_search_near_a_hint_is_the_partition_point_from_any_hint() {
+        let samples: Vec<Sample> = (0..300)
+            .map(|k| Sample {
+                // Repeated arcs (a pause) and uneven steps.
+                arc_mm: ((k / 3) as f64).powf(1.3),
+                ..Sample::default()
+            })
+            .collect();
+        for x in [-1.0, 0.0, 0.5, 3.0, 17.2, 100.0, 500.0, 1e6] {
+            let want = samples.partition_point(|s| s.arc_mm < x);
+            for hint in [0, 1, 2, 50, 99, 150, 298, 299, 300, 400] {
+                assert_eq!(
+                    partition_near(&samples, hint, |s| s.arc_mm < x),
+                    want,
+                    "x {x}, hint {hint}"
                 );
             }
         }

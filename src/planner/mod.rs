@@ -579,6 +579,31 @@ fn widen_zones_to_the_turn(
     zone: &mut [Option<usize>],
     max_samples: usize,
 ) {
+    // Each zone's ends in one pass: widening a zone claims only samples in no zone, so the
+    // others' ends stay where they are.
+    let zones = zone.iter().flatten().max().map_or(0, |z| z + 1);
+    let mut ends: Vec<Option<(usize, usize)>> = vec![None; zones];
+    for (j, z) in zone.iter().enumerate() {
+        if let Some(z) = z {
+            ends[*z].get_or_insert((j, j)).1 = j;
+        }
+    }
+    for (z, span) in ends.into_iter().enumerate() {
+        if let Some(span) = span {
+            widen_zone(base, arc, zone, z, span, max_samples);
+        }
+    }
+}
+
+/// Widens zone `z`, from base sample `a` to `b`, as [`widen_zones_to_the_turn`] says.
+fn widen_zone(
+    base: &[[f64; 7]],
+    arc: &[f64],
+    zone: &mut [Option<usize>],
+    z: usize,
+    (mut a, mut b): (usize, usize),
+    max_samples: usize,
+) {
     let n = base.len();
     let unit = |v: &[f64; 7]| normalised([v[3], v[4], v[5], v[6]]);
     // Turning rate of step j -> j + 1: the chord of unit quaternions, 2|dq|, over the arc.
@@ -597,24 +622,15 @@ fn widen_zones_to_the_turn(
         let d2: f64 = (0..4).map(|c| (b[c] - sign * a[c]).powi(2)).sum();
         2.0 * d2.sqrt() / ds
     };
-    let zones = zone.iter().flatten().max().map_or(0, |z| z + 1);
-    for z in 0..zones {
-        let (Some(mut a), Some(mut b)) = (
-            zone.iter().position(|x| *x == Some(z)),
-            zone.iter().rposition(|x| *x == Some(z)),
-        ) else {
-            continue;
-        };
-        let limit = TURN_TAIL_FRACTION * (a..=b).map(rate).fold(0.0, f64::max);
-        let (a0, b0) = (a, b);
-        while b + 1 < n && b + 1 - b0 <= max_samples && zone[b + 1].is_none() && rate(b) > limit {
-            b += 1;
-            zone[b] = Some(z);
-        }
-        while a > 0 && a0 - (a - 1) <= max_samples && zone[a - 1].is_none() && rate(a - 1) > limit {
-            a -= 1;
-            zone[a] = Some(z);
-        }
+    let limit = TURN_TAIL_FRACTION * (a..=b).map(rate).fold(0.0, f64::max);
+    let (a0, b0) = (a, b);
+    while b + 1 < n && b + 1 - b0 <= max_samples && zone[b + 1].is_none() && rate(b) > limit {
+        b += 1;
+        zone[b] = Some(z);
+    }
+    while a > 0 && a0 - (a - 1) <= max_samples && zone[a - 1].is_none() && rate(a - 1) > limit {
+        a -= 1;
+        zone[a] = Some(z);
     }
 }
 
@@ -740,5 +756,50 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn zones_widen_as_when_each_zone_was_found_by_a_scan() {
+        // A base turning fast in patches, several zones, some touching.
+        let n = 4000;
+        let base: Vec<[f64; 7]> = (0..n)
+            .map(|j| {
+                let x = j as f64;
+                let a = 0.002 * x + 0.3 * (x / 90.0).sin().powi(9);
+                [
+                    x * 0.1,
+                    0.0,
+                    0.0,
+                    (a / 2.0).cos(),
+                    0.0,
+                    0.0,
+                    (a / 2.0).sin(),
+                ]
+            })
+            .collect();
+        let arc: Vec<f64> = (0..n).map(|j| j as f64 * 0.1).collect();
+        let mut zone: Vec<Option<usize>> = vec![None; n];
+        for (z, (a, b)) in [(100, 180), (181, 300), (1000, 1010), (2500, 2900)]
+            .into_iter()
+            .enumerate()
+        {
+            zone[a..=b].fill(Some(z));
+        }
+        // The reference: each zone's ends found by a scan of the whole base, zone after
+        // zone, each widened before the next is looked for.
+        let mut reference = zone.clone();
+        for z in 0..4 {
+            let first = reference.iter().position(|x| *x == Some(z)).unwrap();
+            let last = reference.iter().rposition(|x| *x == Some(z)).unwrap();
+            widen_zone(&base, &arc, &mut reference, z, (first, last), 40);
+        }
+        let mut fast = zone.clone();
+        widen_zones_to_the_turn(&base, &arc, &mut fast, 40);
+        assert_eq!(fast, reference);
+        let before = zone.iter().filter(|x| x.is_some()).count();
+        assert!(
+            fast.iter().filter(|x| x.is_some()).count() > before,
+            "nothing widened"
+        );
     }
 }
