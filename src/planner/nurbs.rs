@@ -78,11 +78,56 @@ impl<'a, const D: usize> Nurbs<'a, D> {
 
     /// `per_span` points on every span, then the last point: `l * per_span + 1` points at
     /// u = k / per_span.
+    ///
+    /// The same as `eval(k / per_span)` for every k, span by span: the basis of each phase
+    /// j / per_span is computed once for all spans, and each span's four control points once
+    /// for its points ([`Span`]).
     pub fn sample(&self, per_span: usize) -> Vec<[f64; D]> {
-        let total = (self.ctrl.len() - 1) * per_span;
-        (0..=total)
-            .map(|k| self.eval(k as f64 / per_span as f64))
-            .collect()
+        let l = self.ctrl.len() - 1;
+        let phases: Vec<[f64; 4]> = (0..per_span)
+            .map(|j| basis(j as f64 / per_span as f64))
+            .collect();
+        let mut out = Vec::with_capacity(l * per_span + 1);
+        for span in 0..l {
+            let s = self.span(span);
+            out.extend(phases.iter().map(|b| s.with_basis(b)));
+        }
+        out.push(self.eval(self.u_max()));
+        out
+    }
+
+    /// Span `span` (0..l) of the curve, u in [span, span + 1].
+    pub fn span(&self, span: usize) -> Span<D> {
+        Span {
+            pts: std::array::from_fn(|k| self.point(span as isize - 1 + k as isize)),
+        }
+    }
+}
+
+/// One span of a [`Nurbs`]: its four control points with their weights, fetched once for
+/// the points evaluated on it.
+pub struct Span<const D: usize> {
+    pts: [([f64; D], f64); 4],
+}
+
+impl<const D: usize> Span<D> {
+    /// The point at fraction `t` (0..=1) of the span.
+    pub fn at(&self, t: f64) -> [f64; D] {
+        self.with_basis(&basis(t))
+    }
+
+    fn with_basis(&self, b: &[f64; 4]) -> [f64; D] {
+        let mut num = [0.0; D];
+        let mut den = 0.0;
+        for ((p, w), bk) in self.pts.iter().zip(b) {
+            let bw = bk * w;
+            den += bw;
+            for c in 0..D {
+                num[c] += bw * p[c];
+            }
+        }
+        let inv = 1.0 / den;
+        num.map(|v| v * inv)
     }
 }
 
@@ -171,5 +216,24 @@ mod tests {
             dev > 0.5,
             "weight 0.3 should move the curve off the corner, got {dev}"
         );
+    }
+
+    #[test]
+    fn sampling_span_by_span_is_evaluating_each_point() {
+        let ctrl: Vec<[f64; 3]> = (0..11)
+            .map(|i| [i as f64 * 3.0, ((i * 7) % 5) as f64, (i as f64).sin()])
+            .collect();
+        let w: Vec<f64> = (0..11).map(|i| 0.3 + ((i * 3) % 7) as f64 * 0.1).collect();
+        let c = Nurbs::new(&ctrl, &w);
+        for per_span in [1, 2, 7, 10] {
+            let dense = c.sample(per_span);
+            assert_eq!(dense.len(), 10 * per_span + 1);
+            for (k, p) in dense.iter().enumerate() {
+                let e = c.eval(k as f64 / per_span as f64);
+                for ch in 0..3 {
+                    approx::assert_abs_diff_eq!(p[ch], e[ch], epsilon = 1e-12);
+                }
+            }
+        }
     }
 }

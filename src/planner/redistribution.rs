@@ -94,23 +94,24 @@ pub fn resample(
         });
     }
     let count = count.max(2);
-    // Dense polyline: each span cut into chords of at most DENSE_STEP_MM (by its chord).
+    // Dense polyline: each span cut into chords of at most DENSE_STEP_MM (by its chord),
+    // evaluated span by span; `knot_at` is the dense index of each knot.
     let mut dense_u = vec![0.0];
+    let mut dense = vec![curve.eval(0.0)];
+    let mut knot_at = vec![0];
     for (i, w) in via.windows(2).enumerate() {
         let pieces = (dist(w[0], w[1]) / DENSE_STEP_MM).ceil().max(4.0) as usize;
+        let span = curve.span(i);
         for k in 1..=pieces {
-            dense_u.push(i as f64 + k as f64 / pieces as f64);
+            let t = k as f64 / pieces as f64;
+            dense_u.push(i as f64 + t);
+            dense.push(span.at(t));
         }
+        knot_at.push(dense.len() - 1);
     }
-    let dense: Vec<[f64; 3]> = dense_u.iter().map(|u| curve.eval(*u)).collect();
     let arc = polygonal_arc(&dense);
     let length_mm = arc[arc.len() - 1];
-    let mut knot_arc = Vec::with_capacity(via.len());
-    for (j, u) in dense_u.iter().enumerate() {
-        if (u - u.round()).abs() < 1e-12 && (u.round() as usize) == knot_arc.len() {
-            knot_arc.push(arc[j]);
-        }
-    }
+    let knot_arc: Vec<f64> = knot_at.iter().map(|j| arc[*j]).collect();
     let via_arc_mm = knots.via_knot.iter().map(|k| knot_arc[*k]).collect();
     let mut points = Vec::with_capacity(count);
     let mut us = Vec::with_capacity(count);
