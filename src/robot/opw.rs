@@ -144,7 +144,8 @@ pub struct Tracked {
 }
 
 impl Tracked {
-    /// |sin t5|: 0 at the wrist singularity.
+    /// |sin t5|: 0 at the wrist singularity. (t5's turn is of unit length by construction:
+    /// (m, sqrt(1 - m^2)) with m = cos t5 read from the rotation.)
     pub fn wrist_sin(&self) -> f64 {
         self.z[4].s.abs()
     }
