@@ -362,6 +362,47 @@ mod tests {
     }
 
     #[test]
+    fn at_the_wrist_singularity_axis_4_keeps_its_hint_and_the_pose_is_met() {
+        let r = robot();
+        // Every link straight up: the wrist's axes 4 and 6 line up exactly (t5 = 0), so
+        // only t4 + t6 is defined.
+        let q = [0.0; 6];
+        let pose = r.forward(q);
+        let hint = 1.1;
+        let (mut met, mut singular) = (0, Vec::new());
+        for branch in 0..8 {
+            let Some(sol) = r.inverse_branch(&pose, branch, hint) else {
+                continue;
+            };
+            let back = r.forward(sol);
+            // Near the singularity t5 itself is only known to about sqrt(eps).
+            approx::assert_abs_diff_eq!(
+                (back.translation.vector - pose.translation.vector).amax(),
+                0.0,
+                epsilon = 1e-5
+            );
+            approx::assert_abs_diff_eq!(
+                (back.rotation.matrix() - pose.rotation.matrix()).amax(),
+                0.0,
+                epsilon = 1e-8
+            );
+            if r.model_t5(sol).abs() < 1e-9 {
+                assert_eq!(r.model_t4(sol), hint, "branch {branch}");
+                singular.push(branch);
+            }
+            met += 1;
+        }
+        assert!(
+            met >= 4 && !singular.is_empty(),
+            "{met} branches, singular {singular:?}"
+        );
+        // The tracked step refuses the singular pose, so the walk falls back to the hint.
+        for branch in singular {
+            assert!(r.inverse_near(&pose, branch, &r.track(q)).is_none());
+        }
+    }
+
+    #[test]
     fn zero_pose_is_straight_up() {
         let r = robot();
         let p = r.forward([0.0; 6]);
