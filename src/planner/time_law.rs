@@ -351,9 +351,10 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
             s.push(x);
         }
     }
-    let n = s.len();
     let mut zi = 0;
     let v: Vec<f64> = s.iter().map(|x| profile.speed(*x, &mut zi)).collect();
+    let (s, v) = thin_cruise(s, v, profile.law.cruise_mm_s);
+    let n = s.len();
     let end_speed = |x: f64| profile.end.speed_after(x);
     // Leading nodes on the start ramp alone, trailing nodes on the stop ramp alone.
     let head = s
@@ -394,6 +395,31 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
     (s, v, t)
 }
 
+/// Nodes kept every [`CRUISE_NODE_STRIDE`]th along a steady cruise, all of them elsewhere.
+/// Where v = v_c at a node and at both its neighbours, t(s) is linear between them (every
+/// ramp lasts at least a filter period, far longer than a base step, so none fits between
+/// two nodes), and so are Simpson's rule and the Hermite inversion on the kept nodes: the
+/// same law at a fraction of the nodes, which matters where the base is sampled densely
+/// for a slow zone.
+fn thin_cruise(s: Vec<f64>, v: Vec<f64>, vc: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = s.len();
+    let steady =
+        |i: usize| v[i] == vc && v[i.saturating_sub(1)] == vc && v[(i + 1).min(n - 1)] == vc;
+    let keep: Vec<usize> = (0..n)
+        .filter(|&i| i == 0 || i + 1 == n || i % CRUISE_NODE_STRIDE == 0 || !steady(i))
+        .collect();
+    if keep.len() == n {
+        return (s, v);
+    }
+    (
+        keep.iter().map(|&i| s[i]).collect(),
+        keep.iter().map(|&i| v[i]).collect(),
+    )
+}
+
+/// See [`thin_cruise`].
+pub const CRUISE_NODE_STRIDE: usize = 8;
+
 /// Cubic Hermite interpolation of s(t) on node interval `j`, with slopes v.
 fn hermite(s: &[f64], v: &[f64], t: &[f64], j: usize, tk: f64) -> f64 {
     let h = t[j + 1] - t[j];
@@ -411,6 +437,31 @@ fn hermite(s: &[f64], v: &[f64], t: &[f64], j: usize, tk: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn thinning_keeps_every_node_off_a_steady_cruise() {
+        let vc = 100.0;
+        let s: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
+        // Cruise, a zone slower from node 50 to 80, cruise again, a ramp from 190.
+        let v: Vec<f64> = (0..200)
+            .map(|i| match i {
+                50..=80 => 40.0,
+                190.. => 60.0 - i as f64 * 0.1,
+                _ => vc,
+            })
+            .collect();
+        let (ts, tv) = thin_cruise(s.clone(), v.clone(), vc);
+        assert!(ts.len() < 100, "{} nodes kept", ts.len());
+        for i in 0..200usize {
+            let near_change = (i.saturating_sub(1)..=(i + 1).min(199)).any(|j| v[j] != vc);
+            if near_change || i % CRUISE_NODE_STRIDE == 0 || i == 199 {
+                let k = ts.iter().position(|x| *x == s[i]).expect("kept");
+                assert_eq!(tv[k], v[i]);
+            }
+        }
+        // Kept nodes stay in order, each with its own speed.
+        assert!(ts.windows(2).all(|w| w[0] < w[1]));
+    }
 
     fn uniform_arc(len: f64, n: usize) -> Vec<f64> {
         (0..n).map(|i| len * i as f64 / (n - 1) as f64).collect()
