@@ -87,6 +87,21 @@ fn phase_weights(n: usize) -> Vec<[f64; 4]> {
 mod tests {
     use super::*;
 
+    /// The sequencer (seed (3.17), listing A.5), the input of the reference below: each
+    /// control point held `n` samples. The planner fuses it into [`held_cascade`].
+    fn hold<const D: usize>(control: &[[f64; D]], n: usize) -> Vec<[f64; D]> {
+        control
+            .iter()
+            .flat_map(|p| std::iter::repeat_n(*p, n))
+            .collect()
+    }
+
+    #[test]
+    fn the_sequencer_holds_each_point_n_samples() {
+        let s = hold(&[[1.0], [2.0]], 3);
+        assert_eq!(s, vec![[1.0], [1.0], [1.0], [2.0], [2.0], [2.0]]);
+    }
+
     /// The seed's running-sum form (listing A.6), the reference of [`held_cascade`]: each
     /// filter a ring buffer of its last `n` inputs and a running sum.
     fn cascade<const D: usize>(held: Vec<[f64; D]>, n: usize) -> Vec<[f64; D]> {
@@ -137,7 +152,7 @@ mod tests {
     fn matches_direct_convolution() {
         let n = 4;
         let ctrl: Vec<[f64; 1]> = (0..10).map(|k| [(k as f64).sin() * 7.0]).collect();
-        let held = crate::planner::sequencer::hold(&ctrl, n);
+        let held = hold(&ctrl, n);
         let out = held_cascade(&ctrl, n);
         let mut x: Vec<f64> = held.iter().map(|v| v[0]).collect();
         x.extend(std::iter::repeat_n(x[x.len() - 1], DEGREE * (n - 1)));
@@ -170,7 +185,7 @@ mod tests {
             .collect();
         for n in [1, 2, 5, 13] {
             let a = held_cascade(&ctrl, n);
-            let b = cascade(crate::planner::sequencer::hold(&ctrl, n), n);
+            let b = cascade(hold(&ctrl, n), n);
             assert_eq!(a.len(), b.len());
             for (x, y) in a.iter().zip(&b) {
                 for c in 0..2 {

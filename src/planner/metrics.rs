@@ -232,16 +232,8 @@ fn nearest_sample(
             best_d = e2.sqrt();
         }
         let reach = samples[k].arc_mm + (e2.sqrt() - best_d) - MARGIN_MM;
-        k += 1;
-        if k < hi && samples[k].arc_mm < reach {
-            // Gallop, then bisect, to the first sample at or beyond `reach`.
-            let mut step = 1;
-            while k + step < hi && samples[k + step].arc_mm < reach {
-                step *= 2;
-            }
-            let end = (k + step).min(hi);
-            k += samples[k..end].partition_point(|s| s.arc_mm < reach);
-        }
+        // On to the first sample at or beyond `reach`.
+        k = partition_near(&samples[..hi], k + 1, |s| s.arc_mm < reach).max(k + 1);
     }
     (best.1, best.0)
 }

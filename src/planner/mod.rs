@@ -18,7 +18,6 @@ mod output;
 pub mod params;
 pub mod redistribution;
 pub mod reshaping;
-pub mod sequencer;
 pub mod solver;
 pub mod time_law;
 pub mod via_points;
@@ -579,16 +578,10 @@ fn widen_zones_to_the_turn(
     zone: &mut [Option<usize>],
     max_samples: usize,
 ) {
-    // Each zone's ends in one pass: widening a zone claims only samples in no zone, so the
-    // others' ends stay where they are.
+    // Each zone's ends found at once: widening a zone claims only samples in no zone, so
+    // the others' ends stay where they are.
     let zones = zone.iter().flatten().max().map_or(0, |z| z + 1);
-    let mut ends: Vec<Option<(usize, usize)>> = vec![None; zones];
-    for (j, z) in zone.iter().enumerate() {
-        if let Some(z) = z {
-            ends[*z].get_or_insert((j, j)).1 = j;
-        }
-    }
-    for (z, span) in ends.into_iter().enumerate() {
+    for (z, span) in zone_ends(zone, zones).into_iter().enumerate() {
         if let Some(span) = span {
             widen_zone(base, arc, zone, z, span, max_samples);
         }
@@ -671,16 +664,23 @@ fn law_zones(
     out
 }
 
-/// Arc span (mm) of each zone along the base: from its first base sample to its last.
-fn zone_spans(arc: &[f64], base_zone: &[Option<usize>], zones: usize) -> Vec<Option<(f64, f64)>> {
-    let mut spans: Vec<Option<(f64, f64)>> = vec![None; zones];
-    for (s, z) in arc.iter().zip(base_zone) {
+/// The first and last base sample of each of `zones` zones, in one pass.
+fn zone_ends(base_zone: &[Option<usize>], zones: usize) -> Vec<Option<(usize, usize)>> {
+    let mut ends: Vec<Option<(usize, usize)>> = vec![None; zones];
+    for (j, z) in base_zone.iter().enumerate() {
         if let Some(z) = z {
-            let span = spans[*z].get_or_insert((*s, *s));
-            span.1 = *s;
+            ends[*z].get_or_insert((j, j)).1 = j;
         }
     }
-    spans
+    ends
+}
+
+/// Arc span (mm) of each zone along the base: from its first base sample to its last.
+fn zone_spans(arc: &[f64], base_zone: &[Option<usize>], zones: usize) -> Vec<Option<(f64, f64)>> {
+    zone_ends(base_zone, zones)
+        .into_iter()
+        .map(|e| e.map(|(a, b)| (arc[a], arc[b])))
+        .collect()
 }
 
 /// Unit, hemisphere-continuous samples with their speed and region.
