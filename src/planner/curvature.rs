@@ -8,15 +8,9 @@ use nalgebra::Vector3;
 /// Curvature (1/mm) of the circle through `a`, `b`, `c`, and the unit vector from `b` towards
 /// its centre (zero for collinear points): kappa = 2 |(a - b) x (c - b)| / (|a-b| |c-b| |a-c|).
 pub fn circumcircle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> (f64, [f64; 3]) {
-    let (a, b, c) = (Vector3::from(a), Vector3::from(b), Vector3::from(c));
-    let (u, v, w) = (a - b, c - b, a - c);
-    let area2 = u.cross(&v).norm();
-    let denom = u.norm() * v.norm() * w.norm();
-    // Collinear to rounding: area2 <= 1e-12 denom^(2/3), cubed to spare a cube root.
-    if denom <= f64::EPSILON || area2.powi(3) <= 1e-36 * denom * denom {
+    let Some((kappa, [u, v, w])) = triangle(a, b, c) else {
         return (0.0, [0.0; 3]);
-    }
-    let kappa = 2.0 * area2 / denom;
+    };
     // Centre direction: the in-plane normal towards the concave side, (u + v) projected
     // orthogonally to the chord a - c.
     let mid = u + v;
@@ -31,27 +25,46 @@ pub fn circumcircle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> (f64, [f64; 3]) {
     (kappa, dir.into())
 }
 
+/// The curvature of [`circumcircle`] with the triangle's sides u = a - b, v = c - b,
+/// w = a - c; None for collinear points.
+fn triangle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<(f64, [Vector3<f64>; 3])> {
+    let (a, b, c) = (Vector3::from(a), Vector3::from(b), Vector3::from(c));
+    let (u, v, w) = (a - b, c - b, a - c);
+    let area2 = u.cross(&v).norm();
+    let denom = u.norm() * v.norm() * w.norm();
+    // Collinear to rounding: area2 <= 1e-12 denom^(2/3), cubed to spare a cube root.
+    if denom <= f64::EPSILON || area2.powi(3) <= 1e-36 * denom * denom {
+        return None;
+    }
+    Some((2.0 * area2 / denom, [u, v, w]))
+}
+
 /// Per via-point curvature from a curve sampled `per_span` times per span
 /// (`dense.len() == (n - 1) * per_span + 1`): the largest curvature among the dense samples
-/// within half a span of the via-point, with its centre direction.
+/// within half a span of the via-point (the first of equal ones), with its centre
+/// direction. The end samples have no circle and count as straight. Only the curvature is
+/// computed at each sample, the direction at the largest alone.
 pub fn at_via_points(dense: &[[f64; 3]], per_span: usize, n: usize) -> Vec<(f64, [f64; 3])> {
-    let mut local = vec![(0.0, [0.0; 3]); dense.len()];
-    for k in 1..dense.len().saturating_sub(1) {
-        local[k] = circumcircle(dense[k - 1], dense[k], dense[k + 1]);
-    }
+    let kappa = |k: usize| triangle(dense[k - 1], dense[k], dense[k + 1]).map_or(0.0, |t| t.0);
     let half = per_span / 2;
+    let inner = 1..dense.len().saturating_sub(1);
     (0..n)
         .map(|i| {
             let centre = i * per_span;
-            let lo = centre.saturating_sub(half);
-            let hi = (centre + half).min(dense.len() - 1);
-            local[lo..=hi]
-                .iter()
-                .copied()
+            let lo = centre.saturating_sub(half).max(inner.start);
+            let hi = (centre + half + 1).min(inner.end);
+            let (best, at) = (lo..hi)
+                .map(|k| (kappa(k), k))
                 .fold(
-                    (0.0, [0.0; 3]),
-                    |best, c| if c.0 > best.0 { c } else { best },
-                )
+                    (0.0, None),
+                    |best, (c, k)| {
+                        if c > best.0 { (c, Some(k)) } else { best }
+                    },
+                );
+            at.map_or((0.0, [0.0; 3]), |k| {
+                let (_, dir) = circumcircle(dense[k - 1], dense[k], dense[k + 1]);
+                (best, dir)
+            })
         })
         .collect()
 }
@@ -91,5 +104,56 @@ mod tests {
             .collect();
         let c = at_via_points(&dense, 10, 5);
         approx::assert_abs_diff_eq!(c[2].0, 0.1, epsilon = 1e-9);
+    }
+
+    /// The straightforward form: every dense sample's circle, then each via-point's window.
+    fn at_via_points_by_circles(
+        dense: &[[f64; 3]],
+        per_span: usize,
+        n: usize,
+    ) -> Vec<(f64, [f64; 3])> {
+        let mut local = vec![(0.0, [0.0; 3]); dense.len()];
+        for k in 1..dense.len().saturating_sub(1) {
+            local[k] = circumcircle(dense[k - 1], dense[k], dense[k + 1]);
+        }
+        let half = per_span / 2;
+        (0..n)
+            .map(|i| {
+                let (lo, hi) = (
+                    (i * per_span).saturating_sub(half),
+                    (i * per_span + half).min(dense.len() - 1),
+                );
+                local[lo..=hi]
+                    .iter()
+                    .copied()
+                    .fold((0.0, [0.0; 3]), |b, c| if c.0 > b.0 { c } else { b })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_windows_maximum_is_that_of_every_samples_circle() {
+        for per_span in [1, 2, 3, 10] {
+            let n = 23;
+            // Wavy, with straight stretches (zero curvature, ties) and a repeated point.
+            let mut dense: Vec<[f64; 3]> = (0..=(n - 1) * per_span)
+                .map(|k| {
+                    let t = k as f64 / per_span as f64;
+                    let bend = if (8.0..14.0).contains(&t) {
+                        0.0
+                    } else {
+                        (1.3 * t).sin()
+                    };
+                    [10.0 * t, 4.0 * bend, bend * (0.2 * t).cos()]
+                })
+                .collect();
+            let k = dense.len() / 3;
+            dense[k] = dense[k - 1];
+            assert_eq!(
+                at_via_points(&dense, per_span, n),
+                at_via_points_by_circles(&dense, per_span, n),
+                "{per_span} samples a span"
+            );
+        }
     }
 }

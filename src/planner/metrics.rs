@@ -135,7 +135,7 @@ pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f
 fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f64> {
     let n = samples.len();
     let mut out = Vec::with_capacity(via.len());
-    let mut matched = 0usize;
+    let (mut matched, mut lo_at, mut hi_at) = (0usize, 0usize, 0usize);
     for (i, p) in via.iter().enumerate() {
         if n < 2 {
             out.push(
@@ -151,13 +151,13 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
             (via_arc_mm[i] - via_arc_mm[i - 1]).max(0.0)
         };
         let centre = samples[matched].arc_mm + advance;
-        // Searched from the last match: the windows move along the samples with the
-        // via-points, so each search costs the log of how far the window moved.
+        // Each bound searched from where it was for the last via-point: the windows move
+        // along the samples with the via-points, so each search costs how far its bound
+        // moved, and reads samples next to those read last.
         let guess = partition_near(samples, matched, |s| s.arc_mm < centre);
-        let lo = partition_near(samples, guess, |s| s.arc_mm < centre - ERROR_WINDOW_MM)
-            .saturating_sub(1);
-        let hi =
-            (partition_near(samples, guess, |s| s.arc_mm <= centre + ERROR_WINDOW_MM) + 1).min(n);
+        lo_at = partition_near(samples, lo_at, |s| s.arc_mm < centre - ERROR_WINDOW_MM);
+        hi_at = partition_near(samples, hi_at, |s| s.arc_mm <= centre + ERROR_WINDOW_MM);
+        let (lo, hi) = (lo_at.saturating_sub(1), (hi_at + 1).min(n));
         let (k, d2) = nearest_sample(samples, *p, lo, hi, guess);
         let before = if k > 0 {
             point_segment(*p, samples[k - 1].pos_mm, samples[k].pos_mm)
@@ -175,9 +175,38 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
     out
 }
 
-/// `samples.partition_point(pred)` for a predicate true on a prefix, searched by galloping
-/// out from `hint` and bisecting: the cost is the log of the distance from the hint.
+/// `samples.partition_point(pred)` for a predicate true on a prefix, searched outwards from
+/// `hint`: first sample by sample for [`WALK_STEPS`] samples, where the boundary usually
+/// is (in order through memory, with branches the processor predicts), then by galloping
+/// and bisecting. The cost is the distance from the hint up to [`WALK_STEPS`], its log
+/// beyond.
 fn partition_near(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> bool) -> usize {
+    let n = samples.len();
+    let mut k = hint.min(n);
+    if k < n && pred(&samples[k]) {
+        let stop = (k + WALK_STEPS).min(n);
+        while k < stop && pred(&samples[k]) {
+            k += 1;
+        }
+    } else {
+        let stop = k.saturating_sub(WALK_STEPS);
+        while k > stop && !pred(&samples[k - 1]) {
+            k -= 1;
+        }
+    }
+    let at_boundary = (k == n || !pred(&samples[k])) && (k == 0 || pred(&samples[k - 1]));
+    if at_boundary {
+        k
+    } else {
+        gallop(samples, k, pred)
+    }
+}
+
+/// How far [`partition_near`] steps sample by sample before it gallops.
+const WALK_STEPS: usize = 16;
+
+/// `samples.partition_point(pred)` by galloping out from `hint` and bisecting.
+fn gallop(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> bool) -> usize {
     let n = samples.len();
     let hint = hint.min(n);
     if hint < n && pred(&samples[hint]) {
@@ -428,7 +457,8 @@ mod tests {
             .collect();
         for x in [-1.0, 0.0, 0.5, 3.0, 17.2, 100.0, 500.0, 1e6] {
             let want = samples.partition_point(|s| s.arc_mm < x);
-            for hint in [0, 1, 2, 50, 99, 150, 298, 299, 300, 400] {
+            // Every hint: boundaries within the walk, at its end and beyond it.
+            for hint in 0..=310 {
                 assert_eq!(
                     partition_near(&samples, hint, |s| s.arc_mm < x),
                     want,
