@@ -30,39 +30,96 @@ pub fn held_cascade<const D: usize>(ctrl: &[[f64; D]], n: usize) -> Vec<[f64; D]
 
 /// [`held_cascade`] without its first `skip` samples (the planner drops the first N - 1,
 /// which repeat the first point at rest), computed from there rather than moved.
+///
+/// No output sample depends on another, so a long output is cut into one run a core
+/// ([`runs_for`]), each filled on its own thread; the result is the same bit for bit.
 pub fn held_cascade_from<const D: usize>(
     ctrl: &[[f64; D]],
     n: usize,
     skip: usize,
 ) -> Vec<[f64; D]> {
-    let (Some(&first), Some(&last)) = (ctrl.first(), ctrl.last()) else {
-        return Vec::new();
-    };
     let n = n.max(1);
+    in_runs(ctrl, n, skip, runs_for(output_len(ctrl.len(), n, skip)))
+}
+
+/// The length of [`held_cascade_from`]'s output.
+fn output_len(points: usize, n: usize, skip: usize) -> usize {
+    (points * n + DEGREE * (n - 1)).saturating_sub(skip)
+}
+
+/// [`held_cascade_from`] cut into `runs` runs, each but the last filled on a thread of its
+/// own.
+fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize) -> Vec<[f64; D]> {
+    if ctrl.is_empty() {
+        return Vec::new();
+    }
     let weights = phase_weights(n);
-    let len = ctrl.len() as isize;
+    let total = output_len(ctrl.len(), n, skip);
+    let mut out = Vec::with_capacity(total);
+    let per_run = total.div_ceil(runs.max(1)).max(1);
+    std::thread::scope(|scope| {
+        let mut rest = &mut out.spare_capacity_mut()[..total];
+        let mut from = skip;
+        while rest.len() > per_run {
+            let (run, tail) = rest.split_at_mut(per_run);
+            let weights = &weights;
+            scope.spawn(move || fill(ctrl, weights, from, run));
+            (rest, from) = (tail, from + per_run);
+        }
+        fill(ctrl, &weights, from, rest);
+    });
+    // SAFETY: the runs cover `out`'s first `total` slots and `fill` writes every slot of
+    // its run (its loop advances by `take` >= 1 slots until the run is full); a panic in a
+    // run ends the scope above before this line.
+    unsafe { out.set_len(total) };
+    out
+}
+
+/// Outputs shorter than this stay on the calling thread: a thread costs tens of
+/// microseconds to start, what a few ten thousand samples take to compute.
+const SAMPLES_PER_THREAD: usize = 1 << 16;
+
+/// How many runs to cut `total` samples into: one a core, none under
+/// [`SAMPLES_PER_THREAD`].
+fn runs_for(total: usize) -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    (total / SAMPLES_PER_THREAD).clamp(1, cores)
+}
+
+/// Output samples `from..from + out.len()` of the cascade ([`held_cascade`]'s closed form),
+/// written into `out`. Compiled also for AVX-512 and AVX2, chosen at run time: the seven
+/// channels' multiply-adds then take one or two vector instructions instead of four. Only
+/// the instruction width changes, not the operations or their order (Rust never fuses a
+/// multiply and an add), so every build computes the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn fill<const D: usize>(
+    ctrl: &[[f64; D]],
+    weights: &[[f64; 4]],
+    from: usize,
+    out: &mut [std::mem::MaybeUninit<[f64; D]>],
+) {
+    let n = weights.len();
+    let (first, last, len) = (ctrl[0], ctrl[ctrl.len() - 1], ctrl.len() as isize);
     let at = |b: isize| match b {
         b if b < 0 => first,
         b if b >= len => last,
         b => ctrl[b as usize],
     };
-    let total = (ctrl.len() * n + DEGREE * (n - 1)).saturating_sub(skip);
-    let mut out = Vec::with_capacity(total);
-    let mut b0 = (skip / n) as isize;
-    let mut phase = skip % n;
-    while out.len() < total {
+    let (mut b0, mut phase, mut k) = ((from / n) as isize, from % n, 0);
+    while k < out.len() {
         let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
-        let take = (n - phase).min(total - out.len());
-        // A slice's exact length: `extend` writes without a capacity check a sample.
-        out.extend(weights[phase..phase + take].iter().map(|w| {
-            std::array::from_fn(|c| {
+        let take = (n - phase).min(out.len() - k);
+        for (slot, w) in out[k..k + take]
+            .iter_mut()
+            .zip(&weights[phase..phase + take])
+        {
+            slot.write(std::array::from_fn(|c| {
                 w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
-            })
-        }));
-        b0 += 1;
-        phase = 0;
+            }));
+        }
+        (b0, phase, k) = (b0 + 1, 0, k + take);
     }
-    out
 }
 
 /// w(j + m n) of [`held_cascade`] for each phase j in 0..n and m in 0..4.
@@ -176,6 +233,23 @@ mod tests {
         assert_eq!(out[0][0], 0.0);
         approx::assert_abs_diff_eq!(out[out.len() - 1][0], 1.0, epsilon = 1e-12);
         approx::assert_abs_diff_eq!(out[out.len() - 2][0], 1.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn runs_on_threads_give_the_same_bits_as_one() {
+        let ctrl: Vec<[f64; 7]> = (0..997)
+            .map(|k| std::array::from_fn(|c| ((k * (c + 1)) as f64 * 0.37).sin() * 500.0))
+            .collect();
+        for (n, skip) in [(1, 0), (5, 4), (13, 0), (13, 12)] {
+            let one = in_runs(&ctrl, n, skip, 1);
+            assert_eq!(one.len(), output_len(ctrl.len(), n, skip));
+            for runs in [2, 3, 7, 64] {
+                assert!(
+                    in_runs(&ctrl, n, skip, runs) == one,
+                    "n {n}, skip {skip}, {runs} runs"
+                );
+            }
+        }
     }
 
     #[test]

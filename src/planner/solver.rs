@@ -23,44 +23,50 @@
 /// call, converging to 2 - sqrt(3) by a factor (2 - sqrt(3))^2 ~ 0.07 a row. It is computed
 /// until it stops changing (about 15 rows) and then held, so a row costs multiply-adds
 /// only. The forward sweep writes the output, the back substitution corrects it in place.
+///
+/// Compiled also for AVX-512 and AVX2, chosen at run time: a row's channels then take one
+/// or two vector instructions. The operations and their order are the same, so are the bits.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
 pub fn control_points<const D: usize>(q: &[[f64; D]]) -> Vec<[f64; D]> {
     let n = q.len();
     if n < 3 {
         return q.to_vec();
     }
     let m = n - 2; // unknowns p_1 .. p_{l-1}
-    // Forward sweep on the right-hand side times 6, the known ends moved over:
-    // d_i = (6 q_i - d_(i-1)) c'_i, with c'_i = 1 / (4 - c'_(i-1)), c'_(-1) = 0; `coef`
-    // keeps each row's c'_i for the back substitution until it is constant.
-    let mut p: Vec<[f64; D]> = Vec::with_capacity(n);
-    p.push(q[0]);
+    // c'_i = 1 / (4 - c'_(i-1)), c'_0 = 1/4, kept until it stops changing; rows beyond use
+    // the last. Computed first, so the sweep's only dependence from row to row is d.
     let mut coef: Vec<f64> = Vec::new();
     let mut cp = 0.0f64;
-    let mut prev = q[0];
-    for i in 1..=m {
+    while coef.len() < m {
         let next = 1.0 / (4.0 - cp);
-        let settled = next == cp;
-        cp = next;
-        if !settled {
-            coef.push(cp);
+        if next == cp {
+            break;
         }
-        let mut row: [f64; D] = std::array::from_fn(|c| 6.0 * q[i][c] - prev[c]);
-        if i == m {
+        cp = next;
+        coef.push(cp);
+    }
+    // Forward sweep on the right-hand side times 6, the known ends moved over, in place on a
+    // copy of q: d_i = (6 q_i - d_(i-1)) c'_i. A plain loop with no call in it, so d_(i-1)
+    // stays in registers.
+    let mut p = q.to_vec();
+    let mut prev = q[0];
+    for (r, row) in p[1..=m].iter_mut().enumerate() {
+        let c_i = coef.get(r).copied().unwrap_or(cp);
+        let mut d: [f64; D] = std::array::from_fn(|c| 6.0 * row[c] - prev[c]);
+        if r + 1 == m {
             for c in 0..D {
-                row[c] -= q[n - 1][c];
+                d[c] -= q[n - 1][c];
             }
         }
-        prev = row.map(|v| v * cp);
-        p.push(prev);
+        prev = d.map(|v| v * c_i);
+        *row = prev;
     }
-    p.push(q[n - 1]);
-    // Back substitution: p_i -= c'_i p_(i+1).
-    for i in (1..m).rev() {
-        let c_i = coef.get(i - 1).copied().unwrap_or(cp);
-        let next = p[i + 1];
-        for c in 0..D {
-            p[i][c] -= c_i * next[c];
-        }
+    // Back substitution: p_i -= c'_i p_(i+1), p_(i+1) carried in registers.
+    let mut next = p[m];
+    for (r, row) in p[1..m].iter_mut().enumerate().rev() {
+        let c_i = coef.get(r).copied().unwrap_or(cp);
+        next = std::array::from_fn(|c| row[c] - c_i * next[c]);
+        *row = next;
     }
     p
 }
