@@ -75,16 +75,21 @@ fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize
     out
 }
 
-/// Outputs shorter than this stay on the calling thread: a thread costs tens of
-/// microseconds to start, what a few ten thousand samples take to compute.
+/// The fewest samples a run gets: a thread costs tens of microseconds to start, what a few
+/// ten thousand samples take to compute.
 const SAMPLES_PER_THREAD: usize = 1 << 16;
 
-/// How many runs to cut `total` samples into: one a core, none under
+/// How many runs to cut `total` samples into: one a core, each of at least
 /// [`SAMPLES_PER_THREAD`].
 fn runs_for(total: usize) -> usize {
+    let wanted = total / SAMPLES_PER_THREAD;
+    if wanted < 2 {
+        // Short outputs never ask the system for its cores (a first call reads /proc).
+        return 1;
+    }
     static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
     let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    (total / SAMPLES_PER_THREAD).clamp(1, cores)
+    wanted.min(cores)
 }
 
 /// Output samples `from..from + out.len()` of the cascade ([`held_cascade`]'s closed form),
