@@ -42,31 +42,49 @@ fn triangle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<(f64, [Vector3<f64>
 /// Per via-point curvature from a curve sampled `per_span` times per span
 /// (`dense.len() == (n - 1) * per_span + 1`): the largest curvature among the dense samples
 /// within half a span of the via-point (the first of equal ones), with its centre
-/// direction. The end samples have no circle and count as straight. Only the curvature is
-/// computed at each sample, the direction at the largest alone.
+/// direction. The end samples have no circle and count as straight.
+///
+/// The samples are compared by kappa^2 / 4 = |u x v|^2 / (|u|^2 |v|^2 |w|^2) as a fraction,
+/// cross-multiplied: no square root or division a sample. The circle itself
+/// ([`circumcircle`]) is computed at each window's largest alone.
 pub fn at_via_points(dense: &[[f64; 3]], per_span: usize, n: usize) -> Vec<(f64, [f64; 3])> {
-    let kappa = |k: usize| triangle(dense[k - 1], dense[k], dense[k + 1]).map_or(0.0, |t| t.0);
     let half = per_span / 2;
     let inner = 1..dense.len().saturating_sub(1);
+    let circle = |k: usize| circumcircle(dense[k - 1], dense[k], dense[k + 1]);
     (0..n)
         .map(|i| {
             let centre = i * per_span;
             let lo = centre.saturating_sub(half).max(inner.start);
             let hi = (centre + half + 1).min(inner.end);
-            let (best, at) = (lo..hi)
-                .map(|k| (kappa(k), k))
-                .fold(
-                    (0.0, None),
-                    |best, (c, k)| {
-                        if c > best.0 { (c, Some(k)) } else { best }
-                    },
-                );
-            at.map_or((0.0, [0.0; 3]), |k| {
-                let (_, dir) = circumcircle(dense[k - 1], dense[k], dense[k + 1]);
-                (best, dir)
-            })
+            let mut best: Option<(usize, f64, f64)> = None;
+            for k in lo..hi {
+                let Some((num, den)) = squared_curvature(dense[k - 1], dense[k], dense[k + 1])
+                else {
+                    continue;
+                };
+                if best.is_none_or(|(_, b_num, b_den)| num * b_den > b_num * den) {
+                    best = Some((k, num, den));
+                }
+            }
+            best.map_or((0.0, [0.0; 3]), |(k, _, _)| circle(k))
         })
         .collect()
+}
+
+/// kappa^2 / 4 of [`circumcircle`] as (|u x v|^2, |u|^2 |v|^2 |w|^2), None where
+/// [`triangle`] finds the points collinear (its test squared: denom^2 <= eps^2 or
+/// (area2^2)^3 <= 1e-72 (denom^2)^2).
+fn squared_curvature(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<(f64, f64)> {
+    let (a, b, c) = (Vector3::from(a), Vector3::from(b), Vector3::from(c));
+    let (u, v, w) = (a - b, c - b, a - c);
+    let area2_sq = u.cross(&v).norm_squared();
+    let denom_sq = u.norm_squared() * v.norm_squared() * w.norm_squared();
+    if denom_sq <= f64::EPSILON * f64::EPSILON
+        || area2_sq * area2_sq * area2_sq <= 1e-72 * denom_sq * denom_sq
+    {
+        return None;
+    }
+    Some((area2_sq, denom_sq))
 }
 
 #[cfg(test)]
