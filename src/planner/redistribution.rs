@@ -96,11 +96,18 @@ pub fn resample(
     let count = count.max(2);
     // Dense polyline: each span cut into chords of at most DENSE_STEP_MM (by its chord),
     // evaluated span by span; `knot_at` is the dense index of each knot.
-    let mut dense_u = vec![0.0];
-    let mut dense = vec![curve.eval(0.0)];
-    let mut knot_at = vec![0];
-    for (i, w) in via.windows(2).enumerate() {
-        let pieces = (dist(w[0], w[1]) / DENSE_STEP_MM).ceil().max(4.0) as usize;
+    // Counted first, so the tables are allocated once at their length.
+    let pieces: Vec<usize> = via
+        .windows(2)
+        .map(|w| (dist(w[0], w[1]) / DENSE_STEP_MM).ceil().max(4.0) as usize)
+        .collect();
+    let len = 1 + pieces.iter().sum::<usize>();
+    let (mut dense_u, mut dense) = (Vec::with_capacity(len), Vec::with_capacity(len));
+    dense_u.push(0.0);
+    dense.push(curve.eval(0.0));
+    let mut knot_at = Vec::with_capacity(via.len());
+    knot_at.push(0);
+    for (i, &pieces) in pieces.iter().enumerate() {
         let span = curve.span(i);
         for k in 1..=pieces {
             let t = k as f64 / pieces as f64;
