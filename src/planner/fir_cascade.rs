@@ -240,6 +240,40 @@ mod tests {
         approx::assert_abs_diff_eq!(out[out.len() - 2][0], 1.0, epsilon = 1e-12);
     }
 
+    /// The closed form as a plain loop: one output sample at a time, the four control
+    /// points fetched for each, no runs and no vector clone.
+    fn closed_form_by_sample<const D: usize>(ctrl: &[[f64; D]], n: usize) -> Vec<[f64; D]> {
+        let w = phase_weights(n);
+        let at = |b: usize| ctrl[b.min(ctrl.len() - 1)];
+        (0..output_len(ctrl.len(), n, 0))
+            .map(|k| {
+                let (b0, j) = (k / n + 3, k % n);
+                // ctrl_(b0 - m), m = 0..4, shifted by three so that b < 0 reads ctrl_0.
+                let p: [[f64; D]; 4] = std::array::from_fn(|m| at((b0 - m).saturating_sub(3)));
+                std::array::from_fn(|c| {
+                    w[j][0] * p[0][c] + w[j][1] * p[1][c] + w[j][2] * p[2][c] + w[j][3] * p[3][c]
+                })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_vector_clones_give_the_plain_loops_bits() {
+        // On a machine with AVX-512 or AVX2 the cascade runs that clone; the reference is
+        // compiled for the baseline. Equal bits: no fused or reordered operation.
+        let ctrl: Vec<[f64; 7]> = (0..401)
+            .map(|k| std::array::from_fn(|c| ((k * (c + 3)) as f64 * 0.11).cos() * 1e3 + c as f64))
+            .collect();
+        for n in [1, 4, 5, 25] {
+            let bits = |v: &[[f64; 7]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&held_cascade(&ctrl, n)),
+                bits(&closed_form_by_sample(&ctrl, n)),
+                "n {n}"
+            );
+        }
+    }
+
     #[test]
     fn runs_on_threads_give_the_same_bits_as_one() {
         let ctrl: Vec<[f64; 7]> = (0..997)

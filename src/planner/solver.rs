@@ -111,6 +111,43 @@ mod tests {
         assert_eq!(p[n - 1], q[n - 1]);
     }
 
+    /// The Thomas algorithm as a plain loop, the coefficient computed on every row.
+    fn thomas<const D: usize>(q: &[[f64; D]]) -> Vec<[f64; D]> {
+        let (n, m) = (q.len(), q.len() - 2);
+        let (mut p, mut coef) = (vec![q[0]], vec![0.0; m + 1]);
+        let mut cp = 0.0;
+        for i in 1..=m {
+            cp = 1.0 / (4.0 - cp);
+            coef[i] = cp;
+            let mut row: [f64; D] = std::array::from_fn(|c| 6.0 * q[i][c] - p[i - 1][c]);
+            if i == m {
+                for c in 0..D {
+                    row[c] -= q[n - 1][c];
+                }
+            }
+            p.push(row.map(|v| v * cp));
+        }
+        p.push(q[n - 1]);
+        for i in (1..m).rev() {
+            for c in 0..D {
+                p[i][c] -= coef[i] * p[i + 1][c];
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn the_vector_clones_give_the_plain_loops_bits() {
+        // The solver runs its AVX-512 or AVX2 clone where the machine has one.
+        for len in [3, 4, 17, 40, 1000] {
+            let q: Vec<[f64; 7]> = (0..len)
+                .map(|i| std::array::from_fn(|c| ((i * (c + 2)) as f64 * 0.3).sin() * 700.0))
+                .collect();
+            let bits = |v: &[[f64; 7]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&control_points(&q)), bits(&thomas(&q)), "{len} points");
+        }
+    }
+
     #[test]
     fn spline_passes_through_the_interior_points() {
         let q: Vec<[f64; 1]> = [0.0, 3.0, -1.0, 4.0, 4.0, 2.0].map(|v| [v]).to_vec();
