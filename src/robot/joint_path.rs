@@ -328,15 +328,27 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
         .then(|| walk_parallel(samples, robot, home))
         .flatten()
         .unwrap_or_else(|| walk(samples, robot, home, None, 0));
-    let mut metrics = JointMetrics {
+    let metrics = JointMetrics {
         wrist_singular_samples: w.wrist_singular,
         unreachable_samples: w.unreachable,
         first_unreachable_sample: w.first_unreachable,
         branch_changes: w.branch_changes,
         ..JointMetrics::default()
     };
-    let (q, reachable) = (w.q, w.reachable);
-    let limits = &robot.joints;
+    against_limits(w.q, w.reachable, &robot.joints, ts, metrics)
+}
+
+/// The joint path of joint values `q` (`reachable` where solved), `ts` s apart, against
+/// `limits`: speeds and accelerations by finite differences, their ratios to the limits,
+/// the samples over one, and the figures added to `metrics`.
+fn against_limits(
+    q: Vec<[f64; 6]>,
+    reachable: Vec<bool>,
+    limits: &[super::JointLimits],
+    ts: f64,
+    mut metrics: JointMetrics,
+) -> JointPath {
+    let n = q.len();
     let inv_speed: [f64; 6] = std::array::from_fn(|a| 1.0 / limits[a].max_speed_deg_s.to_radians());
     let inv_accel: [f64; 6] =
         std::array::from_fn(|a| 1.0 / limits[a].max_accel_deg_s2.to_radians());
@@ -347,45 +359,65 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
         )
     });
     let (inv_ts, inv_ts2) = (1.0 / ts, 1.0 / (ts * ts));
-    let mut speed = Vec::with_capacity(n);
-    let mut accel = Vec::with_capacity(n);
-    let mut speed_ratio = Vec::with_capacity(n);
-    let mut violation = Vec::with_capacity(n);
-    // One pass: the differences at sample i and what they break.
-    for i in 0..n {
-        let v: [f64; 6] = match i {
+    // Pass by pass, each a loop without branches or calls in it (exact-length collects,
+    // `|` rather than `||`): the compiler keeps them in registers. A single loop that
+    // pushed four vectors and tracked the maxima axis by axis took five times as long.
+    let speed: Vec<[f64; 6]> = (0..n)
+        .map(|i| match i {
             0 => [0.0; 6],
             _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
-        };
-        let acc: [f64; 6] = match i {
+        })
+        .collect();
+    let accel: Vec<[f64; 6]> = (0..n)
+        .map(|i| match i {
             _ if i == 0 || i + 1 == n => [0.0; 6],
             _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
-        };
-        let mut over = !reachable[i];
-        let mut ratio: f64 = 0.0;
-        for a in 0..6 {
-            let r = v[a].abs() * inv_speed[a];
-            let ra = acc[a].abs() * inv_accel[a];
-            let axis_over = r > 1.0 || ra > 1.0 || q[i][a] < range[a].0 || q[i][a] > range[a].1;
-            if (axis_over || !reachable[i]) && metrics.first_violation.is_none() {
-                metrics.first_violation = Some((i, if reachable[i] { a + 1 } else { 0 }));
-            }
-            over |= axis_over;
-            if r > metrics.max_joint_speed_ratio_per_axis[a] {
-                metrics.max_joint_speed_ratio_per_axis[a] = r;
-            }
-            if r > metrics.max_joint_speed_ratio {
-                metrics.max_joint_speed_ratio = r;
-                metrics.worst_axis = a + 1;
-                metrics.worst_sample = i;
-            }
-            metrics.max_joint_accel_ratio = metrics.max_joint_accel_ratio.max(ra);
-            ratio = ratio.max(r);
-        }
-        speed.push(v);
-        accel.push(acc);
-        speed_ratio.push(ratio);
-        violation.push(over);
+        })
+        .collect();
+    let ratios = |v: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|a| v[a].abs() * inv_speed[a]) };
+    let accel_ratios =
+        |v: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|a| v[a].abs() * inv_accel[a]) };
+    let axis_over = |i: usize| -> [bool; 6] {
+        let (r, ra, x) = (ratios(&speed[i]), accel_ratios(&accel[i]), q[i]);
+        std::array::from_fn(|a| {
+            (r[a] > 1.0) | (ra[a] > 1.0) | (x[a] < range[a].0) | (x[a] > range[a].1)
+        })
+    };
+    let speed_ratio: Vec<f64> = speed
+        .iter()
+        .map(|v| ratios(v).into_iter().fold(0.0, f64::max))
+        .collect();
+    let violation: Vec<bool> = (0..n)
+        .map(|i| !reachable[i] | axis_over(i).into_iter().fold(false, |a, b| a | b))
+        .collect();
+    // The first sample over a limit, with its first axis over (0 where unreachable).
+    metrics.first_violation = violation.iter().position(|v| *v).map(|i| {
+        let axis = axis_over(i).iter().position(|o| *o).map_or(0, |a| a + 1);
+        (i, if reachable[i] { axis } else { 0 })
+    });
+    for v in &speed {
+        let r = ratios(v);
+        let per_axis = &mut metrics.max_joint_speed_ratio_per_axis;
+        *per_axis = std::array::from_fn(|a| per_axis[a].max(r[a]));
+    }
+    for v in &accel {
+        let worst = accel_ratios(v).into_iter().fold(0.0, f64::max);
+        metrics.max_joint_accel_ratio = metrics.max_joint_accel_ratio.max(worst);
+    }
+    // The largest speed ratio, at its first sample and that sample's first axis.
+    let top = metrics
+        .max_joint_speed_ratio_per_axis
+        .into_iter()
+        .fold(0.0, f64::max);
+    if top > 0.0
+        && let Some(i) = speed_ratio.iter().position(|r| *r == top)
+    {
+        metrics.max_joint_speed_ratio = top;
+        metrics.worst_sample = i;
+        metrics.worst_axis = 1 + ratios(&speed[i])
+            .iter()
+            .position(|r| *r == top)
+            .unwrap_or(0);
     }
     metrics.joint_limit_violations = violation.iter().filter(|v| **v).count();
     let limits_rad_s = std::array::from_fn(|a| limits[a].max_speed_deg_s.to_radians());
@@ -404,6 +436,101 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The single loop [`against_limits`] replaced: differences, ratios and maxima sample by
+    /// sample and axis by axis.
+    fn against_limits_by_sample(
+        q: &[[f64; 6]],
+        reachable: &[bool],
+        limits: &[super::super::JointLimits],
+        ts: f64,
+    ) -> (Vec<f64>, Vec<bool>, JointMetrics) {
+        let n = q.len();
+        let mut m = JointMetrics::default();
+        let (mut speed_ratio, mut violation) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            let mut over = !reachable[i];
+            let mut ratio: f64 = 0.0;
+            for (a, l) in limits.iter().enumerate() {
+                let v = if i == 0 {
+                    0.0
+                } else {
+                    (q[i][a] - q[i - 1][a]) * (1.0 / ts)
+                };
+                let acc = if i == 0 || i + 1 == n {
+                    0.0
+                } else {
+                    (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * (1.0 / (ts * ts))
+                };
+                let r = v.abs() * (1.0 / l.max_speed_deg_s.to_radians());
+                let ra = acc.abs() * (1.0 / l.max_accel_deg_s2.to_radians());
+                let x = q[i][a];
+                let axis_over =
+                    r > 1.0 || ra > 1.0 || x < l.min_deg.to_radians() || x > l.max_deg.to_radians();
+                if (axis_over || !reachable[i]) && m.first_violation.is_none() {
+                    m.first_violation = Some((i, if reachable[i] { a + 1 } else { 0 }));
+                }
+                over |= axis_over;
+                m.max_joint_speed_ratio_per_axis[a] = m.max_joint_speed_ratio_per_axis[a].max(r);
+                if r > m.max_joint_speed_ratio {
+                    (m.max_joint_speed_ratio, m.worst_axis, m.worst_sample) = (r, a + 1, i);
+                }
+                m.max_joint_accel_ratio = m.max_joint_accel_ratio.max(ra);
+                ratio = ratio.max(r);
+            }
+            speed_ratio.push(ratio);
+            violation.push(over);
+        }
+        m.joint_limit_violations = violation.iter().filter(|v| **v).count();
+        (speed_ratio, violation, m)
+    }
+
+    #[test]
+    fn the_limit_passes_find_what_the_sample_by_sample_loop_found() {
+        let robot = Robot::nj130().unwrap();
+        let ts = 0.002;
+        let mut x: u64 = 7;
+        let mut r = || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for trial in 0..40 {
+            let n = 2 + trial * 7;
+            // Smooth motion, with jumps (speed), kinks (acceleration), stretches out of
+            // range and unreachable samples, more of them in later trials.
+            let jumpy = trial as f64 / 40.0;
+            let mut q = vec![[0.0; 6]];
+            for _ in 1..n {
+                let p = q[q.len() - 1];
+                q.push(std::array::from_fn(|a| {
+                    let step = if r() < 0.05 * jumpy {
+                        0.2 * (r() - 0.5)
+                    } else {
+                        1e-4 * (r() - 0.5)
+                    };
+                    if r() < 0.01 * jumpy {
+                        4.0 * (r() - 0.5)
+                    } else {
+                        p[a] + step + 0.001 * a as f64
+                    }
+                }));
+            }
+            let reachable: Vec<bool> = (0..n).map(|_| r() > 0.02 * jumpy).collect();
+            let path = against_limits(
+                q.clone(),
+                reachable.clone(),
+                &robot.joints,
+                ts,
+                JointMetrics::default(),
+            );
+            let (ratio, violation, m) = against_limits_by_sample(&q, &reachable, &robot.joints, ts);
+            assert_eq!(path.violation, violation, "trial {trial}");
+            assert_eq!(path.speed_ratio, ratio, "trial {trial}");
+            assert_eq!(path.metrics, m, "trial {trial}");
+        }
+    }
 
     #[test]
     fn the_parallel_walk_equals_the_sequential_one() {
