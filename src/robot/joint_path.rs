@@ -489,31 +489,27 @@ mod tests {
     fn the_limit_passes_find_what_the_sample_by_sample_loop_found() {
         let robot = Robot::nj130().unwrap();
         let ts = 0.002;
-        let mut x: u64 = 7;
-        let mut r = || {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let mut r = || rng.random_range(0.0..1.0);
         for trial in 0..40 {
             let n = 2 + trial * 7;
             // Smooth motion, with jumps (speed), kinks (acceleration), stretches out of
             // range and unreachable samples, more of them in later trials.
             let jumpy = trial as f64 / 40.0;
-            let mut q = vec![[0.0; 6]];
+            let mut q = vec![robot.home_deg.map(f64::to_radians)];
             for _ in 1..n {
                 let p = q[q.len() - 1];
                 q.push(std::array::from_fn(|a| {
                     let step = if r() < 0.05 * jumpy {
                         0.2 * (r() - 0.5)
                     } else {
-                        1e-4 * (r() - 0.5)
+                        1e-8 * (r() - 0.5)
                     };
                     if r() < 0.01 * jumpy {
                         4.0 * (r() - 0.5)
                     } else {
-                        p[a] + step + 0.001 * a as f64
+                        p[a] + step + 0.0002 * a as f64
                     }
                 }));
             }
