@@ -13,7 +13,9 @@ pub const ROBOT_CAP: u64 = 1 << 20;
 /// Moni log: 512 MiB (a plan at the largest sample count the planner makes is about 200 MiB).
 pub const MONI_CAP: u64 = 512 << 20;
 
-/// The whole of `path`, or why not, in words (the caller adds the file name).
+/// The whole of text file `path`, or why not, in words (the caller adds the file name).
+/// It is read in chunks, so a NUL byte, which no text file has, refuses a binary file or a
+/// device such as `/dev/zero` at the chunk it is in rather than at the cap.
 pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     let meta = file.metadata().map_err(|e| format!("cannot read: {e}"))?;
@@ -29,15 +31,38 @@ pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
     if meta.is_file() && meta.len() > cap {
         return Err(too_big());
     }
+    let mut reader = file.take(cap + 1);
     let mut bytes = Vec::new();
-    file.take(cap + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| format!("cannot read: {e}"))?;
+    let mut chunk = vec![0u8; CHUNK];
+    loop {
+        let got = match reader.read(&mut chunk) {
+            Ok(0) => break,
+            Ok(got) => got,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(format!("cannot read: {e}")),
+        };
+        if let Some(at) = chunk[..got].iter().position(|&b| b == 0) {
+            let before = [&bytes[..], &chunk[..at]];
+            let line = 1 + before
+                .iter()
+                .flat_map(|b| b.iter())
+                .filter(|&&b| b == b'\n')
+                .count();
+            return Err(format!(
+                "line {line}: a NUL byte (byte {}): binary data, not a text file",
+                bytes.len() + at
+            ));
+        }
+        bytes.extend_from_slice(&chunk[..got]);
+    }
     if bytes.len() as u64 > cap {
         return Err(too_big());
     }
     Ok(bytes)
 }
+
+/// Bytes read at a time by [`read_capped`].
+const CHUNK: usize = 64 << 10;
 
 /// A moni log: its header first, then only as many bytes as the header declares (and one
 /// more, so that a longer file is still seen as such), refused by the header when that is
@@ -79,7 +104,7 @@ mod tests {
         #[cfg(unix)]
         {
             let e = read_capped(Path::new("/dev/zero"), 1 << 10).unwrap_err();
-            assert!(e.contains("larger than"), "{e}");
+            assert!(e.contains("line 1: a NUL byte (byte 0)"), "{e}");
         }
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("big");
@@ -88,6 +113,22 @@ mod tests {
         assert!(read_capped(&p, 1 << 20).unwrap_err().contains("1 MiB"));
         std::fs::write(&p, b"ok").unwrap();
         assert_eq!(read_capped(&p, 1 << 20).unwrap(), b"ok");
+        // Text past the first chunk is kept whole; a NUL after it names its line.
+        let text: Vec<u8> = (0..3 * CHUNK)
+            .map(|i| if i % 10 == 9 { b'\n' } else { b'1' })
+            .collect();
+        std::fs::write(&p, &text).unwrap();
+        assert_eq!(read_capped(&p, 1 << 20).unwrap(), text);
+        let mut binary = text.clone();
+        binary[2 * CHUNK + 5] = 0;
+        std::fs::write(&p, &binary).unwrap();
+        let e = read_capped(&p, 1 << 20).unwrap_err();
+        let line = 1 + (2 * CHUNK + 5) / 10;
+        assert!(
+            e.starts_with(&format!("line {line}: a NUL byte (byte {})", 2 * CHUNK + 5)),
+            "{e}"
+        );
+
         assert!(
             read_capped(dir.path(), 1 << 20)
                 .unwrap_err()

@@ -108,21 +108,51 @@ fn a_closed_standard_output_ends_quietly() {
     assert!(err(&o).is_empty(), "{}", err(&o));
 }
 
+/// `pathtune args` with `line` written to its standard input over and over until it stops
+/// reading: an endless text stream.
+#[cfg(unix)]
+fn fed_endlessly(args: &[&str], line: &'static [u8]) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || {
+        let block = line.repeat(4096);
+        while stdin.write_all(&block).is_ok() {}
+    });
+    let o = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    o
+}
+
 #[cfg(unix)]
 #[test]
 fn endless_inputs_are_read_up_to_a_cap() {
     let o = pathtune(&["plan", "--points", "/dev/zero"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        err(&o).contains("/dev/zero: larger than the 64 MiB"),
+        err(&o).contains("/dev/zero: line 1: a NUL byte (byte 0): binary data, not a text file"),
         "{}",
         err(&o)
     );
     let o = pathtune(&["plan", "--robot", "/dev/zero"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(err(&o).contains("larger than the 1 MiB"), "{}", err(&o));
+    assert!(err(&o).contains("a NUL byte"), "{}", err(&o));
     let o = pathtune(&["moni-info", "/dev/zero"]);
     assert_eq!(o.status.code(), Some(2));
+    // Endless text: read up to the cap, and refused there.
+    let row = b"1.0,2.0,3.0,1.0,0.0,0.0,0.0,T\n";
+    let o = fed_endlessly(&["plan", "--points", "/dev/stdin"], row);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("larger than the 64 MiB"), "{}", err(&o));
+    let o = fed_endlessly(&["plan", "--robot", "/dev/stdin"], b"# a comment\n");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("larger than the 1 MiB"), "{}", err(&o));
 }
 
 #[test]
