@@ -5,7 +5,10 @@
 //! stays on the same branch: one closed-form solve a sample, in turns (unit vectors of the
 //! angles, [`super::opw::Turn`]) with square roots only, each angle then the previous
 //! sample's plus the small angle between their turns (a short series, no arc tangent, no
-//! wrapping; a quarter faster than the five arc tangents, two arc cosines and two sines and cosines a sample it replaces). Should that branch jump (more
+//! wrapping; a quarter faster than the five arc tangents, two arc cosines and two sines and
+//! cosines a sample it replaces). Samples are solved [`LANES`] at a time, lane by lane
+//! ([`super::lanes`]), while they stay on the branch: the same operations as one at a time,
+//! so the same bits, a fifth to a quarter faster. Should that branch jump (more
 //! than [`BRANCH_JUMP_RAD`] on an axis, at a singularity) or fail, all eight solutions are
 //! tried and the closest kept. Every axis is unwrapped by 2 pi towards the previous sample, so
 //! axes 4 and 6 turn on rather than jump. Unreachable samples keep the previous joints and are
@@ -15,6 +18,8 @@
 use std::f64::consts::TAU;
 
 use super::Robot;
+use super::lanes::LANES;
+use super::opw::Tracked;
 use crate::frames::{Pose, pose};
 use crate::planner::Plan;
 
@@ -104,66 +109,137 @@ fn walk(
     samples: &[crate::planner::Sample],
     robot: &Robot,
     home: [f64; 6],
-    mut prev: Option<[f64; 6]>,
-    mut branch: usize,
+    prev: Option<[f64; 6]>,
+    branch: usize,
 ) -> Walk {
-    let k = &robot.kinematics;
-    let frames = Frames::of(robot);
-    let sin_singular = WRIST_SINGULAR_DEG.to_radians().sin();
-    let mut w = Walk {
-        q: Vec::with_capacity(samples.len()),
-        reachable: Vec::with_capacity(samples.len()),
-        wrist_singular: 0,
-        unreachable: 0,
-        first_unreachable: None,
-        branch_changes: 0,
-    };
-    // The previous sample's solution on `branch`, continued sample to sample.
-    let mut tracked = prev.map(|p| k.track(p));
-    for (i, s) in samples.iter().enumerate() {
-        let flange = frames.flange(s);
-        let reference = prev.unwrap_or(home);
-        let on_branch = tracked
-            .and_then(|tr| k.inverse_near(&flange, branch, &tr))
-            .filter(|tr| distance(k.joints(tr), reference) < BRANCH_JUMP_RAD);
-        let chosen = match on_branch {
-            Some(tr) => Some((k.joints(&tr), tr.wrist_sin())),
-            None => {
-                let hint = k.model_t4(reference);
-                let best = (0..8)
-                    .filter_map(|b| {
-                        k.inverse_branch(&flange, b, hint)
-                            .map(|x| (b, unwrap_towards(x, reference)))
-                    })
-                    .min_by(|a, b| distance(a.1, reference).total_cmp(&distance(b.1, reference)));
-                best.map(|(b, x)| {
-                    if prev.is_some() && b != branch {
-                        w.branch_changes += 1;
-                    }
-                    branch = b;
-                    (x, k.model_t5(x).sin().abs())
-                })
+    let mut walker = Walker::new(robot, home, prev, branch, samples.len());
+    let mut i = 0;
+    while i < samples.len() {
+        // LANES samples at once while they stay on the branch; the sample where that ends
+        // is then solved on its own, as every sample would be one at a time.
+        if let Some(block) = samples.get(i..i + LANES) {
+            let taken = walker.lanes(block.try_into().expect("LANES samples"));
+            i += taken;
+            if taken == LANES {
+                continue;
             }
+        }
+        walker.one(&samples[i], i);
+        i += 1;
+    }
+    walker.w
+}
+
+/// The state of a [`walk`] between samples.
+struct Walker<'a> {
+    k: &'a super::Opw,
+    frames: Frames,
+    home: [f64; 6],
+    sin_singular: f64,
+    /// The last solution, if any sample was reachable.
+    prev: Option<[f64; 6]>,
+    tracked: Option<Tracked>,
+    branch: usize,
+    w: Walk,
+}
+
+impl<'a> Walker<'a> {
+    /// Before the first of `n` samples, from `prev` on `branch`.
+    fn new(
+        robot: &'a Robot,
+        home: [f64; 6],
+        prev: Option<[f64; 6]>,
+        branch: usize,
+        n: usize,
+    ) -> Self {
+        Self {
+            k: &robot.kinematics,
+            frames: Frames::of(robot),
+            home,
+            sin_singular: WRIST_SINGULAR_DEG.to_radians().sin(),
+            prev,
+            // The previous sample's solution on `branch`, continued sample to sample.
+            tracked: prev.map(|p| robot.kinematics.track(p)),
+            branch,
+            w: Walk {
+                q: Vec::with_capacity(n),
+                reachable: Vec::with_capacity(n),
+                wrist_singular: 0,
+                unreachable: 0,
+                first_unreachable: None,
+                branch_changes: 0,
+            },
+        }
+    }
+
+    /// How many of `block`'s samples in a row continue the tracked solution on the branch
+    /// without a jump, solved together and taken.
+    fn lanes(&mut self, block: &[crate::planner::Sample; LANES]) -> usize {
+        let Some(tracked) = self.tracked else {
+            return 0;
         };
-        match chosen {
-            Some((x, wrist_sin)) => {
-                if wrist_sin < sin_singular {
-                    w.wrist_singular += 1;
+        let flanges = block.each_ref().map(|s| self.frames.flange(s));
+        let (k, branch) = (self.k, self.branch);
+        let mut taken = 0;
+        k.inverse_near_lanes(&flanges, branch, &tracked, |tr| {
+            let x = k.joints(tr);
+            let on = distance(x, self.prev.unwrap_or(self.home)) < BRANCH_JUMP_RAD;
+            if on {
+                self.take(x, tr.wrist_sin(), *tr);
+                taken += 1;
+            }
+            on
+        });
+        taken
+    }
+
+    /// Sample `i`: on the branch if it continues without a jump, else the nearest of all
+    /// eight solutions, else unreachable.
+    fn one(&mut self, s: &crate::planner::Sample, i: usize) {
+        let k = self.k;
+        let flange = self.frames.flange(s);
+        let reference = self.prev.unwrap_or(self.home);
+        let on_branch = self
+            .tracked
+            .and_then(|tr| k.inverse_near(&flange, self.branch, &tr))
+            .filter(|tr| distance(k.joints(tr), reference) < BRANCH_JUMP_RAD);
+        if let Some(tr) = on_branch {
+            return self.take(k.joints(&tr), tr.wrist_sin(), tr);
+        }
+        let hint = k.model_t4(reference);
+        let best = (0..8)
+            .filter_map(|b| {
+                k.inverse_branch(&flange, b, hint)
+                    .map(|x| (b, unwrap_towards(x, reference)))
+            })
+            .min_by(|a, b| distance(a.1, reference).total_cmp(&distance(b.1, reference)));
+        match best {
+            Some((b, x)) => {
+                if self.prev.is_some() && b != self.branch {
+                    self.w.branch_changes += 1;
                 }
-                w.q.push(x);
-                w.reachable.push(true);
-                prev = Some(x);
-                tracked = on_branch.or_else(|| Some(k.track(x)));
+                self.branch = b;
+                self.take(x, k.model_t5(x).sin().abs(), k.track(x));
             }
             None => {
-                w.unreachable += 1;
-                w.first_unreachable.get_or_insert(i);
-                w.q.push(reference);
-                w.reachable.push(false);
+                self.w.unreachable += 1;
+                self.w.first_unreachable.get_or_insert(i);
+                self.w.q.push(reference);
+                self.w.reachable.push(false);
             }
         }
     }
-    w
+
+    /// Joints `x` as the next sample's, with |sin t5| `wrist_sin`, continued as `tracked`.
+    fn take(&mut self, x: [f64; 6], wrist_sin: f64, tracked: Tracked) {
+        if wrist_sin < self.sin_singular {
+            self.w.wrist_singular += 1;
+        }
+        self.w.q.push(x);
+        self.w.reachable.push(true);
+        self.prev = Some(x);
+        self.tracked = Some(tracked);
+    }
 }
 
 /// The part's frame in the base ([uframe]) and the tool's inverse: what turns a sample's
@@ -526,6 +602,71 @@ mod tests {
             assert_eq!(path.speed_ratio, ratio, "trial {trial}");
             assert_eq!(path.metrics, m, "trial {trial}");
         }
+    }
+
+    #[test]
+    fn the_walk_in_lanes_is_the_walk_sample_by_sample_bit_for_bit() {
+        use rand::{RngExt, SeedableRng};
+        let robot = Robot::nj130().unwrap();
+        let (k, home) = (&robot.kinematics, robot.home_deg.map(f64::to_radians));
+        let part_from_base = pose::from_pos(&robot.uframe).inverse();
+        let tool = pose::from_pos(&robot.tool);
+        let sample = |q: [f64; 6], far: f64| {
+            let mut p = part_from_base * k.forward(q) * tool;
+            p.translation.vector *= far;
+            let quat = nalgebra::UnitQuaternion::from_rotation_matrix(&p.rotation);
+            crate::planner::Sample {
+                pos_mm: p.translation.vector.into(),
+                quat: [quat.w, quat.i, quat.j, quat.k],
+                ..Default::default()
+            }
+        };
+        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        let mut seen = (0, 0, 0);
+        for trial in 0..12 {
+            // A joint path from home that sweeps axis 5 through 0 (the wrist singularity),
+            // with jumps (a new branch) and stretches out of reach.
+            let rate: [f64; 6] = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
+            let mut q = home;
+            q[4] = rng.random_range(0.05..0.3);
+            let samples: Vec<_> = (0..400)
+                .map(|i| {
+                    for a in 0..6 {
+                        q[a] += rate[a];
+                    }
+                    q[4] -= 0.002;
+                    if rng.random_range(0.0..1.0) < 0.01 {
+                        q[0] += rng.random_range(-2.0..2.0);
+                    }
+                    let far = if (150..170).contains(&(i + 7 * trial)) {
+                        3.0
+                    } else {
+                        1.0
+                    };
+                    sample(q, far)
+                })
+                .collect();
+            let lanes = walk(&samples, &robot, home, None, 0);
+            let mut one = Walker::new(&robot, home, None, 0, samples.len());
+            for (i, s) in samples.iter().enumerate() {
+                one.one(s, i);
+            }
+            let one = one.w;
+            let bits =
+                |w: &Walk| -> Vec<[u64; 6]> { w.q.iter().map(|q| q.map(f64::to_bits)).collect() };
+            assert_eq!(bits(&lanes), bits(&one), "trial {trial}");
+            assert_eq!(lanes.reachable, one.reachable);
+            let counts = |w: &Walk| {
+                let c = (w.wrist_singular, w.unreachable, w.first_unreachable);
+                (c, w.branch_changes)
+            };
+            assert_eq!(counts(&lanes), counts(&one), "trial {trial}");
+            seen.0 += one.wrist_singular;
+            seen.1 += one.unreachable;
+            seen.2 += one.branch_changes;
+        }
+        // Every way out of the lanes was taken.
+        assert!(seen.0 > 0 && seen.1 > 0 && seen.2 > 0, "{seen:?}");
     }
 
     #[test]

@@ -7,6 +7,7 @@
 
 pub mod auto_reorient;
 pub mod joint_path;
+pub mod lanes;
 pub mod opw;
 pub mod placement;
 

@@ -16,6 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::lanes::{LANES, Lanes, Num};
 use crate::frames::Pose;
 use crate::frames::pose;
 
@@ -54,26 +55,27 @@ fn rot(r: [[f64; 3]; 3]) -> Pose {
 
 /// An angle as a vector (r cos t, r sin t), r > 0: sums and differences by complex
 /// multiplication, with no trigonometric call. Only the angle counts, so a turn is scaled
-/// to unit length ([`Turn::unit`]) only where its cosine and sine are used as such.
+/// to unit length ([`Turn::unit`]) only where its cosine and sine are used as such. `F` is
+/// one sample's number or one a lane ([`Lanes`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Turn {
-    pub c: f64,
-    pub s: f64,
+pub struct Turn<F = f64> {
+    pub c: F,
+    pub s: F,
 }
 
-impl Turn {
+impl<F: Num> Turn<F> {
     /// The angle atan2(y, x) of (x, y); (1, 0) for the zero vector, as atan2(0, 0) = 0.
-    fn of(x: f64, y: f64) -> Self {
-        if x == 0.0 && y == 0.0 {
-            Self { c: 1.0, s: 0.0 }
-        } else {
-            Self { c: x, s: y }
+    fn of(x: F, y: F) -> Self {
+        let zero = F::both_zero(x, y);
+        Self {
+            c: F::select(zero, F::splat(1.0), x),
+            s: F::select(zero, F::splat(0.0), y),
         }
     }
 
     /// The same angle at unit length: (cos t, sin t).
     fn unit(self) -> Self {
-        let inv = 1.0 / (self.c * self.c + self.s * self.s).sqrt();
+        let inv = F::splat(1.0) / (self.c * self.c + self.s * self.s).sqrt();
         Self {
             c: self.c * inv,
             s: self.s * inv,
@@ -81,11 +83,11 @@ impl Turn {
     }
 
     /// acos(x) for x within rounding of [-1, 1].
-    fn of_cos(x: f64) -> Self {
+    fn of_cos(x: F) -> Self {
         let c = x.clamp(-1.0, 1.0);
         Self {
             c,
-            s: (1.0 - c * c).max(0.0).sqrt(),
+            s: (F::splat(1.0) - c * c).max(F::splat(0.0)).sqrt(),
         }
     }
 
@@ -115,24 +117,62 @@ impl Turn {
             s: -self.s,
         }
     }
+}
 
+impl Turn {
     /// The angle in (-pi, pi].
     fn angle(self) -> f64 {
         self.s.atan2(self.c)
     }
 }
 
+impl Turn<Lanes> {
+    /// Lane `l`'s turn.
+    fn lane(self, l: usize) -> Turn {
+        Turn {
+            c: self.c.0[l],
+            s: self.s.0[l],
+        }
+    }
+}
+
 /// The angle of a turn known to be small, rad: for |tan| < 0.02 the series of atan to the
 /// 9th power (the first term left out is below 2e-20), else atan2.
 fn small_angle(d: Turn) -> f64 {
-    if d.c > 0.0 && d.s.abs() < 0.02 * d.c {
-        let x = d.s / d.c;
-        let x2 = x * x;
-        const C: [f64; 4] = [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0];
-        x * (1.0 - x2 * (C[0] - x2 * (C[1] - x2 * (C[2] - x2 * C[3]))))
+    if is_small(d) {
+        atan_series(d.s / d.c)
     } else {
         d.angle()
     }
+}
+
+/// [`small_angle`] lane by lane: the series on every lane at once, atan2 where it is not
+/// small.
+#[inline(always)]
+fn small_angles(d: Turn<Lanes>) -> Lanes {
+    let series = atan_series(d.s / d.c);
+    Lanes(std::array::from_fn(|l| {
+        let dl = d.lane(l);
+        if is_small(dl) {
+            series.0[l]
+        } else {
+            dl.angle()
+        }
+    }))
+}
+
+/// Whether [`atan_series`] of the turn's tangent is exact.
+fn is_small(d: Turn) -> bool {
+    d.c > 0.0 && d.s.abs() < 0.02 * d.c
+}
+
+/// atan(x) for |x| < 0.02: x (1 - x^2/3 + x^4/5 - x^6/7 + x^8/9).
+#[inline(always)]
+fn atan_series<F: Num>(x: F) -> F {
+    let x2 = x * x;
+    const C: [f64; 4] = [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0];
+    let s = |c: f64| F::splat(c);
+    x * (s(1.0) - x2 * (s(C[0]) - x2 * (s(C[1]) - x2 * (s(C[2]) - x2 * s(C[3])))))
 }
 
 /// A model solution carried from one sample to the next: the model angles (rad, unwrapped
@@ -149,6 +189,13 @@ impl Tracked {
     pub fn wrist_sin(&self) -> f64 {
         self.z[4].s.abs()
     }
+
+    /// The solution with turns `z` a step on: each model angle is this one's plus the small
+    /// angle between their turns.
+    fn continued(&self, z: [Turn; 6]) -> Self {
+        let t = std::array::from_fn(|i| self.t[i] + small_angle(z[i].minus(self.z[i])));
+        Self { t, z }
+    }
 }
 
 /// The model angles of one solution as turns.
@@ -160,6 +207,30 @@ enum Turns {
         t5: Turn,
         sum: Turn,
     },
+}
+
+/// Below this |sin t5| the wrist counts as singular: only t4 + t6 is defined.
+const SINGULAR_SIN: f64 = 1e-9;
+
+/// What [`Opw::closed_form`] finds of one solution.
+struct ClosedForm<F: Num> {
+    arm: [Turn<F>; 3],
+    /// t4, t5, t6 of the solution's wrist (flipped on odd branches).
+    wrist: [Turn<F>; 3],
+    /// t5 of the unflipped wrist, of unit length: (cos t5, |sin t5|).
+    t5: Turn<F>,
+    /// t4 + t6 of the unflipped wrist, all that is defined at the singularity.
+    sum: Turn<F>,
+    /// Whether the wrist centre is within the arm's reach.
+    reach: F::Mask,
+}
+
+impl<F: Num> ClosedForm<F> {
+    /// The six model angles as turns.
+    fn model(&self) -> [Turn<F>; 6] {
+        let (a, w) = (self.arm, self.wrist);
+        [a[0], a[1], a[2], w[0], w[1], w[2]]
+    }
 }
 
 impl Opw {
@@ -204,32 +275,35 @@ impl Opw {
         pose::pose(r, p)
     }
 
-    /// Arm angles (t1, t2, t3) of branch `arm` (0..4) for wrist centre `c`, if reachable,
-    /// as turns; `psi` is psi3's.
-    fn arm(&self, c: [f64; 3], arm: usize, psi: Turn) -> Option<[Turn; 3]> {
+    /// Arm angles (t1, t2, t3) of branch `arm` (0..4) for wrist centre `c` as turns, and
+    /// whether `c` is within reach.
+    #[inline(always)]
+    fn arm<F: Num>(&self, c: [F; 3], arm: usize) -> ([Turn<F>; 3], F::Mask) {
         let (a1, a2, b, c1, c2, c3) = (self.a1, self.a2, self.b, self.c1, self.c2, self.c3);
-        let nx1 = (c[0] * c[0] + c[1] * c[1] - b * b).max(0.0).sqrt() - a1;
+        let nx1 = (c[0] * c[0] + c[1] * c[1] - F::splat(b * b))
+            .max(F::splat(0.0))
+            .sqrt()
+            - F::splat(a1);
         // tmp1 = atan2(c_y, c_x), tmp2 = atan2(b, nx1 + a1) (0 without a lateral offset).
         let tmp1 = Turn::of(c[0], c[1]);
-        let tmp2 = Turn::of(nx1 + a1, b);
-        let dz = c[2] - c1;
+        let tmp2 = Turn::of(nx1 + F::splat(a1), F::splat(b));
+        let dz = c[2] - F::splat(c1);
         let k2 = a2 * a2 + c3 * c3;
-        // acos(x) as a turn: (x, sqrt(1 - x^2)), x within rounding of [-1, 1].
-        let acos = |x: f64| {
-            (-1.0 - 1e-12..=1.0 + 1e-12)
-                .contains(&x)
-                .then(|| Turn::of_cos(x))
-        };
         let far = arm >= 2;
         // The shoulder's reach in the arm's plane, in front of axis 1 or behind it.
-        let nx = if far { nx1 + 2.0 * a1 } else { nx1 };
+        let nx = if far { nx1 + F::splat(2.0 * a1) } else { nx1 };
         let s_2 = nx * nx + dz * dz;
         let s = s_2.sqrt();
-        let u = acos((s_2 + c2 * c2 - k2) / (2.0 * s * c2))?;
-        let v = acos((s_2 - c2 * c2 - k2) / (2.0 * c2 * k2.sqrt()))?;
-        // base = atan2(nx, dz).
+        // acos(x) as a turn: (x, sqrt(1 - x^2)), x within rounding of [-1, 1].
+        let cos_u = (s_2 + F::splat(c2 * c2) - F::splat(k2)) / (F::splat(2.0) * s * F::splat(c2));
+        let cos_v = (s_2 - F::splat(c2 * c2) - F::splat(k2)) / F::splat(2.0 * c2 * k2.sqrt());
+        let (lo, hi) = (-1.0 - 1e-12, 1.0 + 1e-12);
+        let reach = F::and(cos_u.within(lo, hi), cos_v.within(lo, hi));
+        let (u, v) = (Turn::of_cos(cos_u), Turn::of_cos(cos_v));
+        // base = atan2(nx, dz); psi = psi3.
         let base = Turn::of(dz, nx);
-        Some(match arm {
+        let psi = Turn::of(F::splat(c3), F::splat(a2));
+        let turns = match arm {
             0 => [tmp1.minus(tmp2), base.minus(u), v.minus(psi)],
             1 => [tmp1.minus(tmp2), base.plus(u), v.conj().minus(psi)],
             2 => [
@@ -242,36 +316,27 @@ impl Opw {
                 u.minus(base),
                 v.conj().minus(psi),
             ],
-        })
+        };
+        (turns, reach)
     }
 
-    /// The model angles of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
-    /// flange pose as turns, if reachable: no trigonometric call, square roots only.
-    fn turns(&self, pose: &Pose, branch: usize) -> Option<Turns> {
-        let r = pose::rows(pose);
-        let p = pose.translation.vector;
+    /// The closed form of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
+    /// flange rotation `r` (rows) and position `p`: no trigonometric call, square roots
+    /// only.
+    #[inline(always)]
+    fn closed_form<F: Num>(&self, r: [[F; 3]; 3], p: [F; 3], branch: usize) -> ClosedForm<F> {
+        let c4 = F::splat(self.c4);
         let c = [
-            p[0] - self.c4 * r[0][2],
-            p[1] - self.c4 * r[1][2],
-            p[2] - self.c4 * r[2][2],
+            p[0] - c4 * r[0][2],
+            p[1] - c4 * r[1][2],
+            p[2] - c4 * r[2][2],
         ];
-        let arm = self.arm(c, branch / 2, Turn::of(self.c3, self.a2))?;
+        let (arm, reach) = self.arm(c, branch / 2);
         let (t1, t23) = (arm[0].unit(), arm[1].plus(arm[2]).unit());
         let (Turn { c: c1, s: s1 }, Turn { c: c23, s: s23 }) = (t1, t23);
         let m = r[0][2] * s23 * c1 + r[1][2] * s23 * s1 + r[2][2] * c23;
-        let s5 = (1.0 - m * m).max(0.0).sqrt();
-        if s5 < 1e-9 {
-            // Only t4 + t6 is defined: the rotation Ry(t23)^T Rz(t1)^T R about z.
-            let w10 = -s1 * r[0][0] + c1 * r[1][0];
-            let w00 = c23 * (c1 * r[0][0] + s1 * r[1][0]) - s23 * r[2][0];
-            return Some(Turns::Singular {
-                arm,
-                t5: Turn { c: m, s: s5 },
-                sum: Turn::of(w00, w10),
-            });
-        }
+        let s5 = (F::splat(1.0) - m * m).max(F::splat(0.0)).sqrt();
         // t5 = atan2(s5, m); t4 and t6 from the wrist's rotation.
-        let t5 = Turn { c: m, s: s5 };
         let t4 = Turn::of(
             r[0][2] * c23 * c1 + r[1][2] * c23 * s1 - r[2][2] * s23,
             r[1][2] * c1 - r[0][2] * s1,
@@ -280,15 +345,43 @@ impl Opw {
             -r[0][0] * s23 * c1 - r[1][0] * s23 * s1 - r[2][0] * c23,
             r[0][1] * s23 * c1 + r[1][1] * s23 * s1 + r[2][1] * c23,
         );
-        let wrist = if branch % 2 == 1 {
+        // At the singularity only t4 + t6 is defined: the rotation Ry(t23)^T Rz(t1)^T R
+        // about z.
+        let w10 = -s1 * r[0][0] + c1 * r[1][0];
+        let w00 = c23 * (c1 * r[0][0] + s1 * r[1][0]) - s23 * r[2][0];
+        let t5 = Turn { c: m, s: s5 };
+        let flip = branch % 2 == 1;
+        ClosedForm {
+            arm,
             // The flipped wrist: t5 negated, t4 + pi, t6 - pi.
-            [t4.opposite(), t5.conj(), t6.opposite()]
+            wrist: if flip {
+                [t4.opposite(), t5.conj(), t6.opposite()]
+            } else {
+                [t4, t5, t6]
+            },
+            t5,
+            sum: Turn::of(w00, w10),
+            reach,
+        }
+    }
+
+    /// The model angles of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
+    /// flange pose as turns, if reachable.
+    fn turns(&self, pose: &Pose, branch: usize) -> Option<Turns> {
+        let p = pose.translation.vector;
+        let x = self.closed_form(pose::rows(pose), [p[0], p[1], p[2]], branch);
+        if !x.reach {
+            return None;
+        }
+        Some(if x.t5.s < SINGULAR_SIN {
+            Turns::Singular {
+                arm: x.arm,
+                t5: x.t5,
+                sum: x.sum,
+            }
         } else {
-            [t4, t5, t6]
-        };
-        Some(Turns::Regular([
-            arm[0], arm[1], arm[2], wrist[0], wrist[1], wrist[2],
-        ]))
+            Turns::Regular(x.model())
+        })
     }
 
     /// Robot joints (rad) of solution `branch` (0..8: arm branch * 2 + wrist flip) for the
@@ -314,8 +407,48 @@ impl Opw {
         let Turns::Regular(z) = self.turns(pose, branch)? else {
             return None;
         };
-        let t = std::array::from_fn(|i| prev.t[i] + small_angle(z[i].minus(prev.z[i])));
-        Some(Tracked { t, z })
+        Some(prev.continued(z))
+    }
+
+    /// [`Opw::inverse_near`] for [`LANES`] consecutive poses at once, each lane continuing
+    /// the one before it (lane 0 continues `prev`): `take` is given, in order, what
+    /// `inverse_near` gives for pose l after poses 0..l, bit for bit, until it answers
+    /// false or a lane has no regular solution on `branch`.
+    pub fn inverse_near_lanes(
+        &self,
+        poses: &[Pose; LANES],
+        branch: usize,
+        prev: &Tracked,
+        mut take: impl FnMut(&Tracked) -> bool,
+    ) {
+        let r = std::array::from_fn(|i| {
+            std::array::from_fn(|j| Lanes::gather(poses, |p| p.rotation.matrix()[(i, j)]))
+        });
+        let p = std::array::from_fn(|i| Lanes::gather(poses, |q| q.translation.vector[i]));
+        let x = self.closed_form(r, p, branch);
+        let z = x.model();
+        // Each lane's step from the lane before it (lane 0's from `prev`), axis by axis.
+        let mut steps = [Lanes::splat(0.0); 6];
+        for i in 0..6 {
+            let before = Turn {
+                c: z[i].c.after(prev.z[i].c),
+                s: z[i].s.after(prev.z[i].s),
+            };
+            steps[i] = small_angles(z[i].minus(before));
+        }
+        let mut last = *prev;
+        for l in 0..LANES {
+            if !x.reach[l] || x.t5.s.0[l] < SINGULAR_SIN {
+                return;
+            }
+            last = Tracked {
+                t: std::array::from_fn(|i| last.t[i] + steps[i].0[l]),
+                z: z.map(|t| t.lane(l)),
+            };
+            if !take(&last) {
+                return;
+            }
+        }
     }
 
     /// Robot joints (rad) from a tracked solution.
