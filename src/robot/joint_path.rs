@@ -435,51 +435,53 @@ fn against_limits(
         )
     });
     let (inv_ts, inv_ts2) = (1.0 / ts, 1.0 / (ts * ts));
-    // Pass by pass, each a loop without branches or calls in it (exact-length collects,
-    // `|` rather than `||`): the compiler keeps them in registers. A single loop that
-    // pushed four vectors and tracked the maxima axis by axis took five times as long.
-    let speed: Vec<[f64; 6]> = (0..n)
-        .map(|i| match i {
-            0 => [0.0; 6],
-            _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
-        })
-        .collect();
-    let accel: Vec<[f64; 6]> = (0..n)
-        .map(|i| match i {
-            _ if i == 0 || i + 1 == n => [0.0; 6],
-            _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
-        })
-        .collect();
     let ratios = |v: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|a| v[a].abs() * inv_speed[a]) };
     let accel_ratios =
         |v: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|a| v[a].abs() * inv_accel[a]) };
-    let axis_over = |i: usize| -> [bool; 6] {
-        let (r, ra, x) = (ratios(&speed[i]), accel_ratios(&accel[i]), q[i]);
+    let axis_over = |r: &[f64; 6], ra: &[f64; 6], x: &[f64; 6]| -> [bool; 6] {
         std::array::from_fn(|a| {
             (r[a] > 1.0) | (ra[a] > 1.0) | (x[a] < range[a].0) | (x[a] > range[a].1)
         })
     };
-    let speed_ratio: Vec<f64> = speed
-        .iter()
-        .map(|v| ratios(v).into_iter().fold(0.0, f64::max))
-        .collect();
-    let violation: Vec<bool> = (0..n)
-        .map(|i| !reachable[i] | axis_over(i).into_iter().fold(false, |a, b| a | b))
-        .collect();
+    // One pass writing every output at its index, without a branch or a call in the loop
+    // (`|` rather than `||`, the ends outside it), so the samples are read once while in
+    // cache; the maxima are kept axis by axis and their samples found afterwards.
+    let mut speed = vec![[0.0; 6]; n];
+    let mut accel = vec![[0.0; 6]; n];
+    let mut speed_ratio = vec![0.0; n];
+    let mut violation = vec![false; n];
+    let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
+    let mut at = |i: usize, v: [f64; 6], acc: [f64; 6]| {
+        let (r, ra) = (ratios(&v), accel_ratios(&acc));
+        speed[i] = v;
+        accel[i] = acc;
+        speed_ratio[i] = r.into_iter().fold(0.0, f64::max);
+        violation[i] = !reachable[i]
+            | axis_over(&r, &ra, &q[i])
+                .into_iter()
+                .fold(false, |a, b| a | b);
+        top_speed = std::array::from_fn(|a| top_speed[a].max(r[a]));
+        top_accel = std::array::from_fn(|a| top_accel[a].max(ra[a]));
+    };
+    let step = |i: usize| -> [f64; 6] { std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts) };
+    if n > 0 {
+        at(0, [0.0; 6], [0.0; 6]);
+    }
+    for i in 1..n.saturating_sub(1) {
+        let acc = std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2);
+        at(i, step(i), acc);
+    }
+    if n > 1 {
+        at(n - 1, step(n - 1), [0.0; 6]);
+    }
+    metrics.max_joint_speed_ratio_per_axis = top_speed;
+    metrics.max_joint_accel_ratio = top_accel.into_iter().fold(0.0, f64::max);
     // The first sample over a limit, with its first axis over (0 where unreachable).
     metrics.first_violation = violation.iter().position(|v| *v).map(|i| {
-        let axis = axis_over(i).iter().position(|o| *o).map_or(0, |a| a + 1);
+        let over = axis_over(&ratios(&speed[i]), &accel_ratios(&accel[i]), &q[i]);
+        let axis = over.iter().position(|o| *o).map_or(0, |a| a + 1);
         (i, if reachable[i] { axis } else { 0 })
     });
-    for v in &speed {
-        let r = ratios(v);
-        let per_axis = &mut metrics.max_joint_speed_ratio_per_axis;
-        *per_axis = std::array::from_fn(|a| per_axis[a].max(r[a]));
-    }
-    for v in &accel {
-        let worst = accel_ratios(v).into_iter().fold(0.0, f64::max);
-        metrics.max_joint_accel_ratio = metrics.max_joint_accel_ratio.max(worst);
-    }
     // The largest speed ratio, at its first sample and that sample's first axis.
     let top = metrics
         .max_joint_speed_ratio_per_axis
