@@ -443,36 +443,33 @@ fn against_limits(
             (r[a] > 1.0) | (ra[a] > 1.0) | (x[a] < range[a].0) | (x[a] > range[a].1)
         })
     };
-    // One pass writing every output at its index, without a branch or a call in the loop
-    // (`|` rather than `||`, the ends outside it), so the samples are read once while in
+    // One pass writing every output at its index (`|` rather than `||`: no branch but at
+    // the two ends, which the processor predicts), so the samples are read once while in
     // cache; the maxima are kept axis by axis and their samples found afterwards.
     let mut speed = vec![[0.0; 6]; n];
     let mut accel = vec![[0.0; 6]; n];
     let mut speed_ratio = vec![0.0; n];
     let mut violation = vec![false; n];
     let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
-    let mut at = |i: usize, v: [f64; 6], acc: [f64; 6]| {
+    for i in 0..n {
+        let v: [f64; 6] = match i {
+            0 => [0.0; 6],
+            _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
+        };
+        let acc: [f64; 6] = match i {
+            _ if i == 0 || i + 1 == n => [0.0; 6],
+            _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
+        };
         let (r, ra) = (ratios(&v), accel_ratios(&acc));
         speed[i] = v;
         accel[i] = acc;
         speed_ratio[i] = r.into_iter().fold(0.0, f64::max);
-        violation[i] = !reachable[i]
-            | axis_over(&r, &ra, &q[i])
-                .into_iter()
-                .fold(false, |a, b| a | b);
+        let over = axis_over(&r, &ra, &q[i])
+            .into_iter()
+            .fold(false, |a, b| a | b);
+        violation[i] = !reachable[i] | over;
         top_speed = std::array::from_fn(|a| top_speed[a].max(r[a]));
         top_accel = std::array::from_fn(|a| top_accel[a].max(ra[a]));
-    };
-    let step = |i: usize| -> [f64; 6] { std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts) };
-    if n > 0 {
-        at(0, [0.0; 6], [0.0; 6]);
-    }
-    for i in 1..n.saturating_sub(1) {
-        let acc = std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2);
-        at(i, step(i), acc);
-    }
-    if n > 1 {
-        at(n - 1, step(n - 1), [0.0; 6]);
     }
     metrics.max_joint_speed_ratio_per_axis = top_speed;
     metrics.max_joint_accel_ratio = top_accel.into_iter().fold(0.0, f64::max);
