@@ -78,8 +78,7 @@ pub enum PlanError {
 /// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     let (input, pre, lawful) = up_to_the_law(via, params)?;
-    let timed = sampled(lawful);
-    let (mut samples, max_quat_norm_error) = make_samples(&timed, params.ts_s)?;
+    let (mut samples, max_quat_norm_error) = sampled(&lawful, params.ts_s)?;
     let ts = params.ts_s;
     if params.abscissa_smoothing_s > 0.0 && !params.raw {
         let arc = metrics::arc_of(&samples, ts);
@@ -121,7 +120,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         via,
         resampled,
         zones: input.zones,
-        end_ramp_s: timed.end_ramp_s,
+        end_ramp_s: lawful.timing.as_ref().map_or(0.0, |t| t.end_ramp_s),
         metrics,
     })
 }
@@ -284,17 +283,6 @@ fn zone_of_points(u: &[f64], zones: &[ZoneInfo]) -> Vec<Option<usize>> {
         .collect()
 }
 
-/// The filtered trajectory before normalisation: each output value with its (fractional)
-/// position in the base cascade, and how the base maps to the resampled points.
-struct Timed {
-    out: Vec<[f64; 7]>,
-    /// Position of each output sample in the base, in base samples.
-    at: Vec<f64>,
-    /// Zone of each base sample.
-    base_zone: Vec<Option<usize>>,
-    end_ramp_s: f64,
-}
-
 /// The filtered geometry and the time law along it (module doc of [`time_law`]).
 struct Lawful {
     /// The cascade's output at `n_base` samples a knot: the base geometry.
@@ -308,24 +296,19 @@ struct Lawful {
 }
 
 /// The output samples: with `raw` the base itself, else taken along the base at the arcs
-/// the time law chose ([`warp`]).
-fn sampled(lawful: Lawful) -> Timed {
-    match lawful.timing {
-        None => Timed {
-            at: (0..lawful.base.len()).map(|k| k as f64).collect(),
-            out: lawful.base,
-            base_zone: lawful.base_zone,
-            end_ramp_s: 0.0,
-        },
-        Some(ref timing) => {
-            let (out, at) = warp(&lawful.base, &lawful.arc, timing);
-            Timed {
-                out,
-                at,
-                end_ramp_s: timing.end_ramp_s,
-                base_zone: lawful.base_zone,
-            }
-        }
+/// the time law chose ([`warp`]); each made a [`Sample`] as it comes ([`make_samples`]),
+/// so the filtered values are never stored on their own.
+fn sampled(lawful: &Lawful, ts: f64) -> Result<(Vec<Sample>, f64), PlanError> {
+    let Lawful {
+        base, base_zone, ..
+    } = lawful;
+    match &lawful.timing {
+        None => make_samples(
+            base.iter().enumerate().map(|(k, v)| (*v, k as f64)),
+            base_zone,
+            ts,
+        ),
+        Some(timing) => make_samples(warp(base, &lawful.arc, timing), base_zone, ts),
     }
 }
 
@@ -417,27 +400,31 @@ fn base_and_law(
 /// The output samples along the base at the arcs the time law chose, each with its place
 /// in the base (in base samples): the position at its own arc, the orientation at its turn
 /// arc ([`time_law::Timing::turn_mm`]).
-fn warp(base: &[[f64; 7]], arc: &[f64], timing: &time_law::Timing) -> (Vec<[f64; 7]>, Vec<f64>) {
-    let mut out = Vec::with_capacity(timing.s_mm.len());
-    let mut at = Vec::with_capacity(timing.s_mm.len());
+fn warp<'a>(
+    base: &'a [[f64; 7]],
+    arc: &'a [f64],
+    timing: &'a time_law::Timing,
+) -> impl ExactSizeIterator<Item = ([f64; 7], f64)> + 'a {
     let mut tangents = Tangents::new(arc);
     let (mut j, mut jq) = (0, 0);
-    for (s, turn) in timing.s_mm.iter().zip(&timing.turn_mm) {
-        let t;
-        (j, t) = redistribution::seek(arc, j, *s);
-        let (tq, jq_at) = if turn == s {
-            (t, j)
-        } else {
-            let tq;
-            (jq, tq) = redistribution::seek(arc, jq, *turn);
-            (tq, jq)
-        };
-        let p = position_between(base, arc, j, t, &mut tangents);
-        let q = orientation_between(base, jq_at, tq);
-        out.push([p[0], p[1], p[2], q[0], q[1], q[2], q[3]]);
-        at.push(j as f64 + t);
-    }
-    (out, at)
+    timing
+        .s_mm
+        .iter()
+        .zip(&timing.turn_mm)
+        .map(move |(s, turn)| {
+            let t;
+            (j, t) = redistribution::seek(arc, j, *s);
+            let (tq, jq_at) = if turn == s {
+                (t, j)
+            } else {
+                let tq;
+                (jq, tq) = redistribution::seek(arc, jq, *turn);
+                (tq, jq)
+            };
+            let p = position_between(base, arc, j, t, &mut tangents);
+            let q = orientation_between(base, jq_at, tq);
+            ([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t)
+        })
 }
 
 /// The position along the base at fraction `t` of the arc from sample `j` to `j + 1` (end
@@ -683,13 +670,18 @@ fn zone_spans(arc: &[f64], base_zone: &[Option<usize>], zones: usize) -> Vec<Opt
         .collect()
 }
 
-/// Unit, hemisphere-continuous samples with their speed and region.
-fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError> {
-    let mut samples = Vec::with_capacity(timed.out.len());
+/// Unit, hemisphere-continuous samples with their speed and region, from the filtered
+/// values and their (fractional) positions in the base, in base samples.
+fn make_samples(
+    values: impl ExactSizeIterator<Item = ([f64; 7], f64)>,
+    base_zone: &[Option<usize>],
+    ts: f64,
+) -> Result<(Vec<Sample>, f64), PlanError> {
+    let mut samples = Vec::with_capacity(values.len());
     let mut max_quat_norm_error: f64 = 0.0;
     let mut prev_q: Option<[f64; 4]> = None;
     let per_mm = 1.0 / (ts * 1000.0);
-    for (k, (v, j)) in timed.out.iter().zip(&timed.at).enumerate() {
+    for (k, (v, j)) in values.enumerate() {
         if v.iter().any(|x| !x.is_finite()) {
             return Err(PlanError::NotFinite { sample: k });
         }
@@ -707,7 +699,7 @@ fn make_samples(timed: &Timed, ts: f64) -> Result<(Vec<Sample>, f64), PlanError>
         let speed_m_s = samples.last().map_or(0.0, |s: &Sample| {
             via_points::dist(s.pos_mm, pos_mm) * per_mm
         });
-        let zone = timed.base_zone[((*j + 0.5) as usize).min(timed.base_zone.len() - 1)];
+        let zone = base_zone[((j + 0.5) as usize).min(base_zone.len() - 1)];
         samples.push(Sample {
             t_s: k as f64 * ts,
             pos_mm,
