@@ -450,27 +450,60 @@ fn against_limits(
     let mut accel = vec![[0.0; 6]; n];
     let mut speed_ratio = vec![0.0; n];
     let mut violation = vec![false; n];
-    let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
-    for i in 0..n {
-        let v: [f64; 6] = match i {
-            0 => [0.0; 6],
-            _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
-        };
-        let acc: [f64; 6] = match i {
-            _ if i == 0 || i + 1 == n => [0.0; 6],
-            _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
-        };
-        let (r, ra) = (ratios(&v), accel_ratios(&acc));
-        speed[i] = v;
-        accel[i] = acc;
-        speed_ratio[i] = r.into_iter().fold(0.0, f64::max);
-        let over = axis_over(&r, &ra, &q[i])
-            .into_iter()
-            .fold(false, |a, b| a | b);
-        violation[i] = !reachable[i] | over;
-        top_speed = std::array::from_fn(|a| top_speed[a].max(r[a]));
-        top_accel = std::array::from_fn(|a| top_accel[a].max(ra[a]));
-    }
+    // Samples `first..` into the slices given, and their largest ratios axis by axis. No
+    // sample's figures depend on another's, so long paths fill their two halves at once.
+    let fill = |first: usize,
+                speed: &mut [[f64; 6]],
+                accel: &mut [[f64; 6]],
+                speed_ratio: &mut [f64],
+                violation: &mut [bool]| {
+        let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
+        for k in 0..speed.len() {
+            let i = first + k;
+            let v: [f64; 6] = match i {
+                0 => [0.0; 6],
+                _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
+            };
+            let acc: [f64; 6] = match i {
+                _ if i == 0 || i + 1 == n => [0.0; 6],
+                _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
+            };
+            let (r, ra) = (ratios(&v), accel_ratios(&acc));
+            speed[k] = v;
+            accel[k] = acc;
+            speed_ratio[k] = r.into_iter().fold(0.0, f64::max);
+            let over = axis_over(&r, &ra, &q[i])
+                .into_iter()
+                .fold(false, |a, b| a | b);
+            violation[k] = !reachable[i] | over;
+            top_speed = std::array::from_fn(|a| top_speed[a].max(r[a]));
+            top_accel = std::array::from_fn(|a| top_accel[a].max(ra[a]));
+        }
+        (top_speed, top_accel)
+    };
+    let (top_speed, top_accel) = if n >= PARALLEL_MIN_SAMPLES {
+        let m = n / 2;
+        let (s0, s1) = speed.split_at_mut(m);
+        let (a0, a1) = accel.split_at_mut(m);
+        let (r0, r1) = speed_ratio.split_at_mut(m);
+        let (v0, v1) = violation.split_at_mut(m);
+        let ((ts0, ta0), (ts1, ta1)) = std::thread::scope(|scope| {
+            let second = scope.spawn(|| fill(m, s1, a1, r1, v1));
+            let first = fill(0, s0, a0, r0, v0);
+            let second = second.join();
+            (
+                first,
+                second.unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            )
+        });
+        // The larger of the halves' maxima: the maxima of the whole, whatever the order.
+        (
+            std::array::from_fn(|a| ts0[a].max(ts1[a])),
+            std::array::from_fn(|a| ta0[a].max(ta1[a])),
+        )
+    } else {
+        fill(0, &mut speed, &mut accel, &mut speed_ratio, &mut violation)
+    };
     metrics.max_joint_speed_ratio_per_axis = top_speed;
     metrics.max_joint_accel_ratio = top_accel.into_iter().fold(0.0, f64::max);
     // The first sample over a limit, with its first axis over (0 where unreachable).
@@ -567,8 +600,14 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand::rngs::StdRng::seed_from_u64(7);
         let mut r = || rng.random_range(0.0..1.0);
-        for trial in 0..40 {
-            let n = 2 + trial * 7;
+        for trial in 0..43 {
+            // Short paths, and long ones that fill their halves on two threads.
+            let n = match trial {
+                40 => PARALLEL_MIN_SAMPLES,
+                41 => PARALLEL_MIN_SAMPLES + 1,
+                42 => 3 * PARALLEL_MIN_SAMPLES + 7,
+                _ => 2 + trial * 7,
+            };
             // Smooth motion, with jumps (speed), kinks (acceleration), stretches out of
             // range and unreachable samples, more of them in later trials.
             let jumpy = trial as f64 / 40.0;
