@@ -294,7 +294,8 @@ fn walk_parallel(
         let a = walk(&samples[1..mid], robot, home, Some(q0), b0);
         (a, second.join())
     });
-    let mut b = b.ok()?;
+    // A panic in the second half is a defect to surface, not a reason to walk again.
+    let mut b = b.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
     let clean = |w: &Walk| w.branch_changes == 0 && w.wrist_singular == 0 && w.unreachable == 0;
     if !(clean(&a) && clean(&b)) || first.wrist_singular > 0 {
         return None;
