@@ -36,8 +36,6 @@ pub trait Num:
     fn clamp(self, lo: f64, hi: f64) -> Self;
     /// Whether `lo <= self <= hi` (false for NaN).
     fn within(self, lo: f64, hi: f64) -> Self::Mask;
-    /// Whether `self < x`.
-    fn below(self, x: f64) -> Self::Mask;
     /// Whether both are exactly zero.
     fn both_zero(x: Self, y: Self) -> Self::Mask;
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
@@ -66,10 +64,6 @@ impl Num for f64 {
     #[inline]
     fn within(self, lo: f64, hi: f64) -> bool {
         (lo..=hi).contains(&self)
-    }
-    #[inline]
-    fn below(self, x: f64) -> bool {
-        self < x
     }
     #[inline]
     fn both_zero(x: Self, y: Self) -> bool {
@@ -161,10 +155,6 @@ impl Num for Lanes {
     #[inline]
     fn within(self, lo: f64, hi: f64) -> Self::Mask {
         self.test(|a| (lo..=hi).contains(&a))
-    }
-    #[inline]
-    fn below(self, x: f64) -> Self::Mask {
-        self.test(|a| a < x)
     }
     #[inline]
     fn both_zero(x: Self, y: Self) -> Self::Mask {
