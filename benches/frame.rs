@@ -1,7 +1,8 @@
 //! One frame of the window while a slider moves: replan, UI layout, tessellation and the
 //! wgpu render (with its read-back) at 1280x800 on the software adapter (lavapipe here).
-//! Target: under 16 ms median. The parts are measured apart (replan + layout, tessellation,
-//! render) beside the floor of an empty window; `LP_NUM_THREADS=1|2|4` and
+//! Target: under 16 ms median. The parts are measured apart (replan + layout + tessellation,
+//! render) beside the floor of an empty window; the window's panels are tessellated within
+//! its step, by the plugin that hands them to `render::ui_meshes`. `LP_NUM_THREADS=1|2|4` and
 //! `WGPU_BACKEND=gl` (llvmpipe through GL) run the same bench on the other configurations
 //! the README's breakdown compares.
 
@@ -57,12 +58,6 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
-    c.bench_function("frame 1280x800: tessellation alone (idle frame)", |b| {
-        h.step();
-        let shapes = h.output().shapes.clone();
-        let ppp = h.ctx.pixels_per_point();
-        b.iter(|| h.ctx.tessellate(shapes.clone(), ppp))
-    });
     c.bench_function("frame 1280x800: layout + render (idle)", |b| {
         b.iter(|| {
             h.step();

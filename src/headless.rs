@@ -38,10 +38,13 @@ pub fn render_state_with(
         wgpu_setup: setup,
         ..Default::default()
     };
-    pollster::block_on(egui_wgpu::RenderState::create(
+    let rs = pollster::block_on(egui_wgpu::RenderState::create(
         &config, &instance, None, options,
     ))
-    .map_err(|e| HeadlessError::NoAdapter(e.to_string()))
+    .map_err(|e| HeadlessError::NoAdapter(e.to_string()))?;
+    // The panels' painter with the same options, before the app installs a default one.
+    crate::render::ui_meshes::install_painter(&rs, &options);
+    Ok(rs)
 }
 
 /// A harness running the app at `width` x `height` points on `render_state`.

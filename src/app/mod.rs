@@ -118,11 +118,13 @@ impl PartialEq for SceneKey {
 }
 
 impl App {
-    /// Builds the app; installs the 3-D pipeline when eframe runs on wgpu, and plans the part.
+    /// Builds the app; installs the 3-D pipeline and the panels' painter when eframe runs on
+    /// wgpu ([`crate::render::ui_meshes`]), and plans the part.
     pub fn new(cc: &eframe::CreationContext<'_>, start: StartOptions) -> Self {
         let gpu = match cc.wgpu_render_state.as_ref() {
             Some(rs) => {
                 LineRenderer::install(rs);
+                crate::render::ui_meshes::attach(&cc.egui_ctx, rs);
                 true
             }
             None => false,

@@ -7,6 +7,8 @@ use std::sync::Arc;
 use egui_wgpu::wgpu;
 use wgpu::util::DeviceExt;
 
+use super::gpu;
+
 /// The WGSL source, compiled in.
 pub const SHADER: &str = include_str!("../../shaders/lines.wgsl");
 
@@ -59,83 +61,37 @@ impl LineRenderer {
     /// Builds the pipeline for `target_format` (the render state's: Bgra8Unorm in a window,
     /// Rgba8Unorm off-screen).
     pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("pathtune lines"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
-        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("pathtune view uniforms"),
-            size: std::mem::size_of::<Uniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("pathtune view"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("pathtune view"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("pathtune lines"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let uniforms = gpu::uniform_group(
+            device,
+            "pathtune view",
+            std::mem::size_of::<Uniforms>() as u64,
+            wgpu::ShaderStages::VERTEX,
+        );
         let attributes = wgpu::vertex_attr_array![
             0 => Float32x3, 1 => Float32, 2 => Float32x3, 3 => Float32, 4 => Float32x4
         ];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("pathtune lines"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
+        let pipeline = gpu::pipeline(
+            device,
+            gpu::PipelineSpec {
+                label: "pathtune lines",
+                source: SHADER,
+                groups: &[&uniforms.layout],
+                vertices: wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<Segment>() as u64,
                     step_mode: wgpu::VertexStepMode::Instance,
                     attributes: &attributes,
-                })],
+                },
+                format: target_format,
+                blend: wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING,
+                constants: &[],
             },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         let capacity = 1024;
         let instances = Self::instance_buffer(device, capacity);
         Self {
             pipeline,
-            uniforms,
-            bind_group,
+            uniforms: uniforms.buffer,
+            bind_group: uniforms.group,
             instances,
             capacity,
             count: 0,
