@@ -11,6 +11,12 @@ use crate::robot::JointPath;
 
 /// Most path segments drawn for one trajectory (samples are decimated to this).
 pub const MAX_PATH_SEGMENTS: usize = 4000;
+/// Largest distance of a skipped sample from its path segment, as a fraction of the part's
+/// size (the diagonal of its via-points' box): 0.17 mm on the hood, a tenth of a pixel at
+/// the default view and under a line's width at ten times that zoom.
+pub const PATH_TOLERANCE: f64 = 1e-4;
+/// Most samples one path segment spans.
+pub const MAX_PATH_STRIDE: usize = 200;
 /// Longest curvature arrow, mm (at the largest curvature of the part).
 pub const ARROW_MAX_MM: f64 = 120.0;
 /// Length of a tool frame's axes, mm.
@@ -23,6 +29,10 @@ pub const AXIS_COLOURS: [Color32; 3] = [
 ];
 /// Via-points out of tolerance, and samples over a joint limit.
 pub const VIOLATION_COLOUR: Color32 = Color32::from_rgb(255, 40, 40);
+/// The pinned baseline path: the legend's grey, darkened (it lies under the current path).
+pub const BASELINE_COLOUR: Color32 = Color32::from_gray(120);
+/// The band under the path in re-orientation zones: the legend's orange, darkened.
+pub const ZONE_BAND_COLOUR: Color32 = Color32::from_rgb(175, 96, 0);
 /// Grid spacing, mm.
 pub const GRID_MM: f64 = 100.0;
 
@@ -98,25 +108,76 @@ pub fn bounds(plan: &Plan) -> ([f32; 3], [f32; 3]) {
     (lo, hi)
 }
 
+/// The path as segments between kept samples: a segment grows while its colour stays the
+/// same and its chord stays within [`PATH_TOLERANCE`] of the part's size of the samples it
+/// skips (tested at its middle and last skipped sample, the farthest on a smooth arc), and
+/// spans at most [`MAX_PATH_STRIDE`] samples; should that give more than
+/// [`MAX_PATH_SEGMENTS`] (a part of hundreds of thousands of samples), each segment spans at
+/// least `n / MAX_PATH_SEGMENTS`, whatever its colour. A straight or
+/// gently curved cruise is drawn with a few segments, a corner or a speed ramp with many:
+/// lavapipe pays about a microsecond a segment, and 4000 were a third of a frame's drawing.
 fn path_segments(
     out: &mut Vec<Segment>,
     plan: &Plan,
     width: f32,
     colour: impl Fn(usize) -> Color32,
 ) {
-    let n = plan.samples().len();
-    let stride = n.div_ceil(MAX_PATH_SEGMENTS).max(1);
-    let mut k = 0;
-    while k + 1 < n {
-        let next = (k + stride).min(n - 1);
+    let s = plan.samples();
+    let kept = path_samples(plan, &colour);
+    for w in kept.windows(2) {
+        let (a, b) = (w[0], w[1]);
         out.push(Segment::new(
-            f3(plan.samples()[k].pos_mm),
-            f3(plan.samples()[next].pos_mm),
+            f3(s[a].pos_mm),
+            f3(s[b].pos_mm),
             width,
-            colour(k),
+            colour(a),
         ));
-        k = next;
     }
+}
+
+/// The samples [`path_segments`] joins, first and last included.
+fn path_samples(plan: &Plan, colour: &impl Fn(usize) -> Color32) -> Vec<usize> {
+    let s = plan.samples();
+    let n = s.len();
+    let (lo, hi) = bounds(plan);
+    let size: f64 = (0..3)
+        .map(|c| f64::from(hi[c] - lo[c]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let tol2 = (PATH_TOLERANCE * size).powi(2);
+    let within = |a: usize, b: usize| {
+        let (pa, pb) = (Vector3::from(s[a].pos_mm), Vector3::from(s[b].pos_mm));
+        let chord = pb - pa;
+        let len2 = chord.norm_squared();
+        [(a + b) / 2, b - 1].iter().all(|&k| {
+            let d = Vector3::from(s[k].pos_mm) - pa;
+            let off2 = if len2 > 0.0 {
+                (d - chord * (d.dot(&chord) / len2).clamp(0.0, 1.0)).norm_squared()
+            } else {
+                d.norm_squared()
+            };
+            off2 <= tol2
+        })
+    };
+    let mut kept = Vec::new();
+    for min_stride in [1, n.div_ceil(MAX_PATH_SEGMENTS).max(1)] {
+        kept.clear();
+        kept.push(0);
+        let mut a = 0;
+        while a + 1 < n {
+            let c = colour(a);
+            let mut b = (a + min_stride).min(n - 1);
+            while b + 1 < n && b + 1 - a <= MAX_PATH_STRIDE && colour(b) == c && within(a, b + 1) {
+                b += 1;
+            }
+            kept.push(b);
+            a = b;
+        }
+        if kept.len() <= MAX_PATH_SEGMENTS + 1 {
+            break;
+        }
+    }
+    kept
 }
 
 /// The path, coloured as `colour` asks where it can be ([`SceneOptions::colour`]).
@@ -183,14 +244,16 @@ pub fn build(
     if opts.baseline
         && let Some(b) = baseline
     {
-        path_segments(&mut out, b, 2.0, |_| {
-            Color32::from_rgba_unmultiplied(200, 200, 200, 90)
-        });
+        // Opaque, as the zones' band: see there.
+        path_segments(&mut out, b, 2.0, |_| BASELINE_COLOUR);
     }
-    // Re-orientation zones: a wide translucent band under the path.
+    // Re-orientation zones: a wide band under the path, opaque: translucent segments
+    // add up where they overlap at their joints, so a translucent band's shade would
+    // follow how the path is cut into segments (with one segment every few samples it
+    // added up to yellow).
     path_segments(&mut out, plan, 12.0, |k| {
         if plan.samples()[k].region == Region::Reorient {
-            Color32::from_rgba_unmultiplied(255, 140, 0, 90)
+            ZONE_BAND_COLOUR
         } else {
             Color32::TRANSPARENT
         }
@@ -293,7 +356,7 @@ mod tests {
             colour: PathColour::Speed,
         };
         let s = build(&plan, None, None, None, &opts);
-        assert!(s.len() > 3000);
+        assert!(s.len() > plan.via().len() + 100);
         // A via-point is a dot (a segment from a point to itself) at its position.
         let red = Segment::new([0.0; 3], [0.0; 3], 0.0, VIOLATION_COLOUR).color;
         let red_dots = |segments: &[Segment]| -> Vec<[f32; 3]> {
@@ -314,5 +377,71 @@ mod tests {
             .collect();
         assert!(!off.is_empty());
         assert_eq!(red_dots(&build(&plan, None, None, None, &tight)), off);
+    }
+
+    /// The drawn path against the samples: every sample within the tolerance of its
+    /// segment (twice it, as only two skipped samples a segment are tested), each segment
+    /// of one colour and at most [`MAX_PATH_STRIDE`] long, from the first sample to the last.
+    fn check_decimation(plan: &Plan, colour: impl Fn(usize) -> Color32) -> usize {
+        let samples = plan.samples();
+        let kept = path_samples(plan, &colour);
+        let (lo, hi) = bounds(plan);
+        let size = (0..3)
+            .map(|c| f64::from(hi[c] - lo[c]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let tol = PATH_TOLERANCE * size;
+        assert_eq!((kept[0], kept[kept.len() - 1]), (0, samples.len() - 1));
+        for w in kept.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            assert!(a < b && b - a <= MAX_PATH_STRIDE, "{a}..{b}");
+            let pa = Vector3::from(samples[a].pos_mm);
+            let chord = Vector3::from(samples[b].pos_mm) - pa;
+            for (k, sample) in samples.iter().enumerate().take(b).skip(a) {
+                let d = Vector3::from(sample.pos_mm) - pa;
+                let t = (d.dot(&chord) / chord.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+                let off = (d - chord * t).norm();
+                assert!(
+                    off <= 2.0 * tol,
+                    "sample {k}: {off} mm off segment {a}..{b}"
+                );
+                assert_eq!(
+                    colour(k),
+                    colour(a),
+                    "sample {k} in a segment of another colour"
+                );
+            }
+        }
+        let mut out = Vec::new();
+        path_segments(&mut out, plan, 3.0, &colour);
+        assert_eq!(out.len(), kept.len() - 1);
+        out.len()
+    }
+
+    #[test]
+    fn the_path_keeps_its_shape_and_colours_with_far_fewer_segments() {
+        let hood = crate::hood::hood().unwrap();
+        for params in [
+            crate::planner::Params::default(),
+            crate::planner::Params {
+                acc_pos: 0.4,
+                acc_or: 0.6,
+                reorient_freq_hz: vec![20.0],
+                ..Default::default()
+            },
+        ] {
+            let plan = crate::planner::plan(&hood.via, &params).unwrap();
+            let (v0, v1) = speed_range(&plan);
+            let speed = |k: usize| speed_colour((plan.samples()[k].speed_m_s - v0) / (v1 - v0));
+            let segments = check_decimation(&plan, speed);
+            let samples = plan.samples().len();
+            assert!(
+                segments * 5 < samples,
+                "{segments} segments for {samples} samples"
+            );
+            // One colour throughout: only the shape splits the path.
+            let flat = check_decimation(&plan, |_| Color32::WHITE);
+            assert!(flat <= segments, "{flat} > {segments}");
+        }
     }
 }
