@@ -166,8 +166,10 @@ fn path_samples(plan: &Plan, colour: &impl Fn(usize) -> Color32) -> Vec<usize> {
         let mut a = 0;
         while a + 1 < n {
             let c = colour(a);
+            // An invisible stretch (the zones' band outside its zones) needs no shape.
+            let shaped = |b: usize| c.a() == 0 || within(a, b);
             let mut b = (a + min_stride).min(n - 1);
-            while b + 1 < n && b + 1 - a <= MAX_PATH_STRIDE && colour(b) == c && within(a, b + 1) {
+            while b + 1 < n && b + 1 - a <= MAX_PATH_STRIDE && colour(b) == c && shaped(b + 1) {
                 b += 1;
             }
             kept.push(b);
