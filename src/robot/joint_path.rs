@@ -112,7 +112,27 @@ fn walk(
     prev: Option<[f64; 6]>,
     branch: usize,
 ) -> Walk {
-    let mut walker = Walker::new(robot, home, prev, branch, samples.len());
+    walk_onto(
+        Vec::with_capacity(samples.len()),
+        samples,
+        robot,
+        home,
+        prev,
+        branch,
+    )
+}
+
+/// [`walk`], with the solutions pushed after those `q` holds (the first half of a parallel
+/// walk, given room for the whole).
+fn walk_onto(
+    q: Vec<[f64; 6]>,
+    samples: &[crate::planner::Sample],
+    robot: &Robot,
+    home: [f64; 6],
+    prev: Option<[f64; 6]>,
+    branch: usize,
+) -> Walk {
+    let mut walker = Walker::new(robot, home, prev, branch, q, samples.len());
     let mut i = 0;
     while i < samples.len() {
         // LANES samples at once while they stay on the branch; the sample where that ends
@@ -144,12 +164,13 @@ struct Walker<'a> {
 }
 
 impl<'a> Walker<'a> {
-    /// Before the first of `n` samples, from `prev` on `branch`.
+    /// Before the first of `n` samples, from `prev` on `branch`; solutions go after `q`'s.
     fn new(
         robot: &'a Robot,
         home: [f64; 6],
         prev: Option<[f64; 6]>,
         branch: usize,
+        q: Vec<[f64; 6]>,
         n: usize,
     ) -> Self {
         Self {
@@ -162,7 +183,7 @@ impl<'a> Walker<'a> {
             tracked: prev.map(|p| robot.kinematics.track(p)),
             branch,
             w: Walk {
-                q: Vec::with_capacity(n),
+                q,
                 reachable: Vec::with_capacity(n),
                 wrist_singular: 0,
                 unreachable: 0,
@@ -291,29 +312,26 @@ fn walk_parallel(
     let q_mid = k.inverse_branch(&flange_mid, b0, k.model_t4(q0))?;
     let (a, b) = std::thread::scope(|scope| {
         let second = scope.spawn(|| walk(&samples[mid..], robot, home, Some(q_mid), b0));
-        let a = walk(&samples[1..mid], robot, home, Some(q0), b0);
+        // The first half fills the whole path's vector, the second is appended to it.
+        let mut head = Vec::with_capacity(samples.len());
+        head.push(q0);
+        let a = walk_onto(head, &samples[1..mid], robot, home, Some(q0), b0);
         (a, second.join())
     });
     // A panic in the second half is a defect to surface, not a reason to walk again.
-    let mut b = b.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+    let b = b.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
     let clean = |w: &Walk| w.branch_changes == 0 && w.wrist_singular == 0 && w.unreachable == 0;
     if !(clean(&a) && clean(&b)) || first.wrist_singular > 0 {
         return None;
     }
     let last_a = *a.q.last().unwrap_or(&q0);
     let shift: [f64; 6] = std::array::from_fn(|i| unwrap_towards(b.q[0], last_a)[i] - b.q[0][i]);
-    for q in &mut b.q {
-        for i in 0..6 {
-            q[i] += shift[i];
-        }
-    }
-    if distance(b.q[0], last_a) >= BRANCH_JUMP_RAD {
+    let shifted = |q: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|i| q[i] + shift[i]) };
+    if distance(shifted(&b.q[0]), last_a) >= BRANCH_JUMP_RAD {
         return None;
     }
-    let mut q = Vec::with_capacity(samples.len());
-    q.push(q0);
-    q.extend(a.q);
-    q.extend(b.q);
+    let mut q = a.q;
+    q.extend(b.q.iter().map(shifted));
     Some(Walk {
         q,
         reachable: vec![true; samples.len()],
@@ -686,7 +704,7 @@ mod tests {
                 })
                 .collect();
             let lanes = walk(&samples, &robot, home, None, 0);
-            let mut one = Walker::new(&robot, home, None, 0, samples.len());
+            let mut one = Walker::new(&robot, home, None, 0, Vec::new(), samples.len());
             for (i, s) in samples.iter().enumerate() {
                 one.one(s, i);
             }
