@@ -23,12 +23,39 @@ fn stride(n: usize) -> usize {
     n.div_ceil(MAX_PLOT_POINTS).max(1)
 }
 
+/// The points `[x(k), y(k)]` of samples `0..n`, at most [`MAX_PLOT_POINTS`]: all of them, or
+/// the lowest and the highest of each run of consecutive samples, in order. A one-sample
+/// peak (a joint's speed over its limit for 2 ms) stays on the plot, where taking every
+/// k-th sample could step over it.
+fn envelope(n: usize, x: impl Fn(usize) -> f64, y: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+    if n <= MAX_PLOT_POINTS {
+        return (0..n).map(|k| [x(k), y(k)]).collect();
+    }
+    let run = n.div_ceil(MAX_PLOT_POINTS / 2);
+    let mut out = Vec::with_capacity(MAX_PLOT_POINTS);
+    for start in (0..n).step_by(run) {
+        let (mut lo, mut hi) = ((start, y(start)), (start, y(start)));
+        for k in start + 1..(start + run).min(n) {
+            let v = y(k);
+            if v < lo.1 || lo.1.is_nan() {
+                lo = (k, v);
+            }
+            if v > hi.1 || hi.1.is_nan() {
+                hi = (k, v);
+            }
+        }
+        let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+        out.push([x(a.0), a.1]);
+        if b.0 != a.0 {
+            out.push([x(b.0), b.1]);
+        }
+    }
+    out.into()
+}
+
+/// A plan's figure against time ([`envelope`]).
 fn series(plan: &Plan, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
-    let n = plan.samples().len();
-    (0..n)
-        .step_by(stride(n))
-        .map(|k| [plan.samples()[k].t_s, f(k)])
-        .collect()
+    envelope(plan.samples().len(), |k| plan.samples()[k].t_s, f)
 }
 
 /// What every plot tab draws from.
@@ -154,8 +181,7 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         Line::new("speed", series(plan, |k| plan.samples()[k].speed_m_s)).color(CHANNEL_COLOURS[0]),
     );
     if let Some(c) = t.recorded {
-        let n = c.speed.len();
-        let pts: PlotPoints = c.speed.iter().step_by(stride(n)).copied().collect();
+        let pts = envelope(c.speed.len(), |k| c.speed[k][0], |k| c.speed[k][1]);
         p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
     }
     p.hline(
@@ -171,13 +197,8 @@ const RECORDED_COLOUR: Color32 = Color32::from_rgb(255, 120, 200);
 /// The recorded log's distance from the plan at the same instant, against arc length.
 fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     if let Some(c) = t.recorded {
-        let n = c.deviation_by_arc.len();
-        let pts: PlotPoints = c
-            .deviation_by_arc
-            .iter()
-            .step_by(stride(n))
-            .map(|[s, d]| [s / 1000.0, *d])
-            .collect();
+        let d = &c.deviation_by_arc;
+        let pts = envelope(d.len(), |k| d[k][0] / 1000.0, |k| d[k][1]);
         p.line(Line::new("deviation", pts).color(RECORDED_COLOUR));
         p.hline(HLine::new("RMS", c.recorded_rms_deviation_mm).color(Color32::from_gray(140)));
     }
@@ -198,15 +219,12 @@ fn quaternion_velocity(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     let (n, ts) = (plan.samples().len(), plan.params().ts_s);
     for (c, name) in ["dqw/dt", "dqx/dt", "dqy/dt", "dqz/dt"].iter().enumerate() {
-        let pts: PlotPoints = (1..n)
-            .step_by(stride(n))
-            .map(|k| {
-                [
-                    plan.samples()[k].t_s,
-                    (plan.samples()[k].quat[c] - plan.samples()[k - 1].quat[c]) / ts,
-                ]
-            })
-            .collect();
+        let s = plan.samples();
+        let pts = envelope(
+            n.saturating_sub(1),
+            |k| s[k + 1].t_s,
+            |k| (s[k + 1].quat[c] - s[k].quat[c]) / ts,
+        );
         p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
     }
     t.time_hover(p)
@@ -234,7 +252,6 @@ fn euler(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     if let Some(j) = t.joints {
-        let n = plan.samples().len();
         let colours = [
             CHANNEL_COLOURS[0],
             CHANNEL_COLOURS[1],
@@ -245,10 +262,7 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         ];
         for (a, colour) in colours.iter().enumerate() {
             let limit = j.limits_rad_s[a];
-            let pts: PlotPoints = (0..n)
-                .step_by(stride(n))
-                .map(|k| [plan.samples()[k].t_s, 100.0 * j.speed[k][a].abs() / limit])
-                .collect();
+            let pts = series(plan, |k| 100.0 * j.speed[k][a].abs() / limit);
             p.line(Line::new(format!("axis {}", a + 1), pts).color(*colour));
         }
         p.hline(HLine::new("limit", 100.0).color(Color32::from_rgb(255, 60, 60)));
@@ -301,4 +315,55 @@ fn quaternions(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     }
     let path_total = plan.samples().last().map_or(1.0, |s| s.arc_mm).max(1e-9);
     t.arc_hover(p, path_total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn points(p: &PlotPoints<'_>) -> Vec<[f64; 2]> {
+        p.points().iter().map(|q| [q.x, q.y]).collect()
+    }
+
+    #[test]
+    fn a_short_series_is_plotted_whole() {
+        let p = points(&envelope(7, |k| k as f64, |k| (k * k) as f64));
+        assert_eq!(
+            p,
+            (0..7)
+                .map(|k| [k as f64, (k * k) as f64])
+                .collect::<Vec<_>>()
+        );
+    }
+
+    #[test]
+    fn the_envelope_keeps_one_sample_peaks_that_a_stride_steps_over() {
+        let n = 14_463;
+        let base = |k: usize| 20.0 + 5.0 * (k as f64 / 900.0).sin();
+        for peak in [1, 3, 4000, 7777, n - 2] {
+            let y = |k: usize| match k {
+                _ if k == peak => 130.0,
+                _ if k == peak + 1 => -40.0,
+                _ => base(k),
+            };
+            let p = points(&envelope(n, |k| k as f64 * 0.002, y));
+            assert!(p.len() <= MAX_PLOT_POINTS, "{} points", p.len());
+            assert!(p.windows(2).all(|w| w[0][0] < w[1][0]), "time runs forward");
+            let top = p.iter().map(|q| q[1]).fold(f64::MIN, f64::max);
+            let bottom = p.iter().map(|q| q[1]).fold(f64::MAX, f64::min);
+            assert_eq!((top, bottom), (130.0, -40.0), "peak at {peak}");
+            // Every point is a sample of the series, at its own time.
+            for q in &p {
+                let k = (q[0] / 0.002).round() as usize;
+                assert_eq!(q[1], y(k));
+            }
+            let strided: Vec<f64> = (0..n).step_by(stride(n)).map(y).collect();
+            if peak % stride(n) != 0 {
+                assert!(
+                    strided.iter().all(|v| *v < 100.0),
+                    "the stride kept the peak"
+                );
+            }
+        }
+    }
 }
