@@ -70,6 +70,8 @@ pub struct App {
     /// Bumped each time the scene's segments are rebuilt (the line renderer re-uploads).
     scene_generation: u64,
     scene_key: Option<SceneKey>,
+    /// The plots' lines of the data they were made from.
+    plot_lines: plots::LineCache,
     hover: Option<usize>,
     export: export_dialog::ExportDialog,
     /// The automatic re-orientation search under way on its worker thread.
@@ -172,6 +174,7 @@ impl App {
             segments: Arc::new(Vec::new()),
             scene_generation: 0,
             scene_key: None,
+            plot_lines: plots::LineCache::default(),
             hover: None,
             export: export_dialog::ExportDialog::default(),
             auto_job: Background::default(),
@@ -601,12 +604,16 @@ impl App {
             .default_size(290.0)
             .min_size(160.0)
             .show(ui, |ui| {
+                let data = plots::Data {
+                    plan,
+                    baseline: self.baseline.clone(),
+                    joints: self.joints.clone(),
+                    recorded: self.comparison.clone(),
+                };
                 plots::plots_ui(
                     ui,
-                    &plan,
-                    self.baseline.as_deref(),
-                    self.joints.as_deref(),
-                    self.comparison.as_deref(),
+                    &data,
+                    &mut self.plot_lines,
                     &mut self.settings.plot_tab,
                     self.hover,
                 )

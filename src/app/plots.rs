@@ -1,6 +1,10 @@
 //! The bottom panel's plots (egui_plot), each with axis names and units. Hovering one returns
 //! the sample under the pointer, which the 3-D view marks.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::Arc;
+
 use egui::Color32;
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, PlotUi, VLine};
 
@@ -27,7 +31,7 @@ fn stride(n: usize) -> usize {
 /// the lowest and the highest of each run of consecutive samples, in order. A one-sample
 /// peak (a joint's speed over its limit for 2 ms) stays on the plot, where taking every
 /// k-th sample could step over it.
-fn envelope(n: usize, x: impl Fn(usize) -> f64, y: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+fn envelope(n: usize, x: impl Fn(usize) -> f64, y: impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
     if n <= MAX_PLOT_POINTS {
         return (0..n).map(|k| [x(k), y(k)]).collect();
     }
@@ -50,12 +54,46 @@ fn envelope(n: usize, x: impl Fn(usize) -> f64, y: impl Fn(usize) -> f64) -> Plo
             out.push([x(b.0), b.1]);
         }
     }
-    out.into()
+    out
 }
 
 /// A plan's figure against time ([`envelope`]).
-fn series(plan: &Plan, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+fn series(plan: &Plan, f: impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
     envelope(plan.samples().len(), |k| plan.samples()[k].t_s, f)
+}
+
+/// What the plots draw from, compared by identity.
+#[derive(Clone)]
+pub struct Data {
+    pub plan: Arc<Plan>,
+    pub baseline: Option<Arc<Plan>>,
+    pub joints: Option<Arc<JointPath>>,
+    pub recorded: Option<Arc<Comparison>>,
+}
+
+impl Data {
+    fn same(&self, o: &Data) -> bool {
+        fn same<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
+            match (a, b) {
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            }
+        }
+        Arc::ptr_eq(&self.plan, &o.plan)
+            && same(&self.baseline, &o.baseline)
+            && same(&self.joints, &o.joints)
+            && same(&self.recorded, &o.recorded)
+    }
+}
+
+/// The plotted lines of one [`Data`], kept until it changes: a line's [`envelope`] reads
+/// every sample (on the joint-speed tab, six passes over the path), which each frame would
+/// repeat for nothing.
+#[derive(Default)]
+pub struct LineCache {
+    data: Option<Data>,
+    lines: RefCell<HashMap<&'static str, Vec<[f64; 2]>>>,
 }
 
 /// What every plot tab draws from.
@@ -67,13 +105,31 @@ struct Tab<'a> {
     /// The hovered sample, and its time.
     hover: Option<usize>,
     marker: Option<f64>,
+    lines: &'a RefCell<HashMap<&'static str, Vec<[f64; 2]>>>,
 }
 
 impl Tab<'_> {
-    /// The pinned baseline's curve of the same figure, in grey under the plan's.
-    fn pinned(&self, p: &mut PlotUi<'_>, points: impl Fn(&Plan) -> PlotPoints<'static>) {
+    /// The line kept as `key`, made by `points` the first time.
+    fn line(
+        &self,
+        key: &'static str,
+        points: impl FnOnce() -> Vec<[f64; 2]>,
+    ) -> PlotPoints<'static> {
+        let mut lines = self.lines.borrow_mut();
+        PlotPoints::new(lines.entry(key).or_insert_with(points).clone())
+    }
+
+    /// The pinned baseline's curve of the same figure (kept as `key`), in grey under the
+    /// plan's.
+    fn pinned(
+        &self,
+        p: &mut PlotUi<'_>,
+        key: &'static str,
+        points: impl Fn(&Plan) -> Vec<[f64; 2]>,
+    ) {
         if let Some(b) = self.baseline {
-            p.line(Line::new("pinned", points(b)).color(Color32::from_gray(140)));
+            let line = self.line(key, || points(b));
+            p.line(Line::new("pinned", line).color(Color32::from_gray(140)));
         }
     }
 
@@ -101,13 +157,17 @@ impl Tab<'_> {
 /// The tab bar and the selected plot; returns the hovered sample, if any.
 pub fn plots_ui(
     ui: &mut egui::Ui,
-    plan: &Plan,
-    baseline: Option<&Plan>,
-    joints: Option<&JointPath>,
-    recorded: Option<&Comparison>,
+    data: &Data,
+    cache: &mut LineCache,
     tab: &mut PlotTab,
     hover: Option<usize>,
 ) -> Option<usize> {
+    if !cache.data.as_ref().is_some_and(|d| d.same(data)) {
+        cache.lines.get_mut().clear();
+        cache.data = Some(data.clone());
+    }
+    let (plan, baseline) = (&*data.plan, data.baseline.as_deref());
+    let (joints, recorded) = (data.joints.as_deref(), data.recorded.as_deref());
     ui.horizontal_wrapped(|ui| {
         for t in PlotTab::ALL {
             ui.selectable_value(tab, t, t.title());
@@ -120,6 +180,7 @@ pub fn plots_ui(
         recorded,
         hover,
         marker: hover.and_then(|k| plan.samples().get(k)).map(|s| s.t_s),
+        lines: &cache.lines,
     };
     // Every plot alike: a legend, no background fill (a full fill layer is expensive on a
     // software rasteriser; the panel colour shows through), no scroll capture.
@@ -176,12 +237,15 @@ pub fn plots_ui(
 /// Fig. 3.16: the speed, the pinned speed and the cruise line.
 fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    t.pinned(p, |b| series(b, |k| b.samples()[k].speed_m_s));
-    p.line(
-        Line::new("speed", series(plan, |k| plan.samples()[k].speed_m_s)).color(CHANNEL_COLOURS[0]),
-    );
+    t.pinned(p, "pinned speed", |b| {
+        series(b, |k| b.samples()[k].speed_m_s)
+    });
+    let speed = t.line("speed", || series(plan, |k| plan.samples()[k].speed_m_s));
+    p.line(Line::new("speed", speed).color(CHANNEL_COLOURS[0]));
     if let Some(c) = t.recorded {
-        let pts = envelope(c.speed.len(), |k| c.speed[k][0], |k| c.speed[k][1]);
+        let pts = t.line("recorded speed", || {
+            envelope(c.speed.len(), |k| c.speed[k][0], |k| c.speed[k][1])
+        });
         p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
     }
     p.hline(
@@ -198,7 +262,9 @@ const RECORDED_COLOUR: Color32 = Color32::from_rgb(255, 120, 200);
 fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     if let Some(c) = t.recorded {
         let d = &c.deviation_by_arc;
-        let pts = envelope(d.len(), |k| d[k][0] / 1000.0, |k| d[k][1]);
+        let pts = t.line("deviation", || {
+            envelope(d.len(), |k| d[k][0] / 1000.0, |k| d[k][1])
+        });
         p.line(Line::new("deviation", pts).color(RECORDED_COLOUR));
         p.hline(HLine::new("RMS", c.recorded_rms_deviation_mm).color(Color32::from_gray(140)));
     }
@@ -208,8 +274,10 @@ fn deviation(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 /// |a| along time, and the pinned plan's.
 fn acceleration(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    t.pinned(p, |b| series(b, |k| b.samples()[k].accel_m_s2));
-    let accel = series(plan, |k| plan.samples()[k].accel_m_s2);
+    t.pinned(p, "pinned accel", |b| {
+        series(b, |k| b.samples()[k].accel_m_s2)
+    });
+    let accel = t.line("accel", || series(plan, |k| plan.samples()[k].accel_m_s2));
     p.line(Line::new("|a|", accel).color(CHANNEL_COLOURS[1]));
     t.time_hover(p)
 }
@@ -218,14 +286,19 @@ fn acceleration(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 fn quaternion_velocity(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     let (n, ts) = (plan.samples().len(), plan.params().ts_s);
-    for (c, name) in ["dqw/dt", "dqx/dt", "dqy/dt", "dqz/dt"].iter().enumerate() {
+    for (c, name) in ["dqw/dt", "dqx/dt", "dqy/dt", "dqz/dt"]
+        .into_iter()
+        .enumerate()
+    {
         let s = plan.samples();
-        let pts = envelope(
-            n.saturating_sub(1),
-            |k| s[k + 1].t_s,
-            |k| (s[k + 1].quat[c] - s[k].quat[c]) / ts,
-        );
-        p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
+        let pts = t.line(name, || {
+            envelope(
+                n.saturating_sub(1),
+                |k| s[k + 1].t_s,
+                |k| (s[k + 1].quat[c] - s[k].quat[c]) / ts,
+            )
+        });
+        p.line(Line::new(name, pts).color(CHANNEL_COLOURS[c]));
     }
     t.time_hover(p)
 }
@@ -234,16 +307,20 @@ fn quaternion_velocity(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 fn euler(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     let n = plan.samples().len();
-    let idx: Vec<usize> = (0..n).step_by(stride(n)).collect();
-    let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples()[*k].quat).collect();
-    let e = crate::frames::euler::zyz_sequence(&quats);
-    for (c, name) in ["phi (Z)", "theta (Y)", "psi (Z)"].iter().enumerate() {
-        let pts: PlotPoints = idx
-            .iter()
+    // Every k-th sample: the angles are smooth, and their continuity is followed sample by
+    // sample ([`crate::frames::euler::zyz_sequence`]).
+    let angles = |c: usize| -> Vec<[f64; 2]> {
+        let idx: Vec<usize> = (0..n).step_by(stride(n)).collect();
+        let quats: Vec<[f64; 4]> = idx.iter().map(|k| plan.samples()[*k].quat).collect();
+        let e = crate::frames::euler::zyz_sequence(&quats);
+        idx.iter()
             .zip(&e)
             .map(|(k, a)| [plan.samples()[*k].t_s, a[c].to_degrees()])
-            .collect();
-        p.line(Line::new(*name, pts).color(CHANNEL_COLOURS[c]));
+            .collect()
+    };
+    for (c, name) in ["phi (Z)", "theta (Y)", "psi (Z)"].into_iter().enumerate() {
+        let pts = t.line(name, || angles(c));
+        p.line(Line::new(name, pts).color(CHANNEL_COLOURS[c]));
     }
     t.time_hover(p)
 }
@@ -262,7 +339,10 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         ];
         for (a, colour) in colours.iter().enumerate() {
             let limit = j.limits_rad_s[a];
-            let pts = series(plan, |k| 100.0 * j.speed[k][a].abs() / limit);
+            let key = ["axis 1", "axis 2", "axis 3", "axis 4", "axis 5", "axis 6"][a];
+            let pts = t.line(key, || {
+                series(plan, |k| 100.0 * j.speed[k][a].abs() / limit)
+            });
             p.line(Line::new(format!("axis {}", a + 1), pts).color(*colour));
         }
         p.hline(HLine::new("limit", 100.0).color(Color32::from_rgb(255, 60, 60)));
@@ -274,14 +354,15 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 /// tolerance.
 fn error(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
-    let pts = |pl: &Plan| -> PlotPoints<'static> {
+    let pts = |pl: &Plan| -> Vec<[f64; 2]> {
         pl.via()
             .iter()
             .map(|v| [v.arc_mm / 1000.0, v.error_mm])
             .collect()
     };
-    t.pinned(p, pts);
-    p.line(Line::new("error at via-points", pts(plan)).color(CHANNEL_COLOURS[1]));
+    t.pinned(p, "pinned error", pts);
+    let errors = t.line("error", || pts(plan));
+    p.line(Line::new("error at via-points", errors).color(CHANNEL_COLOURS[1]));
     p.hline(
         HLine::new("tolerance", plan.params().tolerance_mm).color(Color32::from_rgb(255, 60, 60)),
     );
@@ -321,13 +402,9 @@ fn quaternions(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 mod tests {
     use super::*;
 
-    fn points(p: &PlotPoints<'_>) -> Vec<[f64; 2]> {
-        p.points().iter().map(|q| [q.x, q.y]).collect()
-    }
-
     #[test]
     fn a_short_series_is_plotted_whole() {
-        let p = points(&envelope(7, |k| k as f64, |k| (k * k) as f64));
+        let p = envelope(7, |k| k as f64, |k| (k * k) as f64);
         assert_eq!(
             p,
             (0..7)
@@ -346,7 +423,7 @@ mod tests {
                 _ if k == peak + 1 => -40.0,
                 _ => base(k),
             };
-            let p = points(&envelope(n, |k| k as f64 * 0.002, y));
+            let p = envelope(n, |k| k as f64 * 0.002, y);
             assert!(p.len() <= MAX_PLOT_POINTS, "{} points", p.len());
             assert!(p.windows(2).all(|w| w[0][0] < w[1][0]), "time runs forward");
             let top = p.iter().map(|q| q[1]).fold(f64::MIN, f64::max);
