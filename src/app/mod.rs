@@ -13,6 +13,7 @@ pub mod replanner;
 pub mod scene;
 pub mod selection;
 pub mod settings;
+pub mod shown;
 pub mod view3d;
 
 use std::path::Path;
@@ -33,6 +34,7 @@ use history::{EditState, History};
 use replanner::{Outcome, Replanner};
 use selection::Selection;
 use settings::{PathColour, Settings};
+use shown::Shown;
 
 /// How the window starts.
 #[derive(Clone, Debug)]
@@ -91,31 +93,16 @@ pub struct App {
     history: History,
 }
 
-/// What the scene was built from; a change rebuilds it. It holds the plans themselves, not
-/// their addresses: a freed plan's address can be reused by the next one.
+/// What the scene was built from; a change rebuilds it.
 #[derive(Clone)]
 struct SceneKey {
-    plan: Arc<Plan>,
-    joints: Option<Arc<JointPath>>,
-    baseline: Option<Arc<Plan>>,
-    comparison: Option<Arc<Comparison>>,
+    shown: Shown,
     opts: scene::SceneOptions,
 }
 
 impl PartialEq for SceneKey {
     fn eq(&self, o: &Self) -> bool {
-        fn same<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
-            match (a, b) {
-                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
-                (None, None) => true,
-                _ => false,
-            }
-        }
-        Arc::ptr_eq(&self.plan, &o.plan)
-            && same(&self.joints, &o.joints)
-            && same(&self.baseline, &o.baseline)
-            && same(&self.comparison, &o.comparison)
-            && self.opts == o.opts
+        self.shown.same(&o.shown) && self.opts == o.opts
     }
 }
 
@@ -496,15 +483,22 @@ impl App {
         }
     }
 
+    /// `plan` with what is drawn with it.
+    fn shown(&self, plan: Arc<Plan>) -> Shown {
+        Shown {
+            plan,
+            baseline: self.baseline.clone(),
+            joints: self.joints.clone(),
+            recorded: self.comparison.clone(),
+        }
+    }
+
     fn refresh_scene(&mut self) {
         let Some(plan) = &self.plan else {
             return;
         };
         let key = SceneKey {
-            plan: plan.clone(),
-            joints: self.joints.clone(),
-            baseline: self.baseline.clone(),
-            comparison: self.comparison.clone(),
+            shown: self.shown(plan.clone()),
             opts: scene::SceneOptions {
                 arrows: self.settings.show_arrows,
                 frames: self.settings.show_frames,
@@ -604,15 +598,10 @@ impl App {
             .default_size(290.0)
             .min_size(160.0)
             .show(ui, |ui| {
-                let data = plots::Data {
-                    plan,
-                    baseline: self.baseline.clone(),
-                    joints: self.joints.clone(),
-                    recorded: self.comparison.clone(),
-                };
+                let shown = self.shown(plan);
                 plots::plots_ui(
                     ui,
-                    &data,
+                    &shown,
                     &mut self.plot_lines,
                     &mut self.settings.plot_tab,
                     self.hover,

@@ -3,12 +3,12 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::sync::Arc;
 
 use egui::Color32;
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, PlotUi, VLine};
 
 use super::settings::PlotTab;
+use super::shown::Shown;
 use crate::planner::Plan;
 use crate::recorded::Comparison;
 use crate::robot::JointPath;
@@ -62,37 +62,12 @@ fn series(plan: &Plan, f: impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
     envelope(plan.samples().len(), |k| plan.samples()[k].t_s, f)
 }
 
-/// What the plots draw from, compared by identity.
-#[derive(Clone)]
-pub struct Data {
-    pub plan: Arc<Plan>,
-    pub baseline: Option<Arc<Plan>>,
-    pub joints: Option<Arc<JointPath>>,
-    pub recorded: Option<Arc<Comparison>>,
-}
-
-impl Data {
-    fn same(&self, o: &Data) -> bool {
-        fn same<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
-            match (a, b) {
-                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
-                (None, None) => true,
-                _ => false,
-            }
-        }
-        Arc::ptr_eq(&self.plan, &o.plan)
-            && same(&self.baseline, &o.baseline)
-            && same(&self.joints, &o.joints)
-            && same(&self.recorded, &o.recorded)
-    }
-}
-
-/// The plotted lines of one [`Data`], kept until it changes: a line's [`envelope`] reads
+/// The plotted lines of one [`Shown`], kept until it changes: a line's [`envelope`] reads
 /// every sample (on the joint-speed tab, six passes over the path), which each frame would
 /// repeat for nothing.
 #[derive(Default)]
 pub struct LineCache {
-    data: Option<Data>,
+    data: Option<Shown>,
     lines: RefCell<HashMap<&'static str, Vec<[f64; 2]>>>,
 }
 
@@ -157,7 +132,7 @@ impl Tab<'_> {
 /// The tab bar and the selected plot; returns the hovered sample, if any.
 pub fn plots_ui(
     ui: &mut egui::Ui,
-    data: &Data,
+    data: &Shown,
     cache: &mut LineCache,
     tab: &mut PlotTab,
     hover: Option<usize>,
