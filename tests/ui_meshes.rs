@@ -1,7 +1,7 @@
 //! The panels' painter (`render::ui_meshes`) against egui-wgpu's own: the same frames, text
 //! whose glyphs grow the font atlas between renders, rounded shapes, and images on
 //! textures of every filter and wrap mode, must come out pixel for pixel the same, with the
-//! snapshots' options and with the window's.
+//! snapshots' options and with the window's, at one and more pixels a point.
 
 use egui::{Color32, ColorImage, Rect, TextureHandle, TextureOptions, pos2, vec2};
 use egui_kittest::Harness;
@@ -77,11 +77,17 @@ fn scene(ui: &mut egui::Ui, s: &mut State) {
     s.step += 1;
 }
 
-/// Renders of the scene after steps 1, 4 (two frames unrendered before) and 5.
-fn renders(options: egui_wgpu::RendererOptions, ours: bool) -> Vec<image::RgbaImage> {
+/// Renders of the scene after steps 1, 4 (two frames unrendered before) and 5, at
+/// `pixels_per_point`.
+fn renders(
+    options: egui_wgpu::RendererOptions,
+    pixels_per_point: f32,
+    ours: bool,
+) -> Vec<image::RgbaImage> {
     let rs = headless::render_state_with(options).expect("a software adapter");
     let mut h = Harness::builder()
         .with_size(vec2(480.0, 300.0))
+        .with_pixels_per_point(pixels_per_point)
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
             rs.clone(),
         ))
@@ -111,8 +117,9 @@ fn renders(options: egui_wgpu::RendererOptions, ours: bool) -> Vec<image::RgbaIm
     out
 }
 
-fn same_pixels(options: egui_wgpu::RendererOptions) {
-    let (theirs, ours) = (renders(options, false), renders(options, true));
+fn same_pixels(options: egui_wgpu::RendererOptions, pixels_per_point: f32) {
+    let theirs = renders(options, pixels_per_point, false);
+    let ours = renders(options, pixels_per_point, true);
     for (k, (a, b)) in theirs.iter().zip(&ours).enumerate() {
         assert_eq!(a.dimensions(), b.dimensions());
         let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
@@ -124,10 +131,17 @@ fn same_pixels(options: egui_wgpu::RendererOptions) {
 
 #[test]
 fn the_painter_draws_what_egui_wgpu_draws_with_the_snapshots_options() {
-    same_pixels(egui_wgpu::RendererOptions::PREDICTABLE);
+    same_pixels(egui_wgpu::RendererOptions::PREDICTABLE, 1.0);
 }
 
 #[test]
 fn the_painter_draws_what_egui_wgpu_draws_with_the_windows_options() {
-    same_pixels(egui_wgpu::RendererOptions::default());
+    same_pixels(egui_wgpu::RendererOptions::default(), 1.0);
+}
+
+#[test]
+fn the_painter_draws_what_egui_wgpu_draws_on_a_high_density_screen() {
+    // A fractional scale: scissors and texel positions off the pixel grid.
+    same_pixels(egui_wgpu::RendererOptions::PREDICTABLE, 1.5);
+    same_pixels(egui_wgpu::RendererOptions::default(), 2.0);
 }
