@@ -1,0 +1,121 @@
+//! The real window's frame intervals: the app under eframe at 1280x800 on whatever display
+//! there is (`xvfb-run cargo bench --bench window` on a machine without one), its frames
+//! repainted back to back, idle and then with `Acc_pos` moved every frame. It prints (to
+//! standard error, as the other benches) the median interval and the 10th and 90th
+//! percentiles of each, after a warm-up. Unlike the `frame` bench, nothing is read back:
+//! the window presents its frames as it would for a user. Without a display it says so and exits. Not criterion: criterion cannot drive a
+//! window's event loop, which owns the thread.
+
+/// The binary's allocator (see src/main.rs).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+use std::time::Instant;
+
+use pathtune::app::{App, StartOptions};
+
+/// Frames measured in each phase, after [`WARM_UP`] frames.
+const FRAMES: usize = 120;
+const WARM_UP: usize = 30;
+
+/// The app, with the frame clock around it: first idle, then moving (one event loop a
+/// process, so both phases run in one window).
+struct Timed {
+    app: App,
+    moving: bool,
+    last: Option<Instant>,
+    intervals: Vec<f64>,
+    frame: u32,
+}
+
+impl eframe::App for Timed {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let now = Instant::now();
+        if let Some(last) = self.last {
+            self.intervals.push((now - last).as_secs_f64() * 1e3);
+        }
+        self.last = Some(now);
+        self.frame += 1;
+        if self.moving {
+            self.app.settings.params.acc_pos = 0.4 + 0.001 * (self.frame % 500) as f64;
+        }
+        eframe::App::ui(&mut self.app, ui, frame);
+        ui.ctx().request_repaint();
+        if self.intervals.len() == WARM_UP + FRAMES {
+            report(&self.intervals[WARM_UP..], self.moving);
+            self.intervals.clear();
+            if self.moving {
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+            self.moving = true;
+        }
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        eframe::App::clear_color(&self.app, visuals)
+    }
+}
+
+fn report(intervals: &[f64], moving: bool) {
+    let mut t = intervals.to_vec();
+    t.sort_by(f64::total_cmp);
+    let at = |q: usize| t[(t.len() - 1) * q / 100];
+    let what = if moving {
+        "Acc_pos moving every frame"
+    } else {
+        "idle"
+    };
+    eprintln!(
+        "window 1280x800, {what}: median frame interval {:.1} ms (p10 {:.1}, p90 {:.1})",
+        at(50),
+        at(10),
+        at(90)
+    );
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; a filter that names another bench skips this one.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args
+        .iter()
+        .any(|a| !a.starts_with('-') && !"window".contains(a.as_str()))
+    {
+        return;
+    }
+    if ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .all(|v| std::env::var_os(v).is_none())
+    {
+        eprintln!("no display: the window bench needs one (xvfb-run cargo bench --bench window)");
+        return;
+    }
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]),
+        ..Default::default()
+    };
+    let start = StartOptions {
+        part: pathtune::hood::hood().expect("hood"),
+        params: None,
+        ephemeral: true,
+        plot_tab: None,
+        robot: None,
+        recorded: None,
+    };
+    let run = eframe::run_native(
+        "pathtune window bench",
+        options,
+        Box::new(move |cc| {
+            Ok(Box::new(Timed {
+                app: App::new(cc, start),
+                moving: false,
+                last: None,
+                intervals: Vec::new(),
+                frame: 0,
+            }))
+        }),
+    );
+    if let Err(e) = run {
+        eprintln!("the window could not run: {e}");
+    }
+}
