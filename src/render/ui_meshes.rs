@@ -16,6 +16,7 @@
 
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use egui::epaint::{ClippedPrimitive, ClippedShape, ImageDelta, Mesh, Primitive, Vertex};
@@ -71,7 +72,6 @@ pub fn attach(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) {
     if let Some(pending) = pending {
         ctx.add_plugin(MeshesAsCallbacks {
             pending,
-            frame: 0,
             known: HashSet::new(),
         });
     }
@@ -80,7 +80,6 @@ pub fn attach(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) {
 /// The plugin: each frame's meshes into paint callbacks ([module doc](self)).
 pub struct MeshesAsCallbacks {
     pending: Pending,
-    frame: u64,
     /// Textures the painter was sent whole. A mesh on any other (one made before the plugin
     /// was attached) is left to egui-wgpu, which has them all.
     known: HashSet<TextureId>,
@@ -103,17 +102,21 @@ impl egui::Plugin for MeshesAsCallbacks {
             .iter()
             .filter(|(_, d)| d.iter().any(|d| d.is_whole()));
         self.known.extend(whole.map(|(id, _)| *id));
-        self.frame += 1;
+        // Unique in the process: the painter uploads a frame once, by its id.
+        let frame = NEXT_FRAME.fetch_add(1, Ordering::Relaxed);
         let shapes = std::mem::take(&mut output.shapes);
         let primitives = ctx.tessellate(shapes, output.pixels_per_point);
         let known = |id: &TextureId| self.known.contains(id);
-        output.shapes = as_callbacks(primitives, known, self.frame, ctx.content_rect());
+        output.shapes = as_callbacks(primitives, known, frame, ctx.content_rect());
         // Freed after this frame is painted.
         for id in &output.textures_delta.free {
             self.known.remove(id);
         }
     }
 }
+
+/// The id of the next frame [`MeshesAsCallbacks`] hands over, whatever its context.
+static NEXT_FRAME: AtomicU64 = AtomicU64::new(0);
 
 /// One frame's meshes, shared by its runs.
 struct Frame {
