@@ -5,11 +5,25 @@
 // Channel loops `for c in 0..D` mirror the equations' indices; iterator forms obscure them.
 #![allow(clippy::needless_range_loop)]
 
+use std::mem::MaybeUninit;
+
 use super::{PlanError, Region, Sample, hemisphere, redistribution, time_law, via_points};
+
+/// Output samples from this many on are made in two halves on two threads. Starting and
+/// joining a thread takes about 30 us, but on the 2-core VM the other core can take 0.1 ms
+/// to wake, and the half it wrote is then read back across cores by the stages after: on
+/// the hood (14k samples) two halves were 0.1 ms faster in a fast spell and up to 0.8 ms
+/// slower in a slow one; on 415k samples they were 5-10 % faster.
+pub const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
 
 /// The output samples: with `raw` (no `timing`) the base itself, else taken along the base
 /// at the arcs the time law chose ([`warp`]); each made a [`Sample`] as it comes
 /// ([`make_samples`]), so the filtered values are never stored on their own.
+///
+/// No sample depends on the ones before it but for its speed (the previous position) and
+/// its hemisphere (the previous quaternion): a long output is made in two halves, the
+/// second starting from its own previous position and, if its first quaternion turns out
+/// to face away from the first half's last, negated whole. The bits are those of one walk.
 pub(super) fn samples(
     base: &[[f64; 7]],
     arc: &[f64],
@@ -17,30 +31,76 @@ pub(super) fn samples(
     base_zone: &[Option<usize>],
     ts: f64,
 ) -> Result<(Vec<Sample>, f64), PlanError> {
-    match timing {
-        None => make_samples(
-            base.iter().enumerate().map(|(k, v)| (*v, k as f64)),
-            base_zone,
-            ts,
-        ),
-        Some(timing) => make_samples(warp(base, arc, timing), base_zone, ts),
-    }
+    let n = timing.map_or(base.len(), |t| t.s_mm.len());
+    let split = if n >= PARALLEL_MIN_SAMPLES { n / 2 } else { n };
+    samples_split_at(base, arc, timing, base_zone, ts, split)
 }
 
-/// The output samples along the base at the arcs the time law chose, each with its place
-/// in the base (in base samples): the position at its own arc, the orientation at its turn
-/// arc ([`time_law::Timing::turn_mm`]).
+/// [`samples`] with the second half starting at sample `split` (`n`: one walk).
+fn samples_split_at(
+    base: &[[f64; 7]],
+    arc: &[f64],
+    timing: Option<&time_law::Timing>,
+    base_zone: &[Option<usize>],
+    ts: f64,
+    split: usize,
+) -> Result<(Vec<Sample>, f64), PlanError> {
+    let n = timing.map_or(base.len(), |t| t.s_mm.len());
+    let split = split.min(n);
+    let run = |from: usize, out: &mut [MaybeUninit<Sample>]| {
+        let before = from.saturating_sub(1);
+        match timing {
+            None => make_samples(
+                base.iter()
+                    .enumerate()
+                    .skip(before)
+                    .map(|(k, v)| (*v, k as f64)),
+                from,
+                base_zone,
+                ts,
+                out,
+            ),
+            Some(timing) => make_samples(warp(base, arc, timing, before), from, base_zone, ts, out),
+        }
+    };
+    let mut out = Vec::with_capacity(n);
+    let (head, tail) = out.spare_capacity_mut()[..n].split_at_mut(split);
+    let (a, b) = std::thread::scope(|scope| {
+        let second = (!tail.is_empty()).then(|| scope.spawn(|| run(split, tail)));
+        let a = run(0, head);
+        // A panic in the second half is a defect to surface.
+        let b = second.map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+        (a, b)
+    });
+    let mut max_quat_norm_error = a?;
+    if let Some(b) = b {
+        max_quat_norm_error = max_quat_norm_error.max(b?);
+    }
+    // SAFETY: both runs succeeded, and `make_samples` wrote every slot of its run (it
+    // asserts so).
+    unsafe { out.set_len(n) };
+    if split > 0 && split < n && hemisphere::dot(out[split - 1].quat, out[split].quat) < 0.0 {
+        for s in &mut out[split..] {
+            s.quat = s.quat.map(|x| -x);
+        }
+    }
+    Ok((out, max_quat_norm_error))
+}
+
+/// The output samples from `from` on along the base at the arcs the time law chose, each
+/// with its place in the base (in base samples): the position at its own arc, the
+/// orientation at its turn arc ([`time_law::Timing::turn_mm`]).
 fn warp<'a>(
     base: &'a [[f64; 7]],
     arc: &'a [f64],
     timing: &'a time_law::Timing,
-) -> impl ExactSizeIterator<Item = ([f64; 7], f64)> + 'a {
+    from: usize,
+) -> impl Iterator<Item = ([f64; 7], f64)> + 'a {
     let mut tangents = Tangents::new(arc);
-    let (mut j, mut jq) = (0, 0);
-    timing
-        .s_mm
+    let (mut j, mut jq) = walked_to(arc, timing, from);
+    timing.s_mm[from..]
         .iter()
-        .zip(&timing.turn_mm)
+        .zip(&timing.turn_mm[from..])
         .map(move |(s, turn)| {
             let t;
             (j, t) = redistribution::seek(arc, j, *s);
@@ -55,6 +115,25 @@ fn warp<'a>(
             let q = orientation_between(base, jq_at, tq);
             ([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t)
         })
+}
+
+/// Where [`warp`]'s two forward walks stand after its samples before `from`, found without
+/// walking: a [`redistribution::seek`] walk from 0 over arcs s_0..s_k ends at the first
+/// segment that holds max s_i (it moves only forward, to the first segment holding each
+/// arc), so that segment, found by bisection, is where it stands. The orientation's walk
+/// moves only for samples whose turn arc differs from their own.
+fn walked_to(arc: &[f64], timing: &time_law::Timing, from: usize) -> (usize, usize) {
+    let first_holding = |s: f64| arc[1..].partition_point(|a| *a < s).min(arc.len() - 2);
+    let (s, turn) = (&timing.s_mm[..from], &timing.turn_mm[..from]);
+    let top = |x: Option<f64>| x.map_or(0, first_holding);
+    let s_top = s.iter().copied().reduce(f64::max);
+    let turn_top = s
+        .iter()
+        .zip(turn)
+        .filter(|(s, turn)| s != turn)
+        .map(|(_, turn)| *turn)
+        .reduce(f64::max);
+    (top(s_top), top(turn_top))
 }
 
 /// The position along the base at fraction `t` of the arc from sample `j` to `j + 1` (end
@@ -155,17 +234,28 @@ impl<'a> Tangents<'a> {
 }
 
 /// Unit, hemisphere-continuous samples with their speed and region, from the filtered
-/// values and their (fractional) positions in the base, in base samples.
+/// values and their (fractional) positions in the base, in base samples, written into
+/// `out`: samples `from..from + out.len()`, `values` starting one before `from` (that one
+/// only gives the first speed) unless `from` is 0. Returns the largest | |q| - 1 |.
 fn make_samples(
-    values: impl ExactSizeIterator<Item = ([f64; 7], f64)>,
+    mut values: impl Iterator<Item = ([f64; 7], f64)>,
+    from: usize,
     base_zone: &[Option<usize>],
     ts: f64,
-) -> Result<(Vec<Sample>, f64), PlanError> {
-    let mut samples = Vec::with_capacity(values.len());
+    out: &mut [MaybeUninit<Sample>],
+) -> Result<f64, PlanError> {
     let mut max_quat_norm_error: f64 = 0.0;
     let mut prev_q: Option<[f64; 4]> = None;
     let per_mm = 1.0 / (ts * 1000.0);
-    for (k, (v, j)) in values.enumerate() {
+    let mut prev_pos = if from > 0 {
+        values.next().map(|(v, _)| [v[0], v[1], v[2]])
+    } else {
+        None
+    };
+    let mut written = 0;
+    for (slot, (v, j)) in out.iter_mut().zip(values) {
+        let k = from + written;
+        written += 1;
         if v.iter().any(|x| !x.is_finite()) {
             return Err(PlanError::NotFinite { sample: k });
         }
@@ -180,11 +270,10 @@ fn make_samples(
         }
         prev_q = Some(q);
         let pos_mm = [v[0], v[1], v[2]];
-        let speed_m_s = samples.last().map_or(0.0, |s: &Sample| {
-            via_points::dist(s.pos_mm, pos_mm) * per_mm
-        });
+        let speed_m_s = prev_pos.map_or(0.0, |p| via_points::dist(p, pos_mm) * per_mm);
+        prev_pos = Some(pos_mm);
         let zone = base_zone[((j + 0.5) as usize).min(base_zone.len() - 1)];
-        samples.push(Sample {
+        slot.write(Sample {
             t_s: k as f64 * ts,
             pos_mm,
             quat: q,
@@ -198,5 +287,130 @@ fn make_samples(
             ..Sample::default()
         });
     }
-    Ok((samples, max_quat_norm_error))
+    // The caller sets the output's length from this: every slot must have been written.
+    assert_eq!(written, out.len(), "fewer filtered values than samples");
+    Ok(max_quat_norm_error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A base, its arc, a timing along it and the base samples' zones.
+    struct Case {
+        base: Vec<[f64; 7]>,
+        arc: Vec<f64>,
+        timing: time_law::Timing,
+        zone: Vec<Option<usize>>,
+    }
+
+    /// A base turning about z while it climbs a helix, its arc, and a timing whose samples
+    /// fall between base samples, with a stretch whose turn arc lags its own arc (as a slow
+    /// zone's does) and one where the quaternion's sign flips between base samples.
+    fn base_and_timing() -> Case {
+        let base: Vec<[f64; 7]> = (0..3000)
+            .map(|i| {
+                let a = i as f64 * 0.01;
+                let h = 0.5 * a.sin();
+                let sign = if (1800..2100).contains(&i) { -1.0 } else { 1.0 };
+                [
+                    100.0 * a.cos(),
+                    100.0 * a.sin(),
+                    3.0 * a,
+                    sign * h.cos(),
+                    0.0,
+                    0.0,
+                    sign * h.sin(),
+                ]
+            })
+            .collect();
+        let arc = redistribution::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]));
+        let length = arc[arc.len() - 1];
+        let n = 4321;
+        let s_mm: Vec<f64> = (0..n)
+            .map(|k| length * (k as f64 / (n - 1) as f64).powf(1.1))
+            .collect();
+        let turn_mm = s_mm
+            .iter()
+            .map(|s| {
+                if (900.0..1400.0).contains(s) {
+                    s - 0.3 * (s - 900.0)
+                } else {
+                    *s
+                }
+            })
+            .collect();
+        let zone = (0..base.len())
+            .map(|i| (i / 500 % 2 == 1).then_some(i / 1000))
+            .collect();
+        let timing = time_law::Timing {
+            s_mm,
+            turn_mm,
+            end_ramp_s: 0.0,
+        };
+        Case {
+            base,
+            arc,
+            timing,
+            zone,
+        }
+    }
+
+    fn bits(samples: &[Sample]) -> Vec<u64> {
+        samples
+            .iter()
+            .flat_map(|s| {
+                let mut v: Vec<f64> = vec![s.t_s, s.speed_m_s];
+                v.extend(s.pos_mm);
+                v.extend(s.quat);
+                v.push(s.zone.map_or(-1.0, |z| z as f64));
+                v
+            })
+            .map(f64::to_bits)
+            .collect()
+    }
+
+    #[test]
+    fn two_halves_give_the_bits_of_one_walk() {
+        let Case {
+            base,
+            arc,
+            timing,
+            zone,
+        } = base_and_timing();
+        let n = timing.s_mm.len();
+        let (one, e1) = samples_split_at(&base, &arc, Some(&timing), &zone, 0.002, n).unwrap();
+        assert_eq!(one.len(), n);
+        // Splits at the start, in the lagging stretch, among flipped quaternions, at the end.
+        for split in [1, 2, n / 4, n / 3, n / 2, 2 * n / 3, n - 1] {
+            let (two, e2) =
+                samples_split_at(&base, &arc, Some(&timing), &zone, 0.002, split).unwrap();
+            assert_eq!(bits(&two), bits(&one), "split at {split}");
+            assert_eq!(e2.to_bits(), e1.to_bits());
+        }
+        // The raw path: the base itself, in halves.
+        let (one, _) = samples_split_at(&base, &arc, None, &zone, 0.002, base.len()).unwrap();
+        let (two, _) = samples_split_at(&base, &arc, None, &zone, 0.002, 1999).unwrap();
+        assert_eq!(bits(&two), bits(&one));
+        // The hemisphere is continuous across the flipped stretch and the split.
+        assert!(
+            one.windows(2)
+                .all(|w| hemisphere::dot(w[0].quat, w[1].quat) > 0.0)
+        );
+    }
+
+    #[test]
+    fn a_non_finite_value_is_reported_at_its_sample_in_either_half() {
+        let Case {
+            mut base,
+            arc,
+            zone,
+            ..
+        } = base_and_timing();
+        base[2500][4] = f64::NAN;
+        for split in [base.len(), 1000, 2400, 2600] {
+            let e = samples_split_at(&base, &arc, None, &zone, 0.002, split).unwrap_err();
+            assert_eq!(e, PlanError::NotFinite { sample: 2500 }, "split at {split}");
+        }
+    }
 }
