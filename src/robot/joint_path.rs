@@ -16,6 +16,7 @@
 //! singular. Speeds and accelerations are finite differences at Ts.
 
 use std::f64::consts::TAU;
+use std::mem::MaybeUninit;
 
 use super::Robot;
 use super::lanes::LANES;
@@ -465,19 +466,24 @@ fn against_limits(
     // One pass writing every output at its index (`|` rather than `||`: no branch but at
     // the two ends, which the processor predicts), so the samples are read once while in
     // cache; the maxima are kept axis by axis and their samples found afterwards.
-    let mut speed = vec![[0.0; 6]; n];
-    let mut accel = vec![[0.0; 6]; n];
-    let mut speed_ratio = vec![0.0; n];
-    let mut violation = vec![false; n];
-    // Samples `first..` into the slices given, and their largest ratios axis by axis. No
-    // sample's figures depend on another's, so long paths fill their two halves at once.
+    // Filled in place, not zeroed first: zeroing the four (1.5 MB on the hood) was 7 % of
+    // the joint path's instructions.
+    let mut speed = Vec::with_capacity(n);
+    let mut accel = Vec::with_capacity(n);
+    let mut speed_ratio = Vec::with_capacity(n);
+    let mut violation = Vec::with_capacity(n);
+    // Samples `first..` into the slices given (all four as long), and their largest ratios
+    // axis by axis. No sample's figures depend on another's, so long paths fill their two
+    // halves at once.
     let fill = |first: usize,
-                speed: &mut [[f64; 6]],
-                accel: &mut [[f64; 6]],
-                speed_ratio: &mut [f64],
-                violation: &mut [bool]| {
+                speed: &mut [MaybeUninit<[f64; 6]>],
+                accel: &mut [MaybeUninit<[f64; 6]>],
+                speed_ratio: &mut [MaybeUninit<f64>],
+                violation: &mut [MaybeUninit<bool>]| {
+        let len = speed.len();
+        assert!(accel.len() == len && speed_ratio.len() == len && violation.len() == len);
         let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
-        for k in 0..speed.len() {
+        for k in 0..len {
             let i = first + k;
             let v: [f64; 6] = match i {
                 0 => [0.0; 6],
@@ -488,41 +494,46 @@ fn against_limits(
                 _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
             };
             let (r, ra) = (ratios(&v), accel_ratios(&acc));
-            speed[k] = v;
-            accel[k] = acc;
-            speed_ratio[k] = r.into_iter().fold(0.0, f64::max);
+            speed[k].write(v);
+            accel[k].write(acc);
+            speed_ratio[k].write(r.into_iter().fold(0.0, f64::max));
             let over = axis_over(&r, &ra, &q[i])
                 .into_iter()
                 .fold(false, |a, b| a | b);
-            violation[k] = !reachable[i] | over;
+            violation[k].write(!reachable[i] | over);
             top_speed = std::array::from_fn(|a| top_speed[a].max(r[a]));
             top_accel = std::array::from_fn(|a| top_accel[a].max(ra[a]));
         }
         (top_speed, top_accel)
     };
-    let (top_speed, top_accel) = if n >= PARALLEL_MIN_SAMPLES {
-        let m = n / 2;
-        let (s0, s1) = speed.split_at_mut(m);
-        let (a0, a1) = accel.split_at_mut(m);
-        let (r0, r1) = speed_ratio.split_at_mut(m);
-        let (v0, v1) = violation.split_at_mut(m);
+    let (top_speed, top_accel): ([f64; 6], [f64; 6]) = {
+        let m = if n >= PARALLEL_MIN_SAMPLES { n / 2 } else { n };
+        let (s0, s1) = speed.spare_capacity_mut()[..n].split_at_mut(m);
+        let (a0, a1) = accel.spare_capacity_mut()[..n].split_at_mut(m);
+        let (r0, r1) = speed_ratio.spare_capacity_mut()[..n].split_at_mut(m);
+        let (v0, v1) = violation.spare_capacity_mut()[..n].split_at_mut(m);
         let ((ts0, ta0), (ts1, ta1)) = std::thread::scope(|scope| {
-            let second = scope.spawn(|| fill(m, s1, a1, r1, v1));
+            let second = (m < n).then(|| scope.spawn(|| fill(m, s1, a1, r1, v1)));
             let first = fill(0, s0, a0, r0, v0);
-            let second = second.join();
-            (
-                first,
-                second.unwrap_or_else(|p| std::panic::resume_unwind(p)),
-            )
+            let second = second.map_or(([0.0; 6], [0.0; 6]), |h| {
+                h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
+            });
+            (first, second)
         });
         // The larger of the halves' maxima: the maxima of the whole, whatever the order.
         (
             std::array::from_fn(|a| ts0[a].max(ts1[a])),
             std::array::from_fn(|a| ta0[a].max(ta1[a])),
         )
-    } else {
-        fill(0, &mut speed, &mut accel, &mut speed_ratio, &mut violation)
     };
+    // SAFETY: the halves cover the first `n` slots of all four, and `fill` wrote every slot
+    // of the slices it was given (its loop runs over their common length).
+    unsafe {
+        speed.set_len(n);
+        accel.set_len(n);
+        speed_ratio.set_len(n);
+        violation.set_len(n);
+    }
     metrics.max_joint_speed_ratio_per_axis = top_speed;
     metrics.max_joint_accel_ratio = top_accel.into_iter().fold(0.0, f64::max);
     // The first sample over a limit, with its first axis over (0 where unreachable).
