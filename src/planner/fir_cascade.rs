@@ -42,8 +42,37 @@ pub fn held_cascade_from<const D: usize>(
     in_runs(ctrl, n, skip, runs_for(output_len(ctrl.len(), n, skip)))
 }
 
+/// The samples of [`held_cascade`] at `indices` (increasing, below its length), as it
+/// computes them: the same closed form, bit for bit, without the samples between.
+pub fn held_cascade_at<const D: usize>(
+    ctrl: &[[f64; D]],
+    n: usize,
+    indices: impl ExactSizeIterator<Item = usize>,
+) -> Vec<[f64; D]> {
+    let n = n.max(1);
+    let mut out = Vec::with_capacity(indices.len());
+    if ctrl.is_empty() {
+        return out;
+    }
+    let weights = phase_weights(n);
+    let (first, last, len) = (ctrl[0], ctrl[ctrl.len() - 1], ctrl.len() as isize);
+    let at = |b: isize| match b {
+        b if b < 0 => first,
+        b if b >= len => last,
+        b => ctrl[b as usize],
+    };
+    for k in indices {
+        let (b0, w) = ((k / n) as isize, &weights[k % n]);
+        let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
+        out.push(std::array::from_fn(|c| {
+            w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
+        }));
+    }
+    out
+}
+
 /// The length of [`held_cascade_from`]'s output.
-fn output_len(points: usize, n: usize, skip: usize) -> usize {
+pub fn output_len(points: usize, n: usize, skip: usize) -> usize {
     (points * n + DEGREE * (n - 1)).saturating_sub(skip)
 }
 
@@ -271,6 +300,26 @@ mod tests {
                 bits(&closed_form_by_sample(&ctrl, n)),
                 "n {n}"
             );
+        }
+    }
+
+    #[test]
+    fn samples_at_chosen_indices_are_those_of_the_whole_cascade() {
+        let ctrl: Vec<[f64; 3]> = (0..40)
+            .map(|i| [i as f64, (i * i) as f64 * 0.1, (i as f64).sin()])
+            .collect();
+        for n in [1, 4, 25] {
+            let whole = held_cascade(&ctrl, n);
+            let picked: Vec<usize> = (0..whole.len()).filter(|k| k % 7 < 3).collect();
+            let at = held_cascade_at(&ctrl, n, picked.iter().copied());
+            assert_eq!(at.len(), picked.len());
+            for (v, k) in at.iter().zip(&picked) {
+                assert_eq!(
+                    v.map(f64::to_bits),
+                    whole[*k].map(f64::to_bits),
+                    "N {n}, {k}"
+                );
+            }
         }
     }
 

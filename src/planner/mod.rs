@@ -20,6 +20,7 @@ pub mod redistribution;
 pub mod reshaping;
 mod sampling;
 pub mod solver;
+pub mod thinning;
 pub mod time_law;
 pub mod via_points;
 
@@ -80,10 +81,13 @@ pub enum PlanError {
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     let (input, pre, lawful) = up_to_the_law(via, params)?;
     let (mut samples, max_quat_norm_error) = sampling::samples(
-        &lawful.base,
-        &lawful.arc,
+        &sampling::Base {
+            values: &lawful.base,
+            arc: &lawful.arc,
+            index: lawful.index.as_deref(),
+            zone: &lawful.base_zone,
+        },
         lawful.timing.as_ref(),
-        &lawful.base_zone,
         params.ts_s,
     )?;
     let ts = params.ts_s;
@@ -292,8 +296,11 @@ fn zone_of_points(u: &[f64], zones: &[ZoneInfo]) -> Vec<Option<usize>> {
 
 /// The filtered geometry and the time law along it (module doc of [`time_law`]).
 struct Lawful {
-    /// The cascade's output at `n_base` samples a knot: the base geometry.
+    /// The cascade's output at `n_base` samples a knot: the base geometry, thinned away from
+    /// slow zones ([`thinning`]).
     base: Vec<[f64; 7]>,
+    /// Where the base was thinned, the cascade's sample index of each base sample.
+    index: Option<Vec<f64>>,
     /// Arc along the base, mm.
     arc: Vec<f64>,
     /// Zone of each base sample.
@@ -340,11 +347,28 @@ fn base_and_law(
     }
     // The sequencer's hold (3.17) feeds the cascade directly. Its first N - 1 samples
     // repeat the first point at rest; one of them is kept.
-    let base = fir_cascade::held_cascade_from(&ctrl, n_base, n_base - 1);
-    let mut base_zone = zone_of_base(base.len(), n_base, point_zone);
+    // Away from slow zones only the samples the later stages read ([`thinning`]).
+    let skip = n_base - 1;
+    let len = fir_cascade::output_len(ctrl.len(), n_base, skip);
+    let keep = (!params.raw)
+        .then(|| thinning::kept(len, point_zone, n_base, n_tech))
+        .flatten();
+    let (base, mut base_zone, index) = match keep {
+        None => (
+            fir_cascade::held_cascade_from(&ctrl, n_base, skip),
+            zone_of_base(len, n_base, point_zone),
+            None,
+        ),
+        Some(keep) => (
+            fir_cascade::held_cascade_at(&ctrl, n_base, keep.iter().map(|j| j + skip)),
+            zone_of_base_at(keep.iter().copied(), n_base, point_zone),
+            Some(keep.iter().map(|&j| j as f64).collect()),
+        ),
+    };
     if params.raw {
         return Ok(Lawful {
             base,
+            index,
             arc: Vec::new(),
             base_zone,
             timing: None,
@@ -381,6 +405,7 @@ fn base_and_law(
     })?;
     Ok(Lawful {
         base,
+        index,
         arc,
         base_zone,
         timing: Some(timing),
@@ -391,10 +416,19 @@ fn base_and_law(
 /// resampled point (knot) m = round(max(0, j - (N - 1)) / N), clamped to the points: knot
 /// m >= 1 starts at j - (N - 1) = N m - floor(N / 2). Counted, not divided, a sample.
 fn zone_of_base(len: usize, n_base: usize, point_zone: &[Option<usize>]) -> Vec<Option<usize>> {
-    let mut out = Vec::with_capacity(len);
+    zone_of_base_at(0..len, n_base, point_zone)
+}
+
+/// [`zone_of_base`] of the base samples at `indices` (increasing).
+fn zone_of_base_at(
+    indices: impl ExactSizeIterator<Item = usize>,
+    n_base: usize,
+    point_zone: &[Option<usize>],
+) -> Vec<Option<usize>> {
+    let mut out = Vec::with_capacity(indices.len());
     let (mut knot, mut next) = (0, (n_base - 1) + n_base - n_base / 2);
-    for j in 0..len {
-        if j >= next {
+    for j in indices {
+        while j >= next {
             knot += 1;
             next += n_base;
         }

@@ -25,42 +25,53 @@ pub const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
 /// second starting from its own previous position and, if its first quaternion turns out
 /// to face away from the first half's last, negated whole. The bits are those of one walk.
 pub(super) fn samples(
-    base: &[[f64; 7]],
-    arc: &[f64],
+    base: &Base<'_>,
     timing: Option<&time_law::Timing>,
-    base_zone: &[Option<usize>],
     ts: f64,
 ) -> Result<(Vec<Sample>, f64), PlanError> {
-    let n = timing.map_or(base.len(), |t| t.s_mm.len());
+    let n = timing.map_or(base.values.len(), |t| t.s_mm.len());
     let split = if n >= PARALLEL_MIN_SAMPLES { n / 2 } else { n };
-    samples_split_at(base, arc, timing, base_zone, ts, split)
+    samples_split_at(base, timing, ts, split)
+}
+
+/// The base the samples are read from.
+#[derive(Clone, Copy)]
+pub(super) struct Base<'a> {
+    /// The cascade's output, thinned or not.
+    pub values: &'a [[f64; 7]],
+    /// Arc along it, mm.
+    pub arc: &'a [f64],
+    /// The cascade's sample index of each value where the base was thinned
+    /// ([`super::thinning`]), else `None` (value k is cascade sample k).
+    pub index: Option<&'a [f64]>,
+    /// Zone of each value.
+    pub zone: &'a [Option<usize>],
 }
 
 /// [`samples`] with the second half starting at sample `split` (`n`: one walk).
 fn samples_split_at(
-    base: &[[f64; 7]],
-    arc: &[f64],
+    base: &Base<'_>,
     timing: Option<&time_law::Timing>,
-    base_zone: &[Option<usize>],
     ts: f64,
     split: usize,
 ) -> Result<(Vec<Sample>, f64), PlanError> {
-    let n = timing.map_or(base.len(), |t| t.s_mm.len());
+    let n = timing.map_or(base.values.len(), |t| t.s_mm.len());
     let split = split.min(n);
     let run = |from: usize, out: &mut [MaybeUninit<Sample>]| {
         let before = from.saturating_sub(1);
         match timing {
             None => make_samples(
-                base.iter()
+                base.values
+                    .iter()
                     .enumerate()
                     .skip(before)
                     .map(|(k, v)| (*v, k as f64)),
                 from,
-                base_zone,
+                base.zone,
                 ts,
                 out,
             ),
-            Some(timing) => make_samples(warp(base, arc, timing, before), from, base_zone, ts, out),
+            Some(timing) => make_samples(warp(base, timing, before), from, base.zone, ts, out),
         }
     };
     let mut out = Vec::with_capacity(n);
@@ -89,14 +100,18 @@ fn samples_split_at(
 
 /// The output samples from `from` on along the base at the arcs the time law chose, each
 /// with its place in the base (in base samples): the position at its own arc, the
-/// orientation at its turn arc ([`time_law::Timing::turn_mm`]).
+/// orientation at its turn arc ([`time_law::Timing::turn_mm`]). The orientation is
+/// uniform Catmull-Rom in the base's sample index ([`orientation_between`]), or, on a
+/// thinned base, whose samples are not evenly spaced in the cascade's index, [`hermite`]
+/// in that index.
 fn warp<'a>(
-    base: &'a [[f64; 7]],
-    arc: &'a [f64],
+    base: &'a Base<'a>,
     timing: &'a time_law::Timing,
     from: usize,
 ) -> impl Iterator<Item = ([f64; 7], f64)> + 'a {
+    let (values, arc) = (base.values, base.arc);
     let mut tangents = Tangents::new(arc);
+    let mut turn_tangents = base.index.map(|x| (x, Tangents::new(x)));
     let (mut j, mut jq) = walked_to(arc, timing, from);
     timing.s_mm[from..]
         .iter()
@@ -111,8 +126,11 @@ fn warp<'a>(
                 (jq, tq) = redistribution::seek(arc, jq, *turn);
                 (tq, jq)
             };
-            let p = position_between(base, arc, j, t, &mut tangents);
-            let q = orientation_between(base, jq_at, tq);
+            let p = position_between(values, arc, j, t, &mut tangents);
+            let q = match &mut turn_tangents {
+                Some((x, tangents)) => hermite::<4>(values, 3, x, jq_at, tq, tangents),
+                None => orientation_between(values, jq_at, tq),
+            };
             ([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t)
         })
 }
@@ -137,12 +155,10 @@ fn walked_to(arc: &[f64], timing: &time_law::Timing, from: usize) -> (usize, usi
 }
 
 /// The position along the base at fraction `t` of the arc from sample `j` to `j + 1` (end
-/// samples repeated): a cubic Hermite in arc length whose tangents are the arc-weighted
-/// mean of the neighbouring chords' directions (non-uniform Catmull-Rom). It is C1, so the
-/// velocity has no kink at a base sample where a slow zone puts several output samples
-/// between two base samples, and exact for a curve quadratic in arc, so the chord of a
-/// step is the arc the time law asked for to about (kappa h)^2 / 24 of it (h the base
-/// spacing).
+/// samples repeated): [`hermite`] in arc length. It is C1, so the velocity has no kink at a
+/// base sample where a slow zone puts several output samples between two base samples, and
+/// exact for a curve quadratic in arc, so the chord of a step is the arc the time law asked
+/// for to about (kappa h)^2 / 24 of it (h the base spacing).
 fn position_between(
     base: &[[f64; 7]],
     arc: &[f64],
@@ -150,10 +166,25 @@ fn position_between(
     t: f64,
     tangents: &mut Tangents<'_>,
 ) -> [f64; 3] {
+    hermite::<3>(base, 0, arc, j, t, tangents)
+}
+
+/// Channels `first..first + C` of the base at fraction `t` of the way from sample `j` to
+/// `j + 1` along the parameter `x` (end samples repeated): a cubic Hermite in x whose
+/// tangents are the x-weighted mean of the neighbouring chords' directions (non-uniform
+/// Catmull-Rom, [`Tangents`]).
+fn hermite<const C: usize>(
+    base: &[[f64; 7]],
+    first: usize,
+    x: &[f64],
+    j: usize,
+    t: f64,
+    tangents: &mut Tangents<'_>,
+) -> [f64; C] {
     let last = base.len() - 1;
     let (i0, i2, i3) = (j.saturating_sub(1), (j + 1).min(last), (j + 2).min(last));
     let (p0, p1, p2, p3) = (&base[i0], &base[j], &base[i2], &base[i3]);
-    let d12 = arc[i2] - arc[j];
+    let d12 = x[i2] - x[j];
     let (t2, t3) = (t * t, t * t * t);
     let (h00, h10, h01, h11) = (
         2.0 * t3 - 3.0 * t2 + 1.0,
@@ -161,10 +192,11 @@ fn position_between(
         3.0 * t2 - 2.0 * t3,
         t3 - t2,
     );
-    // The tangents times the segment's arc d12, as weights of the chords beside each end.
+    // The tangents times the segment's span d12, as weights of the chords beside each end.
     let ((a1, b1), (a2, b2)) = (tangents.at(j), tangents.at(i2));
     let (a1, b1, a2, b2) = (a1 * d12, b1 * d12, a2 * d12, b2 * d12);
-    std::array::from_fn(|c| {
+    std::array::from_fn(|i| {
+        let c = first + i;
         let m1 = a1 * (p1[c] - p0[c]) + b1 * (p2[c] - p1[c]);
         let m2 = a2 * (p2[c] - p1[c]) + b2 * (p3[c] - p2[c]);
         h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2
@@ -193,10 +225,11 @@ fn orientation_between(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 4] {
     })
 }
 
-/// The tangent dP/ds at base sample m as weights of the chords before and after it,
-/// dP/ds = alpha (P_m - P_(m-1)) + beta (P_(m+1) - P_m), with the chords' arcs a and b:
-/// alpha = b / (a (a + b)), beta = a / (b (a + b)) (one-sided where a chord has no arc).
-/// Each is computed once as the output walks the base: the two last are kept.
+/// The tangent dP/dx at base sample m as weights of the chords before and after it,
+/// dP/dx = alpha (P_m - P_(m-1)) + beta (P_(m+1) - P_m), with the chords' spans a and b in
+/// the parameter x (arc length, or the cascade's sample index): alpha = b / (a (a + b)),
+/// beta = a / (b (a + b)) (one-sided where a chord has no span). Each is computed once as
+/// the output walks the base: the two last are kept.
 struct Tangents<'a> {
     arc: &'a [f64],
     kept: [(usize, (f64, f64)); 2],
@@ -379,23 +412,106 @@ mod tests {
             zone,
         } = base_and_timing();
         let n = timing.s_mm.len();
-        let (one, e1) = samples_split_at(&base, &arc, Some(&timing), &zone, 0.002, n).unwrap();
+        let base = Base {
+            values: &base,
+            arc: &arc,
+            index: None,
+            zone: &zone,
+        };
+        let (one, e1) = samples_split_at(&base, Some(&timing), 0.002, n).unwrap();
         assert_eq!(one.len(), n);
         // Splits at the start, in the lagging stretch, among flipped quaternions, at the end.
         for split in [1, 2, n / 4, n / 3, n / 2, 2 * n / 3, n - 1] {
-            let (two, e2) =
-                samples_split_at(&base, &arc, Some(&timing), &zone, 0.002, split).unwrap();
+            let (two, e2) = samples_split_at(&base, Some(&timing), 0.002, split).unwrap();
             assert_eq!(bits(&two), bits(&one), "split at {split}");
             assert_eq!(e2.to_bits(), e1.to_bits());
         }
         // The raw path: the base itself, in halves.
-        let (one, _) = samples_split_at(&base, &arc, None, &zone, 0.002, base.len()).unwrap();
-        let (two, _) = samples_split_at(&base, &arc, None, &zone, 0.002, 1999).unwrap();
+        let (one, _) = samples_split_at(&base, None, 0.002, base.values.len()).unwrap();
+        let (two, _) = samples_split_at(&base, None, 0.002, 1999).unwrap();
         assert_eq!(bits(&two), bits(&one));
         // The hemisphere is continuous across the flipped stretch and the split.
         assert!(
             one.windows(2)
                 .all(|w| hemisphere::dot(w[0].quat, w[1].quat) > 0.0)
+        );
+    }
+
+    #[test]
+    fn a_thinned_base_gives_the_dense_base_s_samples_and_a_smooth_turn() {
+        let Case {
+            base,
+            arc,
+            timing,
+            zone,
+        } = base_and_timing();
+        let dense = Base {
+            values: &base[..1800],
+            arc: &arc[..1800],
+            index: None,
+            zone: &zone[..1800],
+        };
+        // Every fifth sample but for a dense stretch and the ends, as the planner keeps a
+        // slow zone's.
+        let keep: Vec<usize> = (0..1800)
+            .filter(|j| j % 5 == 0 || (700..900).contains(j) || !(50..1750).contains(j))
+            .collect();
+        let pick = |i: usize| base[i];
+        let values: Vec<[f64; 7]> = keep.iter().map(|&j| pick(j)).collect();
+        // The dense arcs of the kept samples: the same s then names the same point, up to
+        // the interpolation (the planner's own polygonal arc of a thinned base is shorter
+        // by (kappa h)^2 / 24, 1e-4 on this tight helix).
+        let thin_arc: Vec<f64> = keep.iter().map(|&j| arc[j]).collect();
+        let thin_zone: Vec<Option<usize>> = keep.iter().map(|&j| zone[j]).collect();
+        let index: Vec<f64> = keep.iter().map(|&j| j as f64).collect();
+        let length = thin_arc[thin_arc.len() - 1].min(arc[1799]);
+        let n = 3000;
+        let s_mm: Vec<f64> = (0..n).map(|k| length * k as f64 / (n - 1) as f64).collect();
+        let timing = time_law::Timing {
+            turn_mm: s_mm.clone(),
+            s_mm,
+            ..timing
+        };
+        let (a, _) = samples(&dense, Some(&timing), 0.002).unwrap();
+        let thinned = |index| Base {
+            values: &values,
+            arc: &thin_arc,
+            index,
+            zone: &thin_zone,
+        };
+        let (b, _) = samples(&thinned(Some(&index)), Some(&timing), 0.002).unwrap();
+        // Past the first and last base intervals, where uniform Catmull-Rom repeats the end
+        // sample and the Hermite takes the one-sided chord.
+        for (x, y) in a.iter().zip(&b).skip(5).take(n - 10) {
+            let d = (0..4)
+                .map(|c| (x.quat[c] - y.quat[c]).abs())
+                .fold(0.0, f64::max);
+            assert!(d < 1e-5, "quaternions {d} apart at {}", x.t_s);
+            assert!(via_points::dist(x.pos_mm, y.pos_mm) < 1e-3, "at {}", x.t_s);
+        }
+        // The turn's rate changes smoothly across the density changes (700 and 900) as in
+        // the dense base; in uniform Catmull-Rom the uneven nodes would step it.
+        let worst_step = |s: &[Sample]| {
+            let rate: Vec<f64> = s
+                .windows(2)
+                .map(|w| super::super::metrics::rotation_angle(w[0].quat, w[1].quat))
+                .collect();
+            let top = rate.iter().copied().fold(0.0, f64::max);
+            rate[20..rate.len() - 20]
+                .windows(2)
+                .map(|r| (r[1] - r[0]).abs() / top)
+                .fold(0.0, f64::max)
+        };
+        let smooth = worst_step(&a);
+        assert!(
+            worst_step(&b) < 2.0 * smooth,
+            "turn rate steps by {}",
+            worst_step(&b)
+        );
+        let (c, _) = samples(&thinned(None), Some(&timing), 0.002).unwrap();
+        assert!(
+            worst_step(&c) > 10.0 * smooth,
+            "the test sees the uneven nodes"
         );
     }
 
@@ -409,7 +525,13 @@ mod tests {
         } = base_and_timing();
         base[2500][4] = f64::NAN;
         for split in [base.len(), 1000, 2400, 2600] {
-            let e = samples_split_at(&base, &arc, None, &zone, 0.002, split).unwrap_err();
+            let base = Base {
+                values: &base,
+                arc: &arc,
+                index: None,
+                zone: &zone,
+            };
+            let e = samples_split_at(&base, None, 0.002, split).unwrap_err();
             assert_eq!(e, PlanError::NotFinite { sample: 2500 }, "split at {split}");
         }
     }
