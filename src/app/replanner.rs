@@ -188,7 +188,9 @@ mod tests {
             planner::plan(v, &Params::default()).unwrap();
             t.elapsed()
         };
-        let (t_hood, t_big) = (time(&hood), time(&via));
+        // The hood's warm time (its first plan may pay the process's cold start).
+        let t_hood = (0..5).map(|_| time(&hood)).min().expect("five plans");
+        let t_big = time(&via);
         assert!(t_big > 16 * t_hood, "{t_big:?} vs {t_hood:?}");
         let mean = (t_hood.as_secs_f64() * t_big.as_secs_f64()).sqrt();
         let mut r = Replanner::with_budget(Duration::from_secs_f64(mean));
