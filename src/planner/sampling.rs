@@ -337,6 +337,17 @@ mod tests {
         zone: Vec<Option<usize>>,
     }
 
+    impl Case {
+        fn base(&self) -> Base<'_> {
+            Base {
+                values: &self.base,
+                arc: &self.arc,
+                index: None,
+                zone: &self.zone,
+            }
+        }
+    }
+
     /// A base turning about z while it climbs a helix, its arc, and a timing whose samples
     /// fall between base samples, with a stretch whose turn arc lags its own arc (as a slow
     /// zone's does) and one where the quaternion's sign flips between base samples.
@@ -405,24 +416,14 @@ mod tests {
 
     #[test]
     fn two_halves_give_the_bits_of_one_walk() {
-        let Case {
-            base,
-            arc,
-            timing,
-            zone,
-        } = base_and_timing();
+        let case = base_and_timing();
+        let (base, timing) = (case.base(), &case.timing);
         let n = timing.s_mm.len();
-        let base = Base {
-            values: &base,
-            arc: &arc,
-            index: None,
-            zone: &zone,
-        };
-        let (one, e1) = samples_split_at(&base, Some(&timing), 0.002, n).unwrap();
+        let (one, e1) = samples_split_at(&base, Some(timing), 0.002, n).unwrap();
         assert_eq!(one.len(), n);
         // Splits at the start, in the lagging stretch, among flipped quaternions, at the end.
         for split in [1, 2, n / 4, n / 3, n / 2, 2 * n / 3, n - 1] {
-            let (two, e2) = samples_split_at(&base, Some(&timing), 0.002, split).unwrap();
+            let (two, e2) = samples_split_at(&base, Some(timing), 0.002, split).unwrap();
             assert_eq!(bits(&two), bits(&one), "split at {split}");
             assert_eq!(e2.to_bits(), e1.to_bits());
         }
@@ -517,21 +518,10 @@ mod tests {
 
     #[test]
     fn a_non_finite_value_is_reported_at_its_sample_in_either_half() {
-        let Case {
-            mut base,
-            arc,
-            zone,
-            ..
-        } = base_and_timing();
-        base[2500][4] = f64::NAN;
-        for split in [base.len(), 1000, 2400, 2600] {
-            let base = Base {
-                values: &base,
-                arc: &arc,
-                index: None,
-                zone: &zone,
-            };
-            let e = samples_split_at(&base, None, 0.002, split).unwrap_err();
+        let mut case = base_and_timing();
+        case.base[2500][4] = f64::NAN;
+        for split in [case.base.len(), 1000, 2400, 2600] {
+            let e = samples_split_at(&case.base(), None, 0.002, split).unwrap_err();
             assert_eq!(e, PlanError::NotFinite { sample: 2500 }, "split at {split}");
         }
     }
