@@ -42,12 +42,13 @@ pub fn held_cascade_from<const D: usize>(
     in_runs(ctrl, n, skip, runs_for(output_len(ctrl.len(), n, skip)))
 }
 
-/// The samples of [`held_cascade`] at `indices` (increasing, below its length), as it
-/// computes them: the same closed form, bit for bit, without the samples between.
+/// The samples `offset + indices[i]` of [`held_cascade`] (increasing, below its length),
+/// as it computes them: the same closed form, bit for bit, without the samples between.
 pub fn held_cascade_at<const D: usize>(
     ctrl: &[[f64; D]],
     n: usize,
-    indices: impl ExactSizeIterator<Item = usize>,
+    offset: usize,
+    indices: &[usize],
 ) -> Vec<[f64; D]> {
     let n = n.max(1);
     let mut out = Vec::with_capacity(indices.len());
@@ -55,20 +56,52 @@ pub fn held_cascade_at<const D: usize>(
         return out;
     }
     let weights = phase_weights(n);
+    fill_at(
+        ctrl,
+        &weights,
+        offset,
+        indices,
+        &mut out.spare_capacity_mut()[..indices.len()],
+    );
+    // SAFETY: `fill_at` writes one slot an index, all `indices.len()` of them.
+    unsafe { out.set_len(indices.len()) };
+    out
+}
+
+/// [`fill`] at samples `offset + indices[i]` into `out[i]`. The knot and phase of each
+/// index are advanced from the last one's, divided by N only where an index passes into a
+/// later knot, and the four control points are read once a knot.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn fill_at<const D: usize>(
+    ctrl: &[[f64; D]],
+    weights: &[[f64; 4]],
+    offset: usize,
+    indices: &[usize],
+    out: &mut [std::mem::MaybeUninit<[f64; D]>],
+) {
+    let n = weights.len();
     let (first, last, len) = (ctrl[0], ctrl[ctrl.len() - 1], ctrl.len() as isize);
     let at = |b: isize| match b {
         b if b < 0 => first,
         b if b >= len => last,
         b => ctrl[b as usize],
     };
-    for k in indices {
-        let (b0, w) = ((k / n) as isize, &weights[k % n]);
-        let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
-        out.push(std::array::from_fn(|c| {
+    let (mut b0, mut phase, mut at_k) = (0isize, 0usize, 0usize);
+    let mut p = [at(0), at(-1), at(-2), at(-3)];
+    for (slot, j) in out.iter_mut().zip(indices) {
+        let k = offset + j;
+        phase += k - at_k;
+        at_k = k;
+        if phase >= n {
+            b0 += (phase / n) as isize;
+            phase %= n;
+            p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
+        }
+        let w = &weights[phase];
+        slot.write(std::array::from_fn(|c| {
             w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
         }));
     }
-    out
 }
 
 /// The length of [`held_cascade_from`]'s output.
@@ -310,15 +343,14 @@ mod tests {
             .collect();
         for n in [1, 4, 25] {
             let whole = held_cascade(&ctrl, n);
-            let picked: Vec<usize> = (0..whole.len()).filter(|k| k % 7 < 3).collect();
-            let at = held_cascade_at(&ctrl, n, picked.iter().copied());
-            assert_eq!(at.len(), picked.len());
-            for (v, k) in at.iter().zip(&picked) {
-                assert_eq!(
-                    v.map(f64::to_bits),
-                    whole[*k].map(f64::to_bits),
-                    "N {n}, {k}"
-                );
+            for offset in [0, 3] {
+                let picked: Vec<usize> = (0..whole.len() - offset).filter(|k| k % 7 < 3).collect();
+                let at = held_cascade_at(&ctrl, n, offset, &picked);
+                assert_eq!(at.len(), picked.len());
+                for (v, k) in at.iter().zip(&picked) {
+                    let want = whole[offset + k].map(f64::to_bits);
+                    assert_eq!(v.map(f64::to_bits), want, "N {n}, {offset} + {k}");
+                }
             }
         }
     }

@@ -360,7 +360,7 @@ fn base_and_law(
             None,
         ),
         Some(keep) => (
-            fir_cascade::held_cascade_at(&ctrl, n_base, keep.iter().map(|j| j + skip)),
+            fir_cascade::held_cascade_at(&ctrl, n_base, skip, &keep),
             zone_of_base_at(keep.iter().copied(), n_base, point_zone),
             Some(keep.iter().map(|&j| j as f64).collect()),
         ),
