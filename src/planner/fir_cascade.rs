@@ -80,14 +80,8 @@ fn fill_at<const D: usize>(
     out: &mut [std::mem::MaybeUninit<[f64; D]>],
 ) {
     let n = weights.len();
-    let (first, last, len) = (ctrl[0], ctrl[ctrl.len() - 1], ctrl.len() as isize);
-    let at = |b: isize| match b {
-        b if b < 0 => first,
-        b if b >= len => last,
-        b => ctrl[b as usize],
-    };
     let (mut b0, mut phase, mut at_k) = (0isize, 0usize, 0usize);
-    let mut p = [at(0), at(-1), at(-2), at(-3)];
+    let mut p = knot_points(ctrl, 0);
     for (slot, j) in out.iter_mut().zip(indices) {
         let k = offset + j;
         phase += k - at_k;
@@ -95,12 +89,9 @@ fn fill_at<const D: usize>(
         if phase >= n {
             b0 += (phase / n) as isize;
             phase %= n;
-            p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
+            p = knot_points(ctrl, b0);
         }
-        let w = &weights[phase];
-        slot.write(std::array::from_fn(|c| {
-            w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
-        }));
+        slot.write(weigh(&weights[phase], &p));
     }
 }
 
@@ -167,26 +158,34 @@ fn fill<const D: usize>(
     out: &mut [std::mem::MaybeUninit<[f64; D]>],
 ) {
     let n = weights.len();
-    let (first, last, len) = (ctrl[0], ctrl[ctrl.len() - 1], ctrl.len() as isize);
-    let at = |b: isize| match b {
-        b if b < 0 => first,
-        b if b >= len => last,
-        b => ctrl[b as usize],
-    };
     let (mut b0, mut phase, mut k) = ((from / n) as isize, from % n, 0);
     while k < out.len() {
-        let p = [at(b0), at(b0 - 1), at(b0 - 2), at(b0 - 3)];
+        let p = knot_points(ctrl, b0);
         let take = (n - phase).min(out.len() - k);
         for (slot, w) in out[k..k + take]
             .iter_mut()
             .zip(&weights[phase..phase + take])
         {
-            slot.write(std::array::from_fn(|c| {
-                w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c]
-            }));
+            slot.write(weigh(w, &p));
         }
         (b0, phase, k) = (b0 + 1, 0, k + take);
     }
+}
+
+/// The control points b0, b0 - 1, b0 - 2, b0 - 3 of knot b0, the first before the start
+/// and the last after the end (the held sequence at rest on both). Inlined into the
+/// vector clones of its callers.
+#[inline(always)]
+fn knot_points<const D: usize>(ctrl: &[[f64; D]], b0: isize) -> [[f64; D]; 4] {
+    let last = ctrl.len() as isize - 1;
+    std::array::from_fn(|m| ctrl[(b0 - m as isize).clamp(0, last) as usize])
+}
+
+/// One output sample: the four control points weighed by their phase's weights, in this
+/// order in every clone (the same bits).
+#[inline(always)]
+fn weigh<const D: usize>(w: &[f64; 4], p: &[[f64; D]; 4]) -> [f64; D] {
+    std::array::from_fn(|c| w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] + w[3] * p[3][c])
 }
 
 /// w(j + m n) of [`held_cascade`] for each phase j in 0..n and m in 0..4.

@@ -1,5 +1,6 @@
 //! The output samples, one every Ts: the base geometry read at the arcs the time law chose
-//! (positions by a C1 cubic in arc length, orientations by Catmull-Rom), then each made a
+//! (positions by a C1 cubic in arc length, orientations by Catmull-Rom, or on a thinned base
+//! by a C1 cubic in the cascade's sample index), then each made a
 //! unit, hemisphere-continuous [`Sample`] with its speed and zone.
 
 // Channel loops `for c in 0..D` mirror the equations' indices; iterator forms obscure them.
@@ -13,7 +14,7 @@ use super::{PlanError, Region, Sample, hemisphere, redistribution, time_law, via
 /// joining a thread takes about 30 us, but on the 2-core VM the other core can take 0.1 ms
 /// to wake, and the half it wrote is then read back across cores by the stages after: on
 /// the hood (14k samples) two halves were 0.1 ms faster in a fast spell and up to 0.8 ms
-/// slower in a slow one; on 415k samples they were 5-10 % faster.
+/// slower in a slow one; on 415k samples they were 4-7 % faster.
 pub const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
 
 /// The output samples: with `raw` (no `timing`) the base itself, else taken along the base
@@ -231,14 +232,15 @@ fn orientation_between(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 4] {
 /// beta = a / (b (a + b)) (one-sided where a chord has no span). Each is computed once as
 /// the output walks the base: the two last are kept.
 struct Tangents<'a> {
-    arc: &'a [f64],
+    /// The parameter x at each base sample.
+    x: &'a [f64],
     kept: [(usize, (f64, f64)); 2],
 }
 
 impl<'a> Tangents<'a> {
-    fn new(arc: &'a [f64]) -> Self {
+    fn new(x: &'a [f64]) -> Self {
         Self {
-            arc,
+            x,
             kept: [(usize::MAX, (0.0, 0.0)); 2],
         }
     }
@@ -247,10 +249,10 @@ impl<'a> Tangents<'a> {
         if let Some(k) = self.kept.iter().find(|k| k.0 == m) {
             return k.1;
         }
-        let last = self.arc.len() - 1;
+        let last = self.x.len() - 1;
         let (a, b) = (
-            self.arc[m] - self.arc[m.saturating_sub(1)],
-            self.arc[(m + 1).min(last)] - self.arc[m],
+            self.x[m] - self.x[m.saturating_sub(1)],
+            self.x[(m + 1).min(last)] - self.x[m],
         );
         let w = match (a > 0.0, b > 0.0) {
             (true, true) => {

@@ -36,24 +36,8 @@ pub fn kept(
     }
     // Knots within the reach of a zone knot, by a pass either way.
     let mut near = vec![false; knots];
-    let mut since: Option<usize> = None;
-    for m in 0..knots {
-        since = if knot_zone[m].is_some() {
-            Some(0)
-        } else {
-            since.map(|d| d + 1)
-        };
-        near[m] = since.is_some_and(|d| d <= DENSE_REACH_KNOTS);
-    }
-    since = None;
-    for m in (0..knots).rev() {
-        since = if knot_zone[m].is_some() {
-            Some(0)
-        } else {
-            since.map(|d| d + 1)
-        };
-        near[m] |= since.is_some_and(|d| d <= DENSE_REACH_KNOTS);
-    }
+    mark_near(knot_zone, &mut near, 0..knots);
+    mark_near(knot_zone, &mut near, (0..knots).rev());
     // And the ends: the start and stop ramps read the base closely, and the last kept gap
     // of a thinned tail would be uneven.
     for m in (0..knots.min(DENSE_REACH_KNOTS)).chain(knots.saturating_sub(DENSE_REACH_KNOTS)..knots)
@@ -70,6 +54,19 @@ pub fn kept(
         }
     }
     Some(keep)
+}
+
+/// Marks the knots `order` reaches within [`DENSE_REACH_KNOTS`] after a zone knot.
+fn mark_near(knot_zone: &[Option<usize>], near: &mut [bool], order: impl Iterator<Item = usize>) {
+    let mut since: Option<usize> = None;
+    for m in order {
+        since = if knot_zone[m].is_some() {
+            Some(0)
+        } else {
+            since.map(|d| d + 1)
+        };
+        near[m] |= since.is_some_and(|d| d <= DENSE_REACH_KNOTS);
+    }
 }
 
 /// The base samples `from..to` whose knot is m (of `knots`, at `n` samples a knot, `len`
