@@ -15,6 +15,8 @@ use pathtune::app::StartOptions;
 use pathtune::planner::Params;
 
 fn bench(c: &mut Criterion) {
+    // As the binary runs (src/process.rs).
+    pathtune::process::no_transparent_huge_pages();
     // The window's renderer options (the snapshots use the slower, predictable filtering).
     let Ok(rs) = pathtune::headless::render_state_with(egui_wgpu::RendererOptions::default())
     else {
@@ -68,6 +70,8 @@ fn bench(c: &mut Criterion) {
 
 /// The floor: an almost empty window through the same renderer and read-back.
 fn floor(c: &mut Criterion) {
+    // As the binary runs (src/process.rs).
+    pathtune::process::no_transparent_huge_pages();
     let Ok(rs) = pathtune::headless::render_state_with(egui_wgpu::RendererOptions::default())
     else {
         return;

@@ -16,6 +16,8 @@ use pathtune::robot::{Robot, auto_reorient, joint_path, placement};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
+    // As the binary runs (src/process.rs).
+    pathtune::process::no_transparent_huge_pages();
     let hood = pathtune::hood::hood().expect("hood");
     let robot = Robot::nj130().expect("robot");
     let params = Params {

@@ -75,6 +75,8 @@ fn median_ms(mut f: impl FnMut()) -> f64 {
 }
 
 fn bench(c: &mut Criterion) {
+    // As the binary runs (src/process.rs).
+    pathtune::process::no_transparent_huge_pages();
     let q = via_points();
     let samples = core(&q).len();
     let mut group = c.benchmark_group("raw core, 100 000 via-points");

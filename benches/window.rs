@@ -26,6 +26,8 @@ struct Timed {
     last: Option<Instant>,
     intervals: Vec<f64>,
     frame: u32,
+    /// While moving: how many frames behind the slider each frame's shown plan was.
+    lags: Vec<u32>,
 }
 
 impl eframe::App for Timed {
@@ -40,9 +42,19 @@ impl eframe::App for Timed {
             self.app.settings.params.acc_pos = 0.4 + 0.001 * (self.frame % 500) as f64;
         }
         eframe::App::ui(&mut self.app, ui, frame);
+        if self.moving
+            && let Some(p) = self.app.plan()
+        {
+            // The frame whose slider value the shown plan was made with.
+            let made = ((p.params().acc_pos - 0.4) / 0.001).round() as u32;
+            self.lags.push((self.frame % 500 + 500 - made) % 500);
+        }
         ui.ctx().request_repaint();
         if self.intervals.len() == WARM_UP + FRAMES {
             report(&self.intervals[WARM_UP..], self.moving);
+            if self.moving {
+                report_lag(&self.lags[WARM_UP..]);
+            }
             self.intervals.clear();
             if self.moving {
                 ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
@@ -73,6 +85,20 @@ fn report(intervals: &[f64], moving: bool) {
     );
 }
 
+/// How far the shown plan trailed the slider: plans on the worker show a frame or more late.
+fn report_lag(lags: &[u32]) {
+    let mut l = lags.to_vec();
+    l.sort_unstable();
+    eprintln!(
+        "window 1280x800, Acc_pos moving every frame: the shown plan {} frames behind the \
+         slider (median; at most {}), {} of {} frames showing the plan of that frame or the one before",
+        l[(l.len() - 1) / 2],
+        l[l.len() - 1],
+        l.iter().filter(|x| **x <= 1).count(),
+        l.len()
+    );
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; a filter that names another bench skips this one.
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -89,11 +115,9 @@ fn main() {
         eprintln!("no display: the window bench needs one (xvfb-run cargo bench --bench window)");
         return;
     }
-    let options = eframe::NativeOptions {
-        renderer: eframe::Renderer::Wgpu,
-        viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]),
-        ..Default::default()
-    };
+    // As the binary runs (src/process.rs), in the window it opens.
+    pathtune::process::no_transparent_huge_pages();
+    let options = pathtune::app::native_options("pathtune window bench");
     let start = StartOptions {
         part: pathtune::hood::hood().expect("hood"),
         params: None,
@@ -112,6 +136,7 @@ fn main() {
                 last: None,
                 intervals: Vec::new(),
                 frame: 0,
+                lags: Vec::new(),
             }))
         }),
     );

@@ -14,6 +14,7 @@ pub mod joint_csv;
 pub mod output_paths;
 pub mod planner;
 pub mod points_csv;
+pub mod process;
 pub mod recorded;
 pub mod render;
 pub mod report;

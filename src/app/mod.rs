@@ -36,6 +36,9 @@ use selection::Selection;
 use settings::{PathColour, Settings};
 use shown::Shown;
 
+/// A background plan is shown as under way (a spinner) once it has been waited for this long.
+const SPINNER_AFTER: std::time::Duration = std::time::Duration::from_millis(250);
+
 /// How the window starts.
 #[derive(Clone, Debug)]
 pub struct StartOptions {
@@ -620,7 +623,9 @@ impl App {
                 self.part.via.len(),
                 zones
             ));
-            if self.replanner.pending() {
+            // A background plan that comes back within a few frames (the hood's, while a
+            // slider moves) would only flash the spinner.
+            if self.replanner.waited().is_some_and(|w| w > SPINNER_AFTER) {
                 ui.spinner();
                 ui.label("planning...");
             }
@@ -773,17 +778,22 @@ impl eframe::App for App {
 
 /// Opens the window on `start`.
 pub fn run_window(start: StartOptions) -> Result<(), eframe::Error> {
-    let options = eframe::NativeOptions {
-        renderer: eframe::Renderer::Wgpu,
-        viewport: egui::ViewportBuilder::default()
-            .with_title(format!("pathtune - {}", start.part.name))
-            .with_inner_size([1280.0, 800.0])
-            .with_drag_and_drop(true),
-        ..Default::default()
-    };
+    let options = native_options(&format!("pathtune - {}", start.part.name));
     eframe::run_native(
         "pathtune",
         options,
         Box::new(move |cc| Ok(Box::new(App::new(cc, start)))),
     )
+}
+
+/// The window's options (the window bench opens the same window).
+pub fn native_options(title: &str) -> eframe::NativeOptions {
+    eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default()
+            .with_title(title)
+            .with_inner_size([1280.0, 800.0])
+            .with_drag_and_drop(true),
+        ..Default::default()
+    }
 }

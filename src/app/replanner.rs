@@ -1,5 +1,5 @@
 //! Replanning for the window (the plan and its joint path): synchronous while plans are quick
-//! (judged by the last one), on a worker thread once one took longer than a frame. The
+//! (judged by the last one), on a worker thread once one took longer than [`UI_BUDGET`]. The
 //! worker plans the newest parameters it has been sent, skipping any older ones still
 //! queued; `poll` hands over the newest result that came in, which may be of an older
 //! request than the last (the window shows it and keeps the spinner until the newest
@@ -12,8 +12,13 @@ use std::time::{Duration, Instant};
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
 use crate::robot::{JointPath, Robot, joint_path};
 
-/// A plan that took longer than this moves later plans off the UI thread.
-pub const FRAME_BUDGET: Duration = Duration::from_millis(12);
+/// A plan (with its joint path) that took longer than this moves later plans off the UI
+/// thread. It is the window's budget for replanning within a frame: on the hood (3-8 ms
+/// with the joint path on this 2-core VM) a moving slider then costs the UI thread only the
+/// layout and the new plan's scene, and the real window's frame while `Acc_pos` moves fell
+/// from 22.9-28.2 ms to 19.0-19.4 ms under Xvfb (the plan shows a frame later). A part that
+/// plans within it is still planned in the frame that asked.
+pub const UI_BUDGET: Duration = Duration::from_millis(2);
 
 /// A finished plan or its error, with the request it answers and how long it took.
 pub struct Outcome {
@@ -40,7 +45,8 @@ pub struct Replanner {
     slow: bool,
     jobs: Option<Sender<Job>>,
     results: Option<Receiver<Outcome>>,
-    pending: bool,
+    /// When the newest background request was sent, while it has not come back.
+    pending_since: Option<Instant>,
 }
 
 impl Default for Replanner {
@@ -70,7 +76,7 @@ fn run(job: Job) -> Outcome {
 
 impl Replanner {
     pub fn new() -> Self {
-        Self::with_budget(FRAME_BUDGET)
+        Self::with_budget(UI_BUDGET)
     }
 
     /// A replanner that moves plans off the UI thread once one took longer than `budget`.
@@ -81,13 +87,18 @@ impl Replanner {
             slow: false,
             jobs: None,
             results: None,
-            pending: false,
+            pending_since: None,
         }
     }
 
     /// Whether a background plan is under way.
     pub fn pending(&self) -> bool {
-        self.pending
+        self.pending_since.is_some()
+    }
+
+    /// How long the background plan under way has been waited for.
+    pub fn waited(&self) -> Option<Duration> {
+        self.pending_since.map(|t| t.elapsed())
     }
 
     /// Asks for a plan (and its joint path, with a robot); returns it at once while plans are
@@ -138,7 +149,8 @@ impl Replanner {
         if let Some(tx) = &self.jobs
             && tx.send(job).is_ok()
         {
-            self.pending = true;
+            // A newer request keeps the wait's start: the window waits on the worker.
+            self.pending_since.get_or_insert_with(Instant::now);
         }
         None
     }
@@ -152,7 +164,7 @@ impl Replanner {
         }
         let out = newest?;
         if out.generation == self.generation {
-            self.pending = false;
+            self.pending_since = None;
             // Plans got quick again (a smaller part, or the first plan's cold start was the
             // slow one): back to planning within the frame.
             self.slow = out.elapsed > self.budget;
