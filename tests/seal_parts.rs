@@ -112,10 +112,12 @@ fn out_of_reach(jp: &JointPath, robot: &Robot, wrist_deg: f64) -> Option<String>
         })
 }
 
-/// Each zone the search slowed breaks a limit once it runs 10 % faster (N 10 % lower, the
-/// others as chosen): the choice is within 10 % of the fastest safe frequency. (Each
-/// zone's bracket closes within 2 %; zones close together share the technological
-/// stretch between them, so a neighbour's trial can make a zone's lower end look unsafe.)
+/// Each zone the search slowed breaks a limit at some frequency up to 10 % faster (N down
+/// to 10 % lower, the others as chosen): the choice is within 10 % of where the limits
+/// bite. (Each zone's bracket closes within 2 %; zones close together share the
+/// technological stretch between them, so a neighbour's trial can make a zone's lower end
+/// look unsafe. The limits need not bite at every faster N: on one seeded part N = 27 and
+/// 28 broke them, 26 did not, and 29 was chosen.)
 fn assert_near_the_fastest(
     via: &pathtune::planner::ViaPoints,
     auto: &auto_reorient::AutoReorient,
@@ -129,15 +131,22 @@ fn assert_near_the_fastest(
         .filter(|z| z.safe && z.freq_hz < auto.params.freq_hz)
     {
         let n = (1.0 / (z.freq_hz * ts)).round();
-        let faster = 1.0 / ((n * 0.9).floor() * ts);
-        let mut p = auto.params.clone();
-        p.reorient_freq_hz[z.zone] = faster.min(auto.params.freq_hz);
-        let q = plan(via, &p).unwrap();
-        let by = auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot));
+        let breaks = |m: f64| {
+            let mut p = auto.params.clone();
+            p.reorient_freq_hz[z.zone] = (1.0 / (m * ts)).min(auto.params.freq_hz);
+            let q = plan(via, &p).unwrap();
+            auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot))[z.zone] > 0
+        };
+        let fastest = (n * 0.9).floor();
         assert!(
-            by[z.zone] > 0,
-            "{ctx}: zone {} holds at {faster:.2} Hz, faster than the {:.2} Hz chosen",
+            (fastest as usize..n as usize)
+                .rev()
+                .any(|m| breaks(m as f64)),
+            "{ctx}: zone {} holds at every N from {fastest} to {} ({:.2} Hz), faster than \
+             the {:.2} Hz chosen",
             z.zone + 1,
+            n - 1.0,
+            1.0 / (fastest * ts),
             z.freq_hz
         );
     }

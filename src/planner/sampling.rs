@@ -101,39 +101,63 @@ fn samples_split_at(
 
 /// The output samples from `from` on along the base at the arcs the time law chose, each
 /// with its place in the base (in base samples): the position at its own arc, the
-/// orientation at its turn arc ([`time_law::Timing::turn_mm`]). The orientation is
-/// uniform Catmull-Rom in the base's sample index ([`orientation_between`]), or, on a
-/// thinned base, whose samples are not evenly spaced in the cascade's index, [`hermite`]
-/// in that index.
-fn warp<'a>(
-    base: &'a Base<'a>,
-    timing: &'a time_law::Timing,
-    from: usize,
-) -> impl Iterator<Item = ([f64; 7], f64)> + 'a {
-    let (values, arc) = (base.values, base.arc);
-    let mut tangents = Tangents::new(arc);
-    let mut turn_tangents = base.index.map(|x| (x, Tangents::new(x)));
-    let (mut j, mut jq) = walked_to(arc, timing, from);
-    timing.s_mm[from..]
-        .iter()
-        .zip(&timing.turn_mm[from..])
-        .map(move |(s, turn)| {
-            let t;
-            (j, t) = redistribution::seek(arc, j, *s);
-            let (tq, jq_at) = if turn == s {
-                (t, j)
-            } else {
-                let tq;
-                (jq, tq) = redistribution::seek(arc, jq, *turn);
-                (tq, jq)
-            };
-            let p = position_between(values, arc, j, t, &mut tangents);
-            let q = match &mut turn_tangents {
-                Some((x, tangents)) => hermite::<4>(values, 3, x, jq_at, tq, tangents),
-                None => orientation_between(values, jq_at, tq),
-            };
-            ([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t)
-        })
+/// orientation at its turn arc ([`time_law::Timing::turn_mm`]). The position is
+/// [`hermite_weights`] in arc length; the orientation is uniform Catmull-Rom in the base's
+/// sample index ([`catmull_rom_weights`]), or, on a thinned base, whose samples are not
+/// evenly spaced in the cascade's index, [`hermite_weights`] in that index. Each is a
+/// weighing of the four base samples around its segment ([`weighed`]).
+fn warp<'a>(base: &'a Base<'a>, timing: &'a time_law::Timing, from: usize) -> Warp<'a> {
+    let (j, jq) = walked_to(base.arc, timing, from);
+    Warp {
+        values: base.values,
+        arc: base.arc,
+        tangents: Tangents::new(base.arc),
+        turn_tangents: base.index.map(Tangents::new),
+        j,
+        jq,
+        arcs: timing.s_mm[from..].iter().zip(&timing.turn_mm[from..]),
+    }
+}
+
+/// [`warp`]'s walk along the base. A struct rather than a closure so that its `next` is
+/// inlined into [`make_samples`]'s loop: called, it returned each sample's eight values
+/// through memory, and reading them back stalled the loop (a fifth of the plan's time).
+struct Warp<'a> {
+    values: &'a [[f64; 7]],
+    arc: &'a [f64],
+    tangents: Tangents<'a>,
+    turn_tangents: Option<Tangents<'a>>,
+    /// Where the position's and the orientation's walks stand.
+    j: usize,
+    jq: usize,
+    arcs: std::iter::Zip<std::slice::Iter<'a, f64>, std::slice::Iter<'a, f64>>,
+}
+
+impl Iterator for Warp<'_> {
+    type Item = ([f64; 7], f64);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        let (s, turn) = self.arcs.next()?;
+        let (values, arc) = (self.values, self.arc);
+        let t;
+        (self.j, t) = redistribution::seek(arc, self.j, *s);
+        let j = self.j;
+        let (tq, jq_at) = if turn == s {
+            (t, j)
+        } else {
+            let tq;
+            (self.jq, tq) = redistribution::seek(arc, self.jq, *turn);
+            (tq, self.jq)
+        };
+        let p: [f64; 3] = weighed(values, 0, j, hermite_weights(&mut self.tangents, j, t));
+        let wq = match &mut self.turn_tangents {
+            Some(tangents) => hermite_weights(tangents, jq_at, tq),
+            None => catmull_rom_weights(tq),
+        };
+        let q: [f64; 4] = weighed(values, 3, jq_at, wq);
+        Some(([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t))
+    }
 }
 
 /// Where [`warp`]'s two forward walks stand after its samples before `from`, found without
@@ -155,58 +179,14 @@ fn walked_to(arc: &[f64], timing: &time_law::Timing, from: usize) -> (usize, usi
     (top(s_top), top(turn_top))
 }
 
-/// The position along the base at fraction `t` of the arc from sample `j` to `j + 1` (end
-/// samples repeated): [`hermite`] in arc length. It is C1, so the velocity has no kink at a
-/// base sample where a slow zone puts several output samples between two base samples, and
-/// exact for a curve quadratic in arc, so the chord of a step is the arc the time law asked
-/// for to about (kappa h)^2 / 24 of it (h the base spacing).
-fn position_between(
-    base: &[[f64; 7]],
-    arc: &[f64],
-    j: usize,
-    t: f64,
-    tangents: &mut Tangents<'_>,
-) -> [f64; 3] {
-    hermite::<3>(base, 0, arc, j, t, tangents)
-}
-
-/// Channels `first..first + C` of the base at fraction `t` of the way from sample `j` to
-/// `j + 1` along the parameter `x` (end samples repeated): a cubic Hermite in x whose
-/// tangents are the x-weighted mean of the neighbouring chords' directions (non-uniform
-/// Catmull-Rom, [`Tangents`]).
-fn hermite<const C: usize>(
-    base: &[[f64; 7]],
-    first: usize,
-    x: &[f64],
-    j: usize,
-    t: f64,
-    tangents: &mut Tangents<'_>,
-) -> [f64; C] {
-    let last = base.len() - 1;
-    let (i0, i2, i3) = (j.saturating_sub(1), (j + 1).min(last), (j + 2).min(last));
-    let (p0, p1, p2, p3) = (&base[i0], &base[j], &base[i2], &base[i3]);
-    let d12 = x[i2] - x[j];
-    let (t2, t3) = (t * t, t * t * t);
-    let (h00, h10, h01, h11) = (
-        2.0 * t3 - 3.0 * t2 + 1.0,
-        t3 - 2.0 * t2 + t,
-        3.0 * t2 - 2.0 * t3,
-        t3 - t2,
-    );
-    // The tangents times the segment's span d12, as weights of the chords beside each end.
-    let ((a1, b1), (a2, b2)) = (tangents.at(j), tangents.at(i2));
-    let (a1, b1, a2, b2) = (a1 * d12, b1 * d12, a2 * d12, b2 * d12);
-    std::array::from_fn(|i| {
-        let c = first + i;
-        let m1 = a1 * (p1[c] - p0[c]) + b1 * (p2[c] - p1[c]);
-        let m2 = a2 * (p2[c] - p1[c]) + b2 * (p3[c] - p2[c]);
-        h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2
-    })
-}
-
-/// The base's (unnormalised) quaternion at fraction `t` from sample `j` to `j + 1`, by
-/// uniform Catmull-Rom (C1: the angular velocity has no kink at a base sample).
-fn orientation_between(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 4] {
+/// Channels `first..first + C` of the base at segment j from the four samples around it,
+/// j - 1 to j + 2 (end samples repeated), as P_j plus weighed chords:
+/// P_j + w_0 (P_j - P_(j-1)) + w_1 (P_(j+1) - P_j) + w_2 (P_(j+2) - P_(j+1)). Chords rather
+/// than samples: next to a chord of almost no span (the base at rest, at either end) the
+/// tangents' weights are huge, and weights of samples some 1000 mm from the origin would
+/// then cancel to a tenth of a millimetre.
+#[inline(always)]
+fn weighed<const C: usize>(base: &[[f64; 7]], first: usize, j: usize, w: [f64; 3]) -> [f64; C] {
     let last = base.len() - 1;
     let (p0, p1, p2, p3) = (
         &base[j.saturating_sub(1)],
@@ -214,47 +194,100 @@ fn orientation_between(base: &[[f64; 7]], j: usize, t: f64) -> [f64; 4] {
         &base[(j + 1).min(last)],
         &base[(j + 2).min(last)],
     );
+    std::array::from_fn(|i| {
+        let c = first + i;
+        p1[c] + w[0] * (p1[c] - p0[c]) + w[1] * (p2[c] - p1[c]) + w[2] * (p3[c] - p2[c])
+    })
+}
+
+/// The chords' weights ([`weighed`]) of the cubic Hermite at fraction `t` of the way from
+/// sample j to j + 1 along the parameter x of `tangents` (the end samples repeated),
+///
+///   P(t) = h00 P1 + h10 m1 + h01 P2 + h11 m2,
+///   m1 = d (a1 (P1 - P0) + b1 (P2 - P1)),   m2 = d (a2 (P2 - P1) + b2 (P3 - P2)),
+///
+/// whose tangents are the x-weighted mean of the neighbouring chords' directions
+/// (non-uniform Catmull-Rom, [`Tangents`]) times the segment's span d = x_(j+1) - x_j. It is
+/// C1, so the velocity has no kink at a base sample where a slow zone puts several output
+/// samples between two base samples, and exact for a curve quadratic in x, so along arc
+/// length the chord of a step is the arc the time law asked for to about (kappa h)^2 / 24
+/// of it (h the base spacing). With h00 + h01 = 1 it is
+/// P1 + h10 d a1 (P1 - P0) + (h01 + h10 d b1 + h11 d a2) (P2 - P1) + h11 d b2 (P3 - P2).
+#[inline(always)]
+fn hermite_weights(tangents: &mut Tangents<'_>, j: usize, t: f64) -> [f64; 3] {
+    let ((a1, b1), (a2, b2)) = tangents.around(j);
     let (t2, t3) = (t * t, t * t * t);
-    let w = [
+    let (h10, h01, h11) = (t3 - 2.0 * t2 + t, 3.0 * t2 - 2.0 * t3, t3 - t2);
+    [h10 * a1, h01 + h10 * b1 + h11 * a2, h11 * b2]
+}
+
+/// The chords' weights ([`weighed`]) of uniform Catmull-Rom at fraction `t` of segment j
+/// (C1: the angular velocity has no kink at a base sample). Its weights of the samples,
+/// w = (-t + 2t^2 - t^3, 2 - 5t^2 + 3t^3, t + 4t^2 - 3t^3, t^3 - t^2) / 2, sum to 1, so it is
+/// P1 - w_0 (P1 - P0) + (w_2 + w_3) (P2 - P1) + w_3 (P3 - P2).
+#[inline(always)]
+fn catmull_rom_weights(t: f64) -> [f64; 3] {
+    let (t2, t3) = (t * t, t * t * t);
+    let (w0, w2, w3) = (
         0.5 * (-t + 2.0 * t2 - t3),
-        0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
         0.5 * (t + 4.0 * t2 - 3.0 * t3),
         0.5 * (t3 - t2),
-    ];
-    std::array::from_fn(|c| {
-        w[0] * p0[c + 3] + w[1] * p1[c + 3] + w[2] * p2[c + 3] + w[3] * p3[c + 3]
-    })
+    );
+    [-w0, w2 + w3, w3]
 }
 
 /// The tangent dP/dx at base sample m as weights of the chords before and after it,
 /// dP/dx = alpha (P_m - P_(m-1)) + beta (P_(m+1) - P_m), with the chords' spans a and b in
 /// the parameter x (arc length, or the cascade's sample index): alpha = b / (a (a + b)),
 /// beta = a / (b (a + b)) (one-sided where a chord has no span). Each is computed once as
-/// the output walks the base: the two last are kept.
+/// the output walks the base forward: the segment last asked for keeps its ends' weights,
+/// and the next segment takes its start's from that one's end.
 struct Tangents<'a> {
     /// The parameter x at each base sample.
     x: &'a [f64],
-    kept: [(usize, (f64, f64)); 2],
+    /// The segment last asked for, its ends' weights, and those times its span.
+    kept: (usize, [(f64, f64); 2], Around),
 }
+
+/// The weights at both ends of a segment, each times the segment's span.
+type Around = ((f64, f64), (f64, f64));
 
 impl<'a> Tangents<'a> {
     fn new(x: &'a [f64]) -> Self {
         Self {
             x,
-            kept: [(usize::MAX, (0.0, 0.0)); 2],
+            kept: (usize::MAX, [(0.0, 0.0); 2], ((0.0, 0.0), (0.0, 0.0))),
         }
     }
 
-    fn at(&mut self, m: usize) -> (f64, f64) {
-        if let Some(k) = self.kept.iter().find(|k| k.0 == m) {
-            return k.1;
+    /// The weights at both ends of segment j (its end clamped to the last sample), each
+    /// times the segment's span.
+    #[inline(always)]
+    fn around(&mut self, j: usize) -> Around {
+        let (kept_j, kept_ends, kept_around) = self.kept;
+        if kept_j == j {
+            return kept_around;
         }
+        let end = (j + 1).min(self.x.len() - 1);
+        let start = if kept_j != usize::MAX && kept_j + 1 == j {
+            kept_ends[1]
+        } else {
+            self.at(j)
+        };
+        let stop = self.at(end);
+        let d = self.x[end] - self.x[j];
+        let around = ((start.0 * d, start.1 * d), (stop.0 * d, stop.1 * d));
+        self.kept = (j, [start, stop], around);
+        around
+    }
+
+    fn at(&self, m: usize) -> (f64, f64) {
         let last = self.x.len() - 1;
         let (a, b) = (
             self.x[m] - self.x[m.saturating_sub(1)],
             self.x[(m + 1).min(last)] - self.x[m],
         );
-        let w = match (a > 0.0, b > 0.0) {
+        match (a > 0.0, b > 0.0) {
             (true, true) => {
                 let r = 1.0 / (a * b * (a + b));
                 (b * b * r, a * a * r)
@@ -262,9 +295,7 @@ impl<'a> Tangents<'a> {
             (false, true) => (0.0, 1.0 / b),
             (true, false) => (1.0 / a, 0.0),
             (false, false) => (0.0, 0.0),
-        };
-        self.kept = [self.kept[1], (m, w)];
-        w
+        }
     }
 }
 
@@ -516,6 +547,89 @@ mod tests {
             worst_step(&c) > 10.0 * smooth,
             "the test sees the uneven nodes"
         );
+    }
+
+    /// The textbook cubic Hermite of [`hermite_weights`], its tangents straight from their
+    /// definition: dP/dx at m = alpha (P_m - P_(m-1)) + beta (P_(m+1) - P_m).
+    fn hermite_by_definition(base: &[[f64; 7]], x: &[f64], j: usize, t: f64, c: usize) -> f64 {
+        let last = base.len() - 1;
+        let at = |m: usize| base[m.min(last)][c];
+        let slope = |m: usize| {
+            let (lo, hi) = (m.saturating_sub(1), (m + 1).min(last));
+            let (a, b) = (x[m] - x[lo], x[hi] - x[m]);
+            let (d0, d1) = (at(m) - at(lo), at(hi) - at(m));
+            match (a > 0.0, b > 0.0) {
+                (true, true) => (b / (a * (a + b))) * d0 + (a / (b * (a + b))) * d1,
+                (false, true) => d1 / b,
+                (true, false) => d0 / a,
+                (false, false) => 0.0,
+            }
+        };
+        let end = (j + 1).min(last);
+        let d = x[end] - x[j];
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * at(j)
+            + (t3 - 2.0 * t2 + t) * d * slope(j)
+            + (3.0 * t2 - 2.0 * t3) * at(end)
+            + (t3 - t2) * d * slope(end)
+    }
+
+    #[test]
+    fn the_walk_s_positions_are_the_hermite_by_its_definition_in_every_segment() {
+        // Uneven spacing, a repeated sample (a chord of no span, as at rest), and a walk
+        // that starts in the first segment, stays in segments, steps one and jumps several.
+        let mut x = vec![0.0, 0.5, 0.5];
+        for i in 3..400 {
+            x.push(x[i - 1] + 0.5 + (i as f64 * 0.7).sin().abs());
+        }
+        let base: Vec<[f64; 7]> = x
+            .iter()
+            .map(|&s| {
+                let a = s * 0.01;
+                [
+                    900.0 + 100.0 * a.cos(),
+                    100.0 * a.sin(),
+                    0.1 * s,
+                    1.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ]
+            })
+            .collect();
+        let length = x[x.len() - 1];
+        let s_mm: Vec<f64> = (0..1500)
+            .map(|k| length * (k as f64 / 1499.0).powf(1.3))
+            .chain([length * 0.6, length * 0.9, length])
+            .collect();
+        let mut sorted = s_mm.clone();
+        sorted.sort_by(f64::total_cmp);
+        let timing = time_law::Timing {
+            turn_mm: sorted.clone(),
+            s_mm: sorted,
+            end_ramp_s: 0.0,
+        };
+        let zone = vec![None; base.len()];
+        let b = Base {
+            values: &base,
+            arc: &x,
+            index: None,
+            zone: &zone,
+        };
+        let mut worst: f64 = 0.0;
+        for (v, place) in warp(&b, &timing, 0) {
+            let (j, t) = (place.floor() as usize, place.fract());
+            let (j, t) = if j + 1 >= base.len() {
+                (j - 1, 1.0)
+            } else {
+                (j, t)
+            };
+            for c in 0..3 {
+                let expected = hermite_by_definition(&base, &x, j, t, c);
+                worst = worst.max((v[c] - expected).abs());
+            }
+        }
+        assert!(worst < 1e-9, "positions {worst} mm from the definition");
     }
 
     #[test]
