@@ -28,6 +28,8 @@ struct Timed {
     frame: u32,
     /// While moving: how many frames behind the slider each frame's shown plan was.
     lags: Vec<u32>,
+    /// The app's own time in each frame (layout, and any plan made or taken in), ms.
+    ui_ms: Vec<f64>,
 }
 
 impl eframe::App for Timed {
@@ -41,7 +43,9 @@ impl eframe::App for Timed {
         if self.moving {
             self.app.settings.params.acc_pos = 0.4 + 0.001 * (self.frame % 500) as f64;
         }
+        let started = Instant::now();
         eframe::App::ui(&mut self.app, ui, frame);
+        self.ui_ms.push(started.elapsed().as_secs_f64() * 1e3);
         if self.moving
             && let Some(p) = self.app.plan()
         {
@@ -52,10 +56,12 @@ impl eframe::App for Timed {
         ui.ctx().request_repaint();
         if self.intervals.len() == WARM_UP + FRAMES {
             report(&self.intervals[WARM_UP..], self.moving);
+            report_ui(&self.ui_ms[WARM_UP..], self.moving);
             if self.moving {
                 report_lag(&self.lags[WARM_UP..]);
             }
             self.intervals.clear();
+            self.ui_ms.clear();
             if self.moving {
                 ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
             }
@@ -82,6 +88,24 @@ fn report(intervals: &[f64], moving: bool) {
         at(50),
         at(10),
         at(90)
+    );
+}
+
+/// The app's share of the frame on the UI thread: layout, and in the moving phase the
+/// plan made in the frame or taken from the worker (the rest is egui's tessellation, the
+/// render and the present).
+fn report_ui(ui_ms: &[f64], moving: bool) {
+    let mut t = ui_ms.to_vec();
+    t.sort_by(f64::total_cmp);
+    eprintln!(
+        "window 1280x800, {}: the app's own time a frame {:.2} ms median (p90 {:.2})",
+        if moving {
+            "Acc_pos moving every frame"
+        } else {
+            "idle"
+        },
+        t[(t.len() - 1) / 2],
+        t[(t.len() - 1) * 9 / 10]
     );
 }
 
@@ -137,6 +161,7 @@ fn main() {
                 intervals: Vec::new(),
                 frame: 0,
                 lags: Vec::new(),
+                ui_ms: Vec::new(),
             }))
         }),
     );
