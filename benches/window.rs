@@ -2,9 +2,11 @@
 //! there is (`xvfb-run cargo bench --bench window` on a machine without one), its frames
 //! repainted back to back, idle and then with `Acc_pos` moved every frame. It prints (to
 //! standard error, as the other benches) the median interval and the 10th and 90th
-//! percentiles of each, after a warm-up. Unlike the `frame` bench, nothing is read back:
-//! the window presents its frames as it would for a user. Without a display it says so and exits. Not criterion: criterion cannot drive a
-//! window's event loop, which owns the thread.
+//! percentiles of each after a warm-up, the app's own time a frame, and, while moving, how
+//! many frames the shown plan trails the slider. Unlike the `frame` bench, nothing is read
+//! back: the window presents its frames as it would for a user. Without a display it says
+//! so and exits. Not criterion: criterion cannot drive a window's event loop, which owns
+//! the thread.
 
 /// The binary's allocator (see src/main.rs).
 #[global_allocator]
