@@ -121,7 +121,8 @@ fn warp<'a>(base: &'a Base<'a>, timing: &'a time_law::Timing, from: usize) -> Wa
 
 /// [`warp`]'s walk along the base. A struct rather than a closure so that its `next` is
 /// inlined into [`make_samples`]'s loop: called, it returned each sample's eight values
-/// through memory, and reading them back stalled the loop (a fifth of the plan's time).
+/// through memory for the loop to read back (with its helpers called too, a quarter of its
+/// time in `perf` fell on the load after a return).
 struct Warp<'a> {
     values: &'a [[f64; 7]],
     arc: &'a [f64],
