@@ -20,6 +20,17 @@ use pathtune::app::{App, StartOptions};
 const FRAMES: usize = 120;
 const WARM_UP: usize = 30;
 
+/// While moving, `Acc_pos` steps by [`ACC_POS_STEP`] a frame from [`ACC_POS_FROM`], over a
+/// cycle of [`CYCLE`] frames.
+const ACC_POS_FROM: f64 = 0.4;
+const ACC_POS_STEP: f64 = 0.001;
+const CYCLE: u32 = 500;
+
+/// `Acc_pos` at frame `frame` while moving.
+fn acc_pos_of(frame: u32) -> f64 {
+    ACC_POS_FROM + ACC_POS_STEP * (frame % CYCLE) as f64
+}
+
 /// The app, with the frame clock around it: first idle, then moving (one event loop a
 /// process, so both phases run in one window).
 struct Timed {
@@ -43,7 +54,7 @@ impl eframe::App for Timed {
         self.last = Some(now);
         self.frame += 1;
         if self.moving {
-            self.app.settings.params.acc_pos = 0.4 + 0.001 * (self.frame % 500) as f64;
+            self.app.settings.params.acc_pos = acc_pos_of(self.frame);
         }
         let started = Instant::now();
         eframe::App::ui(&mut self.app, ui, frame);
@@ -51,9 +62,9 @@ impl eframe::App for Timed {
         if self.moving
             && let Some(p) = self.app.plan()
         {
-            // The frame whose slider value the shown plan was made with.
-            let made = ((p.params().acc_pos - 0.4) / 0.001).round() as u32;
-            self.lags.push((self.frame % 500 + 500 - made) % 500);
+            // The frame (in the slider's cycle) whose value the shown plan was made with.
+            let made = ((p.params().acc_pos - ACC_POS_FROM) / ACC_POS_STEP).round() as u32;
+            self.lags.push((self.frame % CYCLE + CYCLE - made) % CYCLE);
         }
         ui.ctx().request_repaint();
         if self.intervals.len() == WARM_UP + FRAMES {

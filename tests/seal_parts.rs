@@ -131,17 +131,15 @@ fn assert_near_the_fastest(
         .filter(|z| z.safe && z.freq_hz < auto.params.freq_hz)
     {
         let n = (1.0 / (z.freq_hz * ts)).round();
-        let breaks = |m: f64| {
+        let breaks = |m: usize| {
             let mut p = auto.params.clone();
-            p.reorient_freq_hz[z.zone] = (1.0 / (m * ts)).min(auto.params.freq_hz);
+            p.reorient_freq_hz[z.zone] = (1.0 / (m as f64 * ts)).min(auto.params.freq_hz);
             let q = plan(via, &p).unwrap();
             auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot))[z.zone] > 0
         };
         let fastest = (n * 0.9).floor();
         assert!(
-            (fastest as usize..n as usize)
-                .rev()
-                .any(|m| breaks(m as f64)),
+            (fastest as usize..n as usize).rev().any(breaks),
             "{ctx}: zone {} holds at every N from {fastest} to {} ({:.2} Hz), faster than \
              the {:.2} Hz chosen",
             z.zone + 1,
