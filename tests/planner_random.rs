@@ -199,7 +199,11 @@ fn random_plans_keep_their_invariants() {
                 / samples_per_knot(params.freq_hz, params.ts_s) as f64;
             let geometric = common::max_speed_step(&fast)
                 .max(common::max_speed_step(&slow) * rho.max(1.0).powi(2));
-            let bound = geometric + dv * zone_hz * params.ts_s;
+            // A zone ramp's smoothstep peaks at 1.5 dv / T, T at least one period of the
+            // slower filter, and never above the tool's limit.
+            let slower_hz = zone_hz.min(params.freq_hz);
+            let ramp = (1.5 * dv * slower_hz).min(params.max_tool_accel_m_s2);
+            let bound = geometric + ramp * params.ts_s;
             let step = common::max_speed_step(&p);
             assert!(
                 step <= bound * 1.01 + 1e-9,

@@ -12,7 +12,9 @@
 //! - in re-orientation zone r, the zone's speed v_r = v_c N_tech / N_r (the seed's slower
 //!   filter frequency, 4.3), reached by a ramp that starts where the zone starts and left by
 //!   the same ramp mirrored to end where the zone ends, so that every change of speed happens
-//!   inside the zone (a zone too short for both turns where the two ramps cross);
+//!   inside the zone (a zone too short for both turns where the two ramps cross); a zone
+//!   faster than cruise (a faster filter there) ramps only where the end ramps have reached
+//!   v_c (`Profile::ramped_span`);
 //! - at the two ends, a ramp from rest to v_c and back to rest.
 //!
 //! Every ramp is a smoothstep in time, v(tau) = v1 + (v2 - v1)(3 tau^2 - 2 tau^3), tau = t / T:
@@ -169,7 +171,8 @@ impl Profile<'_> {
                 // The ramp in from the zone's start and the ramp out to its end (the first
                 // mirrored): whichever is nearer the cruise speed holds.
                 let r = &self.zone_ramps[*zi];
-                let (into, out) = (r.speed_after(s - z.from_mm), r.speed_after(z.to_mm - s));
+                let (from, to) = self.ramped_span(z, r);
+                let (into, out) = (r.speed_after(s - from), r.speed_after(to - s));
                 if r.v2 <= r.v1 {
                     into.max(out)
                 } else {
@@ -186,6 +189,21 @@ impl Profile<'_> {
             v = v.min(self.end.speed_after(to_stop));
         }
         v
+    }
+
+    /// Where zone `z`'s ramp in starts and its ramp out ends. A zone slower than cruise
+    /// ramps over its own span. A zone faster than cruise ramps only where the end ramps
+    /// have reached cruise: the start ramp ends at v_c and stops bounding the speed there,
+    /// so a faster zone's ramp begun earlier would be met at its higher speed in one sample
+    /// (a step of 15 m/s^2 on a random part, seed 777). Begun where the start ramp ends, it
+    /// takes over at v_c with no acceleration, as the smoothsteps meet; the same before the
+    /// stop ramp. A faster zone inside an end ramp then runs at cruise.
+    fn ramped_span(&self, z: &ZoneSpan, r: &Ramp) -> (f64, f64) {
+        if r.v2 <= r.v1 {
+            return (z.from_mm, z.to_mm);
+        }
+        let end = self.end.length();
+        (z.from_mm.max(end), z.to_mm.min(self.length_mm - end))
     }
 
     /// Time the end ramp takes to cover `d` mm from rest (or to come to rest), s.
@@ -467,6 +485,19 @@ mod tests {
         (0..n).map(|i| len * i as f64 / (n - 1) as f64).collect()
     }
 
+    /// A law at 136.6 mm/s, 2 m/s^2 and 2 ms along `arc`.
+    fn law<'a>(arc: &'a [f64], zones: &'a [ZoneSpan], min_end_ramp_s: f64) -> Law<'a> {
+        Law {
+            arc_mm: arc,
+            cruise_mm_s: 136.6,
+            zones,
+            max_accel_mm_s2: 2000.0,
+            min_end_ramp_s,
+            ts_s: 0.002,
+            max_samples: 1_000_000,
+        }
+    }
+
     fn speeds(t: &Timing, ts: f64) -> Vec<f64> {
         t.s_mm.windows(2).map(|w| (w[1] - w[0]) / ts).collect()
     }
@@ -485,15 +516,7 @@ mod tests {
     #[test]
     fn cruise_between_end_ramps_within_the_acceleration_limit() {
         let arc = uniform_arc(1000.0, 4001);
-        let law = Law {
-            arc_mm: &arc,
-            cruise_mm_s: 136.6,
-            zones: &[],
-            max_accel_mm_s2: 2000.0,
-            min_end_ramp_s: 0.03,
-            ts_s: 0.002,
-            max_samples: 1_000_000,
-        };
+        let law = law(&arc, &[], 0.03);
         let t = solve(&law).unwrap();
         let v = speeds(&t, 0.002);
         assert_eq!(t.s_mm[0], 0.0);
@@ -520,6 +543,44 @@ mod tests {
     }
 
     #[test]
+    fn a_zone_faster_than_cruise_is_reached_within_the_limit_even_inside_an_end_ramp() {
+        // Zones at a faster filter than the technological path run faster than cruise.
+        // The first and last start and end inside the start and stop ramps (20 mm here,
+        // longer than a zone's ramp), the middle one is on its own.
+        let arc = uniform_arc(400.0, 16001);
+        let zone = |from_mm: f64, to_mm: f64| ZoneSpan {
+            from_mm,
+            to_mm,
+            speed_mm_s: 150.0,
+            min_ramp_s: 0.1,
+            turn_from_mm: from_mm - 5.0,
+            turn_to_mm: to_mm + 5.0,
+        };
+        let zones = [zone(2.0, 60.0), zone(150.0, 250.0), zone(340.0, 398.0)];
+        let law = law(&arc, &zones, 0.3);
+        let t = solve(&law).unwrap();
+        let v = speeds(&t, 0.002);
+        let step = v
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            step <= 2000.0 * 0.002 * (1.0 + 1e-6),
+            "speed step {step} mm/s"
+        );
+        // Each zone reaches its speed, the middle one at its own start.
+        for z in &zones {
+            let top = (0..v.len())
+                .filter(|&k| t.s_mm[k] >= z.from_mm && t.s_mm[k + 1] <= z.to_mm)
+                .map(|k| v[k])
+                .fold(0.0, f64::max);
+            assert!((top / 150.0 - 1.0).abs() < 1e-3, "{z:?}: {top}");
+        }
+        // The faster zones do not turn the orientation off its own arc.
+        assert_eq!(t.turn_mm, t.s_mm);
+    }
+
+    #[test]
     fn zones_slow_down_inside_their_span_only() {
         let arc = uniform_arc(600.0, 20001);
         let zones = [
@@ -541,15 +602,7 @@ mod tests {
                 turn_to_mm: 406.0,
             },
         ];
-        let law = Law {
-            arc_mm: &arc,
-            cruise_mm_s: 136.6,
-            zones: &zones,
-            max_accel_mm_s2: 2000.0,
-            min_end_ramp_s: 0.03,
-            ts_s: 0.002,
-            max_samples: 1_000_000,
-        };
+        let law = law(&arc, &zones, 0.03);
         let t = solve(&law).unwrap();
         let v = speeds(&t, 0.002);
         let mut lowest = [f64::INFINITY; 2];
