@@ -1,8 +1,8 @@
 //! Inverse kinematics at every sample of a plan, on one solution branch, with joint speeds
 //! and accelerations against the robot's limits.
 //!
-//! The first sample takes the solution closest to the robot's `home_deg`; every later one
-//! stays on the same branch: one closed-form solve a sample, in turns (unit vectors of the
+//! The first sample takes, of the solutions inside every joint range, the one closest to the
+//! robot's `home_deg` ([`Walker::rank`]); every later one stays on the same branch: one closed-form solve a sample, in turns (unit vectors of the
 //! angles, [`super::opw::Turn`]) with square roots only, each angle then the previous
 //! sample's plus the small angle between their turns (a short series, no arc tangent, no
 //! wrapping; a quarter faster than the five arc tangents, two arc cosines and two sines and
@@ -88,8 +88,14 @@ fn unwrap_towards(q: [f64; 6], prev: [f64; 6]) -> [f64; 6] {
     })
 }
 
+/// The largest step of an axis from `b` to `a`, rad.
 fn distance(a: [f64; 6], b: [f64; 6]) -> f64 {
     (0..6).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
+}
+
+/// The squared length of the step from `b` to `a` over all axes, rad^2.
+fn distance_sq(a: [f64; 6], b: [f64; 6]) -> f64 {
+    (0..6).map(|i| (a[i] - b[i]).powi(2)).sum()
 }
 
 /// Plans with more samples than this solve their two halves on two threads.
@@ -157,6 +163,8 @@ struct Walker<'a> {
     frames: Frames,
     home: [f64; 6],
     sin_singular: f64,
+    /// Each axis's range, rad.
+    range: [(f64, f64); 6],
     /// The last solution, if any sample was reachable.
     prev: Option<[f64; 6]>,
     tracked: Option<Tracked>,
@@ -179,6 +187,10 @@ impl<'a> Walker<'a> {
             frames: Frames::of(robot),
             home,
             sin_singular: WRIST_SINGULAR_DEG.to_radians().sin(),
+            range: std::array::from_fn(|a| {
+                let l = &robot.joints[a];
+                (l.min_deg.to_radians(), l.max_deg.to_radians())
+            }),
             prev,
             // The previous sample's solution on `branch`, continued sample to sample.
             tracked: prev.map(|p| robot.kinematics.track(p)),
@@ -234,7 +246,12 @@ impl<'a> Walker<'a> {
                 k.inverse_branch(&flange, b, hint)
                     .map(|x| (b, unwrap_towards(x, reference)))
             })
-            .min_by(|a, b| distance(a.1, reference).total_cmp(&distance(b.1, reference)));
+            .min_by(|a, b| {
+                let (ra, rb) = (self.rank(a.1, reference), self.rank(b.1, reference));
+                ra.0.cmp(&rb.0)
+                    .then(ra.1.total_cmp(&rb.1))
+                    .then(ra.2.total_cmp(&rb.2))
+            });
         match best {
             Some((b, x)) => {
                 if self.prev.is_some() && b != self.branch {
@@ -250,6 +267,22 @@ impl<'a> Walker<'a> {
                 self.w.reachable.push(false);
             }
         }
+    }
+
+    /// How a solution `x` of a sample ranks against the others (lower first), from the
+    /// previous sample's joints or, at the first sample, from home (`reference`):
+    /// - at the first sample, a solution inside every joint range before any outside one;
+    /// - then the smallest largest step of an axis;
+    /// - then the smallest step over all axes. The largest step alone ties where every
+    ///   solution shares the axis that moves most (axis 1 or 6, which the elbow and the
+    ///   wrist flip leave alone): on a seeded seal part the first sample then took the elbow
+    ///   below, axis 2 at 122 deg against its 60, whenever a plan changed by a sample.
+    fn rank(&self, x: [f64; 6], reference: [f64; 6]) -> (bool, f64, f64) {
+        let outside = self.prev.is_none()
+            && x.iter()
+                .zip(&self.range)
+                .any(|(v, (lo, hi))| v < lo || v > hi);
+        (outside, distance(x, reference), distance_sq(x, reference))
     }
 
     /// Joints `x` as the next sample's, with |sin t5| `wrist_sin`, continued as `tracked`.
@@ -735,6 +768,48 @@ mod tests {
         }
         // Every way out of the lanes was taken.
         assert!(seen.0 > 0 && seen.1 > 0 && seen.2 > 0, "{seen:?}");
+    }
+
+    #[test]
+    fn the_first_sample_takes_a_solution_inside_the_joint_ranges() {
+        // The first pose of a seeded seal part: axis 6 at -109.8 deg is the largest step
+        // from home (0 deg) for the elbow above and the elbow below alike; below, axis 2 is
+        // at 122 deg, outside its -75..60, and the tie once took it.
+        let robot = Robot::nj130().unwrap();
+        let (k, home) = (&robot.kinematics, robot.home_deg.map(f64::to_radians));
+        let inside = [-0.8, 14.9, -137.0, 0.0, 43.0, -109.8].map(f64::to_radians);
+        let part_from_base = pose::from_pos(&robot.uframe).inverse();
+        let p = part_from_base * k.forward(inside) * pose::from_pos(&robot.tool);
+        let quat = nalgebra::UnitQuaternion::from_rotation_matrix(&p.rotation);
+        let sample = crate::planner::Sample {
+            pos_mm: p.translation.vector.into(),
+            quat: [quat.w, quat.i, quat.j, quat.k],
+            ..Default::default()
+        };
+        let in_range = |q: &[f64; 6]| {
+            q.iter()
+                .zip(&robot.joints)
+                .all(|(v, l)| (l.min_deg..=l.max_deg).contains(&v.to_degrees()))
+        };
+        let outside: Vec<[f64; 6]> = k
+            .inverse(&Frames::of(&robot).flange(&sample))
+            .into_iter()
+            .map(|(_, q)| unwrap_towards(q, home))
+            .filter(|q| !in_range(q))
+            .collect();
+        let tied = |q: &[f64; 6]| (distance(*q, home) - distance(inside, home)).abs() < 1e-9;
+        assert!(outside.iter().any(tied), "the case has no tie to break");
+        let w = walk(std::slice::from_ref(&sample), &robot, home, None, 0);
+        assert!(
+            distance(w.q[0], inside) < 1e-9,
+            "{:?}",
+            w.q[0].map(f64::to_degrees)
+        );
+        // Not even a home on a solution outside the ranges takes it.
+        for out in outside {
+            let w = walk(std::slice::from_ref(&sample), &robot, out, None, 0);
+            assert!(in_range(&w.q[0]), "{:?}", w.q[0].map(f64::to_degrees));
+        }
     }
 
     #[test]
