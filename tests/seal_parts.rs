@@ -158,9 +158,16 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     robot.uframe = Pos::default();
     let (seed, cases) = common::seed_and_cases(8);
     let (mut unplaced, mut fixed) = (0, 0);
-    for case in 0..cases as u64 {
-        let part = seal_part(seed.wrapping_add(case));
-        let ctx = format!("PATHTUNE_SEED={}", seed.wrapping_add(case));
+    // Parts that once broke a promise, beyond the seeded run: 789, the first sample on the
+    // elbow below (out of axis 2's range) whenever a zone changed by a sample; 5022 and
+    // 20261273, a zone a sample slower than its neighbours' final choice needed.
+    let regressions = [789, 5022, 20261273];
+    for part_seed in (0..cases as u64)
+        .map(|case| seed.wrapping_add(case))
+        .chain(regressions)
+    {
+        let part = seal_part(part_seed);
+        let ctx = format!("PATHTUNE_SEED={part_seed}");
         let first = plan(&part.via, &Params::default()).unwrap();
         let Some(placed) = placement::search(&first, &robot) else {
             unplaced += 1;
@@ -207,12 +214,13 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         }
     }
     // Some parts may be too big to place whole; most are not, and most need the search.
+    let parts = cases + regressions.len();
     assert!(
-        unplaced * 4 <= cases,
-        "{unplaced} of {cases} parts found no placement"
+        unplaced * 4 <= parts,
+        "{unplaced} of {parts} parts found no placement"
     );
     assert!(
-        fixed * 2 >= cases,
-        "only {fixed} of {cases} parts broke a limit before"
+        fixed * 2 >= parts,
+        "only {fixed} of {parts} parts broke a limit before"
     );
 }
