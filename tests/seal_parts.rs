@@ -114,7 +114,10 @@ fn out_of_reach(jp: &JointPath, robot: &Robot, wrist_deg: f64) -> Option<String>
 
 /// Each zone the search slowed breaks a limit at some frequency up to 10 % faster (N down
 /// to 10 % lower, the others as chosen): the choice is within 10 % of where the limits
-/// bite. (Each zone's bracket closes within 2 %; zones close together share the
+/// bite. A limit broken anywhere counts, in the zone, a neighbour or the stretch between:
+/// the zones meet through the base and those stretches, and a zone sped up must not
+/// break its neighbour (on part 20261273 the second zone at N - 1 held and broke the
+/// first). (Each zone's bracket closes within 2 %; zones close together share the
 /// technological stretch between them, so a neighbour's trial can make a zone's lower end
 /// look unsafe. The limits need not bite at every faster N: on one seeded part N = 27 and
 /// 28 broke them, 26 did not, and 29 was chosen.)
@@ -125,6 +128,8 @@ fn assert_near_the_fastest(
     ctx: &str,
 ) {
     let ts = auto.params.ts_s;
+    let q = plan(via, &auto.params).unwrap();
+    let chosen = auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot));
     for z in auto
         .zones
         .iter()
@@ -135,12 +140,13 @@ fn assert_near_the_fastest(
             let mut p = auto.params.clone();
             p.reorient_freq_hz[z.zone] = (1.0 / (m as f64 * ts)).min(auto.params.freq_hz);
             let q = plan(via, &p).unwrap();
-            auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot))[z.zone] > 0
+            let by = auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot));
+            by.iter().zip(&chosen).any(|(a, b)| a > b)
         };
         let fastest = (n * 0.9).floor();
         assert!(
             (fastest as usize..n as usize).rev().any(breaks),
-            "{ctx}: zone {} holds at every N from {fastest} to {} ({:.2} Hz), faster than \
+            "{ctx}: zone {} breaks no limit at any N from {fastest} to {} ({:.2} Hz), faster than \
              the {:.2} Hz chosen",
             z.zone + 1,
             n - 1.0,

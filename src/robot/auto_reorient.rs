@@ -37,6 +37,19 @@ const REPAIR_ROUNDS: usize = 6;
 /// The most rounds of trying the slowed zones a sample faster once the others are chosen.
 const TIGHTEN_ROUNDS: usize = 8;
 
+/// The most zones that broke in a round together that are tried again one at a time.
+const ALONE_AT_MOST: usize = 3;
+
+/// Where a zone stands in `Search::tighten`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Step {
+    /// Tries a sample faster with the other zones trying together.
+    Together,
+    /// Broke trying together: tries again on its own.
+    Alone,
+    Done,
+}
+
 /// The slowest technological frequency suggested when the technological path itself breaks
 /// a limit, Hz (the seed's own re-orientation setting): below it the bead would be laid at
 /// a crawl, and a part must be re-taught instead.
@@ -408,9 +421,10 @@ impl Search<'_> {
     /// chosen, a zone can often run a sample faster (on about one seeded seal part in 20:
     /// 10-20 % of its time). A zone whose bracket found one sample faster over a limit with
     /// every other zone as chosen is done. A round plans every other slowed zone one
-    /// sample faster at once. If nothing new breaks, all of them keep it and stay open;
-    /// else the zones that broke close where they were (if only other places broke, all
-    /// close), and the rest try again. Every plan kept was checked whole.
+    /// sample faster at once. If nothing new breaks, all of them keep it and go on; else
+    /// the zones that broke (all that tried, if only other places broke) are tried again
+    /// one at a time, up to [`ALONE_AT_MOST`] of them, or close where they were, and the
+    /// rest try again. Every plan kept was checked whole.
     fn tighten(
         &mut self,
         brackets: &[Bracket],
@@ -424,29 +438,48 @@ impl Search<'_> {
                     .lo_plan
                     .is_some_and(|i| (0..zones).all(|j| j == z || self.trials[i][j] == e.n[j]))
         };
-        let mut open: Vec<bool> = (0..zones)
-            .map(|z| safe[z] && e.by[z] == 0 && e.n[z] > self.n_fast && !proven(z))
+        let mut step: Vec<Step> = (0..zones)
+            .map(|z| {
+                let open = safe[z] && e.by[z] == 0 && e.n[z] > self.n_fast && !proven(z);
+                if open { Step::Together } else { Step::Done }
+            })
             .collect();
         for _ in 0..TIGHTEN_ROUNDS {
-            if !open.contains(&true) {
+            // A zone queued alone goes first, one a round; else every zone trying together.
+            let trying: Vec<usize> = match (0..zones).find(|&z| step[z] == Step::Alone) {
+                Some(z) => vec![z],
+                None => (0..zones).filter(|&z| step[z] == Step::Together).collect(),
+            };
+            if trying.is_empty() {
                 break;
             }
-            let trial = (0..zones).map(|z| e.n[z] - usize::from(open[z])).collect();
+            let mut trial = e.n.clone();
+            for &z in &trying {
+                trial[z] -= 1;
+            }
             let t = self.eval(trial)?;
             let worse = |z: usize| t.by[z] > e.by[z];
             if !(0..=zones).any(worse) {
-                for z in 0..zones {
-                    open[z] &= t.n[z] > self.n_fast;
+                for &z in &trying {
+                    step[z] = if t.n[z] > self.n_fast {
+                        Step::Together
+                    } else {
+                        Step::Done
+                    };
                 }
                 e = t;
                 continue;
             }
-            let broke: Vec<usize> = (0..zones).filter(|&z| open[z] && worse(z)).collect();
+            // Who broke: the zones that tried and got worse, or, if only other places did,
+            // all that tried. A few are tried again alone (zones meet through the base and
+            // the stretches between them); one alone, or many, close.
+            let mut broke: Vec<usize> = trying.iter().copied().filter(|&z| worse(z)).collect();
             if broke.is_empty() {
-                open.fill(false);
+                broke = trying.clone();
             }
+            let again = trying.len() > 1 && broke.len() <= ALONE_AT_MOST;
             for z in broke {
-                open[z] = false;
+                step[z] = if again { Step::Alone } else { Step::Done };
             }
         }
         // The plan kept is the one the parameters name (a trial may have been planned last).
