@@ -124,12 +124,11 @@ fn out_of_reach(jp: &JointPath, robot: &Robot, wrist_deg: f64) -> Option<String>
 fn assert_near_the_fastest(
     via: &pathtune::planner::ViaPoints,
     auto: &auto_reorient::AutoReorient,
+    chosen: &[usize],
     robot: &Robot,
     ctx: &str,
 ) {
     let ts = auto.params.ts_s;
-    let q = plan(via, &auto.params).unwrap();
-    let chosen = auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot));
     for z in auto
         .zones
         .iter()
@@ -141,7 +140,7 @@ fn assert_near_the_fastest(
             p.reorient_freq_hz[z.zone] = (1.0 / (m as f64 * ts)).min(auto.params.freq_hz);
             let q = plan(via, &p).unwrap();
             let by = auto_reorient::violations_by_zone(&q, &joint_path::solve(&q, robot));
-            by.iter().zip(&chosen).any(|(a, b)| a > b)
+            by.iter().zip(chosen).any(|(a, b)| a > b)
         };
         let fastest = (n * 0.9).floor();
         assert!(
@@ -195,7 +194,8 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         assert_eq!(left, auto.violations, "{ctx}: the search miscounted");
         fixed += usize::from(auto.violations_before > 0);
         let text = auto.describe(&|i| i + 2);
-        assert_near_the_fastest(&part.via, &auto, &robot, &ctx);
+        let chosen = auto_reorient::violations_by_zone(&p, &jp);
+        assert_near_the_fastest(&part.via, &auto, &chosen, &robot, &ctx);
         if auto.violations_outside_zones == 0 {
             let first = jp.violation.iter().position(|v| *v);
             assert_eq!(

@@ -432,11 +432,12 @@ impl Search<'_> {
         mut e: Evaluation,
     ) -> Result<Evaluation, PlanError> {
         let zones = e.n.len();
+        // The plan that broke zone z had it one sample faster and every other zone as now.
         let proven = |z: usize| {
-            brackets[z].lo + 1 == e.n[z]
-                && brackets[z]
-                    .lo_plan
-                    .is_some_and(|i| (0..zones).all(|j| j == z || self.trials[i][j] == e.n[j]))
+            brackets[z].lo_plan.is_some_and(|i| {
+                let n = &self.trials[i];
+                n[z] + 1 == e.n[z] && (0..zones).all(|j| j == z || n[j] == e.n[j])
+            })
         };
         let mut step: Vec<Step> = (0..zones)
             .map(|z| {

@@ -2,7 +2,8 @@
 //! and accelerations against the robot's limits.
 //!
 //! The first sample takes, of the solutions inside every joint range, the one closest to the
-//! robot's `home_deg` ([`Walker::rank`]); every later one stays on the same branch: one closed-form solve a sample, in turns (unit vectors of the
+//! robot's `home_deg` (`Walker::rank`); every later one stays on the same branch: one
+//! closed-form solve a sample, in turns (unit vectors of the
 //! angles, [`super::opw::Turn`]) with square roots only, each angle then the previous
 //! sample's plus the small angle between their turns (a short series, no arc tangent, no
 //! wrapping; a quarter faster than the five arc tangents, two arc cosines and two sines and
@@ -273,10 +274,10 @@ impl<'a> Walker<'a> {
     /// previous sample's joints or, at the first sample, from home (`reference`):
     /// - at the first sample, a solution inside every joint range before any outside one;
     /// - then the smallest largest step of an axis;
-    /// - then the smallest step over all axes. The largest step alone ties where every
-    ///   solution shares the axis that moves most (axis 1 or 6, which the elbow and the
-    ///   wrist flip leave alone): on a seeded seal part the first sample then took the elbow
-    ///   below, axis 2 at 122 deg against its 60, whenever a plan changed by a sample.
+    /// - then the smallest step over all axes. The largest step alone ties where solutions
+    ///   share the axis that moves most: on a seeded seal part the elbow above and below
+    ///   both had axis 6 at -109.8 deg, and the first sample took the elbow below, axis 2
+    ///   at 122 deg against its 60, whenever a plan changed by a sample.
     fn rank(&self, x: [f64; 6], reference: [f64; 6]) -> (bool, f64, f64) {
         let outside = self.prev.is_none()
             && x.iter()
