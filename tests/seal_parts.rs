@@ -165,8 +165,9 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     let (mut unplaced, mut fixed) = (0, 0);
     // Parts that once broke a promise, beyond the seeded run: 789, the first sample on the
     // elbow below (out of axis 2's range) whenever a zone changed by a sample; 5022 and
-    // 20261273, a zone a sample slower than its neighbours' final choice needed.
-    let regressions = [789, 5022, 20261273];
+    // 20261273, a zone a sample slower than its neighbours' final choice needed; 9020, a
+    // zone's exit ramp at 2 m/s^2 over axis 2's acceleration at every zone frequency.
+    let regressions = [789, 5022, 20261273, 9020];
     for part_seed in (0..cases as u64)
         .map(|case| seed.wrapping_add(case))
         .chain(regressions)
@@ -194,6 +195,15 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         assert_eq!(left, auto.violations, "{ctx}: the search miscounted");
         fixed += usize::from(auto.violations_before > 0);
         let text = auto.describe(&|i| i + 2);
+        if let Some(lowered) = &auto.tool_accel_lowered {
+            // Lowered only for a zone no frequency cleared, and said so.
+            assert!(!lowered.zones.is_empty(), "{ctx}: {text}");
+            assert!(
+                auto.params.max_tool_accel_m_s2 < lowered.from_m_s2,
+                "{ctx}: {text}"
+            );
+            assert!(text.contains("tool acceleration lowered"), "{ctx}: {text}");
+        }
         let chosen = auto_reorient::violations_by_zone(&p, &jp);
         assert_near_the_fastest(&part.via, &auto, &chosen, &robot, &ctx);
         if auto.violations_outside_zones == 0 {

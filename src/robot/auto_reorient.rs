@@ -23,7 +23,7 @@
 //! Velocity and technological frequency that pass.
 
 use super::{Robot, joint_path};
-use crate::planner::params::VELOCITY_RANGE;
+use crate::planner::params::{TOOL_ACCEL_RANGE_M_S2, VELOCITY_RANGE};
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
 
 /// The slowest zone frequency considered, Hz: the bottom of the parameter's range. Below the
@@ -102,6 +102,16 @@ pub struct AutoReorient {
     /// The highest technological frequency that passes at the given Velocity, Hz.
     pub passing_freq_hz: Option<f64>,
     pub plans_evaluated: usize,
+    /// Where the search chose a lower tool acceleration (`params.max_tool_accel_m_s2`).
+    pub tool_accel_lowered: Option<AccelLowered>,
+}
+
+/// The tool acceleration [`search`] started from, and the zones (0-based) that no frequency
+/// cleared at it and the lower acceleration clears.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct AccelLowered {
+    pub from_m_s2: f64,
+    pub zones: Vec<usize>,
 }
 
 impl AutoReorient {
@@ -124,10 +134,22 @@ impl AutoReorient {
                 }
             );
         }
+        if let Some(l) = &a.tool_accel_lowered {
+            let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
+            out += &format!(
+                "  tool acceleration lowered to {:.2} m/s^2: at {:.2} no frequency cleared {} {} (its speed ramps)\n",
+                a.params.max_tool_accel_m_s2,
+                l.from_m_s2,
+                if zones.len() == 1 { "zone" } else { "zones" },
+                zones.join(", ")
+            );
+        }
+        let saved = a.seed_setting_total_time_s - a.total_time_s;
         out += &format!(
-            "  cycle time {:.2} s, {:.2} s shorter than with every zone at {} Hz ({:.2} s); {} plans tried\n",
+            "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} plans tried\n",
             a.total_time_s,
-            a.seed_setting_total_time_s - a.total_time_s,
+            saved.abs(),
+            if saved < 0.0 { "longer" } else { "shorter" },
             TECH_FLOOR_HZ,
             a.seed_setting_total_time_s,
             a.plans_evaluated
@@ -489,9 +511,67 @@ impl Search<'_> {
     }
 }
 
+/// The most times [`search`] halves the tool acceleration for a zone no frequency clears.
+pub const ACCEL_HALVINGS: usize = 3;
+
 /// Searches every zone's frequency, starting from `params` (its technological frequency is
-/// the ceiling).
+/// the ceiling). A zone that no frequency clears, though in reach, is most often broken by
+/// its speed ramps, not by its speed: the ramps accelerate the tool at
+/// `max_tool_accel_m_s2` whatever the zone's frequency, and near a singular pose (seal
+/// part 9020: axis 2 at 134 % of its acceleration as the tool left a zone at 2 m/s^2 and
+/// 5-30 mm/s) that alone is too much for an axis. The search then runs again with the tool
+/// acceleration halved, at most [`ACCEL_HALVINGS`] times, and keeps the lower acceleration
+/// only while it leaves fewer samples over a limit. The ramps are short at seal speeds (at
+/// 38 mm/s, 28 ms at 2 m/s^2 against 57 ms at 1), so this costs the cycle little; the
+/// frequency floor it replaces cost that part 46 s.
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
+    let stuck = |a: &AutoReorient| -> Vec<usize> {
+        let stuck = a.zones.iter().filter(|z| !z.safe && !z.out_of_reach);
+        stuck.map(|z| z.zone).collect()
+    };
+    let mut best = search_at(via, params, robot)?;
+    let mut plans = best.plans_evaluated;
+    let before = (best.violations_before, best.seed_setting_total_time_s);
+    let first_stuck = stuck(&best);
+    let mut p = params.clone();
+    for _ in 0..ACCEL_HALVINGS {
+        p.max_tool_accel_m_s2 *= 0.5;
+        if stuck(&best).is_empty() || p.max_tool_accel_m_s2 < TOOL_ACCEL_RANGE_M_S2.0 {
+            break;
+        }
+        let next = search_at(via, &p, robot)?;
+        plans += next.plans_evaluated;
+        // Kept only where it clears a zone the frequency could not, and breaks nothing new.
+        if stuck(&next).len() >= stuck(&best).len() || next.violations > best.violations {
+            break;
+        }
+        best = next;
+    }
+    if best.params.max_tool_accel_m_s2 < params.max_tool_accel_m_s2 {
+        // What the user started from: the samples over a limit, and the reference cycle.
+        (best.violations_before, best.seed_setting_total_time_s) = before;
+        let still = stuck(&best);
+        best.tool_accel_lowered = Some(AccelLowered {
+            from_m_s2: params.max_tool_accel_m_s2,
+            zones: first_stuck
+                .into_iter()
+                .filter(|z| !still.contains(z))
+                .collect(),
+        });
+    }
+    if best.violations_outside_zones > 0 {
+        let n_tech_floor =
+            planner::samples_per_knot(TECH_FLOOR_HZ.min(params.freq_hz), params.ts_s);
+        let (v, f, n) = what_passes(via, &best.params, robot, n_tech_floor)?;
+        (best.passing_velocity, best.passing_freq_hz) = (v, f);
+        plans += n;
+    }
+    best.plans_evaluated = plans;
+    Ok(best)
+}
+
+/// [`search`] at the tool acceleration of `params`.
+fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let zones = via.zones().len();
     let ts = params.ts_s;
     let n_fast = planner::samples_per_knot(params.freq_hz, ts).max(1);
@@ -530,14 +610,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         ..p.clone()
     };
     let seed_setting_total_time_s = planner::duration_s(via, &seed_setting)?;
-    let mut plans = s.evaluated + 1;
-    let (passing_velocity, passing_freq_hz) = if by[zones] > 0 {
-        let (v, f, n) = what_passes(via, &p, robot, n_tech_floor)?;
-        plans += n;
-        (v, f)
-    } else {
-        (None, None)
-    };
+    let plans = s.evaluated + 1;
     Ok(AutoReorient {
         zones: (0..zones)
             .map(|z| ZoneChoice {
@@ -554,9 +627,10 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         violations: by.iter().sum(),
         violations_before: fast.iter().sum(),
         violations_outside_zones: by[zones],
-        passing_velocity,
-        passing_freq_hz,
+        passing_velocity: None,
+        passing_freq_hz: None,
         plans_evaluated: plans,
+        tool_accel_lowered: None,
     })
 }
 
@@ -643,4 +717,67 @@ fn what_passes(
         None
     };
     Ok((velocity, freq, plans))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(total_time_s: f64, seed_setting_total_time_s: f64) -> AutoReorient {
+        AutoReorient {
+            zones: vec![ZoneChoice {
+                zone: 0,
+                freq_hz: 20.0,
+                safe: true,
+                out_of_reach: false,
+            }],
+            params: Params {
+                max_tool_accel_m_s2: 1.0,
+                ..Params::default()
+            },
+            total_time_s,
+            seed_setting_total_time_s,
+            violations: 0,
+            violations_before: 3,
+            violations_outside_zones: 0,
+            outside: Vec::new(),
+            passing_velocity: None,
+            passing_freq_hz: None,
+            plans_evaluated: 4,
+            tool_accel_lowered: None,
+        }
+    }
+
+    #[test]
+    fn the_cycle_is_said_shorter_or_longer_than_the_seed_setting() {
+        let text = result(30.0, 40.0).describe(&|i| i + 2);
+        assert!(
+            text.contains("cycle time 30.00 s, 10.00 s shorter than"),
+            "{text}"
+        );
+        // A zone at the floor frequency is slower than the seed's 10 Hz: "-x s shorter" was
+        // printed before.
+        let text = result(92.5, 46.25).describe(&|i| i + 2);
+        assert!(
+            text.contains("cycle time 92.50 s, 46.25 s longer than"),
+            "{text}"
+        );
+        assert!(!text.contains("tool acceleration"), "{text}");
+    }
+
+    #[test]
+    fn a_lowered_tool_acceleration_names_its_zones() {
+        let mut a = result(30.0, 40.0);
+        a.tool_accel_lowered = Some(AccelLowered {
+            from_m_s2: 2.0,
+            zones: vec![0, 2],
+        });
+        let text = a.describe(&|i| i + 2);
+        assert!(
+            text.contains(
+                "tool acceleration lowered to 1.00 m/s^2: at 2.00 no frequency cleared zones 1, 3"
+            ),
+            "{text}"
+        );
+    }
 }
