@@ -32,7 +32,8 @@ pub fn held_cascade<const D: usize>(ctrl: &[[f64; D]], n: usize) -> Vec<[f64; D]
 /// which repeat the first point at rest), computed from there rather than moved.
 ///
 /// No output sample depends on another, so a long output is cut into one run a core
-/// ([`runs_for`]), each filled on its own thread; the result is the same bit for bit.
+/// ([`runs_for`]), the runs filled on the threads of rayon's pool; the result is the same
+/// bit for bit.
 pub fn held_cascade_from<const D: usize>(
     ctrl: &[[f64; D]],
     n: usize,
@@ -100,8 +101,7 @@ pub fn output_len(points: usize, n: usize, skip: usize) -> usize {
     (points * n + DEGREE * (n - 1)).saturating_sub(skip)
 }
 
-/// [`held_cascade_from`] cut into `runs` runs, each but the last filled on a thread of its
-/// own.
+/// [`held_cascade_from`] cut into `runs` runs, filled on the pool's threads.
 fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize) -> Vec<[f64; D]> {
     if ctrl.is_empty() {
         return Vec::new();
@@ -110,13 +110,13 @@ fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize
     let total = output_len(ctrl.len(), n, skip);
     let mut out = Vec::with_capacity(total);
     let per_run = total.div_ceil(runs.max(1)).max(1);
-    std::thread::scope(|scope| {
+    rayon::scope(|scope| {
         let mut rest = &mut out.spare_capacity_mut()[..total];
         let mut from = skip;
         while rest.len() > per_run {
             let (run, tail) = rest.split_at_mut(per_run);
             let weights = &weights;
-            scope.spawn(move || fill(ctrl, weights, from, run));
+            scope.spawn(move |_| fill(ctrl, weights, from, run));
             (rest, from) = (tail, from + per_run);
         }
         fill(ctrl, &weights, from, rest);
@@ -128,21 +128,20 @@ fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize
     out
 }
 
-/// The fewest samples a run gets: a thread costs tens of microseconds to start, what a few
-/// ten thousand samples take to compute.
+/// The fewest samples a run gets: handing a run to another core costs tens of
+/// microseconds (a sleeping thread woken, its caches cold), what a few ten thousand
+/// samples take to compute.
 const SAMPLES_PER_THREAD: usize = 1 << 16;
 
-/// How many runs to cut `total` samples into: one a core, each of at least
+/// How many runs to cut `total` samples into: one a thread of the pool, each of at least
 /// [`SAMPLES_PER_THREAD`].
 fn runs_for(total: usize) -> usize {
     let wanted = total / SAMPLES_PER_THREAD;
     if wanted < 2 {
-        // Short outputs never ask the system for its cores (a first call reads /proc).
+        // Short outputs never start the pool (its first use starts a thread a core).
         return 1;
     }
-    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    wanted.min(cores)
+    wanted.min(rayon::current_num_threads())
 }
 
 /// Output samples `from..from + out.len()` of the cascade ([`held_cascade`]'s closed form),

@@ -10,9 +10,10 @@ use std::mem::MaybeUninit;
 
 use super::{PlanError, Region, Sample, hemisphere, redistribution, time_law, via_points};
 
-/// Output samples from this many on are made in two halves on two threads. Starting and
-/// joining a thread takes about 30 us, but on the 2-core VM the other core can take 0.1 ms
-/// to wake, and the half it wrote is then read back across cores by the stages after: on
+/// Output samples from this many on are made in two halves on two threads (`rayon::join`,
+/// whose pool keeps its threads). Starting and joining a thread took about 30 us, but on
+/// the 2-core VM the other core can take 0.1 ms to wake, and the half it wrote is then
+/// read back across cores by the stages after: on
 /// the hood (14k samples) two halves were 0.1 ms faster in a fast spell and up to 0.8 ms
 /// slower in a slow one; on 415k samples they were 4-7 % faster.
 pub const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
@@ -77,13 +78,12 @@ fn samples_split_at(
     };
     let mut out = Vec::with_capacity(n);
     let (head, tail) = out.spare_capacity_mut()[..n].split_at_mut(split);
-    let (a, b) = std::thread::scope(|scope| {
-        let second = (!tail.is_empty()).then(|| scope.spawn(|| run(split, tail)));
-        let a = run(0, head);
-        // A panic in the second half is a defect to surface.
-        let b = second.map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
-        (a, b)
-    });
+    let (a, b) = if tail.is_empty() {
+        (run(0, head), None)
+    } else {
+        let (a, b) = rayon::join(|| run(0, head), || run(split, tail));
+        (a, Some(b))
+    };
     let mut max_quat_norm_error = a?;
     if let Some(b) = b {
         max_quat_norm_error = max_quat_norm_error.max(b?);

@@ -99,17 +99,32 @@ fn distance_sq(a: [f64; 6], b: [f64; 6]) -> f64 {
     (0..6).map(|i| (a[i] - b[i]).powi(2)).sum()
 }
 
-/// Plans with more samples than this solve their two halves on two threads.
+/// Plans with more samples than this solve their two halves on two threads (`rayon::join`:
+/// the pool keeps its threads, where starting one took 40-70 us on this 2-core VM, a tenth
+/// of the hood's joint path).
 pub const PARALLEL_MIN_SAMPLES: usize = 4000;
 
-/// What one sequential walk along samples found.
-struct Walk {
-    q: Vec<[f64; 6]>,
+/// What a walk along samples found besides the joints.
+#[derive(Debug, Default)]
+struct Tally {
     reachable: Vec<bool>,
     wrist_singular: usize,
     unreachable: usize,
     first_unreachable: Option<usize>,
     branch_changes: usize,
+}
+
+impl Tally {
+    /// Every sample reachable on one branch, away from the wrist singularity.
+    fn clean(&self) -> bool {
+        self.branch_changes == 0 && self.wrist_singular == 0 && self.unreachable == 0
+    }
+}
+
+/// The joints of each sample, and what the walk found.
+struct Walk {
+    q: Vec<[f64; 6]>,
+    tally: Tally,
 }
 
 /// The per-sample solve, in order, from `prev` on `branch` (None: closest to `home`).
@@ -120,27 +135,33 @@ fn walk(
     prev: Option<[f64; 6]>,
     branch: usize,
 ) -> Walk {
-    walk_onto(
-        Vec::with_capacity(samples.len()),
+    let n = samples.len();
+    let mut q = Vec::with_capacity(n);
+    let tally = walk_into(
+        &mut q.spare_capacity_mut()[..n],
         samples,
         robot,
         home,
         prev,
         branch,
-    )
+    );
+    // SAFETY: `walk_into` wrote every slot of the slice it was given (it asserts so).
+    unsafe { q.set_len(n) };
+    Walk { q, tally }
 }
 
-/// [`walk`], with the solutions pushed after those `q` holds (the first half of a parallel
-/// walk, given room for the whole).
-fn walk_onto(
-    q: Vec<[f64; 6]>,
+/// [`walk`], each sample's joints written into its slot of `q` (as long as `samples`):
+/// the halves of a parallel walk write into one vector.
+fn walk_into(
+    q: &mut [MaybeUninit<[f64; 6]>],
     samples: &[crate::planner::Sample],
     robot: &Robot,
     home: [f64; 6],
     prev: Option<[f64; 6]>,
     branch: usize,
-) -> Walk {
-    let mut walker = Walker::new(robot, home, prev, branch, q, samples.len());
+) -> Tally {
+    assert_eq!(q.len(), samples.len());
+    let mut walker = Walker::new(robot, home, prev, branch, q);
     let mut i = 0;
     while i < samples.len() {
         // LANES samples at once while they stay on the branch; the sample where that ends
@@ -155,6 +176,7 @@ fn walk_onto(
         walker.one(&samples[i], i);
         i += 1;
     }
+    assert_eq!(walker.written, samples.len(), "one solution a sample");
     walker.w
 }
 
@@ -170,19 +192,23 @@ struct Walker<'a> {
     prev: Option<[f64; 6]>,
     tracked: Option<Tracked>,
     branch: usize,
-    w: Walk,
+    /// Each sample's joints, and how many are written.
+    q: &'a mut [MaybeUninit<[f64; 6]>],
+    written: usize,
+    w: Tally,
 }
 
 impl<'a> Walker<'a> {
-    /// Before the first of `n` samples, from `prev` on `branch`; solutions go after `q`'s.
+    /// Before the first of `q.len()` samples, from `prev` on `branch`; solutions go into
+    /// `q`, in order.
     fn new(
         robot: &'a Robot,
         home: [f64; 6],
         prev: Option<[f64; 6]>,
         branch: usize,
-        q: Vec<[f64; 6]>,
-        n: usize,
+        q: &'a mut [MaybeUninit<[f64; 6]>],
     ) -> Self {
+        let n = q.len();
         Self {
             k: &robot.kinematics,
             frames: Frames::of(robot),
@@ -196,15 +222,20 @@ impl<'a> Walker<'a> {
             // The previous sample's solution on `branch`, continued sample to sample.
             tracked: prev.map(|p| robot.kinematics.track(p)),
             branch,
-            w: Walk {
-                q,
+            q,
+            written: 0,
+            w: Tally {
                 reachable: Vec::with_capacity(n),
-                wrist_singular: 0,
-                unreachable: 0,
-                first_unreachable: None,
-                branch_changes: 0,
+                ..Tally::default()
             },
         }
+    }
+
+    /// The next sample's joints `x`.
+    fn push(&mut self, x: [f64; 6], reachable: bool) {
+        self.q[self.written].write(x);
+        self.written += 1;
+        self.w.reachable.push(reachable);
     }
 
     /// How many of `block`'s samples in a row continue the tracked solution on the branch
@@ -264,8 +295,7 @@ impl<'a> Walker<'a> {
             None => {
                 self.w.unreachable += 1;
                 self.w.first_unreachable.get_or_insert(i);
-                self.w.q.push(reference);
-                self.w.reachable.push(false);
+                self.push(reference, false);
             }
         }
     }
@@ -291,8 +321,7 @@ impl<'a> Walker<'a> {
         if wrist_sin < self.sin_singular {
             self.w.wrist_singular += 1;
         }
-        self.w.q.push(x);
-        self.w.reachable.push(true);
+        self.push(x, true);
         self.prev = Some(x);
         self.tracked = Some(tracked);
     }
@@ -339,41 +368,44 @@ fn walk_parallel(
     home: [f64; 6],
 ) -> Option<Walk> {
     let first = walk(&samples[..1], robot, home, None, 0);
-    let q0 = *first.q.first().filter(|_| first.reachable[0])?;
+    let q0 = *first.q.first().filter(|_| first.tally.reachable[0])?;
     let b0 = branch_of(robot, samples, q0)?;
-    let mid = samples.len() / 2;
+    let (n, mid) = (samples.len(), samples.len() / 2);
     let k = &robot.kinematics;
     let flange_mid = Frames::of(robot).flange(&samples[mid]);
     let q_mid = k.inverse_branch(&flange_mid, b0, k.model_t4(q0))?;
-    let (a, b) = std::thread::scope(|scope| {
-        let second = scope.spawn(|| walk(&samples[mid..], robot, home, Some(q_mid), b0));
-        // The first half fills the whole path's vector, the second is appended to it.
-        let mut head = Vec::with_capacity(samples.len());
-        head.push(q0);
-        let a = walk_onto(head, &samples[1..mid], robot, home, Some(q0), b0);
-        (a, second.join())
-    });
-    // A panic in the second half is a defect to surface, not a reason to walk again.
-    let b = b.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-    let clean = |w: &Walk| w.branch_changes == 0 && w.wrist_singular == 0 && w.unreachable == 0;
-    if !(clean(&a) && clean(&b)) || first.wrist_singular > 0 {
+    // Both halves write into the whole path's vector: nothing is copied after.
+    let mut q = Vec::with_capacity(n);
+    let (head, tail) = q.spare_capacity_mut()[..n].split_at_mut(mid);
+    let (start, head) = head.split_at_mut(1);
+    start[0].write(q0);
+    let (a, b) = rayon::join(
+        || walk_into(head, &samples[1..mid], robot, home, Some(q0), b0),
+        || walk_into(tail, &samples[mid..], robot, home, Some(q_mid), b0),
+    );
+    // SAFETY: `q0` is the first slot, and each walk wrote every slot of its slice (it
+    // asserts so; a panic in either ends `join` before this line).
+    unsafe { q.set_len(n) };
+    if !(a.clean() && b.clean()) || first.tally.wrist_singular > 0 {
         return None;
     }
-    let last_a = *a.q.last().unwrap_or(&q0);
-    let shift: [f64; 6] = std::array::from_fn(|i| unwrap_towards(b.q[0], last_a)[i] - b.q[0][i]);
+    let last_a = q[mid - 1];
+    let shift: [f64; 6] = std::array::from_fn(|i| unwrap_towards(q[mid], last_a)[i] - q[mid][i]);
     let shifted = |q: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|i| q[i] + shift[i]) };
-    if distance(shifted(&b.q[0]), last_a) >= BRANCH_JUMP_RAD {
+    if distance(shifted(&q[mid]), last_a) >= BRANCH_JUMP_RAD {
         return None;
     }
-    let mut q = a.q;
-    q.extend(b.q.iter().map(shifted));
+    if shift != [0.0; 6] {
+        for x in &mut q[mid..] {
+            *x = shifted(x);
+        }
+    }
     Some(Walk {
         q,
-        reachable: vec![true; samples.len()],
-        wrist_singular: 0,
-        unreachable: 0,
-        first_unreachable: None,
-        branch_changes: 0,
+        tally: Tally {
+            reachable: vec![true; n],
+            ..Tally::default()
+        },
     })
 }
 
@@ -458,14 +490,15 @@ pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot)
         .then(|| walk_parallel(samples, robot, home))
         .flatten()
         .unwrap_or_else(|| walk(samples, robot, home, None, 0));
+    let t = w.tally;
     let metrics = JointMetrics {
-        wrist_singular_samples: w.wrist_singular,
-        unreachable_samples: w.unreachable,
-        first_unreachable_sample: w.first_unreachable,
-        branch_changes: w.branch_changes,
+        wrist_singular_samples: t.wrist_singular,
+        unreachable_samples: t.unreachable,
+        first_unreachable_sample: t.first_unreachable,
+        branch_changes: t.branch_changes,
         ..JointMetrics::default()
     };
-    against_limits(w.q, w.reachable, &robot.joints, ts, metrics)
+    against_limits(w.q, t.reachable, &robot.joints, ts, metrics)
 }
 
 /// The joint path of joint values `q` (`reachable` where solved), `ts` s apart, against
@@ -546,14 +579,11 @@ fn against_limits(
         let (a0, a1) = accel.spare_capacity_mut()[..n].split_at_mut(m);
         let (r0, r1) = speed_ratio.spare_capacity_mut()[..n].split_at_mut(m);
         let (v0, v1) = violation.spare_capacity_mut()[..n].split_at_mut(m);
-        let ((ts0, ta0), (ts1, ta1)) = std::thread::scope(|scope| {
-            let second = (m < n).then(|| scope.spawn(|| fill(m, s1, a1, r1, v1)));
-            let first = fill(0, s0, a0, r0, v0);
-            let second = second.map_or(([0.0; 6], [0.0; 6]), |h| {
-                h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
-            });
-            (first, second)
-        });
+        let ((ts0, ta0), (ts1, ta1)) = if m < n {
+            rayon::join(|| fill(0, s0, a0, r0, v0), || fill(m, s1, a1, r1, v1))
+        } else {
+            (fill(0, s0, a0, r0, v0), ([0.0; 6], [0.0; 6]))
+        };
         // The larger of the halves' maxima: the maxima of the whole, whatever the order.
         (
             std::array::from_fn(|a| ts0[a].max(ts1[a])),
@@ -749,23 +779,29 @@ mod tests {
                 })
                 .collect();
             let lanes = walk(&samples, &robot, home, None, 0);
-            let mut one = Walker::new(&robot, home, None, 0, Vec::new(), samples.len());
+            let mut q = vec![MaybeUninit::uninit(); samples.len()];
+            let mut walker = Walker::new(&robot, home, None, 0, &mut q);
             for (i, s) in samples.iter().enumerate() {
-                one.one(s, i);
+                walker.one(s, i);
             }
-            let one = one.w;
+            assert_eq!(walker.written, samples.len());
+            let tally = walker.w;
+            // SAFETY: `one` wrote one slot a sample, every sample (asserted above).
+            let q = q.into_iter().map(|x| unsafe { x.assume_init() }).collect();
+            let one = Walk { q, tally };
             let bits =
                 |w: &Walk| -> Vec<[u64; 6]> { w.q.iter().map(|q| q.map(f64::to_bits)).collect() };
             assert_eq!(bits(&lanes), bits(&one), "trial {trial}");
-            assert_eq!(lanes.reachable, one.reachable);
+            assert_eq!(lanes.tally.reachable, one.tally.reachable);
             let counts = |w: &Walk| {
-                let c = (w.wrist_singular, w.unreachable, w.first_unreachable);
-                (c, w.branch_changes)
+                let t = &w.tally;
+                let c = (t.wrist_singular, t.unreachable, t.first_unreachable);
+                (c, t.branch_changes)
             };
             assert_eq!(counts(&lanes), counts(&one), "trial {trial}");
-            seen.0 += one.wrist_singular;
-            seen.1 += one.unreachable;
-            seen.2 += one.branch_changes;
+            seen.0 += one.tally.wrist_singular;
+            seen.1 += one.tally.unreachable;
+            seen.2 += one.tally.branch_changes;
         }
         // Every way out of the lanes was taken.
         assert!(seen.0 > 0 && seen.1 > 0 && seen.2 > 0, "{seen:?}");
