@@ -110,17 +110,23 @@ fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize
     let total = output_len(ctrl.len(), n, skip);
     let mut out = Vec::with_capacity(total);
     let per_run = total.div_ceil(runs.max(1)).max(1);
-    rayon::scope(|scope| {
-        let mut rest = &mut out.spare_capacity_mut()[..total];
-        let mut from = skip;
-        while rest.len() > per_run {
-            let (run, tail) = rest.split_at_mut(per_run);
-            let weights = &weights;
-            scope.spawn(move |_| fill(ctrl, weights, from, run));
-            (rest, from) = (tail, from + per_run);
-        }
-        fill(ctrl, &weights, from, rest);
-    });
+    let all = &mut out.spare_capacity_mut()[..total];
+    if all.len() <= per_run {
+        // One run: on this thread. A scope, even with nothing spawned, would run its body
+        // on the pool and wake it (a tenth of the hood's plan in scheduling).
+        fill(ctrl, &weights, skip, all);
+    } else {
+        rayon::scope(|scope| {
+            let (mut rest, mut from) = (all, skip);
+            while rest.len() > per_run {
+                let (run, tail) = rest.split_at_mut(per_run);
+                let weights = &weights;
+                scope.spawn(move |_| fill(ctrl, weights, from, run));
+                (rest, from) = (tail, from + per_run);
+            }
+            fill(ctrl, &weights, from, rest);
+        });
+    }
     // SAFETY: the runs cover `out`'s first `total` slots and `fill` writes every slot of
     // its run (its loop advances by `take` >= 1 slots until the run is full); a panic in a
     // run ends the scope above before this line.
