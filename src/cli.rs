@@ -225,8 +225,8 @@ pub struct PlanCmd {
     #[arg(long)]
     pub auto_reorient: bool,
     /// `auto`: search a placement of the part (its [uframe]) where the whole path is
-    /// reachable, away from the wrist singularity, with the most joint-speed margin; print
-    /// it as a TOML block and plan with it.
+    /// reachable, away from the wrist singularity and the ends of the joint ranges, with the
+    /// most joint-speed margin; print it as a TOML block and plan with it.
     #[arg(long, value_enum, value_name = "MODE")]
     pub place: Option<PlaceMode>,
     #[command(flatten)]
@@ -411,10 +411,12 @@ fn place(part: &LoadedPoints, params: &Params, robot: &mut Robot) -> Result<Stri
     robot.uframe = placed.uframe;
     Ok(format!(
         "Placement found ({} candidates): largest joint speed {:.0} % of its limit, axis 5 \
-         at least {:.1} deg from its singularity. Paste into the robot file:\n{}",
+         at least {:.1} deg from its singularity, every axis at least {:.1} deg inside its \
+         range. Paste into the robot file:\n{}",
         placed.candidates,
         100.0 * placed.max_joint_speed_ratio,
         placed.min_wrist_deg,
+        placed.min_range_deg,
         placed.toml()
     ))
 }

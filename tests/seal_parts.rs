@@ -166,8 +166,9 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     // Parts that once broke a promise, beyond the seeded run: 789, the first sample on the
     // elbow below (out of axis 2's range) whenever a zone changed by a sample; 5022 and
     // 20261273, a zone a sample slower than its neighbours' final choice needed; 9020, a
-    // zone's exit ramp at 2 m/s^2 over axis 2's acceleration at every zone frequency.
-    let regressions = [789, 5022, 20261273, 9020];
+    // zone's exit ramp at 2 m/s^2 over axis 2's acceleration at every zone frequency; 9011,
+    // placed with axis 2 0.03 deg inside its range, which any slowed zone left.
+    let regressions = [789, 5022, 20261273, 9020, 9011];
     for part_seed in (0..cases as u64)
         .map(|case| seed.wrapping_add(case))
         .chain(regressions)
@@ -195,6 +196,12 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         assert_eq!(left, auto.violations, "{ctx}: the search miscounted");
         fixed += usize::from(auto.violations_before > 0);
         let text = auto.describe(&|i| i + 2);
+        // A zone in reach is cleared, by its frequency or a gentler tool acceleration (none
+        // of 594 placed seal parts was left otherwise).
+        assert!(
+            auto.zones.iter().all(|z| z.safe || z.out_of_reach),
+            "{ctx}: {text}"
+        );
         if let Some(lowered) = &auto.tool_accel_lowered {
             // Lowered only for a zone no frequency cleared, and said so.
             assert!(!lowered.zones.is_empty(), "{ctx}: {text}");

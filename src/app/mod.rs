@@ -412,9 +412,10 @@ impl App {
                     self.planned = None;
                 }
                 self.notice = Some(format!(
-                    "placed: the whole path within reach, largest joint speed {:.0} % of its limit, wrist {:.0} deg from its singularity",
+                    "placed: the whole path within reach, largest joint speed {:.0} % of its limit, wrist {:.0} deg from its singularity, every axis {:.1} deg inside its range",
                     100.0 * placed.max_joint_speed_ratio,
-                    placed.min_wrist_deg
+                    placed.min_wrist_deg,
+                    placed.min_range_deg
                 ));
                 self.placement_toml = Some(placed.toml());
             }

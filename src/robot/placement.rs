@@ -8,8 +8,8 @@
 //! samples (joint speeds from their differences), then refines the best candidates by a
 //! pattern search with halving steps and checks the winner on every sample. Scores:
 //! unreachable or out-of-range samples rule a candidate out; then the wrist must stay
-//! [`WRIST_MARGIN_DEG`] from its singularity; among the rest the lowest largest speed ratio
-//! wins.
+//! [`WRIST_MARGIN_DEG`] from its singularity and every axis [`RANGE_MARGIN_DEG`] inside its
+//! range; among the rest the lowest largest speed ratio wins.
 
 use super::{Robot, joint_path};
 use crate::frames::Pos;
@@ -17,6 +17,11 @@ use crate::planner::{Plan, Sample};
 
 /// Axis 5 must stay this far from 0 deg (the wrist singularity), degrees.
 pub const WRIST_MARGIN_DEG: f64 = joint_path::NEAR_SINGULAR_DEG;
+/// Every axis should stay this far inside its range, degrees. The search lowers the speed
+/// ratio up to whatever edge it meets: on a seeded seal part (9011) it left axis 2 at
+/// -74.97 deg against its -75, and slowing a zone, which moves its turn off the speed
+/// ramps, took it 0.01 deg out, so no zone frequency but the fastest was in range.
+pub const RANGE_MARGIN_DEG: f64 = 2.0;
 /// Samples each coarse candidate is scored on.
 const COARSE_SAMPLES: usize = 60;
 /// Samples the refined candidates are scored on.
@@ -30,6 +35,8 @@ pub struct Placement {
     pub max_joint_speed_ratio: f64,
     /// Smallest |axis 5| over the plan, degrees.
     pub min_wrist_deg: f64,
+    /// Smallest distance of an axis from either end of its range over the plan, degrees.
+    pub min_range_deg: f64,
     pub candidates: usize,
 }
 
@@ -42,32 +49,38 @@ impl Placement {
     }
 }
 
-/// Score of a candidate: None if some sample is unreachable or out of range; else
-/// (wrist too close, largest speed ratio, smallest |axis 5| in degrees).
-fn score(samples: &[Sample], dt: f64, robot: &Robot) -> Option<(bool, f64, f64)> {
+/// A candidate's score: (wrist or a range end too close, largest speed ratio, smallest
+/// |axis 5|, smallest distance from a range end; both in degrees). Lower first, by the
+/// first two.
+type Score = (bool, f64, f64, f64);
+
+/// Score of a candidate: None if some sample is unreachable or out of range.
+fn score(samples: &[Sample], dt: f64, robot: &Robot) -> Option<Score> {
     let jp = joint_path::solve_samples(samples, dt, robot);
     if jp.metrics.unreachable_samples > 0 {
         return None;
     }
     let limits = &robot.joints;
-    let mut min_wrist = f64::INFINITY;
+    let (mut min_wrist, mut min_inside) = (f64::INFINITY, f64::INFINITY);
     for q in &jp.q {
         for (a, l) in limits.iter().enumerate() {
             let d = q[a].to_degrees();
             if d < l.min_deg || d > l.max_deg {
                 return None;
             }
+            min_inside = min_inside.min(d - l.min_deg).min(l.max_deg - d);
         }
         min_wrist = min_wrist.min(robot.kinematics.model_t5(*q).to_degrees().abs());
     }
     Some((
-        min_wrist < WRIST_MARGIN_DEG,
+        min_wrist < WRIST_MARGIN_DEG || min_inside < RANGE_MARGIN_DEG,
         jp.metrics.max_joint_speed_ratio,
         min_wrist,
+        min_inside,
     ))
 }
 
-fn better(a: &(bool, f64, f64), b: &(bool, f64, f64)) -> bool {
+fn better(a: &Score, b: &Score) -> bool {
     (a.0, a.1) < (b.0, b.1)
 }
 
@@ -116,7 +129,7 @@ pub fn search(plan: &Plan, robot: &Robot) -> Option<Placement> {
             ..robot.clone()
         }
     };
-    let mut ranked: Vec<([f64; 4], (bool, f64, f64))> = Vec::new();
+    let mut ranked: Vec<([f64; 4], Score)> = Vec::new();
     for i in 0..8 {
         let r = reach * (0.45 + 0.06 * i as f64);
         for phi in (-60..=60).step_by(20) {
@@ -137,7 +150,7 @@ pub fn search(plan: &Plan, robot: &Robot) -> Option<Placement> {
             .partial_cmp(&(b.1.0, b.1.1))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let mut best: Option<([f64; 4], (bool, f64, f64))> = None;
+    let mut best: Option<([f64; 4], Score)> = None;
     for (x0, _) in ranked.into_iter().take(6) {
         let Some(mut s) = score(&fine, dt_fine, &at(&x0)) else {
             continue;
@@ -169,11 +182,12 @@ pub fn search(plan: &Plan, robot: &Robot) -> Option<Placement> {
     }
     let (x, _) = best?;
     let placed = at(&x);
-    let (_, ratio, wrist) = score(plan.samples(), plan.params().ts_s, &placed)?;
+    let (_, ratio, wrist, inside) = score(plan.samples(), plan.params().ts_s, &placed)?;
     Some(Placement {
         uframe: placed.uframe,
         max_joint_speed_ratio: ratio,
         min_wrist_deg: wrist,
+        min_range_deg: inside,
         candidates: tried,
     })
 }
