@@ -167,8 +167,9 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     // elbow below (out of axis 2's range) whenever a zone changed by a sample; 5022 and
     // 20261273, a zone a sample slower than its neighbours' final choice needed; 9020, a
     // zone's exit ramp at 2 m/s^2 over axis 2's acceleration at every zone frequency; 9011,
-    // placed with axis 2 0.03 deg inside its range, which any slowed zone left.
-    let regressions = [789, 5022, 20261273, 9020, 9011];
+    // placed with axis 2 0.03 deg inside its range, which any slowed zone left; 1002 and
+    // 2047, the start ramp at 2 m/s^2 over axis 2's acceleration (278 % and 140 %).
+    let regressions = [789, 5022, 20261273, 9020, 9011, 1002, 2047];
     for part_seed in (0..cases as u64)
         .map(|case| seed.wrapping_add(case))
         .chain(regressions)
@@ -203,8 +204,11 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             "{ctx}: {text}"
         );
         if let Some(lowered) = &auto.tool_accel_lowered {
-            // Lowered only for a zone no frequency cleared, and said so.
-            assert!(!lowered.zones.is_empty(), "{ctx}: {text}");
+            // Lowered only for a zone no frequency cleared or the end ramps, and said so.
+            assert!(
+                !lowered.zones.is_empty() || lowered.end_ramp_violations > 0,
+                "{ctx}: {text}"
+            );
             assert!(
                 auto.params.max_tool_accel_m_s2 < lowered.from_m_s2,
                 "{ctx}: {text}"
@@ -223,7 +227,9 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             );
             continue;
         }
-        // What remains is on the technological path: said where, and what would pass.
+        // What remains is on the technological path (of 1 080 seeded seal parts tried, one,
+        // 15049: its start ramp, which a gentler tool acceleration cleared only where its
+        // zone then broke): said where, and what would pass.
         assert!(text.contains("via-point lines"), "{ctx}: {text}");
         if let Some(v) = auto.passing_velocity {
             let slower = Params {
@@ -234,6 +240,22 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             let jq = joint_path::solve(&q, &robot);
             let outside = *auto_reorient::violations_by_zone(&q, &jq).last().unwrap();
             assert_eq!(outside, 0, "{ctx}: Velocity {v} was said to pass");
+        }
+        if let Some(f) = auto.passing_freq_hz {
+            let slower = Params {
+                freq_hz: f,
+                reorient_freq_hz: auto
+                    .params
+                    .reorient_freq_hz
+                    .iter()
+                    .map(|z| z.min(f))
+                    .collect(),
+                ..auto.params.clone()
+            };
+            let q = plan(&part.via, &slower).unwrap();
+            let jq = joint_path::solve(&q, &robot);
+            let outside = *auto_reorient::violations_by_zone(&q, &jq).last().unwrap();
+            assert_eq!(outside, 0, "{ctx}: {f} Hz was said to pass");
         }
     }
     // Some parts may be too big to place whole; most are not, and most need the search.

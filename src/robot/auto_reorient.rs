@@ -95,6 +95,8 @@ pub struct AutoReorient {
     pub violations_before: usize,
     /// Violations left outside the zones (the zone frequency cannot remove them).
     pub violations_outside_zones: usize,
+    /// Violations left on the start and stop ramps, in a zone or not.
+    pub violations_on_end_ramps: usize,
     pub outside: Vec<Stretch>,
     /// The highest Velocity at which the technological path passes, at the chosen
     /// frequencies (None: even the lowest does not, or nothing to fix).
@@ -106,12 +108,14 @@ pub struct AutoReorient {
     pub tool_accel_lowered: Option<AccelLowered>,
 }
 
-/// The tool acceleration [`search`] started from, and the zones (0-based) that no frequency
-/// cleared at it and the lower acceleration clears.
+/// The tool acceleration [`search`] started from, the zones (0-based) that no frequency
+/// cleared at it and the lower acceleration clears, and the samples over a limit on the
+/// start and stop ramps at it.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct AccelLowered {
     pub from_m_s2: f64,
     pub zones: Vec<usize>,
+    pub end_ramp_violations: usize,
 }
 
 impl AutoReorient {
@@ -135,13 +139,26 @@ impl AutoReorient {
             );
         }
         if let Some(l) = &a.tool_accel_lowered {
-            let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
+            let mut why = Vec::new();
+            if !l.zones.is_empty() {
+                let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
+                let noun = if zones.len() == 1 { "zone" } else { "zones" };
+                why.push(format!(
+                    "no frequency cleared {noun} {} (its speed ramps)",
+                    zones.join(", ")
+                ));
+            }
+            if l.end_ramp_violations > 0 {
+                why.push(format!(
+                    "the start and stop ramps left {} samples over a limit ({} now)",
+                    l.end_ramp_violations, a.violations_on_end_ramps
+                ));
+            }
             out += &format!(
-                "  tool acceleration lowered to {:.2} m/s^2: at {:.2} no frequency cleared {} {} (its speed ramps)\n",
+                "  tool acceleration lowered to {:.2} m/s^2: at {:.2} {}\n",
                 a.params.max_tool_accel_m_s2,
                 l.from_m_s2,
-                if zones.len() == 1 { "zone" } else { "zones" },
-                zones.join(", ")
+                why.join("; ")
             );
         }
         let saved = a.seed_setting_total_time_s - a.total_time_s;
@@ -511,19 +528,20 @@ impl Search<'_> {
     }
 }
 
-/// The most times [`search`] halves the tool acceleration for a zone no frequency clears.
+/// The most times [`search`] halves the tool acceleration.
 pub const ACCEL_HALVINGS: usize = 3;
 
 /// Searches every zone's frequency, starting from `params` (its technological frequency is
-/// the ceiling). A zone that no frequency clears, though in reach, is most often broken by
-/// its speed ramps, not by its speed: the ramps accelerate the tool at
-/// `max_tool_accel_m_s2` whatever the zone's frequency, and near a singular pose (seal
-/// part 9020: axis 2 at 134 % of its acceleration as the tool left a zone at 2 m/s^2 and
-/// 5-30 mm/s) that alone is too much for an axis. The search then runs again with the tool
-/// acceleration halved, at most [`ACCEL_HALVINGS`] times, and keeps the lower acceleration
-/// only while it leaves fewer samples over a limit. The ramps are short at seal speeds (at
-/// 38 mm/s, 28 ms at 2 m/s^2 against 57 ms at 1), so this costs the cycle little; the
-/// frequency floor it replaces cost that part 46 s.
+/// the ceiling). Some limits are broken by the speed ramps, not by any speed: the ramps
+/// accelerate the tool at `max_tool_accel_m_s2` whatever the frequencies, and near a
+/// singular pose that alone is too much for an axis. On seeded seal parts, a zone that no
+/// frequency cleared (part 9020: axis 2 at 134 % of its acceleration as the tool left the
+/// zone at 2 m/s^2 and 5-30 mm/s), and the start ramp (part 1002: axis 2 at 278 % in the
+/// first 20 ms, where 1 mm of tool travel turned it 1.6 deg). Where either is left, the
+/// search runs again with the tool acceleration halved, at most [`ACCEL_HALVINGS`] times
+/// while the best so far leaves either, and keeps the acceleration that leaves the fewest
+/// samples over a limit with no more zones uncleared. The ramps are short at seal speeds (rest to 38 mm/s in 28 ms at
+/// 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let stuck = |a: &AutoReorient| -> Vec<usize> {
         let stuck = a.zones.iter().filter(|z| !z.safe && !z.out_of_reach);
@@ -532,20 +550,21 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     let mut best = search_at(via, params, robot)?;
     let mut plans = best.plans_evaluated;
     let before = (best.violations_before, best.seed_setting_total_time_s);
-    let first_stuck = stuck(&best);
+    let (first_stuck, first_on_ramps) = (stuck(&best), best.violations_on_end_ramps);
     let mut p = params.clone();
     for _ in 0..ACCEL_HALVINGS {
         p.max_tool_accel_m_s2 *= 0.5;
-        if stuck(&best).is_empty() || p.max_tool_accel_m_s2 < TOOL_ACCEL_RANGE_M_S2.0 {
+        let ramp_bound = !stuck(&best).is_empty() || best.violations_on_end_ramps > 0;
+        if !ramp_bound || p.max_tool_accel_m_s2 < TOOL_ACCEL_RANGE_M_S2.0 {
             break;
         }
         let next = search_at(via, &p, robot)?;
         plans += next.plans_evaluated;
-        // Kept only where it clears a zone the frequency could not, and breaks nothing new.
-        if stuck(&next).len() >= stuck(&best).len() || next.violations > best.violations {
-            break;
+        // A halving may not yet clear a sample (at 1 m/s^2 part 2047's start ramp still
+        // broke axis 2 on as many samples, at 0.5 on none): the halvings go on.
+        if next.violations < best.violations && stuck(&next).len() <= stuck(&best).len() {
+            best = next;
         }
-        best = next;
     }
     if best.params.max_tool_accel_m_s2 < params.max_tool_accel_m_s2 {
         // What the user started from: the samples over a limit, and the reference cycle.
@@ -557,6 +576,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
                 .into_iter()
                 .filter(|z| !still.contains(z))
                 .collect(),
+            end_ramp_violations: first_on_ramps,
         });
     }
     if best.violations_outside_zones > 0 {
@@ -627,11 +647,20 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         violations: by.iter().sum(),
         violations_before: fast.iter().sum(),
         violations_outside_zones: by[zones],
+        violations_on_end_ramps: on_end_ramps(&plan, &jp),
         passing_velocity: None,
         passing_freq_hz: None,
         plans_evaluated: plans,
         tool_accel_lowered: None,
     })
+}
+
+/// Violating samples on the start and stop ramps.
+fn on_end_ramps(plan: &Plan, jp: &joint_path::JointPath) -> usize {
+    let (ramp, total) = (plan.end_ramp_s(), plan.metrics().total_time_s);
+    let on_ramp = |t: f64| t <= ramp || t >= total - ramp;
+    let samples = plan.samples().iter().zip(&jp.violation);
+    samples.filter(|(s, v)| **v && on_ramp(s.t_s)).count()
 }
 
 /// Runs of violating samples outside the zones, with their via-points and first limit.
@@ -740,6 +769,7 @@ mod tests {
             violations: 0,
             violations_before: 3,
             violations_outside_zones: 0,
+            violations_on_end_ramps: 0,
             outside: Vec::new(),
             passing_velocity: None,
             passing_freq_hz: None,
@@ -771,13 +801,23 @@ mod tests {
         a.tool_accel_lowered = Some(AccelLowered {
             from_m_s2: 2.0,
             zones: vec![0, 2],
+            end_ramp_violations: 0,
         });
         let text = a.describe(&|i| i + 2);
+        let lowered = "tool acceleration lowered to 1.00 m/s^2: at 2.00 ";
         assert!(
-            text.contains(
-                "tool acceleration lowered to 1.00 m/s^2: at 2.00 no frequency cleared zones 1, 3"
-            ),
+            text.contains(&format!(
+                "{lowered}no frequency cleared zones 1, 3 (its speed ramps)\n"
+            )),
             "{text}"
         );
+        a.tool_accel_lowered = Some(AccelLowered {
+            from_m_s2: 2.0,
+            zones: Vec::new(),
+            end_ramp_violations: 12,
+        });
+        let text = a.describe(&|i| i + 2);
+        let ramps = "the start and stop ramps left 12 samples over a limit (0 now)";
+        assert!(text.contains(&format!("{lowered}{ramps}\n")), "{text}");
     }
 }
