@@ -20,7 +20,9 @@
 //! plans of the part whatever the number of zones: linear in the part. The last plan
 //! checks every sample; violations on the technological path, which no zone frequency
 //! changes, are reported with their time and via-points, together with the highest
-//! Velocity and technological frequency that pass.
+//! Velocity and technological frequency that pass. Limits that the speed ramps break
+//! whatever the frequencies (a zone cleared by none, the start and stop ramps) are tried
+//! at a gentler tool acceleration ([`search`]).
 
 use super::{Robot, joint_path};
 use crate::planner::params::{TOOL_ACCEL_RANGE_M_S2, VELOCITY_RANGE};
@@ -540,8 +542,8 @@ pub const ACCEL_HALVINGS: usize = 3;
 /// first 20 ms, where 1 mm of tool travel turned it 1.6 deg). Where either is left, the
 /// search runs again with the tool acceleration halved, at most [`ACCEL_HALVINGS`] times
 /// while the best so far leaves either, and keeps the acceleration that leaves the fewest
-/// samples over a limit with no more zones uncleared. The ramps are short at seal speeds (rest to 38 mm/s in 28 ms at
-/// 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
+/// samples over a limit with no more zones uncleared. The ramps are short at seal speeds
+/// (rest to 38 mm/s in 28 ms at 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let stuck = |a: &AutoReorient| -> Vec<usize> {
         let stuck = a.zones.iter().filter(|z| !z.safe && !z.out_of_reach);
