@@ -170,14 +170,20 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     // placed with axis 2 0.03 deg inside its range, which any slowed zone left; 1002 and
     // 2047, the start ramp at 2 m/s^2 over axis 2's acceleration (278 % and 140 %).
     let regressions = [789, 5022, 20261273, 9020, 9011, 1002, 2047];
+    // 15049 keeps its start ramp over a limit (a gentler acceleration broke its short
+    // zone): its report must name what passes.
+    let reported = [15049];
     for part_seed in (0..cases as u64)
         .map(|case| seed.wrapping_add(case))
         .chain(regressions)
+        .chain(reported)
     {
         let part = seal_part(part_seed);
         let ctx = format!("PATHTUNE_SEED={part_seed}");
         let first = plan(&part.via, &Params::default()).unwrap();
         let Some(placed) = placement::search(&first, &robot) else {
+            let fixture = regressions.contains(&part_seed) || reported.contains(&part_seed);
+            assert!(!fixture, "{ctx}: a regression part found no placement");
             unplaced += 1;
             continue;
         };
@@ -204,16 +210,15 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             "{ctx}: {text}"
         );
         if let Some(lowered) = &auto.tool_accel_lowered {
-            // Lowered only for a zone no frequency cleared or the end ramps, and said so.
+            // Lowered only for a zone no frequency cleared or the end ramps, and said why.
             assert!(
                 !lowered.zones.is_empty() || lowered.end_ramp_violations > 0,
                 "{ctx}: {text}"
             );
             assert!(
-                auto.params.max_tool_accel_m_s2 < lowered.from_m_s2,
+                text.contains("no frequency cleared") || text.contains("ramps left"),
                 "{ctx}: {text}"
             );
-            assert!(text.contains("tool acceleration lowered"), "{ctx}: {text}");
         }
         let chosen = auto_reorient::violations_by_zone(&p, &jp);
         assert_near_the_fastest(&part.via, &auto, &chosen, &robot, &ctx);
@@ -261,7 +266,7 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         }
     }
     // Some parts may be too big to place whole; most are not, and most need the search.
-    let parts = cases + regressions.len();
+    let parts = cases + regressions.len() + reported.len();
     assert!(
         unplaced * 4 <= parts,
         "{unplaced} of {parts} parts found no placement"

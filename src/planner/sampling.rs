@@ -13,9 +13,9 @@ use super::{PlanError, Region, Sample, hemisphere, redistribution, time_law, via
 /// Output samples from this many on are made in two halves on two threads (`rayon::join`,
 /// whose pool keeps its threads). Starting and joining a thread took about 30 us, but on
 /// the 2-core VM the other core can take 0.1 ms to wake, and the half it wrote is then
-/// read back across cores by the stages after: on
-/// the hood (14k samples) two halves were 0.1 ms faster in a fast spell and up to 0.8 ms
-/// slower in a slow one; on 415k samples they were 4-7 % faster.
+/// read back across cores by the stages after: on the hood (14k samples) two halves were
+/// 0.1 ms faster in a fast spell and up to 0.8 ms slower in a slow one; on 415k samples
+/// they were 4-7 % faster.
 pub const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
 
 /// The output samples: with `raw` (no `timing`) the base itself, else taken along the base

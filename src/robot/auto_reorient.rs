@@ -89,7 +89,8 @@ pub struct AutoReorient {
     pub params: Params,
     pub total_time_s: f64,
     /// Total time with every zone at [`TECH_FLOOR_HZ`] (the seed's re-orientation
-    /// setting; the technological frequency if that is lower), s.
+    /// setting; the technological frequency if that is lower), s, at the tool
+    /// acceleration the search started from.
     pub seed_setting_total_time_s: f64,
     /// Samples over a limit in the final plan, anywhere.
     pub violations: usize,
@@ -97,7 +98,8 @@ pub struct AutoReorient {
     pub violations_before: usize,
     /// Violations left outside the zones (the zone frequency cannot remove them).
     pub violations_outside_zones: usize,
-    /// Violations left on the start and stop ramps, in a zone or not.
+    /// Samples left over a speed or acceleration limit on the start and stop ramps, in a
+    /// zone or not.
     pub violations_on_end_ramps: usize,
     pub outside: Vec<Stretch>,
     /// The highest Velocity at which the technological path passes, at the chosen
@@ -144,9 +146,13 @@ impl AutoReorient {
             let mut why = Vec::new();
             if !l.zones.is_empty() {
                 let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
-                let noun = if zones.len() == 1 { "zone" } else { "zones" };
+                let (noun, its) = if zones.len() == 1 {
+                    ("zone", "its")
+                } else {
+                    ("zones", "their")
+                };
                 why.push(format!(
-                    "no frequency cleared {noun} {} (its speed ramps)",
+                    "no frequency cleared {noun} {} ({its} speed ramps)",
                     zones.join(", ")
                 ));
             }
@@ -234,13 +240,18 @@ fn out_of_reach_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) 
         if out[z] || !jp.violation[k] {
             continue;
         }
-        out[z] = !jp.reachable[k]
-            || jp.q[k].iter().zip(&robot.joints).any(|(a, l)| {
-                let d = a.to_degrees();
-                d < l.min_deg || d > l.max_deg
-            });
+        out[z] = out_of_reach(jp, robot, k);
     }
     out
+}
+
+/// Whether sample `k` is unreachable or outside a joint range: no speed changes that.
+fn out_of_reach(jp: &joint_path::JointPath, robot: &Robot, k: usize) -> bool {
+    !jp.reachable[k]
+        || jp.q[k].iter().zip(&robot.joints).any(|(a, l)| {
+            let d = a.to_degrees();
+            d < l.min_deg || d > l.max_deg
+        })
 }
 
 /// Plans and solves the joint path: the plan, its joint path and the violations per zone.
@@ -542,7 +553,8 @@ pub const ACCEL_HALVINGS: usize = 3;
 /// first 20 ms, where 1 mm of tool travel turned it 1.6 deg). Where either is left, the
 /// search runs again with the tool acceleration halved, at most [`ACCEL_HALVINGS`] times
 /// while the best so far leaves either, and keeps the acceleration that leaves the fewest
-/// samples over a limit with no more zones uncleared. The ramps are short at seal speeds
+/// samples over a limit, each step clearing a zone or ramp samples and leaving no zone
+/// uncleared that was cleared before. The ramps are short at seal speeds
 /// (rest to 38 mm/s in 28 ms at 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let stuck = |a: &AutoReorient| -> Vec<usize> {
@@ -562,9 +574,14 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         }
         let next = search_at(via, &p, robot)?;
         plans += next.plans_evaluated;
-        // A halving may not yet clear a sample (at 1 m/s^2 part 2047's start ramp still
+        // Kept where it leaves fewer samples over a limit, no zone uncleared that was
+        // cleared, and clears a zone or ramp samples: what the report then names. A
+        // halving may not yet clear a sample (at 1 m/s^2 part 2047's start ramp still
         // broke axis 2 on as many samples, at 0.5 on none): the halvings go on.
-        if next.violations < best.violations && stuck(&next).len() <= stuck(&best).len() {
+        let (was, now) = (stuck(&best), stuck(&next));
+        let clears =
+            now.len() < was.len() || next.violations_on_end_ramps < best.violations_on_end_ramps;
+        if next.violations < best.violations && now.iter().all(|z| was.contains(z)) && clears {
             best = next;
         }
     }
@@ -649,7 +666,7 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         violations: by.iter().sum(),
         violations_before: fast.iter().sum(),
         violations_outside_zones: by[zones],
-        violations_on_end_ramps: on_end_ramps(&plan, &jp),
+        violations_on_end_ramps: on_end_ramps(&plan, &jp, robot),
         passing_velocity: None,
         passing_freq_hz: None,
         plans_evaluated: plans,
@@ -657,12 +674,14 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
     })
 }
 
-/// Violating samples on the start and stop ramps.
-fn on_end_ramps(plan: &Plan, jp: &joint_path::JointPath) -> usize {
+/// Samples on the start and stop ramps over a speed or acceleration limit (not the
+/// unreachable or out-of-range ones, which no gentler ramp changes).
+fn on_end_ramps(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> usize {
     let (ramp, total) = (plan.end_ramp_s(), plan.metrics().total_time_s);
     let on_ramp = |t: f64| t <= ramp || t >= total - ramp;
-    let samples = plan.samples().iter().zip(&jp.violation);
-    samples.filter(|(s, v)| **v && on_ramp(s.t_s)).count()
+    let samples = plan.samples().iter().enumerate();
+    let over = |k: usize| jp.violation[k] && !out_of_reach(jp, robot, k);
+    samples.filter(|(k, s)| over(*k) && on_ramp(s.t_s)).count()
 }
 
 /// Runs of violating samples outside the zones, with their via-points and first limit.
@@ -809,7 +828,7 @@ mod tests {
         let lowered = "tool acceleration lowered to 1.00 m/s^2: at 2.00 ";
         assert!(
             text.contains(&format!(
-                "{lowered}no frequency cleared zones 1, 3 (its speed ramps)\n"
+                "{lowered}no frequency cleared zones 1, 3 (their speed ramps)\n"
             )),
             "{text}"
         );
