@@ -300,6 +300,13 @@ impl<'a> Tangents<'a> {
     }
 }
 
+/// Output samples finished a block at a time by [`make_samples`]: the walk's values of a
+/// block are stored first, then finished in a short loop, where the square roots and
+/// divisions of consecutive samples overlap. In one long loop each sample waited on its
+/// own (in `perf`, an eighth of the walk's time fell on the instruction after the
+/// quaternion's square root).
+const BLOCK: usize = 32;
+
 /// Unit, hemisphere-continuous samples with their speed and region, from the filtered
 /// values and their (fractional) positions in the base, in base samples, written into
 /// `out`: samples `from..from + out.len()`, `values` starting one before `from` (that one
@@ -320,39 +327,50 @@ fn make_samples(
         None
     };
     let mut written = 0;
-    for (slot, (v, j)) in out.iter_mut().zip(values) {
-        let k = from + written;
-        written += 1;
-        if v.iter().any(|x| !x.is_finite()) {
-            return Err(PlanError::NotFinite { sample: k });
+    let mut block = [([0.0; 7], 0.0); BLOCK];
+    for chunk in out.chunks_mut(BLOCK) {
+        let mut got = 0;
+        for (slot, v) in block[..chunk.len()].iter_mut().zip(&mut values) {
+            *slot = v;
+            got += 1;
         }
-        let raw_q = [v[3], v[4], v[5], v[6]];
-        let norm = hemisphere::dot(raw_q, raw_q).sqrt();
-        max_quat_norm_error = max_quat_norm_error.max((norm - 1.0).abs());
-        let mut q = raw_q.map(|x| x * (1.0 / norm));
-        if let Some(p) = prev_q
-            && hemisphere::dot(p, q) < 0.0
-        {
-            q = q.map(|x| -x);
+        for (slot, (v, j)) in chunk.iter_mut().zip(&block[..got]) {
+            let k = from + written;
+            written += 1;
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(PlanError::NotFinite { sample: k });
+            }
+            let raw_q = [v[3], v[4], v[5], v[6]];
+            let norm = hemisphere::dot(raw_q, raw_q).sqrt();
+            max_quat_norm_error = max_quat_norm_error.max((norm - 1.0).abs());
+            let mut q = raw_q.map(|x| x * (1.0 / norm));
+            if let Some(p) = prev_q
+                && hemisphere::dot(p, q) < 0.0
+            {
+                q = q.map(|x| -x);
+            }
+            prev_q = Some(q);
+            let pos_mm = [v[0], v[1], v[2]];
+            let speed_m_s = prev_pos.map_or(0.0, |p| via_points::dist(p, pos_mm) * per_mm);
+            prev_pos = Some(pos_mm);
+            let zone = base_zone[((j + 0.5) as usize).min(base_zone.len() - 1)];
+            slot.write(Sample {
+                t_s: k as f64 * ts,
+                pos_mm,
+                quat: q,
+                speed_m_s,
+                region: if zone.is_some() {
+                    Region::Reorient
+                } else {
+                    Region::Tech
+                },
+                zone,
+                ..Sample::default()
+            });
         }
-        prev_q = Some(q);
-        let pos_mm = [v[0], v[1], v[2]];
-        let speed_m_s = prev_pos.map_or(0.0, |p| via_points::dist(p, pos_mm) * per_mm);
-        prev_pos = Some(pos_mm);
-        let zone = base_zone[((j + 0.5) as usize).min(base_zone.len() - 1)];
-        slot.write(Sample {
-            t_s: k as f64 * ts,
-            pos_mm,
-            quat: q,
-            speed_m_s,
-            region: if zone.is_some() {
-                Region::Reorient
-            } else {
-                Region::Tech
-            },
-            zone,
-            ..Sample::default()
-        });
+        if got < chunk.len() {
+            break;
+        }
     }
     // The caller sets the output's length from this: every slot must have been written.
     assert_eq!(written, out.len(), "fewer filtered values than samples");
