@@ -90,6 +90,10 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         lawful.timing.as_ref(),
         params.ts_s,
     )?;
+    // The base is not read again: freed here, its memory takes the stages' after (a
+    // one-shot plan pays the first touch of every page it uses).
+    let end_ramp_s = lawful.timing.as_ref().map_or(0.0, |t| t.end_ramp_s);
+    drop(lawful);
     let ts = params.ts_s;
     if params.abscissa_smoothing_s > 0.0 && !params.raw {
         let arc = metrics::arc_of(&samples, ts);
@@ -131,7 +135,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         via,
         resampled,
         zones: input.zones,
-        end_ramp_s: lawful.timing.as_ref().map_or(0.0, |t| t.end_ramp_s),
+        end_ramp_s,
         metrics,
     })
 }
