@@ -5,6 +5,8 @@
 
 use nalgebra::Vector3;
 
+use super::halves;
+
 /// Curvature (1/mm) of the circle through `a`, `b`, `c`, and the unit vector from `b` towards
 /// its centre (zero for collinear points): kappa = 2 |(a - b) x (c - b)| / (|a-b| |c-b| |a-c|).
 pub fn circumcircle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> (f64, [f64; 3]) {
@@ -46,13 +48,14 @@ fn triangle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<(f64, [Vector3<f64>
 ///
 /// The samples are compared by kappa^2 / 4 = |u x v|^2 / (|u|^2 |v|^2 |w|^2) as a fraction,
 /// cross-multiplied: no square root or division a sample. The circle itself
-/// ([`circumcircle`]) is computed at each window's largest alone.
+/// ([`circumcircle`]) is computed at each window's largest alone. A long curve is made in
+/// two halves ([`halves`]).
 pub fn at_via_points(dense: &[[f64; 3]], per_span: usize, n: usize) -> Vec<(f64, [f64; 3])> {
     let half = per_span / 2;
     let inner = 1..dense.len().saturating_sub(1);
     let circle = |k: usize| circumcircle(dense[k - 1], dense[k], dense[k + 1]);
-    (0..n)
-        .map(|i| {
+    halves::collect(n, |range| {
+        range.map(|i| {
             let centre = i * per_span;
             let lo = centre.saturating_sub(half).max(inner.start);
             let hi = (centre + half + 1).min(inner.end);
@@ -68,7 +71,7 @@ pub fn at_via_points(dense: &[[f64; 3]], per_span: usize, n: usize) -> Vec<(f64,
             }
             best.map_or((0.0, [0.0; 3]), |(k, _, _)| circle(k))
         })
-        .collect()
+    })
 }
 
 /// kappa^2 / 4 of [`circumcircle`] as (|u x v|^2, |u|^2 |v|^2 |w|^2), None where

@@ -11,6 +11,8 @@
 //! weight of the point they mirror, so C(0) = P_0 = q_0 and C(l) = P_l = q_l whatever the
 //! weights (for unit weights, a natural end: zero second derivative).
 
+use super::halves;
+
 /// A uniform cubic rational B-spline over control points `ctrl` with weights `w`, parameter
 /// `u` in `[0, ctrl.len() - 1]`.
 pub struct Nurbs<'a, const D: usize> {
@@ -81,19 +83,31 @@ impl<'a, const D: usize> Nurbs<'a, D> {
     ///
     /// The same as `eval(k / per_span)` for every k, span by span: the basis of each phase
     /// j / per_span is computed once for all spans, and each span's four control points once
-    /// for its points ([`Span`]).
+    /// for its points ([`Span`]). A long curve is made in two halves ([`halves`]).
     pub fn sample(&self, per_span: usize) -> Vec<[f64; D]> {
         let l = self.ctrl.len() - 1;
+        if per_span == 0 {
+            return vec![self.eval(self.u_max())];
+        }
         let phases: Vec<[f64; 4]> = (0..per_span)
             .map(|j| basis(j as f64 / per_span as f64))
             .collect();
-        let mut out = Vec::with_capacity(l * per_span + 1);
-        for span in 0..l {
-            let s = self.span(span);
-            out.extend(phases.iter().map(|b| s.with_basis(b)));
-        }
-        out.push(self.eval(self.u_max()));
-        out
+        let (body, phases) = (l * per_span, &phases);
+        halves::collect(body + 1, |range| {
+            let (mut i, mut j) = (range.start / per_span, range.start % per_span);
+            let mut span = self.span(i.min(l - 1));
+            range.map(move |k| {
+                if k == body {
+                    return self.eval(self.u_max());
+                }
+                if j == per_span {
+                    (i, j) = (i + 1, 0);
+                    span = self.span(i);
+                }
+                j += 1;
+                span.with_basis(&phases[j - 1])
+            })
+        })
     }
 
     /// Span `span` (0..l) of the curve, u in [span, span + 1].
@@ -220,18 +234,26 @@ mod tests {
 
     #[test]
     fn sampling_span_by_span_is_evaluating_each_point() {
-        let ctrl: Vec<[f64; 3]> = (0..11)
-            .map(|i| [i as f64 * 3.0, ((i * 7) % 5) as f64, (i as f64).sin()])
-            .collect();
-        let w: Vec<f64> = (0..11).map(|i| 0.3 + ((i * 3) % 7) as f64 * 0.1).collect();
-        let c = Nurbs::new(&ctrl, &w);
+        // 11 control points, and 7001: made in two halves at 10 a span (where u = k / 10
+        // rounds to within 1e-12 of the sample's own parameter).
+        for n in [11, 7001] {
+            let ctrl: Vec<[f64; 3]> = (0..n)
+                .map(|i| [i as f64 * 3.0, ((i * 7) % 5) as f64, (i as f64).sin()])
+                .collect();
+            let w: Vec<f64> = (0..n).map(|i| 0.3 + ((i * 3) % 7) as f64 * 0.1).collect();
+            let c = Nurbs::new(&ctrl, &w);
+            sampled_points_are_evaluated_points(&c, n - 1);
+        }
+    }
+
+    fn sampled_points_are_evaluated_points(c: &Nurbs<'_, 3>, spans: usize) {
         for per_span in [1, 2, 7, 10] {
             let dense = c.sample(per_span);
-            assert_eq!(dense.len(), 10 * per_span + 1);
+            assert_eq!(dense.len(), spans * per_span + 1);
             for (k, p) in dense.iter().enumerate() {
                 let e = c.eval(k as f64 / per_span as f64);
                 for ch in 0..3 {
-                    approx::assert_abs_diff_eq!(p[ch], e[ch], epsilon = 1e-12);
+                    approx::assert_abs_diff_eq!(p[ch], e[ch], epsilon = 1e-9);
                 }
             }
         }

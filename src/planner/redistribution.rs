@@ -7,6 +7,7 @@
 //! which places the points equally along the curve within the chord's sagitta.
 
 use super::PlanError;
+use super::halves;
 use super::knots::Graded;
 use super::nurbs::Nurbs;
 use super::via_points::dist;
@@ -95,28 +96,20 @@ pub fn resample(
     }
     let count = count.max(2);
     // Dense polyline: each span cut into chords of at most DENSE_STEP_MM (by its chord),
-    // evaluated span by span; `knot_at` is the dense index of each knot.
-    // Counted first, so the tables are allocated once at their length.
+    // evaluated span by span, in two halves where it is long ([`halves`]), each point with
+    // its parameter; `knot_at` is the dense index of each knot.
     let pieces: Vec<usize> = via
         .windows(2)
         .map(|w| (dist(w[0], w[1]) / DENSE_STEP_MM).ceil().max(4.0) as usize)
         .collect();
-    let len = 1 + pieces.iter().sum::<usize>();
-    let (mut dense_u, mut dense) = (Vec::with_capacity(len), Vec::with_capacity(len));
-    dense_u.push(0.0);
-    dense.push(curve.eval(0.0));
     let mut knot_at = Vec::with_capacity(via.len());
     knot_at.push(0);
-    for (i, &pieces) in pieces.iter().enumerate() {
-        let span = curve.span(i);
-        for k in 1..=pieces {
-            let t = k as f64 / pieces as f64;
-            dense_u.push(i as f64 + t);
-            dense.push(span.at(t));
-        }
-        knot_at.push(dense.len() - 1);
+    for p in &pieces {
+        knot_at.push(knot_at[knot_at.len() - 1] + p);
     }
-    let arc = polygonal_arc(&dense);
+    let len = 1 + knot_at[knot_at.len() - 1];
+    let dense = halves::collect(len, |range| dense_points(curve, &pieces, &knot_at, range));
+    let arc = polygonal_arc_of(dense.iter().map(|d| d.0));
     let length_mm = arc[arc.len() - 1];
     let knot_arc: Vec<f64> = knot_at.iter().map(|j| arc[*j]).collect();
     let via_arc_mm = knots.via_knot.iter().map(|k| knot_arc[*k]).collect();
@@ -127,9 +120,9 @@ pub fn resample(
         let s = length_mm * k as f64 / (count - 1) as f64;
         let t;
         (j, t) = seek(&arc, j, s);
-        let (a, b) = (dense[j], dense[j + 1]);
+        let ((a, ua), (b, ub)) = (dense[j], dense[j + 1]);
         points.push(std::array::from_fn(|c| a[c] + t * (b[c] - a[c])));
-        us.push(dense_u[j] + t * (dense_u[j + 1] - dense_u[j]));
+        us.push(ua + t * (ub - ua));
     }
     let u_knot = us.clone();
     let mut from = 0;
@@ -142,6 +135,40 @@ pub fn resample(
         u_knot,
         via_arc_mm,
         length_mm,
+    })
+}
+
+/// Points `range` of the dense polyline, each with its curve parameter: point 0 is the
+/// curve's start, point m >= 1 piece k (1..=pieces[i]) of span i, m = knot_at[i] + k, at
+/// u = i + k / pieces[i]. Each span's control points are fetched once for its pieces.
+fn dense_points<'a>(
+    curve: &'a Nurbs<'_, 3>,
+    pieces: &'a [usize],
+    knot_at: &[usize],
+    range: std::ops::Range<usize>,
+) -> impl Iterator<Item = ([f64; 3], f64)> + 'a {
+    // Where the walk stands before point range.start: span i, k pieces of it done.
+    let (mut i, mut k) = match range.start {
+        0 => (0, 0),
+        m => {
+            let i = knot_at.partition_point(|a| *a < m) - 1;
+            (i, m - knot_at[i] - 1)
+        }
+    };
+    let mut span = None;
+    range.map(move |m| {
+        if m == 0 {
+            return (curve.eval(0.0), 0.0);
+        }
+        if k == pieces[i] {
+            (i, k, span) = (i + 1, 0, None);
+        }
+        k += 1;
+        let t = k as f64 / pieces[i] as f64;
+        (
+            span.get_or_insert_with(|| curve.span(i)).at(t),
+            i as f64 + t,
+        )
     })
 }
 
@@ -187,5 +214,31 @@ mod tests {
         assert_eq!(res.points[0], via[0]);
         assert!(dist(res.points[199], via[11]) < 1e-9);
         assert!(res.u.windows(2).all(|w| w[1] >= w[0]));
+    }
+
+    #[test]
+    fn the_dense_polyline_from_any_point_on_is_the_one_walk_s() {
+        let via: Vec<[f64; 3]> = (0..6)
+            .map(|i| [i as f64 * 3.0, (i * i) as f64, 0.0])
+            .collect();
+        let ctrl = control_points(&via);
+        let w = vec![1.0; ctrl.len()];
+        let curve = Nurbs::new(&ctrl, &w);
+        let pieces = [4, 1, 3, 5, 2];
+        let knot_at = [0, 4, 5, 8, 13, 15];
+        let all: Vec<_> = dense_points(&curve, &pieces, &knot_at, 0..16).collect();
+        assert_eq!(all.len(), 16);
+        for (m, (p, u)) in all.iter().enumerate().skip(1) {
+            let i = knot_at.partition_point(|a| *a < m) - 1;
+            let t = (m - knot_at[i]) as f64 / pieces[i] as f64;
+            assert_eq!((*p, *u), (curve.span(i).at(t), i as f64 + t), "point {m}");
+        }
+        assert!(dist(all[15].0, curve.eval(5.0)) < 1e-12);
+        for split in 0..=16 {
+            let two: Vec<_> = dense_points(&curve, &pieces, &knot_at, 0..split)
+                .chain(dense_points(&curve, &pieces, &knot_at, split..16))
+                .collect();
+            assert_eq!(two, all, "split at {split}");
+        }
     }
 }
