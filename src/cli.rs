@@ -112,6 +112,10 @@ pub struct PlanArgs {
     #[arg(long, value_name = "M_S2", allow_negative_numbers = true,
           default_value_t = planner::params::DEFAULT_MAX_TOOL_ACCEL_M_S2)]
     pub max_tool_accel: f64,
+    /// A gentler acceleration for the start and stop ramps alone, m/s^2 (0.05..50; the lower
+    /// of it and --max-tool-accel; default: --max-tool-accel).
+    #[arg(long, value_name = "M_S2", allow_negative_numbers = true)]
+    pub end_ramp_accel: Option<f64>,
     /// Robot description (TOML) for the joint-space figures (default: the NJ130-2.6).
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
@@ -159,6 +163,7 @@ impl PlanArgs {
             raw: self.raw,
             abscissa_smoothing_s: self.abscissa_smoothing,
             max_tool_accel_m_s2: self.max_tool_accel,
+            end_ramp_accel_m_s2: self.end_ramp_accel,
             ..Params::default()
         }
     }

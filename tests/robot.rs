@@ -377,6 +377,26 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
     let o = run(&["plan", "--max-tool-accel", "-1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("max_tool_accel_m_s2"));
+    // The start and stop ramps alone gentler: each lasts 1.5 v_c / a (the margin aside), and
+    // the cycle is the path at cruise plus one ramp.
+    let json = |args: &[&str]| -> serde_json::Value {
+        serde_json::from_slice(&run(&[&["plan", "--json", "-"], args].concat()).stdout).unwrap()
+    };
+    let (fast, gentle) = (json(&[]), json(&["--end-ramp-accel", "0.25"]));
+    let vc = fast["cruise_velocity_m_s"].as_f64().unwrap();
+    let longer = gentle["total_time_s"].as_f64().unwrap() - fast["total_time_s"].as_f64().unwrap();
+    let want = 1.5 * vc * (1.0 / 0.25 - 1.0 / 2.0) / pathtune::planner::time_law::ACCEL_MARGIN;
+    assert!(
+        (longer - want).abs() < 0.005,
+        "{longer} s longer, not {want}"
+    );
+    let o = run(&["plan", "--end-ramp-accel", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("end_ramp_accel_m_s2") && err.contains("0.05..50"),
+        "{err}"
+    );
     // A part out of reach: named lines and the advice; --place auto finds a placement.
     let far = dir.path().join("far.toml");
     std::fs::write(

@@ -168,21 +168,19 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     // 20261273, a zone a sample slower than its neighbours' final choice needed; 9020, a
     // zone's exit ramp at 2 m/s^2 over axis 2's acceleration at every zone frequency; 9011,
     // placed with axis 2 0.03 deg inside its range, which any slowed zone left; 1002 and
-    // 2047, the start ramp at 2 m/s^2 over axis 2's acceleration (278 % and 140 %).
-    let regressions = [789, 5022, 20261273, 9020, 9011, 1002, 2047];
-    // 15049 keeps its start ramp over a limit (a gentler acceleration broke its short
-    // zone): its report must name what passes.
-    let reported = [15049];
+    // 2047, the start ramp at 2 m/s^2 over axis 2's acceleration (278 % and 140 %); 15049,
+    // its start ramp over a limit down to 0.5 m/s^2, cleared at 0.25 where its short zone
+    // then broke (before the start and stop ramps had an acceleration of their own).
+    let regressions = [789, 5022, 20261273, 9020, 9011, 1002, 2047, 15049];
     for part_seed in (0..cases as u64)
         .map(|case| seed.wrapping_add(case))
         .chain(regressions)
-        .chain(reported)
     {
         let part = seal_part(part_seed);
         let ctx = format!("PATHTUNE_SEED={part_seed}");
         let first = plan(&part.via, &Params::default()).unwrap();
         let Some(placed) = placement::search(&first, &robot) else {
-            let fixture = regressions.contains(&part_seed) || reported.contains(&part_seed);
+            let fixture = regressions.contains(&part_seed);
             assert!(!fixture, "{ctx}: a regression part found no placement");
             unplaced += 1;
             continue;
@@ -209,14 +207,16 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             auto.zones.iter().all(|z| z.safe || z.out_of_reach),
             "{ctx}: {text}"
         );
+        // Lowered only for a zone no frequency cleared or for the start and stop ramps, and
+        // said why.
         if let Some(lowered) = &auto.tool_accel_lowered {
-            // Lowered only for a zone no frequency cleared or the end ramps, and said why.
+            assert!(!lowered.zones.is_empty(), "{ctx}: {text}");
+            assert!(text.contains("no frequency cleared"), "{ctx}: {text}");
+        }
+        if let Some(lowered) = &auto.end_ramp_accel_lowered {
+            assert!(lowered.violations > 0, "{ctx}: {text}");
             assert!(
-                !lowered.zones.is_empty() || lowered.end_ramp_violations > 0,
-                "{ctx}: {text}"
-            );
-            assert!(
-                text.contains("no frequency cleared") || text.contains("ramps left"),
+                text.contains("ramps' acceleration lowered"),
                 "{ctx}: {text}"
             );
         }
@@ -234,9 +234,9 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             );
             continue;
         }
-        // What remains is on the technological path (of 1 080 seeded seal parts tried, one,
-        // 15049: its start ramp, which a gentler tool acceleration cleared only where its
-        // zone then broke): said where, and what would pass.
+        // What remains is on the technological path (none of 1 080 seeded seal parts tried
+        // since the start and stop ramps have an acceleration of their own): said where,
+        // and what would pass.
         assert!(text.contains("via-point lines"), "{ctx}: {text}");
         if let Some(v) = auto.passing_velocity {
             let slower = Params {
@@ -266,7 +266,7 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         }
     }
     // Some parts may be too big to place whole; most are not, and most need the search.
-    let parts = cases + regressions.len() + reported.len();
+    let parts = cases + regressions.len();
     assert!(
         unplaced * 4 <= parts,
         "{unplaced} of {parts} parts found no placement"

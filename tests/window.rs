@@ -258,6 +258,32 @@ fn joint_speeds_plot_and_auto_reorientation_button() {
 }
 
 #[test]
+fn the_start_and_stop_ramps_take_their_own_acceleration_from_the_advanced_section() {
+    let rs = headless::render_state().unwrap();
+    let mut h = headless::harness(start(Params::default()), W, H, rs);
+    settle(&mut h);
+    let ramp_before = h.state().plan().unwrap().end_ramp_s();
+    h.get_by_label("Advanced").click();
+    h.run();
+    h.get_by_label("gentler start and stop").click();
+    settle(&mut h);
+    // Half the tool's 2 m/s^2: the ramps from and to rest take twice as long.
+    assert_eq!(h.state().settings.params.end_ramp_accel_m_s2, Some(1.0));
+    let ramp = h.state().plan().unwrap().end_ramp_s();
+    assert!(
+        (ramp / ramp_before - 2.0).abs() < 1e-9,
+        "{ramp_before} -> {ramp}"
+    );
+    headless::image(&mut h)
+        .unwrap()
+        .save(std::env::temp_dir().join("pathtune_end_ramps.png"))
+        .unwrap();
+    h.get_by_label("gentler start and stop").click();
+    settle(&mut h);
+    assert_eq!(h.state().settings.params.end_ramp_accel_m_s2, None);
+}
+
+#[test]
 fn no_slider_combination_makes_the_window_panic() {
     use rand::rngs::StdRng;
     use rand::{RngExt, SeedableRng};
@@ -288,6 +314,7 @@ fn no_slider_combination_makes_the_window_panic() {
             tolerance_mm: r(0.01, 100.0, (0.0, 200.0)),
             abscissa_smoothing_s: r(0.0, 2.0, (0.0, 3.0)),
             max_tool_accel_m_s2: r(0.05, 50.0, (-1.0, 80.0)),
+            end_ramp_accel_m_s2: (case % 3 == 0).then(|| r(0.05, 50.0, (-1.0, 80.0))),
         };
         h.state_mut().settings.params = p.clone();
         // A slow plan runs on the worker (the window shows a spinner meanwhile): wait for it.

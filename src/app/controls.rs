@@ -196,6 +196,7 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
         tolerance_mm,
         abscissa_smoothing_s,
         max_tool_accel_m_s2,
+        end_ramp_accel_m_s2,
         ..
     } = params;
     ui.collapsing("Advanced", |ui| {
@@ -229,6 +230,7 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
             "Tool acceleration limit of the start and stop ramps and of the speed changes into \
              and out of re-orientation zones",
         );
+        end_ramp_ui(ui, end_ramp_accel_m_s2, *max_tool_accel_m_s2);
         let (lo, hi) = ABSCISSA_SMOOTHING_RANGE_S;
         ui.add(Slider::new(abscissa_smoothing_s, lo..=hi).suffix(" s").text("abscissa low-pass"))
             .on_hover_text("Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 filtfilt); 0 = off");
@@ -236,6 +238,32 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
             actions.push(Action::ResetParams);
         }
     });
+}
+
+/// The start and stop ramps' own acceleration: off (the tool's), or a slider up to the
+/// tool's limit (they take the lower of the two).
+fn end_ramp_ui(ui: &mut egui::Ui, end_ramp_accel_m_s2: &mut Option<f64>, tool_m_s2: f64) {
+    let mut own = end_ramp_accel_m_s2.is_some();
+    if ui
+        .checkbox(&mut own, "gentler start and stop")
+        .on_hover_text(
+            "The start and stop ramps alone at a lower acceleration than the zones' (near a \
+             singular pose the ramp from rest alone can break an axis's limit)",
+        )
+        .changed()
+    {
+        *end_ramp_accel_m_s2 = own.then_some(0.5 * tool_m_s2);
+    }
+    if let Some(a) = end_ramp_accel_m_s2 {
+        let lo = TOOL_ACCEL_RANGE_M_S2.0;
+        ui.add(
+            Slider::new(a, lo..=tool_m_s2.max(lo))
+                .logarithmic(true)
+                .suffix(" m/s²")
+                .text("start/stop accel"),
+        )
+        .on_hover_text("Tool acceleration of the start and stop ramps, at most the tool's");
+    }
 }
 
 /// What the 3-D view draws, and the pinned baseline.

@@ -400,6 +400,7 @@ fn base_and_law(
         cruise_mm_s,
         zones: &zone_spans,
         max_accel_mm_s2: params.max_tool_accel_m_s2 * 1000.0,
+        end_accel_mm_s2: params.end_ramp_accel() * 1000.0,
         min_end_ramp_s: (fir_cascade::DEGREE * n_tech) as f64 * ts,
         ts_s: ts,
     })

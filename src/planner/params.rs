@@ -71,6 +71,11 @@ pub struct Params {
     /// speed changes into and out of re-orientation zones never exceed it. Range 0.05..50,
     /// default 2.
     pub max_tool_accel_m_s2: f64,
+    /// A gentler tool acceleration for the start and stop ramps alone, m/s^2: they take
+    /// the lower of this and `max_tool_accel_m_s2`. None (the default): the same as the
+    /// zones'. Near a singular pose the ramp from rest alone can break an axis's limit
+    /// where the zones' ramps do not. Range 0.05..50.
+    pub end_ramp_accel_m_s2: Option<f64>,
 }
 
 impl Default for Params {
@@ -87,6 +92,7 @@ impl Default for Params {
             tolerance_mm: DEFAULT_TOLERANCE_MM,
             abscissa_smoothing_s: 0.0,
             max_tool_accel_m_s2: DEFAULT_MAX_TOOL_ACCEL_M_S2,
+            end_ramp_accel_m_s2: None,
         }
     }
 }
@@ -117,6 +123,7 @@ impl Params {
             tolerance_mm,
             abscissa_smoothing_s,
             max_tool_accel_m_s2,
+            end_ramp_accel_m_s2,
         } = self;
         check_range("velocity", *velocity, VELOCITY_RANGE)?;
         check_range("acc_pos", *acc_pos, ACCURACY_RANGE)?;
@@ -137,6 +144,9 @@ impl Params {
             *max_tool_accel_m_s2,
             TOOL_ACCEL_RANGE_M_S2,
         )?;
+        if let Some(a) = end_ramp_accel_m_s2 {
+            check_range("end_ramp_accel_m_s2", *a, TOOL_ACCEL_RANGE_M_S2)?;
+        }
         let (lo, hi) = OVERSAMPLING_RANGE;
         if !(lo..=hi).contains(curvature_oversampling) {
             return Err(PlanError::Param {
@@ -157,6 +167,15 @@ impl Params {
             }
         }
         Ok(())
+    }
+
+    /// Tool acceleration of the start and stop ramps, m/s^2: `end_ramp_accel_m_s2` where it
+    /// is lower than `max_tool_accel_m_s2`.
+    pub fn end_ramp_accel(&self) -> f64 {
+        self.end_ramp_accel_m_s2
+            .map_or(self.max_tool_accel_m_s2, |a| {
+                a.min(self.max_tool_accel_m_s2)
+            })
     }
 
     /// Filter frequency of re-orientation zone `zone` (0-based, in path order), Hz.
@@ -215,6 +234,22 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("reorient_freq_hz")
+        );
+    }
+
+    #[test]
+    fn the_end_ramps_take_the_lower_acceleration() {
+        let mut p = Params::default();
+        assert_eq!(p.end_ramp_accel(), 2.0);
+        p.end_ramp_accel_m_s2 = Some(0.5);
+        assert_eq!(p.end_ramp_accel(), 0.5);
+        p.max_tool_accel_m_s2 = 0.25;
+        assert_eq!(p.end_ramp_accel(), 0.25);
+        p.end_ramp_accel_m_s2 = Some(0.01);
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.contains("end_ramp_accel_m_s2") && msg.contains("0.05..50"),
+            "{msg}"
         );
     }
 

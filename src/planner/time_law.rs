@@ -15,7 +15,8 @@
 //!   inside the zone (a zone too short for both turns where the two ramps cross); a zone
 //!   faster than cruise (a faster filter there) ramps only where the end ramps have reached
 //!   v_c (`Profile::ramped_span`);
-//! - at the two ends, a ramp from rest to v_c and back to rest.
+//! - at the two ends, a ramp from rest to v_c and back to rest, at their own a_max where it
+//!   is lower (`Params::end_ramp_accel`).
 //!
 //! Every ramp is a smoothstep in time, v(tau) = v1 + (v2 - v1)(3 tau^2 - 2 tau^3), tau = t / T:
 //! speed and acceleration continuous, peak acceleration 1.5 |v2 - v1| / T, bounded jerk
@@ -55,7 +56,10 @@ pub struct Law<'a> {
     pub arc_mm: &'a [f64],
     pub cruise_mm_s: f64,
     pub zones: &'a [ZoneSpan],
+    /// Tool acceleration of the zones' ramps, mm/s^2.
     pub max_accel_mm_s2: f64,
+    /// Tool acceleration of the start and stop ramps, mm/s^2.
+    pub end_accel_mm_s2: f64,
     /// Shortest start and stop ramp, s.
     pub min_end_ramp_s: f64,
     pub ts_s: f64,
@@ -221,7 +225,7 @@ pub fn solve(law: &Law<'_>) -> Result<Timing, usize> {
     let profile = Profile {
         law,
         length_mm,
-        end: Ramp::new(0.0, vc, law.max_accel_mm_s2, law.min_end_ramp_s),
+        end: Ramp::new(0.0, vc, law.end_accel_mm_s2, law.min_end_ramp_s),
         zone_ramps: law
             .zones
             .iter()
@@ -492,6 +496,7 @@ mod tests {
             cruise_mm_s: 136.6,
             zones,
             max_accel_mm_s2: 2000.0,
+            end_accel_mm_s2: 2000.0,
             min_end_ramp_s,
             ts_s: 0.002,
             max_samples: 1_000_000,
@@ -578,6 +583,48 @@ mod tests {
         }
         // The faster zones do not turn the orientation off its own arc.
         assert_eq!(t.turn_mm, t.s_mm);
+    }
+
+    #[test]
+    fn the_end_ramps_keep_their_own_gentler_acceleration() {
+        let arc = uniform_arc(600.0, 20001);
+        let zones = [ZoneSpan {
+            from_mm: 200.0,
+            to_mm: 300.0,
+            speed_mm_s: 13.66,
+            min_ramp_s: 0.01,
+            turn_from_mm: 190.0,
+            turn_to_mm: 310.0,
+        }];
+        let fast = solve(&law(&arc, &zones, 0.01)).unwrap();
+        let gentle = solve(&Law {
+            end_accel_mm_s2: 250.0,
+            ..law(&arc, &zones, 0.01)
+        })
+        .unwrap();
+        // Rest to cruise: 1.5 v / (a margin) at 2 and at 0.25 m/s^2.
+        let ramp = |a: f64| 1.5 * 136.6 / (a * ACCEL_MARGIN);
+        approx::assert_abs_diff_eq!(fast.end_ramp_s, ramp(2000.0), epsilon = 1e-12);
+        approx::assert_abs_diff_eq!(gentle.end_ramp_s, ramp(250.0), epsilon = 1e-12);
+        let largest_step = |t: &Timing, from_mm: f64, to_mm: f64| {
+            let v = speeds(t, 0.002);
+            (1..v.len())
+                .filter(|k| (from_mm..to_mm).contains(&t.s_mm[*k]))
+                .map(|k| (v[k] - v[k - 1]).abs())
+                .fold(0.0, f64::max)
+        };
+        // The end ramps within 0.25 m/s^2; the zone's ramps at 2 m/s^2 as before.
+        let ends = largest_step(&gentle, 0.0, 100.0).max(largest_step(&gentle, 500.0, 600.0));
+        assert!(ends <= 250.0 * 0.002 * (1.0 + 1e-6), "{ends}");
+        let (zone, was) = (
+            largest_step(&gentle, 100.0, 500.0),
+            largest_step(&fast, 100.0, 500.0),
+        );
+        assert!(
+            zone > 0.9 * was && zone <= 2000.0 * 0.002 * (1.0 + 1e-6),
+            "{zone} {was}"
+        );
+        assert!(zone > 250.0 * 0.002 * 2.0, "{zone}");
     }
 
     #[test]

@@ -108,18 +108,28 @@ pub struct AutoReorient {
     /// The highest technological frequency that passes at the given Velocity, Hz.
     pub passing_freq_hz: Option<f64>,
     pub plans_evaluated: usize,
-    /// Where the search chose a lower tool acceleration (`params.max_tool_accel_m_s2`).
+    /// Where the search chose a lower tool acceleration for the zones' ramps
+    /// (`params.max_tool_accel_m_s2`).
     pub tool_accel_lowered: Option<AccelLowered>,
+    /// Where the search chose a lower acceleration for the start and stop ramps alone
+    /// (`params.end_ramp_accel_m_s2`).
+    pub end_ramp_accel_lowered: Option<EndRampsLowered>,
 }
 
-/// The tool acceleration [`search`] started from, the zones (0-based) that no frequency
-/// cleared at it and the lower acceleration clears, and the samples over a limit on the
-/// start and stop ramps at it.
+/// The tool acceleration [`search`] started from, and the zones (0-based) that no
+/// frequency cleared at it and the lower acceleration clears.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct AccelLowered {
     pub from_m_s2: f64,
     pub zones: Vec<usize>,
-    pub end_ramp_violations: usize,
+}
+
+/// The start and stop ramps' acceleration [`search`] started from, and the samples over a
+/// limit on those ramps at it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct EndRampsLowered {
+    pub from_m_s2: f64,
+    pub violations: usize,
 }
 
 impl AutoReorient {
@@ -143,30 +153,33 @@ impl AutoReorient {
             );
         }
         if let Some(l) = &a.tool_accel_lowered {
-            let mut why = Vec::new();
-            if !l.zones.is_empty() {
-                let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
-                let (noun, its) = if zones.len() == 1 {
-                    ("zone", "its")
-                } else {
-                    ("zones", "their")
-                };
-                why.push(format!(
-                    "no frequency cleared {noun} {} ({its} speed ramps)",
+            let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
+            let (noun, its) = if zones.len() == 1 {
+                ("zone", "its")
+            } else {
+                ("zones", "their")
+            };
+            let why = if zones.is_empty() {
+                format!("(from {:.2})", l.from_m_s2)
+            } else {
+                format!(
+                    "at {:.2} no frequency cleared {noun} {} ({its} speed ramps)",
+                    l.from_m_s2,
                     zones.join(", ")
-                ));
-            }
-            if l.end_ramp_violations > 0 {
-                why.push(format!(
-                    "the start and stop ramps left {} samples over a limit ({} now)",
-                    l.end_ramp_violations, a.violations_on_end_ramps
-                ));
-            }
+                )
+            };
             out += &format!(
-                "  tool acceleration lowered to {:.2} m/s^2: at {:.2} {}\n",
-                a.params.max_tool_accel_m_s2,
+                "  tool acceleration lowered to {:.2} m/s^2: {why}\n",
+                a.params.max_tool_accel_m_s2
+            );
+        }
+        if let Some(l) = &a.end_ramp_accel_lowered {
+            out += &format!(
+                "  start and stop ramps' acceleration lowered to {:.2} m/s^2: at {:.2} they left {} samples over a limit ({} now)\n",
+                a.params.end_ramp_accel(),
                 l.from_m_s2,
-                why.join("; ")
+                l.violations,
+                a.violations_on_end_ramps
             );
         }
         let saved = a.seed_setting_total_time_s - a.total_time_s;
@@ -551,11 +564,15 @@ pub const ACCEL_HALVINGS: usize = 3;
 /// frequency cleared (part 9020: axis 2 at 134 % of its acceleration as the tool left the
 /// zone at 2 m/s^2 and 5-30 mm/s), and the start ramp (part 1002: axis 2 at 278 % in the
 /// first 20 ms, where 1 mm of tool travel turned it 1.6 deg). Where either is left, the
-/// search runs again with the tool acceleration halved, at most [`ACCEL_HALVINGS`] times
-/// while the best so far leaves either, and keeps the acceleration that leaves the fewest
-/// samples over a limit, each step clearing a zone or ramp samples and leaving no zone
-/// uncleared that was cleared before. The ramps are short at seal speeds
-/// (rest to 38 mm/s in 28 ms at 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
+/// search runs again with the acceleration of what is left halved, at most
+/// [`ACCEL_HALVINGS`] times while the best so far leaves either: the tool acceleration
+/// (all ramps) for a zone, the start and stop ramps' own (`end_ramp_accel_m_s2`) for those
+/// ramps, so that the zones keep theirs (part 15049: at 0.25 m/s^2 everywhere the start
+/// ramp passed and a short zone, its ramps crossing, turned too fast; with the start and
+/// stop ramps alone at 0.25 nothing is left). It keeps the accelerations that leave the
+/// fewest samples over a limit, each step clearing a zone or ramp samples and leaving no
+/// zone uncleared that was cleared before. The ramps are short at seal speeds (rest to
+/// 38 mm/s in 28 ms at 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let stuck = |a: &AutoReorient| -> Vec<usize> {
         let stuck = a.zones.iter().filter(|z| !z.safe && !z.out_of_reach);
@@ -567,9 +584,16 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     let (first_stuck, first_on_ramps) = (stuck(&best), best.violations_on_end_ramps);
     let mut p = params.clone();
     for _ in 0..ACCEL_HALVINGS {
-        p.max_tool_accel_m_s2 *= 0.5;
-        let ramp_bound = !stuck(&best).is_empty() || best.violations_on_end_ramps > 0;
-        if !ramp_bound || p.max_tool_accel_m_s2 < TOOL_ACCEL_RANGE_M_S2.0 {
+        let (zones, ramps) = (!stuck(&best).is_empty(), best.violations_on_end_ramps > 0);
+        let end_ramps_now = p.end_ramp_accel();
+        if zones {
+            p.max_tool_accel_m_s2 *= 0.5;
+        }
+        if ramps {
+            p.end_ramp_accel_m_s2 = Some(end_ramps_now * 0.5);
+        }
+        let floor = TOOL_ACCEL_RANGE_M_S2.0;
+        if !(zones || ramps) || p.max_tool_accel_m_s2 < floor || p.end_ramp_accel() < floor {
             break;
         }
         let next = search_at(via, &p, robot)?;
@@ -585,9 +609,9 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
             best = next;
         }
     }
+    // What the user started from: the samples over a limit, and the reference cycle.
+    (best.violations_before, best.seed_setting_total_time_s) = before;
     if best.params.max_tool_accel_m_s2 < params.max_tool_accel_m_s2 {
-        // What the user started from: the samples over a limit, and the reference cycle.
-        (best.violations_before, best.seed_setting_total_time_s) = before;
         let still = stuck(&best);
         best.tool_accel_lowered = Some(AccelLowered {
             from_m_s2: params.max_tool_accel_m_s2,
@@ -595,7 +619,12 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
                 .into_iter()
                 .filter(|z| !still.contains(z))
                 .collect(),
-            end_ramp_violations: first_on_ramps,
+        });
+    }
+    if best.params.end_ramp_accel_m_s2 != params.end_ramp_accel_m_s2 {
+        best.end_ramp_accel_lowered = Some(EndRampsLowered {
+            from_m_s2: params.end_ramp_accel(),
+            violations: first_on_ramps,
         });
     }
     if best.violations_outside_zones > 0 {
@@ -671,6 +700,7 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         passing_freq_hz: None,
         plans_evaluated: plans,
         tool_accel_lowered: None,
+        end_ramp_accel_lowered: None,
     })
 }
 
@@ -796,6 +826,7 @@ mod tests {
             passing_freq_hz: None,
             plans_evaluated: 4,
             tool_accel_lowered: None,
+            end_ramp_accel_lowered: None,
         }
     }
 
@@ -822,7 +853,6 @@ mod tests {
         a.tool_accel_lowered = Some(AccelLowered {
             from_m_s2: 2.0,
             zones: vec![0, 2],
-            end_ramp_violations: 0,
         });
         let text = a.describe(&|i| i + 2);
         let lowered = "tool acceleration lowered to 1.00 m/s^2: at 2.00 ";
@@ -832,13 +862,21 @@ mod tests {
             )),
             "{text}"
         );
-        a.tool_accel_lowered = Some(AccelLowered {
+        assert!(!text.contains("start and stop"), "{text}");
+    }
+
+    #[test]
+    fn lowered_end_ramps_say_what_they_left() {
+        let mut a = result(30.0, 40.0);
+        a.params.end_ramp_accel_m_s2 = Some(0.25);
+        a.end_ramp_accel_lowered = Some(EndRampsLowered {
             from_m_s2: 2.0,
-            zones: Vec::new(),
-            end_ramp_violations: 12,
+            violations: 12,
         });
         let text = a.describe(&|i| i + 2);
-        let ramps = "the start and stop ramps left 12 samples over a limit (0 now)";
-        assert!(text.contains(&format!("{lowered}{ramps}\n")), "{text}");
+        let ramps = "start and stop ramps' acceleration lowered to 0.25 m/s^2: at 2.00 they \
+                     left 12 samples over a limit (0 now)\n";
+        assert!(text.contains(ramps), "{text}");
+        assert!(!text.contains("tool acceleration"), "{text}");
     }
 }
