@@ -223,7 +223,8 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         let chosen = auto_reorient::violations_by_zone(&p, &jp);
         assert_near_the_fastest(&part.via, &auto, &chosen, &robot, &ctx);
         // Nothing may be left where nothing is left outside the zones, nor on the parts
-        // that once broke a promise (1002 and 2047 on their start ramps, outside any zone).
+        // that once broke a promise (1002, 2047 and 15049 on their start ramps, outside any
+        // zone).
         if auto.violations_outside_zones == 0 || regressions.contains(&part_seed) {
             let first = jp.violation.iter().position(|v| *v);
             assert_eq!(

@@ -1,7 +1,7 @@
 //! The side panel: the seed's parameters as sliders, one frequency a re-orientation zone, the
 //! advanced settings folded away, and the actions.
 
-use egui::Slider;
+use egui::{Slider, SliderClamping};
 
 use super::settings::{PathColour, Settings};
 use crate::planner::params::{
@@ -188,7 +188,8 @@ fn planner_ui(ui: &mut egui::Ui, params: &mut Params, zones: &[ZoneInfo]) {
     );
 }
 
-/// Ts, curvature oversampling, tolerance, tool acceleration, abscissa low-pass, defaults.
+/// Ts, curvature oversampling, tolerance, tool acceleration, gentler start and stop,
+/// abscissa low-pass, defaults.
 fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>) {
     let Params {
         ts_s,
@@ -252,15 +253,18 @@ fn end_ramp_ui(ui: &mut egui::Ui, end_ramp_accel_m_s2: &mut Option<f64>, tool_m_
         )
         .changed()
     {
-        *end_ramp_accel_m_s2 = own.then_some(0.5 * tool_m_s2);
+        let lo = TOOL_ACCEL_RANGE_M_S2.0;
+        *end_ramp_accel_m_s2 = own.then_some((0.5 * tool_m_s2).max(lo));
     }
     if let Some(a) = end_ramp_accel_m_s2 {
+        // Kept as set when the tool's limit falls below it (the ramps take the lower).
         let lo = TOOL_ACCEL_RANGE_M_S2.0;
         ui.add(
             Slider::new(a, lo..=tool_m_s2.max(lo))
+                .clamping(SliderClamping::Edits)
                 .logarithmic(true)
                 .suffix(" m/s²")
-                .text("start/stop accel"),
+                .text("start/stop acceleration"),
         )
         .on_hover_text("Tool acceleration of the start and stop ramps, at most the tool's");
     }

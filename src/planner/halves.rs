@@ -11,8 +11,8 @@ use std::ops::Range;
 pub const PARALLEL_MIN_ITEMS: usize = 1 << 16;
 
 /// The `n` items `items(0..n)` yields, made as `items(0..n / 2)` and `items(n / 2..n)` on
-/// two threads from [`PARALLEL_MIN_ITEMS`] on. `items(range)` must yield exactly
-/// `range.len()` items, those of `range` (it panics otherwise).
+/// two threads from [`PARALLEL_MIN_ITEMS`] on. `items(range)` must yield the items of
+/// `range`, `range.len()` of them: it panics with fewer, and more are not read.
 pub fn collect<T, I>(n: usize, items: impl Fn(Range<usize>) -> I + Sync) -> Vec<T>
 where
     T: Send,

@@ -234,26 +234,28 @@ mod tests {
 
     #[test]
     fn sampling_span_by_span_is_evaluating_each_point() {
-        // 11 control points, and 7001: made in two halves at 10 a span (where u = k / 10
-        // rounds to within 1e-12 of the sample's own parameter).
-        for n in [11, 7001] {
+        // 11 control points, and 7002: 70 011 points at 10 a span, made in two halves that
+        // meet in the middle of span 3500.
+        for (n, tolerance) in [(11, 1e-12), (7002, 1e-9)] {
             let ctrl: Vec<[f64; 3]> = (0..n)
                 .map(|i| [i as f64 * 3.0, ((i * 7) % 5) as f64, (i as f64).sin()])
                 .collect();
             let w: Vec<f64> = (0..n).map(|i| 0.3 + ((i * 3) % 7) as f64 * 0.1).collect();
             let c = Nurbs::new(&ctrl, &w);
-            sampled_points_are_evaluated_points(&c, n - 1);
-        }
-    }
-
-    fn sampled_points_are_evaluated_points(c: &Nurbs<'_, 3>, spans: usize) {
-        for per_span in [1, 2, 7, 10] {
-            let dense = c.sample(per_span);
-            assert_eq!(dense.len(), spans * per_span + 1);
-            for (k, p) in dense.iter().enumerate() {
-                let e = c.eval(k as f64 / per_span as f64);
-                for ch in 0..3 {
-                    approx::assert_abs_diff_eq!(p[ch], e[ch], epsilon = 1e-9);
+            for per_span in [1, 2, 7, 10] {
+                let dense = c.sample(per_span);
+                assert_eq!(dense.len(), (n - 1) * per_span + 1);
+                for (k, p) in dense.iter().enumerate() {
+                    // Bit for bit each span's own point; within `tolerance` of C(u) at
+                    // u = k / per_span (which rounds where u is large).
+                    let (span, j) = (k / per_span, k % per_span);
+                    if span < n - 1 {
+                        assert_eq!(*p, c.span(span).at(j as f64 / per_span as f64), "{k}");
+                    }
+                    let e = c.eval(k as f64 / per_span as f64);
+                    for ch in 0..3 {
+                        approx::assert_abs_diff_eq!(p[ch], e[ch], epsilon = tolerance);
+                    }
                 }
             }
         }

@@ -22,7 +22,8 @@
 //! changes, are reported with their time and via-points, together with the highest
 //! Velocity and technological frequency that pass. Limits that the speed ramps break
 //! whatever the frequencies (a zone cleared by none, the start and stop ramps) are tried
-//! at a gentler tool acceleration ([`search`]).
+//! at a gentler acceleration: the tool's for a zone, the start and stop ramps' own for
+//! those ramps ([`search`]).
 
 use super::{Robot, joint_path};
 use crate::planner::params::{TOOL_ACCEL_RANGE_M_S2, VELOCITY_RANGE};
@@ -89,8 +90,8 @@ pub struct AutoReorient {
     pub params: Params,
     pub total_time_s: f64,
     /// Total time with every zone at [`TECH_FLOOR_HZ`] (the seed's re-orientation
-    /// setting; the technological frequency if that is lower), s, at the tool
-    /// acceleration the search started from.
+    /// setting; the technological frequency if that is lower), s, at the tool and the
+    /// start and stop ramps' accelerations the search started from.
     pub seed_setting_total_time_s: f64,
     /// Samples over a limit in the final plan, anywhere.
     pub violations: usize,
@@ -117,15 +118,16 @@ pub struct AutoReorient {
 }
 
 /// The tool acceleration [`search`] started from, and the zones (0-based) that no
-/// frequency cleared at it and the lower acceleration clears.
+/// frequency cleared at it and the lower acceleration clears (never empty: a halving is
+/// kept only where it clears a zone).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct AccelLowered {
     pub from_m_s2: f64,
     pub zones: Vec<usize>,
 }
 
-/// The start and stop ramps' acceleration [`search`] started from, and the samples over a
-/// limit on those ramps at it.
+/// The start and stop ramps' acceleration [`search`] started from (after the tool
+/// acceleration was chosen), and the samples over a limit on those ramps at it (never 0).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct EndRampsLowered {
     pub from_m_s2: f64,
@@ -159,18 +161,11 @@ impl AutoReorient {
             } else {
                 ("zones", "their")
             };
-            let why = if zones.is_empty() {
-                format!("(from {:.2})", l.from_m_s2)
-            } else {
-                format!(
-                    "at {:.2} no frequency cleared {noun} {} ({its} speed ramps)",
-                    l.from_m_s2,
-                    zones.join(", ")
-                )
-            };
             out += &format!(
-                "  tool acceleration lowered to {:.2} m/s^2: {why}\n",
-                a.params.max_tool_accel_m_s2
+                "  tool acceleration lowered to {:.2} m/s^2: at {:.2} no frequency cleared {noun} {} ({its} speed ramps)\n",
+                a.params.max_tool_accel_m_s2,
+                l.from_m_s2,
+                zones.join(", ")
             );
         }
         if let Some(l) = &a.end_ramp_accel_lowered {
@@ -554,63 +549,45 @@ impl Search<'_> {
     }
 }
 
-/// The most times [`search`] halves the tool acceleration.
+/// The most times [`search`] halves the tool acceleration, and, after, the start and stop
+/// ramps' own.
 pub const ACCEL_HALVINGS: usize = 3;
 
 /// Searches every zone's frequency, starting from `params` (its technological frequency is
 /// the ceiling). Some limits are broken by the speed ramps, not by any speed: the ramps
-/// accelerate the tool at `max_tool_accel_m_s2` whatever the frequencies, and near a
-/// singular pose that alone is too much for an axis. On seeded seal parts, a zone that no
-/// frequency cleared (part 9020: axis 2 at 134 % of its acceleration as the tool left the
-/// zone at 2 m/s^2 and 5-30 mm/s), and the start ramp (part 1002: axis 2 at 278 % in the
-/// first 20 ms, where 1 mm of tool travel turned it 1.6 deg). Where either is left, the
-/// search runs again with the acceleration of what is left halved, at most
-/// [`ACCEL_HALVINGS`] times while the best so far leaves either: the tool acceleration
-/// (all ramps) for a zone, the start and stop ramps' own (`end_ramp_accel_m_s2`) for those
-/// ramps, so that the zones keep theirs (part 15049: at 0.25 m/s^2 everywhere the start
-/// ramp passed and a short zone, its ramps crossing, turned too fast; with the start and
-/// stop ramps alone at 0.25 nothing is left). It keeps the accelerations that leave the
-/// fewest samples over a limit, each step clearing a zone or ramp samples and leaving no
-/// zone uncleared that was cleared before. The ramps are short at seal speeds (rest to
-/// 38 mm/s in 28 ms at 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
+/// accelerate the tool at `max_tool_accel_m_s2`, and the start and stop ramps at
+/// [`Params::end_ramp_accel`], whatever the frequencies, and near a singular pose that
+/// alone is too much for an axis. On seeded seal parts, a zone that no frequency cleared
+/// (part 9020: axis 2 at 134 % of its acceleration as the tool left the zone at 2 m/s^2 and
+/// 5-30 mm/s), and the start ramp (part 1002: axis 2 at 278 % in the first 20 ms, where
+/// 1 mm of tool travel turned it 1.6 deg). So the search runs again, at most
+/// [`ACCEL_HALVINGS`] times each, first with the tool acceleration (every ramp) halved
+/// while a zone in reach is left over a limit, then with the start and stop ramps' own
+/// halved while they leave samples over a limit, so that the zones keep theirs (part
+/// 15049: at 0.25 m/s^2 everywhere its start ramp passed and its short zone, the ramps
+/// crossing, turned too fast; with the start and stop ramps alone at 0.25 nothing is
+/// left). A step is kept where it leaves fewer samples over a limit, no zone uncleared
+/// that was cleared, and clears what it was halved for. The ramps are short at seal speeds
+/// (rest to 38 mm/s in 28 ms at 2 m/s^2, 113 ms at 0.5), so this costs the cycle little.
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
-    let stuck = |a: &AutoReorient| -> Vec<usize> {
-        let stuck = a.zones.iter().filter(|z| !z.safe && !z.out_of_reach);
-        stuck.map(|z| z.zone).collect()
-    };
     let mut best = search_at(via, params, robot)?;
     let mut plans = best.plans_evaluated;
     let before = (best.violations_before, best.seed_setting_total_time_s);
-    let (first_stuck, first_on_ramps) = (stuck(&best), best.violations_on_end_ramps);
+    let first_stuck = stuck(&best);
+    // The zones' ramps: the tool acceleration.
     let mut p = params.clone();
     for _ in 0..ACCEL_HALVINGS {
-        let (zones, ramps) = (!stuck(&best).is_empty(), best.violations_on_end_ramps > 0);
-        let end_ramps_now = p.end_ramp_accel();
-        if zones {
-            p.max_tool_accel_m_s2 *= 0.5;
-        }
-        if ramps {
-            p.end_ramp_accel_m_s2 = Some(end_ramps_now * 0.5);
-        }
-        let floor = TOOL_ACCEL_RANGE_M_S2.0;
-        if !(zones || ramps) || p.max_tool_accel_m_s2 < floor || p.end_ramp_accel() < floor {
+        p.max_tool_accel_m_s2 *= 0.5;
+        if stuck(&best).is_empty() || p.max_tool_accel_m_s2 < TOOL_ACCEL_RANGE_M_S2.0 {
             break;
         }
         let next = search_at(via, &p, robot)?;
         plans += next.plans_evaluated;
-        // Kept where it leaves fewer samples over a limit, no zone uncleared that was
-        // cleared, and clears a zone or ramp samples: what the report then names. A
-        // halving may not yet clear a sample (at 1 m/s^2 part 2047's start ramp still
-        // broke axis 2 on as many samples, at 0.5 on none): the halvings go on.
-        let (was, now) = (stuck(&best), stuck(&next));
-        let clears =
-            now.len() < was.len() || next.violations_on_end_ramps < best.violations_on_end_ramps;
-        if next.violations < best.violations && now.iter().all(|z| was.contains(z)) && clears {
+        // A halving may not yet clear a zone: the halvings go on.
+        if better(&next, &best) && stuck(&next).len() < stuck(&best).len() {
             best = next;
         }
     }
-    // What the user started from: the samples over a limit, and the reference cycle.
-    (best.violations_before, best.seed_setting_total_time_s) = before;
     if best.params.max_tool_accel_m_s2 < params.max_tool_accel_m_s2 {
         let still = stuck(&best);
         best.tool_accel_lowered = Some(AccelLowered {
@@ -621,12 +598,34 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
                 .collect(),
         });
     }
+    // Then the start and stop ramps alone, at the tool acceleration kept.
+    let mut p = Params {
+        max_tool_accel_m_s2: best.params.max_tool_accel_m_s2,
+        ..params.clone()
+    };
+    let ramps_before = (p.end_ramp_accel(), best.violations_on_end_ramps);
+    for _ in 0..ACCEL_HALVINGS {
+        p.end_ramp_accel_m_s2 = Some(p.end_ramp_accel() * 0.5);
+        if best.violations_on_end_ramps == 0 || p.end_ramp_accel() < TOOL_ACCEL_RANGE_M_S2.0 {
+            break;
+        }
+        let next = search_at(via, &p, robot)?;
+        plans += next.plans_evaluated;
+        // At 1 m/s^2 part 2047's start ramp still broke axis 2 on as many samples, at 0.5
+        // on none. (The ramps grow longer as their acceleration falls; the count is over
+        // each plan's own ramps, and fewer samples over a limit anywhere must come too.)
+        if better(&next, &best) && next.violations_on_end_ramps < best.violations_on_end_ramps {
+            best = next;
+        }
+    }
     if best.params.end_ramp_accel_m_s2 != params.end_ramp_accel_m_s2 {
         best.end_ramp_accel_lowered = Some(EndRampsLowered {
-            from_m_s2: params.end_ramp_accel(),
-            violations: first_on_ramps,
+            from_m_s2: ramps_before.0,
+            violations: ramps_before.1,
         });
     }
+    // What the user started from: the samples over a limit, and the reference cycle.
+    (best.violations_before, best.seed_setting_total_time_s) = before;
     if best.violations_outside_zones > 0 {
         let n_tech_floor =
             planner::samples_per_knot(TECH_FLOOR_HZ.min(params.freq_hz), params.ts_s);
@@ -638,7 +637,20 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     Ok(best)
 }
 
-/// [`search`] at the tool acceleration of `params`.
+/// The zones (0-based) in reach that a search left over a limit.
+fn stuck(a: &AutoReorient) -> Vec<usize> {
+    let stuck = a.zones.iter().filter(|z| !z.safe && !z.out_of_reach);
+    stuck.map(|z| z.zone).collect()
+}
+
+/// Whether `next` leaves fewer samples over a limit than `best` and no zone uncleared that
+/// `best` cleared.
+fn better(next: &AutoReorient, best: &AutoReorient) -> bool {
+    let was = stuck(best);
+    next.violations < best.violations && stuck(next).iter().all(|z| was.contains(z))
+}
+
+/// [`search`] at the tool and the start and stop ramps' accelerations of `params`.
 fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let zones = via.zones().len();
     let ts = params.ts_s;
