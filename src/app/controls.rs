@@ -244,6 +244,7 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
 /// The start and stop ramps' own acceleration: off (the tool's), or a slider up to the
 /// tool's limit (they take the lower of the two).
 fn end_ramp_ui(ui: &mut egui::Ui, end_ramp_accel_m_s2: &mut Option<f64>, tool_m_s2: f64) {
+    let lo = TOOL_ACCEL_RANGE_M_S2.0;
     let mut own = end_ramp_accel_m_s2.is_some();
     if ui
         .checkbox(&mut own, "gentler start and stop")
@@ -253,12 +254,10 @@ fn end_ramp_ui(ui: &mut egui::Ui, end_ramp_accel_m_s2: &mut Option<f64>, tool_m_
         )
         .changed()
     {
-        let lo = TOOL_ACCEL_RANGE_M_S2.0;
         *end_ramp_accel_m_s2 = own.then_some((0.5 * tool_m_s2).max(lo));
     }
     if let Some(a) = end_ramp_accel_m_s2 {
         // Kept as set when the tool's limit falls below it (the ramps take the lower).
-        let lo = TOOL_ACCEL_RANGE_M_S2.0;
         ui.add(
             Slider::new(a, lo..=tool_m_s2.max(lo))
                 .clamping(SliderClamping::Edits)

@@ -5,9 +5,12 @@
 use std::mem::MaybeUninit;
 use std::ops::Range;
 
-/// Items from this many on are made in two halves. Below it, waking the other core costs
-/// more than it saves (on the hood's 14k output samples two halves were up to 0.8 ms slower
-/// in a slow spell of the 2-core VM; see [`super::sampling`]).
+/// Items from this many on are made in two halves, here and in the output samples'
+/// walk ([`super::sampling`]). Starting and joining a thread took about 30 us, but on the
+/// 2-core VM the other core can take 0.1 ms to wake, and the half it wrote is then read
+/// back across cores by the stages after: on the hood (14k samples) two halves of the
+/// output were 0.1 ms faster in a fast spell and up to 0.8 ms slower in a slow one; on 415k
+/// samples they were 4-7 % faster.
 pub const PARALLEL_MIN_ITEMS: usize = 1 << 16;
 
 /// The `n` items `items(0..n)` yields, made as `items(0..n / 2)` and `items(n / 2..n)` on

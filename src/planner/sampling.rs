@@ -8,15 +8,7 @@
 
 use std::mem::MaybeUninit;
 
-use super::{PlanError, Region, Sample, hemisphere, redistribution, time_law, via_points};
-
-/// Output samples from this many on are made in two halves on two threads (`rayon::join`,
-/// whose pool keeps its threads). Starting and joining a thread took about 30 us, but on
-/// the 2-core VM the other core can take 0.1 ms to wake, and the half it wrote is then
-/// read back across cores by the stages after: on the hood (14k samples) two halves were
-/// 0.1 ms faster in a fast spell and up to 0.8 ms slower in a slow one; on 415k samples
-/// they were 4-7 % faster.
-pub const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
+use super::{PlanError, Region, Sample, halves, hemisphere, redistribution, time_law, via_points};
 
 /// The output samples: with `raw` (no `timing`) the base itself, else taken along the base
 /// at the arcs the time law chose ([`warp`]); each made a [`Sample`] as it comes
@@ -32,7 +24,11 @@ pub(super) fn samples(
     ts: f64,
 ) -> Result<(Vec<Sample>, f64), PlanError> {
     let n = timing.map_or(base.values.len(), |t| t.s_mm.len());
-    let split = if n >= PARALLEL_MIN_SAMPLES { n / 2 } else { n };
+    let split = if n >= halves::PARALLEL_MIN_ITEMS {
+        n / 2
+    } else {
+        n
+    };
     samples_split_at(base, timing, ts, split)
 }
 
