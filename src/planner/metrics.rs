@@ -70,8 +70,14 @@ pub struct Derived {
 }
 
 /// Fills each sample's acceleration, angular velocity and arc length, and takes the largest
-/// speed, acceleration, angular velocity and jerk on the way (one pass: the samples are
-/// read once); then each via-point's distance from the trajectory.
+/// speed, acceleration, angular velocity and jerk on the way; then each via-point's
+/// distance from the trajectory.
+///
+/// A block of [`BLOCK`] samples at a time: the squared norms of its second differences and
+/// quaternion chords first, then their square roots and angles a vector at a time
+/// ([`roots`]), then the fields. In one long loop a sample's square roots and the angle's
+/// series waited on each other, with too little of the next sample beside them: 22-25 ns
+/// a sample on the hood whether its samples were in the L1 cache or not; 14-15 ns in blocks.
 pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f64]) -> Derived {
     let n = samples.len();
     // Scales as products: a division a sample is the loop's cost otherwise.
@@ -83,39 +89,42 @@ pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f
     let (mut max_speed, mut max_accel, mut max_angular, mut max_d3) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut arc = 0.0;
-    let mut d2_prev = [0.0; 3];
-    for k in 0..n {
-        arc += samples[k].speed_m_s * mm_per_speed;
-        samples[k].arc_mm = arc;
-        max_speed = max_speed.max(samples[k].speed_m_s);
-        samples[k].accel_m_s2 = if k == 0 || k + 1 == n {
-            0.0
-        } else {
-            let (a, b, c) = (
-                samples[k - 1].pos_mm,
-                samples[k].pos_mm,
-                samples[k + 1].pos_mm,
-            );
-            let d2 = [
-                a[0] - 2.0 * b[0] + c[0],
-                a[1] - 2.0 * b[1] + c[1],
-                a[2] - 2.0 * b[2] + c[2],
-            ];
-            // The third difference at k - 1: d2(k) - d2(k - 1).
-            if k >= 2 {
-                let d3: [f64; 3] = std::array::from_fn(|i| d2[i] - d2_prev[i]);
-                max_d3 = max_d3.max(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
+    // The second difference at the sample before, once there is one (the third difference
+    // at k - 1 is d2(k) - d2(k - 1)).
+    let mut d2_prev: Option<[f64; 3]> = None;
+    for start in (0..n).step_by(BLOCK) {
+        let block = start..(start + BLOCK).min(n);
+        // Squared |second difference| (0 at both ends) and squared chord from the sample
+        // before (0 at the first), whose roots give the acceleration and the angle.
+        let (mut d2_norm2, mut chord2) = ([0.0; BLOCK], [0.0; BLOCK]);
+        for k in block.start.max(1)..block.end {
+            chord2[k - start] = quat_chord2(samples[k - 1].quat, samples[k].quat);
+            if k + 1 < n {
+                let (a, b, c) = (
+                    samples[k - 1].pos_mm,
+                    samples[k].pos_mm,
+                    samples[k + 1].pos_mm,
+                );
+                let d2: [f64; 3] = std::array::from_fn(|i| a[i] - 2.0 * b[i] + c[i]);
+                if let Some(p) = d2_prev {
+                    let d3: [f64; 3] = std::array::from_fn(|i| d2[i] - p[i]);
+                    max_d3 = max_d3.max(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
+                }
+                d2_prev = Some(d2);
+                d2_norm2[k - start] = d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2];
             }
-            d2_prev = d2;
-            (d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2]).sqrt() * accel_scale
-        };
-        max_accel = max_accel.max(samples[k].accel_m_s2);
-        samples[k].angular_velocity_deg_s = if k == 0 {
-            0.0
-        } else {
-            rotation_angle(samples[k - 1].quat, samples[k].quat) * angular_scale
-        };
-        max_angular = max_angular.max(samples[k].angular_velocity_deg_s);
+        }
+        let (accel, angle) = roots(&d2_norm2, &chord2, accel_scale);
+        for k in block {
+            let s = &mut samples[k];
+            arc += s.speed_m_s * mm_per_speed;
+            s.arc_mm = arc;
+            max_speed = max_speed.max(s.speed_m_s);
+            s.accel_m_s2 = accel[k - start];
+            max_accel = max_accel.max(s.accel_m_s2);
+            s.angular_velocity_deg_s = angle[k - start] * angular_scale;
+            max_angular = max_angular.max(s.angular_velocity_deg_s);
+        }
     }
     let via_error_mm = via_errors(samples, via, via_arc_mm);
     Derived {
@@ -202,6 +211,31 @@ fn partition_near(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> boo
     }
 }
 
+/// A block's accelerations (|d2| times `accel_scale`) and rotation angles from its squared
+/// norms: whole arrays, so that the square roots and series run a vector of samples at a time.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn roots(
+    d2_norm2: &[f64; BLOCK],
+    chord2: &[f64; BLOCK],
+    accel_scale: f64,
+) -> ([f64; BLOCK], [f64; BLOCK]) {
+    let (mut accel, mut angle) = ([0.0; BLOCK], [0.0; BLOCK]);
+    for i in 0..BLOCK {
+        accel[i] = d2_norm2[i].sqrt() * accel_scale;
+        angle[i] = small_angle(half_chord(chord2[i]));
+    }
+    for i in 0..BLOCK {
+        let h = half_chord(chord2[i]);
+        if h >= SMALL_HALF_CHORD {
+            angle[i] = 4.0 * h.asin();
+        }
+    }
+    (accel, angle)
+}
+
+/// Samples [`derive`] takes at a time.
+const BLOCK: usize = 64;
+
 /// How far [`partition_near`] steps sample by sample before it gallops.
 const WALK_STEPS: usize = 16;
 
@@ -272,15 +306,40 @@ fn nearest_sample(
 /// to the 7th power is exact to double precision and much cheaper than `acos` of the dot
 /// product, which also loses half its digits near 1.
 pub fn rotation_angle(q0: [f64; 4], q1: [f64; 4]) -> f64 {
+    angle_of_chord2(quat_chord2(q0, q1))
+}
+
+/// |q1 - q0|^2 with q0 first brought to q1's hemisphere: [`rotation_angle`]'s chord, squared.
+#[inline(always)]
+fn quat_chord2(q0: [f64; 4], q1: [f64; 4]) -> f64 {
     let sign = if dot(q0, q1) < 0.0 { -1.0 } else { 1.0 };
-    let c2: f64 = (0..4).map(|i| (q1[i] - sign * q0[i]).powi(2)).sum();
-    let h = (c2.sqrt() * 0.5).min(1.0);
-    if h < 0.02 {
-        let h2 = h * h;
-        4.0 * h * (1.0 + h2 * (1.0 / 6.0 + h2 * (3.0 / 40.0 + h2 * (5.0 / 112.0))))
+    (0..4).map(|i| (q1[i] - sign * q0[i]).powi(2)).sum()
+}
+
+/// [`rotation_angle`] from its squared chord.
+#[inline(always)]
+fn angle_of_chord2(c2: f64) -> f64 {
+    let h = half_chord(c2);
+    if h < SMALL_HALF_CHORD {
+        small_angle(h)
     } else {
         4.0 * h.asin()
     }
+}
+
+/// Below this half chord [`small_angle`] is 4 asin(h) to double precision.
+const SMALL_HALF_CHORD: f64 = 0.02;
+
+#[inline(always)]
+fn half_chord(c2: f64) -> f64 {
+    (c2.sqrt() * 0.5).min(1.0)
+}
+
+/// 4 asin(h) by its series to h^7.
+#[inline(always)]
+fn small_angle(h: f64) -> f64 {
+    let h2 = h * h;
+    4.0 * h * (1.0 + h2 * (1.0 / 6.0 + h2 * (3.0 / 40.0 + h2 * (5.0 / 112.0))))
 }
 
 /// Distance from `p` to the polyline of `samples`, over segments within the arc window
@@ -381,6 +440,7 @@ pub fn compute(samples: &[Sample], derived: &Derived, ctx: &Context<'_>) -> Metr
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planner::hemisphere;
 
     #[test]
     fn rotation_angle_matches_acos_of_the_dot_product() {
@@ -396,6 +456,98 @@ mod tests {
                 a,
                 epsilon = 1e-12 * a.max(1.0)
             );
+        }
+    }
+
+    /// Samples along a wavy helix turning about a tilting axis, with speeds from their
+    /// steps, as the output walk makes them.
+    fn wavy(n: usize, ts: f64) -> Vec<Sample> {
+        let mut prev: Option<[f64; 3]> = None;
+        (0..n)
+            .map(|k| {
+                let x = k as f64;
+                let pos = [
+                    30.0 * (0.011 * x).cos(),
+                    30.0 * (0.011 * x).sin(),
+                    0.02 * x * x,
+                ];
+                let (a, tilt) = (0.004 * x + 0.3 * (0.05 * x).sin(), 0.001 * x);
+                let quat = hemisphere::normalised([
+                    (a / 2.0).cos(),
+                    (a / 2.0).sin() * tilt.cos(),
+                    (a / 2.0).sin() * tilt.sin(),
+                    0.1,
+                ]);
+                let speed_m_s = prev.map_or(0.0, |p| dist(p, pos) / (ts * 1000.0));
+                prev = Some(pos);
+                Sample {
+                    t_s: x * ts,
+                    pos_mm: pos,
+                    // Every fifth sample on the other hemisphere: the angle must not see it.
+                    quat: if k % 5 == 3 { quat.map(|v| -v) } else { quat },
+                    speed_m_s,
+                    ..Sample::default()
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn derive_gives_each_sample_its_differences_at_every_block_edge() {
+        let ts = 0.002;
+        for n in [
+            1,
+            2,
+            3,
+            BLOCK - 1,
+            BLOCK,
+            BLOCK + 1,
+            2 * BLOCK + 2,
+            5 * BLOCK + 17,
+        ] {
+            let mut samples = wavy(n, ts);
+            let d = derive(&mut samples, ts, &[], &[]);
+            let (mut arc, mut max_accel, mut max_angular, mut max_d3) =
+                (0.0, 0.0f64, 0.0f64, 0.0f64);
+            let d2 = |k: usize| -> Vector3<f64> {
+                let p = |i: usize| Vector3::from(samples[i].pos_mm);
+                p(k - 1) - 2.0 * p(k) + p(k + 1)
+            };
+            for k in 0..n {
+                arc += samples[k].speed_m_s * ts * 1000.0;
+                let accel = if k == 0 || k + 1 == n {
+                    0.0
+                } else {
+                    d2(k).norm() / (ts * ts * 1000.0)
+                };
+                let angular = if k == 0 {
+                    0.0
+                } else {
+                    let q = |i: usize| {
+                        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::from(
+                            samples[i].quat,
+                        ))
+                    };
+                    q(k - 1).angle_to(&q(k)).to_degrees() / ts
+                };
+                if k >= 2 && k + 1 < n {
+                    max_d3 = max_d3.max((d2(k) - d2(k - 1)).norm());
+                }
+                let s = &samples[k];
+                approx::assert_relative_eq!(s.arc_mm, arc, max_relative = 1e-12);
+                approx::assert_relative_eq!(
+                    s.accel_m_s2,
+                    accel,
+                    max_relative = 1e-9,
+                    epsilon = 1e-9
+                );
+                approx::assert_abs_diff_eq!(s.angular_velocity_deg_s, angular, epsilon = 1e-6);
+                (max_accel, max_angular) = (max_accel.max(accel), max_angular.max(angular));
+            }
+            assert!(max_accel > 0.0 || n < 3, "{n}: the helix accelerates");
+            approx::assert_relative_eq!(d.max_accel_m_s2, max_accel, max_relative = 1e-9);
+            approx::assert_abs_diff_eq!(d.max_angular_deg_s, max_angular, epsilon = 1e-6);
+            approx::assert_relative_eq!(d.max_d3_mm, max_d3, max_relative = 1e-6, epsilon = 1e-12);
         }
     }
 
