@@ -315,7 +315,8 @@ fn make_samples(
     out: &mut [MaybeUninit<Sample>],
 ) -> Result<f64, PlanError> {
     let mut max_quat_norm_error: f64 = 0.0;
-    let mut prev_q: Option<[f64; 4]> = None;
+    // The sample before's unit quaternion as normalised, and whether it was negated.
+    let mut prev_q: Option<([f64; 4], bool)> = None;
     let per_mm = 1.0 / (ts * 1000.0);
     let mut prev_pos = if from > 0 {
         values.next().map(|(v, _)| [v[0], v[1], v[2]])
@@ -339,13 +340,16 @@ fn make_samples(
             let raw_q = [v[3], v[4], v[5], v[6]];
             let norm = hemisphere::dot(raw_q, raw_q).sqrt();
             max_quat_norm_error = max_quat_norm_error.max((norm - 1.0).abs());
-            let mut q = raw_q.map(|x| x * (1.0 / norm));
-            if let Some(p) = prev_q
-                && hemisphere::dot(p, q) < 0.0
-            {
-                q = q.map(|x| -x);
-            }
-            prev_q = Some(q);
+            let unit = raw_q.map(|x| x * (1.0 / norm));
+            // Whether the sample before faces away from this one's unit quaternion is its
+            // own dot with it and its own flip: the dot of two unflipped units, which does
+            // not wait on the flip before, as a dot with the flipped one would.
+            let flip = prev_q.is_some_and(|(p, p_flipped)| {
+                let d = hemisphere::dot(p, unit);
+                if p_flipped { d > 0.0 } else { d < 0.0 }
+            });
+            prev_q = Some((unit, flip));
+            let q = if flip { unit.map(|x| -x) } else { unit };
             let pos_mm = [v[0], v[1], v[2]];
             let speed_m_s = prev_pos.map_or(0.0, |p| via_points::dist(p, pos_mm) * per_mm);
             prev_pos = Some(pos_mm);
@@ -469,6 +473,11 @@ mod tests {
         let n = timing.s_mm.len();
         let (one, e1) = samples_split_at(&base, Some(timing), 0.002, n).unwrap();
         assert_eq!(one.len(), n);
+        let on_one_hemisphere = |s: &[Sample]| {
+            s.windows(2)
+                .all(|w| hemisphere::dot(w[0].quat, w[1].quat) > 0.0)
+        };
+        assert!(on_one_hemisphere(&one));
         // Splits at the start, in the lagging stretch, among flipped quaternions, at the end.
         for split in [1, 2, n / 4, n / 3, n / 2, 2 * n / 3, n - 1] {
             let (two, e2) = samples_split_at(&base, Some(timing), 0.002, split).unwrap();
@@ -480,10 +489,7 @@ mod tests {
         let (two, _) = samples_split_at(&base, None, 0.002, 1999).unwrap();
         assert_eq!(bits(&two), bits(&one));
         // The hemisphere is continuous across the flipped stretch and the split.
-        assert!(
-            one.windows(2)
-                .all(|w| hemisphere::dot(w[0].quat, w[1].quat) > 0.0)
-        );
+        assert!(on_one_hemisphere(&one));
     }
 
     #[test]
