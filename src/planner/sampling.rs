@@ -58,17 +58,13 @@ fn samples_split_at(
     let run = |from: usize, out: &mut [MaybeUninit<Sample>]| {
         let before = from.saturating_sub(1);
         match timing {
-            None => make_samples(
-                base.values
-                    .iter()
-                    .enumerate()
-                    .skip(before)
-                    .map(|(k, v)| (*v, k as f64)),
-                from,
-                base.zone,
-                ts,
-                out,
-            ),
+            None => {
+                let mut values = base.values.iter().enumerate();
+                if before > 0 {
+                    values.nth(before - 1);
+                }
+                make_samples(Raw { values }, from, base.zone, ts, out)
+            }
             Some(timing) => make_samples(warp(base, timing, before), from, base.zone, ts, out),
         }
     };
@@ -115,10 +111,10 @@ fn warp<'a>(base: &'a Base<'a>, timing: &'a time_law::Timing, from: usize) -> Wa
     }
 }
 
-/// [`warp`]'s walk along the base. A struct rather than a closure so that its `next` is
-/// inlined into [`make_samples`]'s loop: called, it returned each sample's eight values
-/// through memory for the loop to read back (with its helpers called too, a quarter of its
-/// time in `perf` fell on the load after a return).
+/// [`warp`]'s walk along the base, a block of samples at a time ([`Values::fill`]): every
+/// sample's segments first (the walks and the divisions of their fractions), then every
+/// sample's weighing. Sample by sample, each waited on its own seek, division and weights
+/// before its weighing could start, with too little of the next sample beside it.
 struct Warp<'a> {
     values: &'a [[f64; 7]],
     arc: &'a [f64],
@@ -130,30 +126,59 @@ struct Warp<'a> {
     arcs: std::iter::Zip<std::slice::Iter<'a, f64>, std::slice::Iter<'a, f64>>,
 }
 
-impl Iterator for Warp<'_> {
-    type Item = ([f64; 7], f64);
+/// The filtered values of successive output samples, each with its (fractional) place in
+/// the base, in base samples.
+trait Values {
+    /// Writes the next values into `out`, as many as there are up to its length; returns
+    /// how many.
+    fn fill(&mut self, out: &mut [([f64; 7], f64)]) -> usize;
+}
 
+impl Values for Warp<'_> {
     #[inline(always)]
-    fn next(&mut self) -> Option<Self::Item> {
-        let (s, turn) = self.arcs.next()?;
-        let (values, arc) = (self.values, self.arc);
-        let t;
-        (self.j, t) = redistribution::seek(arc, self.j, *s);
-        let j = self.j;
-        let (tq, jq_at) = if turn == s {
-            (t, j)
-        } else {
-            let tq;
-            (self.jq, tq) = redistribution::seek(arc, self.jq, *turn);
-            (tq, self.jq)
-        };
-        let p: [f64; 3] = weighed(values, 0, j, hermite_weights(&mut self.tangents, j, t));
-        let wq = match &mut self.turn_tangents {
-            Some(tangents) => hermite_weights(tangents, jq_at, tq),
-            None => catmull_rom_weights(tq),
-        };
-        let q: [f64; 4] = weighed(values, 3, jq_at, wq);
-        Some(([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t))
+    fn fill(&mut self, out: &mut [([f64; 7], f64)]) -> usize {
+        // Each sample's segment and fraction along it, for its position and its orientation.
+        let mut at = [(0usize, 0.0f64, 0usize, 0.0f64); BLOCK];
+        let mut got = 0;
+        for (slot, (s, turn)) in at[..out.len().min(BLOCK)].iter_mut().zip(&mut self.arcs) {
+            let t;
+            (self.j, t) = redistribution::seek(self.arc, self.j, *s);
+            *slot = if turn == s {
+                (self.j, t, self.j, t)
+            } else {
+                let tq;
+                (self.jq, tq) = redistribution::seek(self.arc, self.jq, *turn);
+                (self.j, t, self.jq, tq)
+            };
+            got += 1;
+        }
+        let values = self.values;
+        for (o, &(j, t, jq, tq)) in out.iter_mut().zip(&at[..got]) {
+            let p: [f64; 3] = weighed(values, 0, j, hermite_weights(&mut self.tangents, j, t));
+            let wq = match &mut self.turn_tangents {
+                Some(tangents) => hermite_weights(tangents, jq, tq),
+                None => catmull_rom_weights(tq),
+            };
+            let q: [f64; 4] = weighed(values, 3, jq, wq);
+            *o = ([p[0], p[1], p[2], q[0], q[1], q[2], q[3]], j as f64 + t);
+        }
+        got
+    }
+}
+
+/// The raw path's values: the base itself, value k at base sample k.
+struct Raw<'a> {
+    values: std::iter::Enumerate<std::slice::Iter<'a, [f64; 7]>>,
+}
+
+impl Values for Raw<'_> {
+    fn fill(&mut self, out: &mut [([f64; 7], f64)]) -> usize {
+        let mut got = 0;
+        for (o, (k, v)) in out.iter_mut().zip(&mut self.values) {
+            *o = (*v, k as f64);
+            got += 1;
+        }
+        got
     }
 }
 
@@ -307,8 +332,9 @@ const BLOCK: usize = 32;
 /// values and their (fractional) positions in the base, in base samples, written into
 /// `out`: samples `from..from + out.len()`, `values` starting one before `from` (that one
 /// only gives the first speed) unless `from` is 0. Returns the largest | |q| - 1 |.
-fn make_samples(
-    mut values: impl Iterator<Item = ([f64; 7], f64)>,
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn make_samples<V: Values>(
+    mut values: V,
     from: usize,
     base_zone: &[Option<usize>],
     ts: f64,
@@ -318,19 +344,16 @@ fn make_samples(
     // The sample before's unit quaternion as normalised, and whether it was negated.
     let mut prev_q: Option<([f64; 4], bool)> = None;
     let per_mm = 1.0 / (ts * 1000.0);
-    let mut prev_pos = if from > 0 {
-        values.next().map(|(v, _)| [v[0], v[1], v[2]])
+    let mut block = [([0.0; 7], 0.0); BLOCK];
+    let mut prev_pos = if from > 0 && values.fill(&mut block[..1]) == 1 {
+        let v = block[0].0;
+        Some([v[0], v[1], v[2]])
     } else {
         None
     };
     let mut written = 0;
-    let mut block = [([0.0; 7], 0.0); BLOCK];
     for chunk in out.chunks_mut(BLOCK) {
-        let mut got = 0;
-        for (slot, v) in block[..chunk.len()].iter_mut().zip(&mut values) {
-            *slot = v;
-            got += 1;
-        }
+        let got = values.fill(&mut block[..chunk.len()]);
         for (slot, (v, j)) in chunk.iter_mut().zip(&block[..got]) {
             let k = from + written;
             written += 1;
@@ -449,6 +472,18 @@ mod tests {
             arc,
             timing,
             zone,
+        }
+    }
+
+    /// Every value a source gives, a block at a time.
+    fn every_value(mut values: impl Values) -> Vec<([f64; 7], f64)> {
+        let (mut out, mut block) = (Vec::new(), [([0.0; 7], 0.0); BLOCK]);
+        loop {
+            let got = values.fill(&mut block);
+            out.extend_from_slice(&block[..got]);
+            if got < BLOCK {
+                return out;
+            }
         }
     }
 
@@ -638,7 +673,7 @@ mod tests {
             zone: &zone,
         };
         let mut worst: f64 = 0.0;
-        for (v, place) in warp(&b, &timing, 0) {
+        for (v, place) in every_value(warp(&b, &timing, 0)) {
             let (j, t) = (place.floor() as usize, place.fract());
             let (j, t) = if j + 1 >= base.len() {
                 (j - 1, 1.0)
