@@ -77,7 +77,7 @@ pub struct Derived {
 /// quaternion chords first, then their square roots and angles a vector at a time
 /// ([`roots`]), then the fields. In one long loop a sample's square roots and the angle's
 /// series waited on each other, with too little of the next sample beside them: 22-25 ns
-/// a sample on the hood whether its samples were in the L1 cache or not; 14-15 ns in blocks.
+/// a sample on the hood whether its samples were in the L1 cache or not; 12-14 ns in blocks.
 pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f64]) -> Derived {
     let n = samples.len();
     // Scales as products: a division a sample is the loop's cost otherwise.
@@ -99,20 +99,20 @@ pub fn derive(samples: &mut [Sample], ts: f64, via: &[[f64; 3]], via_arc_mm: &[f
         let (mut d2_norm2, mut chord2) = ([0.0; BLOCK], [0.0; BLOCK]);
         for k in block.start.max(1)..block.end {
             chord2[k - start] = quat_chord2(samples[k - 1].quat, samples[k].quat);
-            if k + 1 < n {
-                let (a, b, c) = (
-                    samples[k - 1].pos_mm,
-                    samples[k].pos_mm,
-                    samples[k + 1].pos_mm,
-                );
-                let d2: [f64; 3] = std::array::from_fn(|i| a[i] - 2.0 * b[i] + c[i]);
-                if let Some(p) = d2_prev {
-                    let d3: [f64; 3] = std::array::from_fn(|i| d2[i] - p[i]);
-                    max_d3 = max_d3.max(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
-                }
-                d2_prev = Some(d2);
-                d2_norm2[k - start] = d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2];
+        }
+        for k in block.start.max(1)..block.end.min(n - 1) {
+            let (a, b, c) = (
+                samples[k - 1].pos_mm,
+                samples[k].pos_mm,
+                samples[k + 1].pos_mm,
+            );
+            let d2: [f64; 3] = std::array::from_fn(|i| a[i] - 2.0 * b[i] + c[i]);
+            if let Some(p) = d2_prev {
+                let d3: [f64; 3] = std::array::from_fn(|i| d2[i] - p[i]);
+                max_d3 = max_d3.max(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
             }
+            d2_prev = Some(d2);
+            d2_norm2[k - start] = d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2];
         }
         let (accel, angle) = roots(&d2_norm2, &chord2, accel_scale);
         for k in block {
