@@ -24,17 +24,20 @@ pub fn polygonal_arc(points: &[[f64; 3]]) -> Vec<f64> {
 
 /// [`polygonal_arc`] of points as they come.
 pub fn polygonal_arc_of(points: impl ExactSizeIterator<Item = [f64; 3]>) -> Vec<f64> {
-    let mut arc = Vec::with_capacity(points.len());
+    // Collected rather than pushed: with a push's capacity check (and its call to grow) in
+    // the loop, the running sum and the previous point lived on the stack, a store and a
+    // reload a point.
     let mut s = 0.0;
     let mut prev = None;
-    for p in points {
-        if let Some(q) = prev {
-            s += dist(q, p);
-        }
-        arc.push(s);
-        prev = Some(p);
-    }
-    arc
+    points
+        .map(|p| {
+            if let Some(q) = prev {
+                s += dist(q, p);
+            }
+            prev = Some(p);
+            s
+        })
+        .collect()
 }
 
 /// `n_samp` of A.3 from the polygonal arc of the points ([`polygonal_arc`]): the total
