@@ -11,7 +11,8 @@ pub fn centred_average(x: &[f64], window: usize) -> Vec<f64> {
     }
     let half = window / 2;
     let scale = 1.0 / (2 * half + 1) as f64;
-    // padded[j] = x[clamp(j - (half + 1))]: the window of sample k is padded[k + 1..=k + 2 half + 1].
+    // padded[j] = x[clamp(j - (half + 1))]: the window of sample k is
+    // padded[k + 1..=k + 2 half + 1].
     let pad = half + 1;
     let padded: Vec<f64> = std::iter::repeat_n(x[0], pad)
         .chain(x.iter().copied())

@@ -18,17 +18,27 @@ pub fn dot(a: [f64; 4], b: [f64; 4]) -> f64 {
 /// Normalises every quaternion and flips signs so that consecutive ones have a non-negative
 /// dot product. The first keeps its sign.
 pub fn same_hemisphere(quats: &[[f64; 4]]) -> Vec<[f64; 4]> {
-    let mut out: Vec<[f64; 4]> = Vec::with_capacity(quats.len());
-    for q in quats {
-        let mut q = normalised(*q);
-        if let Some(prev) = out.last()
-            && dot(*prev, q) < 0.0
-        {
-            q = q.map(|v| -v);
-        }
-        out.push(q);
-    }
-    out
+    let mut prev: Option<([f64; 4], bool)> = None;
+    quats
+        .iter()
+        .map(|q| {
+            let unit = normalised(*q);
+            let flip = prev.is_some_and(|(p, flipped)| flips(p, flipped, unit));
+            prev = Some((unit, flip));
+            if flip { unit.map(|v| -v) } else { unit }
+        })
+        .collect()
+}
+
+/// Whether `q` must be negated to face the quaternion before it, given that one as it was
+/// (`prev`) and whether it was negated: dot(+-prev, q) < 0. The dot of the two as they were
+/// does not wait on the flip before, as the dot with the negated one would (in a long walk
+/// every sample would wait on the one before); negation is exact, so the decision is the
+/// same, zero dots included.
+#[inline(always)]
+pub fn flips(prev: [f64; 4], prev_flipped: bool, q: [f64; 4]) -> bool {
+    let d = dot(prev, q);
+    if prev_flipped { d > 0.0 } else { d < 0.0 }
 }
 
 #[cfg(test)]
@@ -50,5 +60,24 @@ mod tests {
             approx::assert_abs_diff_eq!(dot(*q, *q), 1.0, epsilon = 1e-12);
         }
         assert!(out[1][0] > 0.0);
+    }
+
+    #[test]
+    fn the_flip_is_the_dot_with_the_quaternion_before_as_it_came_out() {
+        // Orthogonal pairs among them: a zero dot flips neither way.
+        let qs = [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [-0.6, 0.8, 0.0, 0.0],
+            [0.5, 0.5, -0.5, 0.5],
+        ];
+        for p in qs {
+            for q in qs {
+                for flipped in [false, true] {
+                    let came_out = if flipped { p.map(|v| -v) } else { p };
+                    assert_eq!(flips(p, flipped, q), dot(came_out, q) < 0.0, "{p:?} {q:?}");
+                }
+            }
+        }
     }
 }

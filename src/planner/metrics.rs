@@ -211,8 +211,9 @@ fn partition_near(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> boo
     }
 }
 
-/// A block's accelerations (|d2| times `accel_scale`) and rotation angles from its squared
-/// norms: whole arrays, so that the square roots and series run a vector of samples at a time.
+/// A block's accelerations (|d2| times `accel_scale`) and rotation angles
+/// ([`angle_of_chord2`]) from its squared norms, each in a loop of its own over whole
+/// arrays: the square roots run a vector of samples at a time, the angles' series overlap.
 #[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
 fn roots(
     d2_norm2: &[f64; BLOCK],
@@ -222,13 +223,9 @@ fn roots(
     let (mut accel, mut angle) = ([0.0; BLOCK], [0.0; BLOCK]);
     for i in 0..BLOCK {
         accel[i] = d2_norm2[i].sqrt() * accel_scale;
-        angle[i] = small_angle(half_chord(chord2[i]));
     }
     for i in 0..BLOCK {
-        let h = half_chord(chord2[i]);
-        if h >= SMALL_HALF_CHORD {
-            angle[i] = 4.0 * h.asin();
-        }
+        angle[i] = angle_of_chord2(chord2[i]);
     }
     (accel, angle)
 }
@@ -316,30 +313,17 @@ fn quat_chord2(q0: [f64; 4], q1: [f64; 4]) -> f64 {
     (0..4).map(|i| (q1[i] - sign * q0[i]).powi(2)).sum()
 }
 
-/// [`rotation_angle`] from its squared chord.
+/// [`rotation_angle`] from its squared chord: 4 asin(h), h = |chord| / 2, by its series
+/// to h^7 below h = 0.02, where that is exact to double precision.
 #[inline(always)]
 fn angle_of_chord2(c2: f64) -> f64 {
-    let h = half_chord(c2);
-    if h < SMALL_HALF_CHORD {
-        small_angle(h)
+    let h = (c2.sqrt() * 0.5).min(1.0);
+    if h < 0.02 {
+        let h2 = h * h;
+        4.0 * h * (1.0 + h2 * (1.0 / 6.0 + h2 * (3.0 / 40.0 + h2 * (5.0 / 112.0))))
     } else {
         4.0 * h.asin()
     }
-}
-
-/// Below this half chord [`small_angle`] is 4 asin(h) to double precision.
-const SMALL_HALF_CHORD: f64 = 0.02;
-
-#[inline(always)]
-fn half_chord(c2: f64) -> f64 {
-    (c2.sqrt() * 0.5).min(1.0)
-}
-
-/// 4 asin(h) by its series to h^7.
-#[inline(always)]
-fn small_angle(h: f64) -> f64 {
-    let h2 = h * h;
-    4.0 * h * (1.0 + h2 * (1.0 / 6.0 + h2 * (3.0 / 40.0 + h2 * (5.0 / 112.0))))
 }
 
 /// Distance from `p` to the polyline of `samples`, over segments within the arc window
@@ -460,18 +444,23 @@ mod tests {
     }
 
     /// Samples along a wavy helix turning about a tilting axis, with speeds from their
-    /// steps, as the output walk makes them.
+    /// steps, as the output walk makes them. The path steps 0.5 mm sideways at sample
+    /// [`BLOCK`], so the largest third difference is the one across the first block edge
+    /// (d2(BLOCK) - d2(BLOCK - 1)), and the tool turns 0.2 rad at every seventh sample, a
+    /// half chord of 0.05, beyond the angle's series.
     fn wavy(n: usize, ts: f64) -> Vec<Sample> {
         let mut prev: Option<[f64; 3]> = None;
         (0..n)
             .map(|k| {
                 let x = k as f64;
+                let step = if k >= BLOCK { 0.5 } else { 0.0 };
                 let pos = [
                     30.0 * (0.011 * x).cos(),
-                    30.0 * (0.011 * x).sin(),
-                    0.02 * x * x,
+                    30.0 * (0.011 * x).sin() + step,
+                    0.02 * x * x + 0.3 * (0.07 * x).sin(),
                 ];
-                let (a, tilt) = (0.004 * x + 0.3 * (0.05 * x).sin(), 0.001 * x);
+                let turns = (k / 7) as f64 * 0.2;
+                let (a, tilt) = (0.004 * x + 0.3 * (0.05 * x).sin() + turns, 0.001 * x);
                 let quat = hemisphere::normalised([
                     (a / 2.0).cos(),
                     (a / 2.0).sin() * tilt.cos(),
@@ -496,6 +485,7 @@ mod tests {
     fn derive_gives_each_sample_its_differences_at_every_block_edge() {
         let ts = 0.002;
         for n in [
+            0,
             1,
             2,
             3,
@@ -507,8 +497,9 @@ mod tests {
         ] {
             let mut samples = wavy(n, ts);
             let d = derive(&mut samples, ts, &[], &[]);
-            let (mut arc, mut max_accel, mut max_angular, mut max_d3) =
-                (0.0, 0.0f64, 0.0f64, 0.0f64);
+            let (mut arc, mut max_accel, mut max_angular) = (0.0, 0.0f64, 0.0f64);
+            // The largest third difference and where.
+            let mut max_d3 = (0.0f64, 0);
             let d2 = |k: usize| -> Vector3<f64> {
                 let p = |i: usize| Vector3::from(samples[i].pos_mm);
                 p(k - 1) - 2.0 * p(k) + p(k + 1)
@@ -530,8 +521,8 @@ mod tests {
                     };
                     q(k - 1).angle_to(&q(k)).to_degrees() / ts
                 };
-                if k >= 2 && k + 1 < n {
-                    max_d3 = max_d3.max((d2(k) - d2(k - 1)).norm());
+                if k >= 2 && k + 1 < n && (d2(k) - d2(k - 1)).norm() > max_d3.0 {
+                    max_d3 = ((d2(k) - d2(k - 1)).norm(), k);
                 }
                 let s = &samples[k];
                 approx::assert_relative_eq!(s.arc_mm, arc, max_relative = 1e-12);
@@ -541,13 +532,38 @@ mod tests {
                     max_relative = 1e-9,
                     epsilon = 1e-9
                 );
-                approx::assert_abs_diff_eq!(s.angular_velocity_deg_s, angular, epsilon = 1e-6);
+                approx::assert_relative_eq!(
+                    s.angular_velocity_deg_s,
+                    angular,
+                    max_relative = 1e-9,
+                    epsilon = 1e-6
+                );
                 (max_accel, max_angular) = (max_accel.max(accel), max_angular.max(angular));
             }
             assert!(max_accel > 0.0 || n < 3, "{n}: the helix accelerates");
+            if n > BLOCK + 1 {
+                assert_eq!(
+                    max_d3.1, BLOCK,
+                    "the step's third difference is the largest"
+                );
+            }
+            if n > 7 {
+                let beyond_series = 4.0 * 0.02f64.asin().to_degrees() / ts;
+                assert!(max_angular > beyond_series, "{n}: a turn beyond the series");
+            }
             approx::assert_relative_eq!(d.max_accel_m_s2, max_accel, max_relative = 1e-9);
-            approx::assert_abs_diff_eq!(d.max_angular_deg_s, max_angular, epsilon = 1e-6);
-            approx::assert_relative_eq!(d.max_d3_mm, max_d3, max_relative = 1e-6, epsilon = 1e-12);
+            approx::assert_relative_eq!(
+                d.max_angular_deg_s,
+                max_angular,
+                max_relative = 1e-9,
+                epsilon = 1e-6
+            );
+            approx::assert_relative_eq!(
+                d.max_d3_mm,
+                max_d3.0,
+                max_relative = 1e-9,
+                epsilon = 1e-12
+            );
         }
     }
 

@@ -129,8 +129,8 @@ struct Warp<'a> {
 /// The filtered values of successive output samples, each with its (fractional) place in
 /// the base, in base samples.
 trait Values {
-    /// Writes the next values into `out`, as many as there are up to its length; returns
-    /// how many.
+    /// Writes the next values into `out` (at most [`BLOCK`] long), as many as there are up
+    /// to its length; returns how many: fewer than `out.len()` only at the end.
     fn fill(&mut self, out: &mut [([f64; 7], f64)]) -> usize;
 }
 
@@ -140,7 +140,7 @@ impl Values for Warp<'_> {
         // Each sample's segment and fraction along it, for its position and its orientation.
         let mut at = [(0usize, 0.0f64, 0usize, 0.0f64); BLOCK];
         let mut got = 0;
-        for (slot, (s, turn)) in at[..out.len().min(BLOCK)].iter_mut().zip(&mut self.arcs) {
+        for (slot, (s, turn)) in at[..out.len()].iter_mut().zip(&mut self.arcs) {
             let t;
             (self.j, t) = redistribution::seek(self.arc, self.j, *s);
             *slot = if turn == s {
@@ -364,13 +364,7 @@ fn make_samples<V: Values>(
             let norm = hemisphere::dot(raw_q, raw_q).sqrt();
             max_quat_norm_error = max_quat_norm_error.max((norm - 1.0).abs());
             let unit = raw_q.map(|x| x * (1.0 / norm));
-            // Whether the sample before faces away from this one's unit quaternion is its
-            // own dot with it and its own flip: the dot of two unflipped units, which does
-            // not wait on the flip before, as a dot with the flipped one would.
-            let flip = prev_q.is_some_and(|(p, p_flipped)| {
-                let d = hemisphere::dot(p, unit);
-                if p_flipped { d > 0.0 } else { d < 0.0 }
-            });
+            let flip = prev_q.is_some_and(|(p, flipped)| hemisphere::flips(p, flipped, unit));
             prev_q = Some((unit, flip));
             let q = if flip { unit.map(|x| -x) } else { unit };
             let pos_mm = [v[0], v[1], v[2]];
