@@ -481,6 +481,14 @@ mod tests {
             .collect()
     }
 
+    /// Within a relative 1e-9 of `want`, or `epsilon` of it near 0.
+    fn assert_near(got: f64, want: f64, epsilon: f64, what: &str) {
+        assert!(
+            approx::relative_eq!(got, want, max_relative = 1e-9, epsilon = epsilon),
+            "{what}: {got} against {want}"
+        );
+    }
+
     #[test]
     fn derive_gives_each_sample_its_differences_at_every_block_edge() {
         let ts = 0.002;
@@ -526,18 +534,8 @@ mod tests {
                 }
                 let s = &samples[k];
                 approx::assert_relative_eq!(s.arc_mm, arc, max_relative = 1e-12);
-                approx::assert_relative_eq!(
-                    s.accel_m_s2,
-                    accel,
-                    max_relative = 1e-9,
-                    epsilon = 1e-9
-                );
-                approx::assert_relative_eq!(
-                    s.angular_velocity_deg_s,
-                    angular,
-                    max_relative = 1e-9,
-                    epsilon = 1e-6
-                );
+                assert_near(s.accel_m_s2, accel, 1e-9, "acceleration");
+                assert_near(s.angular_velocity_deg_s, angular, 1e-6, "angular velocity");
                 (max_accel, max_angular) = (max_accel.max(accel), max_angular.max(angular));
             }
             assert!(max_accel > 0.0 || n < 3, "{n}: the helix accelerates");
@@ -551,19 +549,14 @@ mod tests {
                 let beyond_series = 4.0 * 0.02f64.asin().to_degrees() / ts;
                 assert!(max_angular > beyond_series, "{n}: a turn beyond the series");
             }
-            approx::assert_relative_eq!(d.max_accel_m_s2, max_accel, max_relative = 1e-9);
-            approx::assert_relative_eq!(
+            assert_near(d.max_accel_m_s2, max_accel, 0.0, "largest acceleration");
+            assert_near(
                 d.max_angular_deg_s,
                 max_angular,
-                max_relative = 1e-9,
-                epsilon = 1e-6
+                1e-6,
+                "largest angular velocity",
             );
-            approx::assert_relative_eq!(
-                d.max_d3_mm,
-                max_d3.0,
-                max_relative = 1e-9,
-                epsilon = 1e-12
-            );
+            assert_near(d.max_d3_mm, max_d3.0, 1e-12, "largest third difference");
         }
     }
 
