@@ -529,10 +529,10 @@ fn check_zone_count(freqs: &[f64], part: &LoadedPoints) -> Result<(), Failure> {
         return Ok(());
     }
     Err(Failure::Input(format!(
-        "--reorient-freq: {} values, but {} has {zones} re-orientation zone{}: give one value for all of them{}",
+        "--reorient-freq: {} values, but {} has {}: give one value for all of them{}",
         freqs.len(),
         part.name,
-        if zones == 1 { "" } else { "s" },
+        crate::report::counted(zones, "re-orientation zone"),
         if zones > 1 {
             format!(" or {zones}, one a zone in path order")
         } else {

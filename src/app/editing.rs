@@ -12,6 +12,7 @@ use super::history::EditState;
 use super::selection::Pick;
 use crate::planner::Region;
 use crate::points_csv::LoadedPoints;
+use crate::report::counted;
 
 impl App {
     /// What undo and redo step over.
@@ -61,9 +62,8 @@ impl App {
             self.settings.params.reorient_freq_hz.clear();
         }
         self.notice = Some(format!(
-            "marked {} via-point{} {}",
-            self.selection.len(),
-            if self.selection.len() == 1 { "" } else { "s" },
+            "marked {} {}",
+            counted(self.selection.len(), "via-point"),
             region.as_str()
         ));
     }
@@ -172,10 +172,10 @@ impl App {
                 // The saved file's lines: a comment, the header, then one a via-point.
                 self.part.lines = (3..3 + self.part.via.len()).collect();
                 self.notice = Some(format!(
-                    "saved {} ({} via-points, {} re-orientation zones)",
+                    "saved {} ({}, {})",
                     self.part.name,
-                    self.part.via.len(),
-                    self.part.via.zones().len()
+                    counted(self.part.via.len(), "via-point"),
+                    counted(self.part.via.zones().len(), "re-orientation zone")
                 ));
             }
             Err(e) => self.error = Some(e.to_string()),

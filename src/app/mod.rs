@@ -619,10 +619,10 @@ impl App {
         ui.horizontal(|ui| {
             ui.strong("pathtune");
             ui.label(format!(
-                "{}  ({} via-points, {} re-orientation zones)",
+                "{}  ({}, {})",
                 self.part.name,
-                self.part.via.len(),
-                zones
+                crate::report::counted(self.part.via.len(), "via-point"),
+                crate::report::counted(zones, "re-orientation zone")
             ));
             // A background plan that comes back within a few frames (the hood's, while a
             // slider moves) would only flash the spinner.
