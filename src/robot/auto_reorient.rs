@@ -574,20 +574,19 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     let mut plans = best.plans_evaluated;
     let before = (best.violations_before, best.seed_setting_total_time_s);
     let first_stuck = stuck(&best);
-    // The zones' ramps: the tool acceleration.
-    let mut p = params.clone();
-    for _ in 0..ACCEL_HALVINGS {
-        p.max_tool_accel_m_s2 *= 0.5;
-        if stuck(&best).is_empty() || p.max_tool_accel_m_s2 < TOOL_ACCEL_RANGE_M_S2.0 {
-            break;
-        }
-        let next = search_at(via, &p, robot)?;
-        plans += next.plans_evaluated;
-        // A halving may not yet clear a zone: the halvings go on.
-        if better(&next, &best) && stuck(&next).len() < stuck(&best).len() {
-            best = next;
-        }
-    }
+    // The zones' ramps: the tool acceleration (a halving may not yet clear a zone: the
+    // halvings go on).
+    plans += halvings(
+        via,
+        robot,
+        &mut best,
+        params.clone(),
+        |a| stuck(a).len(),
+        |p| {
+            p.max_tool_accel_m_s2 *= 0.5;
+            p.max_tool_accel_m_s2
+        },
+    )?;
     if best.params.max_tool_accel_m_s2 < params.max_tool_accel_m_s2 {
         let still = stuck(&best);
         best.tool_accel_lowered = Some(AccelLowered {
@@ -598,26 +597,26 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
                 .collect(),
         });
     }
-    // Then the start and stop ramps alone, at the tool acceleration kept.
-    let mut p = Params {
+    // Then the start and stop ramps alone, at the tool acceleration kept. At 1 m/s^2 part
+    // 2047's start ramp still broke axis 2 on as many samples, at 0.5 on none. (The ramps
+    // grow longer as their acceleration falls; the count is over each plan's own ramps, and
+    // fewer samples over a limit anywhere must come too.)
+    let p = Params {
         max_tool_accel_m_s2: best.params.max_tool_accel_m_s2,
         ..params.clone()
     };
     let ramps_before = (p.end_ramp_accel(), best.violations_on_end_ramps);
-    for _ in 0..ACCEL_HALVINGS {
-        p.end_ramp_accel_m_s2 = Some(p.end_ramp_accel() * 0.5);
-        if best.violations_on_end_ramps == 0 || p.end_ramp_accel() < TOOL_ACCEL_RANGE_M_S2.0 {
-            break;
-        }
-        let next = search_at(via, &p, robot)?;
-        plans += next.plans_evaluated;
-        // At 1 m/s^2 part 2047's start ramp still broke axis 2 on as many samples, at 0.5
-        // on none. (The ramps grow longer as their acceleration falls; the count is over
-        // each plan's own ramps, and fewer samples over a limit anywhere must come too.)
-        if better(&next, &best) && next.violations_on_end_ramps < best.violations_on_end_ramps {
-            best = next;
-        }
-    }
+    plans += halvings(
+        via,
+        robot,
+        &mut best,
+        p,
+        |a| a.violations_on_end_ramps,
+        |p| {
+            p.end_ramp_accel_m_s2 = Some(p.end_ramp_accel() * 0.5);
+            p.end_ramp_accel()
+        },
+    )?;
     if best.params.end_ramp_accel_m_s2 != params.end_ramp_accel_m_s2 {
         best.end_ramp_accel_lowered = Some(EndRampsLowered {
             from_m_s2: ramps_before.0,
@@ -635,6 +634,32 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     }
     best.plans_evaluated = plans;
     Ok(best)
+}
+
+/// Searches again from `p` with the acceleration `halve` halves (it returns the new value),
+/// at most [`ACCEL_HALVINGS`] times while `best` leaves something `left` counts and the
+/// acceleration stays in range; keeps a result that is [`better`] and leaves less of it.
+/// Returns the plans evaluated.
+fn halvings(
+    via: &ViaPoints,
+    robot: &Robot,
+    best: &mut AutoReorient,
+    mut p: Params,
+    left: impl Fn(&AutoReorient) -> usize,
+    halve: impl Fn(&mut Params) -> f64,
+) -> Result<usize, PlanError> {
+    let mut plans = 0;
+    for _ in 0..ACCEL_HALVINGS {
+        if halve(&mut p) < TOOL_ACCEL_RANGE_M_S2.0 || left(best) == 0 {
+            break;
+        }
+        let next = search_at(via, &p, robot)?;
+        plans += next.plans_evaluated;
+        if better(&next, best) && left(&next) < left(best) {
+            *best = next;
+        }
+    }
+    Ok(plans)
 }
 
 /// The zones (0-based) in reach that a search left over a limit.
