@@ -532,7 +532,7 @@ fn check_zone_count(freqs: &[f64], part: &LoadedPoints) -> Result<(), Failure> {
         "--reorient-freq: {} values, but {} has {}: give one value for all of them{}",
         freqs.len(),
         part.name,
-        crate::report::counted(zones, "re-orientation zone"),
+        crate::words::counted(zones, "re-orientation zone"),
         if zones > 1 {
             format!(" or {zones}, one a zone in path order")
         } else {
@@ -586,8 +586,11 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
             .collect();
     let shown = runs.len().min(8);
     format!(
-        "{} samples are out of the robot's reach: {}{}. The part must move: try --place auto.\n",
-        joints.metrics.unreachable_samples,
+        "{} out of the robot's reach: {}{}. The part must move: try --place auto.\n",
+        match joints.metrics.unreachable_samples {
+            1 => "1 sample is".to_string(),
+            n => format!("{n} samples are"),
+        },
         runs[..shown].join(", "),
         if runs.len() > shown { ", ..." } else { "" }
     )

@@ -20,3 +20,4 @@ pub mod render;
 pub mod report;
 pub mod robot;
 pub mod trajectory_csv;
+pub mod words;

@@ -4,15 +4,6 @@ use crate::planner::{Metrics, Params};
 use crate::recorded::{Comparison, Recorded};
 use crate::robot::JointMetrics;
 
-/// `n` and its noun, plural but for one: "1 re-orientation zone", "70 via-points".
-pub fn counted(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
-    }
-}
-
 /// Label of the wall-time row (the only figure that differs between two identical plans).
 pub const PLAN_TIME_ROW: &str = "Plan time [ms]";
 
@@ -218,16 +209,4 @@ pub fn recorded_table(r: &Recorded, c: &Comparison) -> String {
         out += &format!("  {label:<34}  {value}\n");
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_count_is_singular_for_one_alone() {
-        assert_eq!(counted(0, "via-point"), "0 via-points");
-        assert_eq!(counted(1, "re-orientation zone"), "1 re-orientation zone");
-        assert_eq!(counted(70, "via-point"), "70 via-points");
-    }
 }

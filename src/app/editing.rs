@@ -12,7 +12,7 @@ use super::history::EditState;
 use super::selection::Pick;
 use crate::planner::Region;
 use crate::points_csv::LoadedPoints;
-use crate::report::counted;
+use crate::words::counted;
 
 impl App {
     /// What undo and redo step over.

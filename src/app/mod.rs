@@ -621,8 +621,8 @@ impl App {
             ui.label(format!(
                 "{}  ({}, {})",
                 self.part.name,
-                crate::report::counted(self.part.via.len(), "via-point"),
-                crate::report::counted(zones, "re-orientation zone")
+                crate::words::counted(self.part.via.len(), "via-point"),
+                crate::words::counted(zones, "re-orientation zone")
             ));
             // A background plan that comes back within a few frames (the hood's, while a
             // slider moves) would only flash the spinner.

@@ -28,6 +28,7 @@
 use super::{Robot, joint_path};
 use crate::planner::params::{TOOL_ACCEL_RANGE_M_S2, VELOCITY_RANGE};
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
+use crate::words::counted;
 
 /// The slowest zone frequency considered, Hz: the bottom of the parameter's range. Below the
 /// technological frequency a zone runs slower than cruise by F_tech / F_zone, and its joint
@@ -170,22 +171,22 @@ impl AutoReorient {
         }
         if let Some(l) = &a.end_ramp_accel_lowered {
             out += &format!(
-                "  start and stop ramps' acceleration lowered to {:.2} m/s^2: at {:.2} they left {} samples over a limit ({} now)\n",
+                "  start and stop ramps' acceleration lowered to {:.2} m/s^2: at {:.2} they left {} over a limit ({} now)\n",
                 a.params.end_ramp_accel(),
                 l.from_m_s2,
-                l.violations,
+                counted(l.violations, "sample"),
                 a.violations_on_end_ramps
             );
         }
         let saved = a.seed_setting_total_time_s - a.total_time_s;
         out += &format!(
-            "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} plans tried\n",
+            "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} tried\n",
             a.total_time_s,
             saved.abs(),
             if saved < 0.0 { "longer" } else { "shorter" },
             TECH_FLOOR_HZ,
             a.seed_setting_total_time_s,
-            a.plans_evaluated
+            counted(a.plans_evaluated, "plan")
         );
         out += &format!(
             "  samples over a joint limit: {} before, {} after\n",
@@ -193,8 +194,18 @@ impl AutoReorient {
         );
         if a.violations_outside_zones > 0 {
             out += &format!(
-                "  {} samples over a joint limit remain on the technological path (no zone frequency changes them):\n",
-                a.violations_outside_zones
+                "  {} over a joint limit {} on the technological path (no zone frequency changes {}):\n",
+                counted(a.violations_outside_zones, "sample"),
+                if a.violations_outside_zones == 1 {
+                    "remains"
+                } else {
+                    "remain"
+                },
+                if a.violations_outside_zones == 1 {
+                    "it"
+                } else {
+                    "them"
+                }
             );
             for s in a.outside.iter().take(8) {
                 out += &format!(
@@ -207,7 +218,10 @@ impl AutoReorient {
                 );
             }
             if a.outside.len() > 8 {
-                out += &format!("    ... and {} more stretches\n", a.outside.len() - 8);
+                out += &format!(
+                    "    ... and {}\n",
+                    counted(a.outside.len() - 8, "more stretch")
+                );
             }
             match a.passing_velocity {
                 Some(v) => out += &format!("  what would pass: Velocity {v:.2} or lower\n"),
@@ -900,6 +914,41 @@ mod tests {
             "{text}"
         );
         assert!(!text.contains("start and stop"), "{text}");
+    }
+
+    #[test]
+    fn one_of_a_kind_is_said_in_the_singular() {
+        let mut a = result(30.0, 40.0);
+        a.plans_evaluated = 1;
+        a.violations_outside_zones = 1;
+        let stretch = |k: usize| Stretch {
+            first_sample: k,
+            last_sample: k,
+            from_s: 0.002 * k as f64,
+            to_s: 0.002 * k as f64,
+            first_via: 3,
+            last_via: 4,
+            limit: "axis 6 speed".to_string(),
+        };
+        a.outside = (0..9).map(stretch).collect();
+        a.params.end_ramp_accel_m_s2 = Some(0.5);
+        a.end_ramp_accel_lowered = Some(EndRampsLowered {
+            from_m_s2: 1.0,
+            violations: 1,
+        });
+        let text = a.describe(&|i| i + 2);
+        for said in [
+            "; 1 plan tried\n",
+            "  1 sample over a joint limit remains on the technological path (no zone frequency \
+             changes it):\n",
+            "    ... and 1 more stretch\n",
+            "they left 1 sample over a limit (0 now)\n",
+        ] {
+            assert!(text.contains(said), "{said:?} not in\n{text}");
+        }
+        a.outside.push(stretch(9));
+        let text = a.describe(&|i| i + 2);
+        assert!(text.contains("    ... and 2 more stretches\n"), "{text}");
     }
 
     #[test]

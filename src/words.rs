@@ -1,0 +1,28 @@
+//! Counts in words, one rule for every message: the reports, the command line, the window's
+//! status and the robot's searches.
+
+/// `n` and its noun, plural but for one: "1 re-orientation zone", "70 via-points",
+/// "2 stretches" (English's regular plural: "-es" after a sibilant).
+pub fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        return format!("1 {noun}");
+    }
+    let sibilant = ["s", "x", "z", "ch", "sh"]
+        .iter()
+        .any(|e| noun.ends_with(e));
+    format!("{n} {noun}{}", if sibilant { "es" } else { "s" })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_count_is_singular_for_one_alone() {
+        assert_eq!(counted(0, "via-point"), "0 via-points");
+        assert_eq!(counted(1, "re-orientation zone"), "1 re-orientation zone");
+        assert_eq!(counted(70, "via-point"), "70 via-points");
+        assert_eq!(counted(1, "stretch"), "1 stretch");
+        assert_eq!(counted(9, "stretch"), "9 stretches");
+    }
+}
