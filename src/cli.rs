@@ -15,6 +15,7 @@ use crate::frames::{JointPose, Pos};
 use crate::planner::{self, Params, Plan};
 use crate::points_csv::{self, LoadedPoints};
 use crate::robot::{self, Robot};
+use crate::words::counted;
 use crate::{atomic_write, headless, hood, output_paths, recorded, report};
 
 #[derive(Parser, Debug)]
@@ -532,7 +533,7 @@ fn check_zone_count(freqs: &[f64], part: &LoadedPoints) -> Result<(), Failure> {
         "--reorient-freq: {} values, but {} has {}: give one value for all of them{}",
         freqs.len(),
         part.name,
-        crate::words::counted(zones, "re-orientation zone"),
+        counted(zones, "re-orientation zone"),
         if zones > 1 {
             format!(" or {zones}, one a zone in path order")
         } else {
@@ -585,12 +586,11 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
             })
             .collect();
     let shown = runs.len().min(8);
+    let n = joints.metrics.unreachable_samples;
     format!(
-        "{} out of the robot's reach: {}{}. The part must move: try --place auto.\n",
-        match joints.metrics.unreachable_samples {
-            1 => "1 sample is".to_string(),
-            n => format!("{n} samples are"),
-        },
+        "{} {} out of the robot's reach: {}{}. The part must move: try --place auto.\n",
+        counted(n, "sample"),
+        if n == 1 { "is" } else { "are" },
         runs[..shown].join(", "),
         if runs.len() > shown { ", ..." } else { "" }
     )
