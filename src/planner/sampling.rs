@@ -59,11 +59,11 @@ fn samples_split_at(
         let before = from.saturating_sub(1);
         match timing {
             None => {
-                let mut values = base.values.iter().enumerate();
-                if before > 0 {
-                    values.nth(before - 1);
-                }
-                make_samples(Raw { values }, from, base.zone, ts, out)
+                let values = Raw {
+                    values: base.values,
+                    next: before,
+                };
+                make_samples(values, from, base.zone, ts, out)
             }
             Some(timing) => make_samples(warp(base, timing, before), from, base.zone, ts, out),
         }
@@ -166,18 +166,20 @@ impl Values for Warp<'_> {
     }
 }
 
-/// The raw path's values: the base itself, value k at base sample k.
+/// The raw path's values: the base itself, value k at base sample k, from `next` on.
 struct Raw<'a> {
-    values: std::iter::Enumerate<std::slice::Iter<'a, [f64; 7]>>,
+    values: &'a [[f64; 7]],
+    next: usize,
 }
 
 impl Values for Raw<'_> {
     fn fill(&mut self, out: &mut [([f64; 7], f64)]) -> usize {
-        let mut got = 0;
-        for (o, (k, v)) in out.iter_mut().zip(&mut self.values) {
-            *o = (*v, k as f64);
-            got += 1;
+        let rest = self.values.get(self.next..).unwrap_or_default();
+        let got = out.len().min(rest.len());
+        for (i, (o, v)) in out.iter_mut().zip(rest).enumerate() {
+            *o = (*v, (self.next + i) as f64);
         }
+        self.next += got;
         got
     }
 }

@@ -193,19 +193,14 @@ impl AutoReorient {
             a.violations_before, a.violations
         );
         if a.violations_outside_zones > 0 {
+            let (remain, them) = if a.violations_outside_zones == 1 {
+                ("remains", "it")
+            } else {
+                ("remain", "them")
+            };
             out += &format!(
-                "  {} over a joint limit {} on the technological path (no zone frequency changes {}):\n",
+                "  {} over a joint limit {remain} on the technological path (no zone frequency changes {them}):\n",
                 counted(a.violations_outside_zones, "sample"),
-                if a.violations_outside_zones == 1 {
-                    "remains"
-                } else {
-                    "remain"
-                },
-                if a.violations_outside_zones == 1 {
-                    "it"
-                } else {
-                    "them"
-                }
             );
             for s in a.outside.iter().take(8) {
                 out += &format!(
