@@ -72,9 +72,14 @@ pub struct PlanArgs {
     /// Via-point CSV (default: the embedded hood).
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
-    /// The seed's Velocity, 1..5.
-    #[arg(long, allow_negative_numbers = true, default_value_t = planner::params::DEFAULT_VELOCITY)]
-    pub velocity: f64,
+    /// The seed's unitless Velocity, 1..5 (default 1.2): the cruise of equation (3.28),
+    /// which follows the closest pair of via-points. Used when no --speed is given.
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "speed")]
+    pub velocity: Option<f64>,
+    /// The process speed of the technological path, mm/s (0.1..5000): held whatever the
+    /// via-points' spacing. A via-point CSV's speed_mm_s column changes it from a via-point on.
+    #[arg(long, value_name = "MM_S", allow_negative_numbers = true)]
+    pub speed: Option<f64>,
     /// Geometric accuracy Acc_pos, 0.1..1 (1 = no reshaping).
     #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub acc_pos: f64,
@@ -155,7 +160,8 @@ impl PlanArgs {
 
     pub fn params(&self) -> Params {
         Params {
-            velocity: self.velocity,
+            velocity: self.velocity.unwrap_or(planner::params::DEFAULT_VELOCITY),
+            speed_mm_s: self.speed,
             acc_pos: self.acc_pos,
             acc_or: self.acc_or,
             freq_hz: self.freq,
@@ -501,13 +507,22 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
             recorded::compare(&plan, &r.log).map_err(|e| Failure::Input(format!("{}: {e}", r.name)))
         })
         .transpose()?;
+    let line = |i: usize| part.lines.get(i).copied().unwrap_or(0);
+    let corners = report::corner_rows(&plan, &line);
     let json = cmd.json.as_ref().map(|_| {
-        report::json(plan.metrics(), Some(&joints.metrics), comparison.as_ref()).into_bytes()
+        report::json(
+            plan.metrics(),
+            &corners,
+            Some(&joints.metrics),
+            comparison.as_ref(),
+        )
+        .into_bytes()
     });
     if let Some(stdout) = write_outputs(cmd, &plan, &joints, json)? {
         return to_stdout(&stdout);
     }
     let mut text = report::table(&part.name, plan.params(), plan.metrics());
+    text += &report::corner_lines(&corners, 8);
     text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);
     if let (Some(r), Some(c)) = (&recorded, &comparison) {
         text += &report::recorded_table(r, c);

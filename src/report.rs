@@ -1,6 +1,6 @@
 //! The metrics as the seed's tables 3.5 and 3.7 (text) and as the metrics JSON (README, "Outputs").
 
-use crate::planner::{Metrics, Params};
+use crate::planner::{Metrics, Params, Plan};
 use crate::recorded::{Comparison, Recorded};
 use crate::robot::JointMetrics;
 
@@ -40,7 +40,12 @@ pub fn rows(m: &Metrics) -> Vec<Row> {
             m.max_path_error_tech_mm,
             Some(4),
         ),
-        r("Cruise velocity [m/s]", m.cruise_velocity_m_s, Some(4)),
+        r("Process speed [m/s]", m.process_speed_m_s, Some(4)),
+        r(
+            "Cruise velocity (median) [m/s]",
+            m.cruise_velocity_m_s,
+            Some(4),
+        ),
         r("Max velocity [m/s]", m.max_velocity_m_s, Some(4)),
         r(
             "Max velocity, technological [m/s]",
@@ -64,15 +69,20 @@ pub fn rows(m: &Metrics) -> Vec<Row> {
             m.via_points_out_of_tolerance as f64,
             Some(0),
         ),
+        r("Corner slow-downs", m.corner_slowdown_count as f64, Some(0)),
+        r("Time lost at corners [s]", m.corner_time_lost_s, Some(3)),
         r(PLAN_TIME_ROW, m.plan_ms, Some(2)),
     ]
 }
 
 /// The table, with the parameters that made it on top.
 pub fn table(part: &str, params: &Params, m: &Metrics) -> String {
+    let speed = match params.speed_mm_s {
+        Some(v) => format!("Speed {} mm/s", bounded(v)),
+        None => format!("Velocity {}", bounded(params.velocity)),
+    };
     let mut out = format!(
-        "{part}: Velocity {} Acc_pos {} Acc_or {} F {} Hz{} Ts {} s{}\n",
-        params.velocity,
+        "{part}: {speed} Acc_pos {} Acc_or {} F {} Hz{} Ts {} s{}\n",
         params.acc_pos,
         params.acc_or,
         params.freq_hz,
@@ -96,11 +106,86 @@ pub fn table(part: &str, params: &Params, m: &Metrics) -> String {
     out
 }
 
-/// The metrics JSON: one flat object, with the joint-space figures and the comparison with
-/// a recorded log when there are some.
-pub fn json(m: &Metrics, joints: Option<&JointMetrics>, recorded: Option<&Comparison>) -> String {
+/// A number as a person reads it: up to six significant digits, never 300.
+pub fn bounded(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
+        format!("{v:.3e}")
+    } else {
+        let s = format!("{v:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}
+
+/// One corner slow-down as the table, the JSON and the window give it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct CornerRow {
+    /// The via-points around it, 0-based, first and last.
+    #[serde(skip)]
+    pub via: (usize, usize),
+    /// Their lines in the part's file (1-based; 0 for the embedded hood's lines unknown).
+    pub via_lines: [usize; 2],
+    pub from_s: f64,
+    pub to_s: f64,
+    pub lowest_speed_m_s: f64,
+    pub time_lost_s: f64,
+}
+
+/// The plan's corner slow-downs, each with the via-points around it (`line` gives a
+/// via-point's line in the file).
+pub fn corner_rows(plan: &Plan, line: &dyn Fn(usize) -> usize) -> Vec<CornerRow> {
+    plan.corner_slowdowns()
+        .map(|d| {
+            let (a, b) = plan.via_span(plan.sample_at_time(d.from_s), plan.sample_at_time(d.to_s));
+            CornerRow {
+                via: (a, b),
+                via_lines: [line(a), line(b)],
+                from_s: d.from_s,
+                to_s: d.to_s,
+                lowest_speed_m_s: d.lowest_mm_s / 1000.0,
+                time_lost_s: d.lost_s,
+            }
+        })
+        .collect()
+}
+
+/// The corner slow-downs as lines under the table: at most `shown`, then how many more.
+pub fn corner_lines(rows: &[CornerRow], shown: usize) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut out = format!(
+        "Corners slowed for the tool's acceleration: {}\n",
+        crate::words::counted(rows.len(), "corner")
+    );
+    for r in rows.iter().take(shown) {
+        out += &format!(
+            "  via-point lines {}-{}: {:.1} mm/s lowest, {:.3} s lost (t = {:.2}-{:.2} s)\n",
+            r.via_lines[0],
+            r.via_lines[1],
+            r.lowest_speed_m_s * 1000.0,
+            r.time_lost_s,
+            r.from_s,
+            r.to_s
+        );
+    }
+    if rows.len() > shown {
+        out += &format!("  ... and {} more\n", rows.len() - shown);
+    }
+    out
+}
+
+/// The metrics JSON: one flat object, with the corner slow-downs (`corner_slowdowns`), the
+/// joint-space figures and the comparison with a recorded log when there are some.
+pub fn json(
+    m: &Metrics,
+    corners: &[CornerRow],
+    joints: Option<&JointMetrics>,
+    recorded: Option<&Comparison>,
+) -> String {
     let mut value = serde_json::to_value(m).unwrap_or_default();
     let extras = [
+        Some(serde_json::json!({ "corner_slowdowns": corners })),
         joints.and_then(|j| serde_json::to_value(j).ok()),
         recorded.and_then(|c| serde_json::to_value(c).ok()),
     ];

@@ -25,7 +25,8 @@ fn plan_prints_the_table_and_exits_0() {
     for row in [
         "Total time [s]",
         "Max error [mm]",
-        "Cruise velocity [m/s]",
+        "Process speed [m/s]",
+        "Cruise velocity (median) [m/s]",
         "Max jerk [m/s^3]",
         "hood (embedded)",
     ] {

@@ -174,6 +174,13 @@ fn random_plans_keep_their_invariants() {
             && !params.reorient_freq_hz.is_empty()
             && !p.zones().is_empty()
         {
+            // Corner rounding follows each plan's own speed (a faster plan widens more
+            // bends): the three plans compared here keep their geometry.
+            let params = Params {
+                round_corners: false,
+                ..params.clone()
+            };
+            let p = plan(&part, &params).unwrap();
             let fast = plan(
                 &part,
                 &Params {

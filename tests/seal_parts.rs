@@ -12,17 +12,18 @@ use pathtune::frames::Pos;
 use pathtune::planner::{Params, Plan, Region, plan};
 use pathtune::robot::{JointPath, Robot, auto_reorient, joint_path, placement};
 
-/// Largest |v / cruise - 1| over the technological samples past the start and stop ramps,
-/// with the time it happens.
+/// Largest |v / process speed - 1| over the technological samples away from the plan's
+/// departures (the start and stop ramps, the corners it reports), with the time it happens.
 fn tech_speed_deviation(p: &Plan) -> (f64, f64) {
-    let cruise = p.metrics().cruise_velocity_m_s;
-    let total = p.metrics().total_time_s;
     p.samples()
         .iter()
-        .filter(|s| {
-            s.region == Region::Tech && s.t_s > p.end_ramp_s() && s.t_s < total - p.end_ramp_s()
+        .filter(|s| s.region == Region::Tech && !p.departs_at(s.t_s))
+        .map(|s| {
+            (
+                (s.speed_m_s / p.process_speed_m_s(s.t_s) - 1.0).abs(),
+                s.t_s,
+            )
         })
-        .map(|s| ((s.speed_m_s / cruise - 1.0).abs(), s.t_s))
         .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a })
 }
 
@@ -65,6 +66,11 @@ fn seal_parts_keep_cruise_on_the_technological_path_within_the_tool_acceleration
                 dev <= 0.01,
                 "{ctx}: tech speed {:.2} % off cruise at {at:.3} s",
                 dev * 100.0
+            );
+            let accel = p.metrics().max_acceleration_m_s2;
+            assert!(
+                accel <= params.max_tool_accel_m_s2 * (1.0 + 1e-6),
+                "{ctx}: the tool accelerates at {accel} m/s^2"
             );
             let limit = params.max_tool_accel_m_s2 * params.ts_s;
             let step = common::max_speed_step(&p);

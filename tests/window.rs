@@ -304,6 +304,7 @@ fn no_slider_combination_makes_the_window_panic() {
         };
         let p = Params {
             velocity: r(1.0, 5.0, (-1.0, 7.0)),
+            speed_mm_s: (case % 4 == 1).then(|| r(0.1, 5000.0, (-10.0, 9000.0))),
             acc_pos: r(0.1, 1.0, (-0.2, 1.2)),
             acc_or: r(0.1, 1.0, (0.0, 1.1)),
             freq_hz: r(20.0, 250.0, (0.5, 400.0)),
@@ -312,6 +313,7 @@ fn no_slider_combination_makes_the_window_panic() {
             raw: case % 5 == 0,
             curvature_oversampling: r(2.0, 100.0, (0.0, 150.0)) as usize,
             tolerance_mm: r(0.01, 100.0, (0.0, 200.0)),
+            round_corners: case % 3 != 1,
             abscissa_smoothing_s: r(0.0, 2.0, (0.0, 3.0)),
             max_tool_accel_m_s2: r(0.05, 50.0, (-1.0, 80.0)),
             end_ramp_accel_m_s2: (case % 3 == 0).then(|| r(0.05, 50.0, (-1.0, 80.0))),

@@ -6,7 +6,7 @@ use egui::{Slider, SliderClamping};
 use super::settings::{PathColour, Settings};
 use crate::planner::params::{
     ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, FREQ_RANGE_HZ, OVERSAMPLING_RANGE,
-    TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S, VELOCITY_RANGE,
+    SPEED_RANGE_MM_S, TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S, VELOCITY_RANGE,
 };
 use crate::planner::{Params, Region, ZoneInfo};
 use crate::points_csv::TIP_LIMIT_DEG;
@@ -36,6 +36,8 @@ pub enum Action {
 /// What the panel shows besides the settings it edits.
 pub struct PanelInfo<'a> {
     pub zones: &'a [ZoneInfo],
+    /// The process speed of the plan shown, mm/s: where a Speed control starts.
+    pub process_speed_mm_s: Option<f64>,
     pub has_baseline: bool,
     pub robot: Option<&'a str>,
     pub recorded: Option<&'a str>,
@@ -62,6 +64,7 @@ pub fn controls_ui(
 ) -> Vec<Action> {
     let PanelInfo {
         zones,
+        process_speed_mm_s,
         has_baseline,
         robot,
         recorded,
@@ -74,7 +77,7 @@ pub fn controls_ui(
     part_ui(ui, settings, &part, &mut actions);
     ui.separator();
     ui.heading("Planner");
-    planner_ui(ui, &mut settings.params, zones);
+    planner_ui(ui, &mut settings.params, zones, process_speed_mm_s);
     advanced_ui(ui, &mut settings.params, &mut actions);
     ui.separator();
     ui.heading("View");
@@ -112,10 +115,20 @@ fn file_buttons_ui(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     });
 }
 
-/// Acc_pos, Acc_or, Velocity, the technological and per-zone frequencies, raw.
-fn planner_ui(ui: &mut egui::Ui, params: &mut Params, zones: &[ZoneInfo]) {
+/// The process speed the Speed control starts at when the plan shown has none, mm/s.
+pub const DEFAULT_SPEED_MM_S: f64 = 100.0;
+
+/// Acc_pos, Acc_or, the process speed (in mm/s, or the seed's Velocity), the technological
+/// and per-zone frequencies, raw. `shown_speed_mm_s`: the process speed of the plan shown.
+fn planner_ui(
+    ui: &mut egui::Ui,
+    params: &mut Params,
+    zones: &[ZoneInfo],
+    shown_speed_mm_s: Option<f64>,
+) {
     let Params {
         velocity,
+        speed_mm_s,
         acc_pos,
         acc_or,
         freq_hz,
@@ -142,13 +155,17 @@ fn planner_ui(ui: &mut egui::Ui, params: &mut Params, zones: &[ZoneInfo]) {
             "Acc_or",
             "Orientation accuracy: 1 keeps the taught orientation, lower spreads the turns",
         );
-        slider(
-            ui,
-            velocity,
-            VELOCITY_RANGE,
-            "Velocity",
-            "Resampling factor: higher means fewer points, a faster path",
-        );
+        speed_ui(ui, speed_mm_s, shown_speed_mm_s);
+        if speed_mm_s.is_none() {
+            slider(
+                ui,
+                velocity,
+                VELOCITY_RANGE,
+                "Velocity",
+                "The seed's Velocity (3.28): the path resampled to n_samp / Velocity points. \
+                 Its speed follows the closest pair of via-points; F tech moves it too",
+            );
+        }
     });
     ui.add(
         Slider::new(freq_hz, FREQ_RANGE_HZ.0..=FREQ_RANGE_HZ.1)
@@ -188,6 +205,43 @@ fn planner_ui(ui: &mut egui::Ui, params: &mut Params, zones: &[ZoneInfo]) {
     );
 }
 
+/// The process speed in mm/s, or the seed's Velocity: a checkbox between the two, and the
+/// speed's slider (logarithmic, typed values within its range).
+fn speed_ui(ui: &mut egui::Ui, speed_mm_s: &mut Option<f64>, shown_mm_s: Option<f64>) {
+    let mut asked = speed_mm_s.is_some();
+    let toggled = ui
+        .checkbox(&mut asked, "Process speed in mm/s")
+        .on_hover_text(
+            "Hold the tool at this speed on the technological path, whatever the via-points' \
+             spacing (off: the seed's unitless Velocity)",
+        )
+        .changed();
+    if toggled {
+        let (lo, hi) = SPEED_RANGE_MM_S;
+        *speed_mm_s = asked.then(|| {
+            shown_mm_s
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .unwrap_or(DEFAULT_SPEED_MM_S)
+                .clamp(lo, hi)
+                .round()
+                .max(lo)
+        });
+    }
+    if let Some(v) = speed_mm_s {
+        let (lo, hi) = SPEED_RANGE_MM_S;
+        ui.add(
+            Slider::new(v, lo..=hi)
+                .logarithmic(true)
+                .suffix(" mm/s")
+                .text("Speed"),
+        )
+        .on_hover_text(
+            "Process speed of the technological path; corners the tool's acceleration cannot \
+             take at it are slowed for, and shown on the path",
+        );
+    }
+}
+
 /// Ts, curvature oversampling, tolerance, tool acceleration, gentler start and stop,
 /// abscissa low-pass, defaults.
 fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>) {
@@ -195,6 +249,7 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
         ts_s,
         curvature_oversampling,
         tolerance_mm,
+        round_corners,
         abscissa_smoothing_s,
         max_tool_accel_m_s2,
         end_ramp_accel_m_s2,
@@ -220,6 +275,11 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
                 .text("tolerance"),
         )
         .on_hover_text("Via-points farther than this from the path are marked red");
+        ui.checkbox(round_corners, "round corners within half the tolerance")
+            .on_hover_text(
+                "Widen the bends the process speed cannot take within the tool's acceleration, \
+                 moving the path by at most half the tolerance, before slowing for the rest",
+            );
         let (lo, hi) = TOOL_ACCEL_RANGE_M_S2;
         ui.add(
             Slider::new(max_tool_accel_m_s2, lo..=hi)
@@ -228,8 +288,8 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
                 .text("max tool acceleration"),
         )
         .on_hover_text(
-            "Tool acceleration limit of the start and stop ramps and of the speed changes into \
-             and out of re-orientation zones",
+            "Tool acceleration limit, tangential and centripetal together, everywhere: the \
+             ramps, the zones' speed changes and the corners",
         );
         end_ramp_ui(ui, end_ramp_accel_m_s2, *max_tool_accel_m_s2);
         let (lo, hi) = ABSCISSA_SMOOTHING_RANGE_S;

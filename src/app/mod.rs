@@ -583,6 +583,10 @@ impl App {
             .show(ui, |ui| {
                 let info = PanelInfo {
                     zones,
+                    process_speed_mm_s: self
+                        .plan
+                        .as_ref()
+                        .map(|p| p.metrics().process_speed_m_s * 1000.0),
                     has_baseline: self.baseline.is_some(),
                     robot: self.robot.as_ref().map(|r| r.name.as_str()),
                     recorded: self.recorded.as_ref().map(|r| r.name.as_str()),

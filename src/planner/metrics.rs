@@ -28,6 +28,9 @@ pub struct Metrics {
     pub path_length_mm: f64,
     pub max_path_error_mm: f64,
     pub max_path_error_tech_mm: f64,
+    /// The process speed asked on the technological path (at its start, where via-points
+    /// set their own): `--speed`, or the seed's cruise (3.28).
+    pub process_speed_m_s: f64,
     /// Median speed over technological samples.
     pub cruise_velocity_m_s: f64,
     pub max_velocity_m_s: f64,
@@ -43,6 +46,9 @@ pub struct Metrics {
     pub resampled_points: usize,
     /// Via-points farther than the tolerance from the trajectory.
     pub via_points_out_of_tolerance: usize,
+    /// Corners slowed for within the tool's acceleration, and the time they cost, s.
+    pub corner_slowdown_count: usize,
+    pub corner_time_lost_s: f64,
     /// Wall time of the plan, ms; the planner has no clock, its caller fills this in.
     pub plan_ms: f64,
 }
@@ -404,6 +410,7 @@ pub fn compute(samples: &[Sample], derived: &Derived, ctx: &Context<'_>) -> Metr
         path_length_mm: samples.last().map_or(0.0, |s| s.arc_mm),
         max_path_error_mm: err(false),
         max_path_error_tech_mm: err(true),
+        process_speed_m_s: 0.0,
         cruise_velocity_m_s: cruise,
         max_velocity_m_s: derived.max_speed_m_s,
         max_velocity_tech_m_s,
@@ -417,6 +424,8 @@ pub fn compute(samples: &[Sample], derived: &Derived, ctx: &Context<'_>) -> Metr
             .iter()
             .filter(|e| **e > ctx.tolerance_mm)
             .count(),
+        corner_slowdown_count: 0,
+        corner_time_lost_s: 0.0,
         plan_ms: 0.0,
     }
 }

@@ -19,6 +19,7 @@ mod output;
 pub mod params;
 pub mod redistribution;
 pub mod reshaping;
+mod rounding;
 mod sampling;
 pub mod solver;
 pub mod thinning;
@@ -28,6 +29,7 @@ pub mod via_points;
 pub use metrics::Metrics;
 pub use output::{Plan, PlannedVia, Resampled, Sample, ZoneInfo};
 pub use params::{Params, samples_per_knot};
+pub use time_law::{Departure, DepartureKind};
 pub use via_points::{Region, ViaPoint, ViaPoints, Zone};
 
 use hemisphere::{normalised, same_hemisphere};
@@ -80,7 +82,7 @@ pub enum PlanError {
 /// Runs every stage: pre-pass, reshaping, redistribution, orientation smoothing, solver,
 /// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
-    let (input, pre, lawful) = up_to_the_law(via, params)?;
+    let (input, pre, mut lawful) = up_to_the_law(via, params)?;
     let (mut samples, max_quat_norm_error) = sampling::samples(
         &sampling::Base {
             values: &lawful.base,
@@ -93,7 +95,10 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
     )?;
     // The base is not read again: freed here, its memory takes the stages' after (a
     // one-shot plan pays the first touch of every page it uses).
-    let end_ramp_s = lawful.timing.as_ref().map_or(0.0, |t| t.end_ramp_s);
+    let (end_ramp_s, departures, sections) = match lawful.timing.take() {
+        Some(t) => (t.end_ramp_s, t.departures, t.sections),
+        None => (0.0, Vec::new(), Vec::new()),
+    };
     drop(lawful);
     let ts = params.ts_s;
     if params.abscissa_smoothing_s > 0.0 && !params.raw {
@@ -101,7 +106,7 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         samples = abscissa_lowpass::smooth(&samples, &arc, params.abscissa_smoothing_s, ts);
     }
     let derived = metrics::derive(&mut samples, ts, &input.pos, &pre.via_arc_mm);
-    let metrics = metrics::compute(
+    let mut metrics = metrics::compute(
         &samples,
         &derived,
         &metrics::Context {
@@ -113,6 +118,12 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
             resampled_points: pre.points.len(),
         },
     );
+    metrics.process_speed_m_s = sections.first().map_or(0.0, |(_, v)| v / 1000.0);
+    let corners = departures
+        .iter()
+        .filter(|d| d.kind == DepartureKind::Corner);
+    metrics.corner_slowdown_count = corners.clone().count();
+    metrics.corner_time_lost_s = corners.fold(0.0, |t, d| t + d.lost_s);
     let via = (0..input.pos.len())
         .map(|i| PlannedVia {
             pos_mm: input.pos[i],
@@ -137,6 +148,8 @@ pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
         resampled,
         zones: input.zones,
         end_ramp_s,
+        departures,
+        sections,
         metrics,
     })
 }
@@ -165,7 +178,7 @@ fn up_to_the_law(
     bounds::check(&input.pos, (!params.raw).then_some(params.velocity))?;
     let pre = pre_elaborate(&input, params)?;
     let point_zone = zone_of_points(&pre.u, &input.zones);
-    let lawful = base_and_law(&pre, &point_zone, &input.zones, params)?;
+    let lawful = base_and_law(&pre, &point_zone, &input, params)?;
     Ok((input, pre, lawful))
 }
 
@@ -173,6 +186,8 @@ fn up_to_the_law(
 /// (2.5.4), regions, zones with their frequencies, polygonal arc (A.2) and n_samp (A.3).
 struct Input {
     pos: Vec<[f64; 3]>,
+    /// The process speed set from each via-point on, mm/s (empty: none set).
+    speeds: Vec<Option<f64>>,
     quats: Vec<[f64; 4]>,
     regions: Vec<Region>,
     zones: Vec<ZoneInfo>,
@@ -205,6 +220,7 @@ impl Input {
             n_samp: redistribution::n_samp(&poly_arc),
             poly_arc,
             pos,
+            speeds: via.speeds().to_vec(),
             zones,
         }
     }
@@ -222,7 +238,21 @@ struct PreElaborated {
     via_arc_mm: Vec<f64>,
     /// Curvature at each via-point (1/mm) and the unit vector towards its centre.
     curvature: Vec<(f64, [f64; 3])>,
+    /// The spacing (3.28) gives the seed's cruise speed: the curve's length over
+    /// round(n_samp / Velocity) points, mm (the points themselves may be denser,
+    /// [`MAX_RESAMPLED_SPACING_MM`]).
+    cruise_spacing_mm: f64,
 }
+
+/// The widest spacing of the resampled points, mm, unless that would need more than
+/// [`DENSE_RESAMPLED_CAP`] points. round(n_samp / Velocity) points (3.28) follow the
+/// closest pair of via-points: on a part whose via-points are all far apart (a raster 60 mm
+/// apart) they are fewer than the via-points, and the solver's spline through them cuts
+/// the corners by centimetres. The seed's cruise speed keeps its own count (3.28).
+pub const MAX_RESAMPLED_SPACING_MM: f64 = 2.0;
+
+/// The most points [`MAX_RESAMPLED_SPACING_MM`] may ask for (a 200 m path at 2 mm).
+pub const DENSE_RESAMPLED_CAP: usize = 100_000;
 
 /// Reshaping (Acc_pos), redistribution (Velocity) and orientation smoothing (Acc_or); with
 /// `raw`, the via-points themselves.
@@ -250,11 +280,14 @@ fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanEr
                     _ => (0.0, [0.0; 3]),
                 })
                 .collect(),
+            cruise_spacing_mm: 0.0,
         });
     }
     let shaped = reshaping::reshape(pos, params.acc_pos, params.curvature_oversampling);
     let count = (*n_samp as f64 / params.velocity).round() as usize;
-    let r = redistribution::resample(&shaped.curve(), &shaped.knots, count)?;
+    let length = poly_arc[poly_arc.len() - 1];
+    let dense = ((length / MAX_RESAMPLED_SPACING_MM).ceil() as usize + 1).min(DENSE_RESAMPLED_CAP);
+    let r = redistribution::resample(&shaped.curve(), &shaped.knots, count.max(dense))?;
     let m = r.points.len();
     let arc_mm: Vec<f64> = (0..m)
         .map(|k| r.length_mm * k as f64 / (m - 1) as f64)
@@ -282,6 +315,7 @@ fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanEr
             .copied()
             .zip(shaped.curvature_dir.iter().copied())
             .collect(),
+        cruise_spacing_mm: r.length_mm / (count.max(2) - 1) as f64,
     })
 }
 
@@ -320,9 +354,10 @@ struct Lawful {
 fn base_and_law(
     pre: &PreElaborated,
     point_zone: &[Option<usize>],
-    zones: &[ZoneInfo],
+    input: &Input,
     params: &Params,
 ) -> Result<Lawful, PlanError> {
+    let zones = &input.zones;
     let q7: Vec<[f64; 7]> = pre
         .points
         .iter()
@@ -358,7 +393,7 @@ fn base_and_law(
     let keep = (!params.raw)
         .then(|| thinning::kept(len, point_zone, n_base, n_tech))
         .flatten();
-    let (base, mut base_zone, index) = match keep {
+    let (base, base_zone, index) = match keep {
         None => (
             fir_cascade::held_cascade_from(&ctrl, n_base, skip),
             zone_of_base(len, n_base, point_zone),
@@ -379,36 +414,10 @@ fn base_and_law(
             timing: None,
         });
     }
-    let arc = redistribution::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]));
+    let (mut base, mut base_zone) = (base, base_zone);
+    let mut arc = arc_of_base(&base);
     widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
-    let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
-    let cruise_mm_s = spacing / (n_tech as f64 * ts);
-    let speeds: Vec<f64> = n_zone
-        .iter()
-        .map(|n| cruise_mm_s * n_tech as f64 / *n as f64)
-        .collect();
-    let zone_spans = law_zones(
-        &zone_spans(&arc, &base_zone, zones.len()),
-        &speeds,
-        n_tech as f64 * ts,
-        TURN_HOLD_KNOTS as f64 * spacing,
-        arc[arc.len() - 1],
-    );
-    let timing = time_law::solve(&time_law::Law {
-        max_samples: MAX_SAMPLES,
-        arc_mm: &arc,
-        cruise_mm_s,
-        zones: &zone_spans,
-        max_accel_mm_s2: params.max_tool_accel_m_s2 * 1000.0,
-        end_accel_mm_s2: params.end_ramp_accel() * 1000.0,
-        min_end_ramp_s: (fir_cascade::DEGREE * n_tech) as f64 * ts,
-        ts_s: ts,
-    })
-    .map_err(|samples| PlanError::TooLong {
-        samples,
-        max: MAX_SAMPLES,
-        ts_s: ts,
-    })?;
+    let timing = timing_along(&mut base, &mut arc, &base_zone, pre, input, params)?;
     Ok(Lawful {
         base,
         index,
@@ -416,6 +425,152 @@ fn base_and_law(
         base_zone,
         timing: Some(timing),
     })
+}
+
+/// Arc along the base's positions, mm.
+fn arc_of_base(base: &[[f64; 7]]) -> Vec<f64> {
+    redistribution::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]))
+}
+
+/// The time law along the base ([`time_law`]): its process speed section by section, its
+/// zones at their filters' speeds, its bends' curvature, the tool's accelerations. Bends
+/// the process speed cannot take within the tool's acceleration are first rounded within
+/// the tolerance ([`rounding`]), which moves the base (and its arc `arc`).
+fn timing_along(
+    base: &mut [[f64; 7]],
+    arc: &mut Vec<f64>,
+    base_zone: &[Option<usize>],
+    pre: &PreElaborated,
+    input: &Input,
+    params: &Params,
+) -> Result<time_law::Timing, PlanError> {
+    let mut curvature = sampling::segment_curvature(base, arc);
+    let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
+    let (asked, allowed) =
+        time_law::asked_and_allowed(&law(params, arc, &sections, &zones, &curvature));
+    let bends: Vec<bool> = (0..allowed.len())
+        .map(|j| j + 1 < asked.len() && allowed[j] < asked[j].max(asked[j + 1]))
+        .collect();
+    let shift = rounding::ROUNDING_SHARE_OF_TOLERANCE * params.tolerance_mm;
+    let a_max = params.max_tool_accel_m_s2 * 1000.0;
+    let judge = rounding::Judge {
+        accel: 0.5 * a_max,
+        curvature: &sampling::segment_curvature,
+        allowed: &|k| time_law::bend_bound(k, a_max),
+        asked: &asked,
+    };
+    if params.round_corners && rounding::round(base, arc, &bends, shift, &judge) {
+        *arc = arc_of_base(base);
+        curvature = sampling::segment_curvature(base, arc);
+    }
+    let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
+    time_law::solve(&law(params, arc, &sections, &zones, &curvature)).map_err(|samples| {
+        PlanError::TooLong {
+            samples,
+            max: MAX_SAMPLES,
+            ts_s: params.ts_s,
+        }
+    })
+}
+
+/// The law of `params` along `arc`, with its sections, zones and curvature.
+fn law<'a>(
+    params: &Params,
+    arc: &'a [f64],
+    sections: &'a [time_law::Section],
+    zones: &'a [time_law::ZoneSpan],
+    curvature: &'a [f64],
+) -> time_law::Law<'a> {
+    let ts = params.ts_s;
+    let n_tech = samples_per_knot(params.freq_hz, ts);
+    time_law::Law {
+        max_samples: MAX_SAMPLES,
+        arc_mm: arc,
+        sections,
+        zones,
+        curvature_per_mm: curvature,
+        max_accel_mm_s2: params.max_tool_accel_m_s2 * 1000.0,
+        end_accel_mm_s2: params.end_ramp_accel() * 1000.0,
+        min_end_ramp_s: (fir_cascade::DEGREE * n_tech) as f64 * ts,
+        min_ramp_s: n_tech as f64 * ts,
+        ts_s: ts,
+    }
+}
+
+/// The process speed's sections and the zones' spans and speeds along `arc`.
+fn law_parts(
+    arc: &[f64],
+    base_zone: &[Option<usize>],
+    pre: &PreElaborated,
+    input: &Input,
+    params: &Params,
+) -> (Vec<time_law::Section>, Vec<time_law::ZoneSpan>) {
+    let ts = params.ts_s;
+    let zones = &input.zones;
+    let n_tech = samples_per_knot(params.freq_hz, ts);
+    let sections = sections(pre, input, params, arc[arc.len() - 1]);
+    let spans = zone_spans(arc, base_zone, zones.len());
+    let zone_speeds: Vec<f64> = zones
+        .iter()
+        .zip(&spans)
+        .map(|(z, span)| {
+            let entry = span.map_or(0.0, |(from, _)| from);
+            let at = sections
+                .partition_point(|x| x.from_mm <= entry)
+                .saturating_sub(1);
+            let n_zone = samples_per_knot(z.freq_hz, ts);
+            sections[at].speed_mm_s * n_tech as f64 / n_zone as f64
+        })
+        .collect();
+    let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
+    let zone_spans = law_zones(
+        &spans,
+        &zone_speeds,
+        n_tech as f64 * ts,
+        TURN_HOLD_KNOTS as f64 * spacing,
+        arc[arc.len() - 1],
+    );
+    (sections, zone_spans)
+}
+
+/// The process speed along the base (of length `length_mm`): the speed asked
+/// ([`Params::speed_mm_s`]) or the seed's cruise, d / Ts of (3.28) with d the spacing of
+/// round(n_samp / Velocity) points over N_tech samples; then each via-point's own speed
+/// from its arc on (the curve's arc scaled to the base's, which the cascade shortens by a
+/// few parts in a thousand).
+fn sections(
+    pre: &PreElaborated,
+    input: &Input,
+    params: &Params,
+    length_mm: f64,
+) -> Vec<time_law::Section> {
+    let n_tech = samples_per_knot(params.freq_hz, params.ts_s);
+    let first = params
+        .speed_mm_s
+        .unwrap_or(pre.cruise_spacing_mm / (n_tech as f64 * params.ts_s));
+    let mut out = vec![time_law::Section {
+        from_mm: 0.0,
+        speed_mm_s: first,
+    }];
+    let curve_length = pre.arc_mm.last().copied().unwrap_or(0.0);
+    let scale = if curve_length > 0.0 {
+        length_mm / curve_length
+    } else {
+        0.0
+    };
+    for (i, v) in input.speeds.iter().enumerate() {
+        let Some(v) = v else { continue };
+        let from_mm = (pre.via_arc_mm[i] * scale).clamp(0.0, length_mm);
+        match out.last_mut() {
+            Some(last) if last.from_mm >= from_mm => last.speed_mm_s = *v,
+            Some(last) if last.speed_mm_s == *v => {}
+            _ => out.push(time_law::Section {
+                from_mm,
+                speed_mm_s: *v,
+            }),
+        }
+    }
+    out
 }
 
 /// Zone of each of `len` base samples of a cascade at `n_base` samples a knot: that of its

@@ -3,7 +3,7 @@
 //! their lengths cannot disagree; [`Plan`] is read through its accessors, in the way
 //! ruckig's `Trajectory` is queried.
 
-use super::{Metrics, Params, Region};
+use super::{Departure, DepartureKind, Metrics, Params, Region};
 
 /// One output sample, every Ts.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -66,6 +66,9 @@ pub struct Plan {
     pub(super) resampled: Vec<Resampled>,
     pub(super) zones: Vec<ZoneInfo>,
     pub(super) end_ramp_s: f64,
+    pub(super) departures: Vec<Departure>,
+    /// When each process speed starts, s, and the speed, mm/s.
+    pub(super) sections: Vec<(f64, f64)>,
     pub(super) metrics: Metrics,
 }
 
@@ -101,6 +104,36 @@ impl Plan {
 
     pub fn metrics(&self) -> &Metrics {
         &self.metrics
+    }
+
+    /// Where the speed leaves the process speed (the end ramps, corners, speed changes),
+    /// in time and arc, with the lowest speed and the time each costs; empty with `raw`.
+    pub fn departures(&self) -> &[Departure] {
+        &self.departures
+    }
+
+    /// The corners slowed for within the tool's acceleration, in path order.
+    pub fn corner_slowdowns(&self) -> impl Iterator<Item = &Departure> {
+        self.departures
+            .iter()
+            .filter(|d| d.kind == DepartureKind::Corner)
+    }
+
+    /// The process speed asked at time `t_s`, m/s (the one the plan holds away from its
+    /// departures and zones); 0 with `raw`.
+    pub fn process_speed_m_s(&self, t_s: f64) -> f64 {
+        let i = self
+            .sections
+            .partition_point(|(from, _)| *from <= t_s)
+            .saturating_sub(1);
+        self.sections.get(i).map_or(0.0, |(_, v)| v / 1000.0)
+    }
+
+    /// Whether sample time `t_s` lies in a departure from the process speed.
+    pub fn departs_at(&self, t_s: f64) -> bool {
+        self.departures
+            .iter()
+            .any(|d| t_s >= d.from_s && t_s <= d.to_s)
     }
 
     /// Records how long planning took (the planner has no clock; its caller times it).

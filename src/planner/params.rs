@@ -33,14 +33,24 @@ pub const DEFAULT_MAX_TOOL_ACCEL_M_S2: f64 = 2.0;
 pub const TOOL_ACCEL_RANGE_M_S2: (f64, f64) = (0.05, 50.0);
 /// Valid range of the tolerance, mm.
 pub const TOLERANCE_RANGE_MM: (f64, f64) = (0.01, 100.0);
+/// Valid range of the process speed, mm/s: from a slow weld (a few mm/s) to the fastest
+/// painting strokes an industrial arm's tool runs (a few m/s).
+pub const SPEED_RANGE_MM_S: (f64, f64) = (0.1, 5000.0);
 
 /// Everything the user tunes. `Params::default()` is the seed's Test 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Params {
     /// The seed's `Velocity` (3.28): the path is resampled to `round(n_samp / velocity)`
-    /// points, so a higher value is faster. Range 1..5, default 1.2.
+    /// points, so a higher value is faster. Range 1..5, default 1.2. Without a
+    /// [`Params::speed_mm_s`] it sets the cruise speed, d / Ts of (3.28), which follows
+    /// the closest pair of via-points; with one it only sets the resampling.
     pub velocity: f64,
+    /// The process speed of the technological path, mm/s: the tool runs at it whatever the
+    /// via-points' spacing (None: the seed's (3.28) cruise from `velocity` and `freq_hz`).
+    /// A via-point's own speed ([`super::ViaPoints::speeds`]) overrides it from that
+    /// via-point on. Range 0.1..5000.
+    pub speed_mm_s: Option<f64>,
     /// The seed's `Acc_pos` (3.3.3): 1 leaves the geometry as given; lower values lower the
     /// NURBS weights where the curvature is high, smoothing the path there. Range 0.1..1.
     pub acc_pos: f64,
@@ -64,6 +74,10 @@ pub struct Params {
     /// Path tolerance, mm: via-points farther than this from the trajectory are violations.
     /// Range 0.01..100, default 5.
     pub tolerance_mm: f64,
+    /// Round the bends the process speed cannot take within the tool's acceleration,
+    /// moving the path by at most half the tolerance, before slowing for what is left
+    /// (default). Off: the geometry is kept and such bends are only slowed for.
+    pub round_corners: bool,
     /// Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 `filtfilt`),
     /// as the span of its smoothing kernel, s. 0 turns it off (the default); range 0..2.
     pub abscissa_smoothing_s: f64,
@@ -82,6 +96,7 @@ impl Default for Params {
     fn default() -> Self {
         Self {
             velocity: DEFAULT_VELOCITY,
+            speed_mm_s: None,
             acc_pos: 1.0,
             acc_or: 1.0,
             freq_hz: DEFAULT_FREQ_HZ,
@@ -90,6 +105,7 @@ impl Default for Params {
             raw: false,
             curvature_oversampling: DEFAULT_CURVATURE_OVERSAMPLING,
             tolerance_mm: DEFAULT_TOLERANCE_MM,
+            round_corners: true,
             abscissa_smoothing_s: 0.0,
             max_tool_accel_m_s2: DEFAULT_MAX_TOOL_ACCEL_M_S2,
             end_ramp_accel_m_s2: None,
@@ -113,6 +129,7 @@ impl Params {
     pub fn validate(&self) -> Result<(), PlanError> {
         let Params {
             velocity,
+            speed_mm_s,
             acc_pos,
             acc_or,
             freq_hz,
@@ -121,11 +138,15 @@ impl Params {
             raw: _,
             curvature_oversampling,
             tolerance_mm,
+            round_corners: _,
             abscissa_smoothing_s,
             max_tool_accel_m_s2,
             end_ramp_accel_m_s2,
         } = self;
         check_range("velocity", *velocity, VELOCITY_RANGE)?;
+        if let Some(v) = speed_mm_s {
+            check_range("speed_mm_s", *v, SPEED_RANGE_MM_S)?;
+        }
         check_range("acc_pos", *acc_pos, ACCURACY_RANGE)?;
         check_range("acc_or", *acc_or, ACCURACY_RANGE)?;
         check_range("freq_hz", *freq_hz, FREQ_RANGE_HZ)?;

@@ -260,6 +260,54 @@ fn catmull_rom_weights(t: f64) -> [f64; 3] {
     [-w0, w2 + w3, w3]
 }
 
+/// The curvature of the positions' cubic ([`hermite_weights`] in arc length) over each
+/// base segment j (sample j to j + 1), 1/mm: the largest of kappa = |P' x P''| / |P'|^3 at
+/// its start, middle and end (0 for a segment of no span). With m1, m2 the tangents times
+/// the span and D = P2 - P1,
+///
+///   P'(0) = m1,   P''(0) = 6 D - 4 m1 - 2 m2,
+///   P'(1/2) = 1.5 D - (m1 + m2) / 4,   P''(1/2) = m2 - m1,
+///   P'(1) = m2,   P''(1) = -6 D + 2 m1 + 4 m2.
+///
+/// P'' is linear along the segment and P' nearly constant on a base this dense, so the
+/// three bound it closely; it is what the samples' second differences see at corners.
+pub(super) fn segment_curvature(values: &[[f64; 7]], arc: &[f64]) -> Vec<f64> {
+    use nalgebra::Vector3;
+    let n = values.len();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    let p = |m: usize| {
+        let v = &values[m.min(n - 1)];
+        Vector3::new(v[0], v[1], v[2])
+    };
+    let kappa = |d1: Vector3<f64>, d2: Vector3<f64>| {
+        let speed = d1.norm();
+        if speed > 0.0 {
+            d1.cross(&d2).norm() / (speed * speed * speed)
+        } else {
+            0.0
+        }
+    };
+    let mut tangents = Tangents::new(arc);
+    (0..n)
+        .map(|j| {
+            if j + 1 >= n || arc[j + 1] <= arc[j] {
+                return 0.0;
+            }
+            let ((a1, b1), (a2, b2)) = tangents.around(j);
+            let (p0, p1, p2, p3) = (p(j.saturating_sub(1)), p(j), p(j + 1), p(j + 2));
+            let d = p2 - p1;
+            let m1 = a1 * (p1 - p0) + b1 * d;
+            let m2 = a2 * d + b2 * (p3 - p2);
+            let at_start = kappa(m1, 6.0 * d - 4.0 * m1 - 2.0 * m2);
+            let at_middle = kappa(1.5 * d - 0.25 * (m1 + m2), m2 - m1);
+            let at_end = kappa(m2, -6.0 * d + 2.0 * m1 + 4.0 * m2);
+            at_start.max(at_middle).max(at_end)
+        })
+        .collect()
+}
+
 /// The tangent dP/dx at base sample m as weights of the chords before and after it,
 /// dP/dx = alpha (P_m - P_(m-1)) + beta (P_(m+1) - P_m), with the chords' spans a and b in
 /// the parameter x (arc length, or the cascade's sample index): alpha = b / (a (a + b)),
@@ -462,6 +510,8 @@ mod tests {
             s_mm,
             turn_mm,
             end_ramp_s: 0.0,
+            departures: Vec::new(),
+            sections: Vec::new(),
         };
         Case {
             base,
@@ -660,6 +710,8 @@ mod tests {
             turn_mm: sorted.clone(),
             s_mm: sorted,
             end_ramp_s: 0.0,
+            departures: Vec::new(),
+            sections: Vec::new(),
         };
         let zone = vec![None; base.len()];
         let b = Base {

@@ -49,6 +49,9 @@ pub const MAX_COORDINATE_MM: f64 = 100_000.0;
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViaPoints {
     points: Vec<ViaPoint>,
+    /// A process speed from a via-point on, mm/s, where the part gives one
+    /// ([`ViaPoints::with_speeds`]); empty where it gives none.
+    speeds: Vec<Option<f64>>,
 }
 
 /// A maximal run of re-orientation via-points, by index (inclusive).
@@ -114,11 +117,56 @@ impl ViaPoints {
                 });
             }
         }
-        Ok(Self { points })
+        Ok(Self {
+            points,
+            speeds: Vec::new(),
+        })
+    }
+
+    /// The same points with a process speed (mm/s) set from some of them on, one entry a
+    /// via-point (`None`: the speed before it goes on), as a `speed_mm_s` column gives it;
+    /// each within [`super::params::SPEED_RANGE_MM_S`].
+    /// An empty list sets none.
+    pub fn with_speeds(self, speeds: Vec<Option<f64>>) -> Result<Self, PlanError> {
+        if !speeds.is_empty() && speeds.len() != self.points.len() {
+            return Err(PlanError::Param {
+                field: "speed_mm_s",
+                message: format!(
+                    "{} speeds for {} via-points",
+                    speeds.len(),
+                    self.points.len()
+                ),
+            });
+        }
+        let (lo, hi) = super::params::SPEED_RANGE_MM_S;
+        if let Some(index) = speeds
+            .iter()
+            .position(|v| v.is_some_and(|v| !(v.is_finite() && (lo..=hi).contains(&v))))
+        {
+            return Err(PlanError::ViaPoint {
+                index,
+                message: format!(
+                    "speed_mm_s {} is outside its valid range {lo}..{hi} mm/s",
+                    speeds[index].unwrap_or_default()
+                ),
+            });
+        }
+        let speeds = if speeds.iter().all(Option::is_none) {
+            Vec::new()
+        } else {
+            speeds
+        };
+        Ok(Self { speeds, ..self })
     }
 
     pub fn points(&self) -> &[ViaPoint] {
         &self.points
+    }
+
+    /// The process speed set at each via-point, mm/s (`None`: the one before goes on);
+    /// empty when the part sets none.
+    pub fn speeds(&self) -> &[Option<f64>] {
+        &self.speeds
     }
 
     pub fn len(&self) -> usize {

@@ -5,35 +5,55 @@
 //! and stops with the cascade's velocity step (13.7 m/s^2 on the hood) and, where the seed
 //! splices two frequencies (A.12), changes speed on the technological path itself. Here the
 //! geometry is kept and the timing is replaced by a speed profile v(s) along its arc length s,
-//! the lowest of a few envelopes:
+//! the lowest of a few envelopes ([`profile`]):
 //!
-//! - the cruise speed v_c on the technological path, the B-spline's speed at N_tech samples a
-//!   knot over equally spaced points (3.28): the resampled spacing over N_tech Ts;
+//! - the process speed on the technological path, section by section ([`Section`]): the
+//!   speed asked in mm/s, or the seed's cruise, the B-spline's speed at N_tech samples a knot
+//!   over equally spaced points (3.28): the resampled spacing over N_tech Ts;
+//! - where a section is slower than its neighbour, a dip: the slower speed over its whole
+//!   section, ramps up into the faster neighbour outside it ([`ramp::Dip`]);
 //! - in re-orientation zone r, the zone's speed v_r = v_c N_tech / N_r (the seed's slower
-//!   filter frequency, 4.3), reached by a ramp that starts where the zone starts and left by
-//!   the same ramp mirrored to end where the zone ends, so that every change of speed happens
-//!   inside the zone (a zone too short for both turns where the two ramps cross); a zone
-//!   faster than cruise (a faster filter there) ramps only where the end ramps have reached
-//!   v_c (`Profile::ramped_span`);
-//! - at the two ends, a ramp from rest to v_c and back to rest, at their own a_max where it
-//!   is lower (`Params::end_ramp_accel`).
+//!   filter frequency, 4.3, v_c the process speed where the zone starts), reached by a ramp
+//!   that starts where the zone starts and left by a ramp that ends where the zone ends, so
+//!   that every change of speed happens inside the zone (a zone too short for both turns
+//!   where the two ramps cross); a zone faster than the process speed (a faster filter
+//!   there) ramps only where the end ramps have reached theirs;
+//! - at corners, where the path bends so hard that the centripetal acceleration would take
+//!   more than its share of the tool's limit, a dip at the speed the bend allows
+//!   ([`corners`]);
+//! - at the two ends, a ramp from rest and back to rest, at their own a_max where it is
+//!   lower (`Params::end_ramp_accel`).
 //!
-//! Every ramp is a smoothstep in time, v(tau) = v1 + (v2 - v1)(3 tau^2 - 2 tau^3), tau = t / T:
-//! speed and acceleration continuous, peak acceleration 1.5 |v2 - v1| / T, bounded jerk
-//! 6 |v2 - v1| / T^2. T = max(1.5 |v2 - v1| / a_max, T_min), T_min one period of the slower
-//! filter (a speed change at least as gentle as the cascade's own). A lower envelope of
-//! such ramps never accelerates faster than a_max, since at each s one of them is followed.
+//! Every ramp is a smoothstep in time ([`ramp::Ramp`]): speed and acceleration continuous,
+//! peak acceleration 1.5 |v2 - v1| / T, bounded jerk 6 |v2 - v1| / T^2, with
+//! T = max(1.5 |v2 - v1| / a_t, T_min), T_min one period of the slower filter (a speed change
+//! at least as gentle as the cascade's own), and a_t the tangential acceleration the bends
+//! along the ramp leave: sqrt(a_max^2 - (v^2 kappa)^2). A lower envelope of such ramps never
+//! accelerates faster than its ramps do, since at each s one of them is followed, and
+//! the centripetal acceleration v^2 kappa is held within its share of a_max everywhere by
+//! the corners' dips: together, the tool's acceleration stays within a_max.
 //!
 //! What is exact, and why: the samples are placed at the arc length s(k Ts) of this profile,
 //! from t(s) = integral ds / v(s) (Simpson on the base samples; in closed form on the end
 //! ramps, where v = 0) inverted by cubic Hermite interpolation with s' = v. The tool speed
-//! on the technological path is then v_c at every sample, whatever the B-spline's own speed
-//! does at corners, and the speed change between two samples is a triangle-weighted mean of
-//! the acceleration over 2 Ts, so it never exceeds a_max Ts. Exactness in arc length rather
-//! than in the cascade's sample times is what a sealing bead needs: its cross-section
-//! follows the speed. Positions between base samples are interpolated along the
-//! base by a cubic (its samples lie 0.01-0.3 mm apart), so the chord of a step equals the
-//! arc the law asked for to parts per million.
+//! on the technological path is then the process speed at every sample away from the ramps
+//! and the corners, whatever the B-spline's own speed does, and the speed change between two
+//! samples is a triangle-weighted mean of the acceleration over 2 Ts, so it never exceeds
+//! a_t Ts. Exactness in arc length rather than in the cascade's sample times is what a
+//! sealing bead needs: its cross-section follows the speed. Positions between base samples
+//! are interpolated along the base by a cubic (its samples lie 0.01-0.3 mm apart), so the
+//! chord of a step equals the arc the law asked for to parts per million.
+
+mod corners;
+mod profile;
+mod ramp;
+mod turn;
+
+pub use corners::{MIN_CORNER_SPEED_MM_S, bound as bend_bound};
+pub use profile::CENTRIPETAL_SHARE;
+pub use ramp::ACCEL_MARGIN;
+
+use profile::{Cursor, DipCause, Profile};
 
 /// A re-orientation zone along the base: its arc span (mm) and its plateau speed (mm/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,9 +64,16 @@ pub struct ZoneSpan {
     /// Shortest ramp into and out of the zone, s.
     pub min_ramp_s: f64,
     /// Arc a few technological knots before and after the zone, mm (outside
-    /// `from_mm..=to_mm`): the orientation there is held up to the zone ([`turn_arc`]).
+    /// `from_mm..=to_mm`): the orientation there is held up to the zone ([`turn`]).
     pub turn_from_mm: f64,
     pub turn_to_mm: f64,
+}
+
+/// The process speed from arc `from_mm` on, up to the next section (mm, mm/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Section {
+    pub from_mm: f64,
+    pub speed_mm_s: f64,
 }
 
 /// The inputs of [`solve`].
@@ -54,17 +81,52 @@ pub struct ZoneSpan {
 pub struct Law<'a> {
     /// Arc length at each base sample, non-decreasing from 0, mm.
     pub arc_mm: &'a [f64],
-    pub cruise_mm_s: f64,
+    /// The process speed along the arc, in order, the first from 0 (at least one).
+    pub sections: &'a [Section],
     pub zones: &'a [ZoneSpan],
-    /// Tool acceleration of the zones' ramps, mm/s^2.
+    /// Curvature bound of the geometry over each base segment (sample j to j + 1), 1/mm;
+    /// empty: no corner is slowed for.
+    pub curvature_per_mm: &'a [f64],
+    /// Tool acceleration limit, mm/s^2: the zones' and corners' ramps, and every sample's
+    /// tangential and centripetal acceleration together.
     pub max_accel_mm_s2: f64,
     /// Tool acceleration of the start and stop ramps, mm/s^2.
     pub end_accel_mm_s2: f64,
     /// Shortest start and stop ramp, s.
     pub min_end_ramp_s: f64,
+    /// Shortest ramp of a corner or a speed change, s (a filter period).
+    pub min_ramp_s: f64,
     pub ts_s: f64,
     /// The most samples [`solve`] may return.
     pub max_samples: usize,
+}
+
+/// Why the speed leaves the process speed over a stretch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DepartureKind {
+    /// The ramp from rest.
+    Start,
+    /// The ramp to rest.
+    Stop,
+    /// A bend too tight for the process speed within the tool's acceleration.
+    Corner,
+    /// A change of the process speed (a via-point's `speed_mm_s`), on the faster side.
+    SpeedChange,
+}
+
+/// A stretch where the speed leaves the process speed, with what it costs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Departure {
+    pub kind: DepartureKind,
+    /// Its reach in time, s, and along the base's arc, mm.
+    pub from_s: f64,
+    pub to_s: f64,
+    pub from_mm: f64,
+    pub to_mm: f64,
+    /// The lowest speed over it, mm/s.
+    pub lowest_mm_s: f64,
+    /// The time it takes beyond the process speed's, s.
+    pub lost_s: f64,
 }
 
 /// The time law sampled every Ts: arc length of each sample and what the ramps took.
@@ -73,147 +135,35 @@ pub struct Timing {
     /// Arc length along the base at each output sample, mm: 0 first, the base's length last.
     pub s_mm: Vec<f64>,
     /// Arc along the base at which each output sample takes its orientation, mm: its own
-    /// arc, except in a zone slower than cruise, where the zone's turn is moved off its
-    /// speed ramps ([`turn_arc`]).
+    /// arc, except in a zone slower than the speed around it, where the zone's turn is moved
+    /// off its speed ramps ([`turn`]).
     pub turn_mm: Vec<f64>,
-    /// Duration of the start ramp and of the stop ramp, s (each the same: rest to cruise).
+    /// Duration of the longer of the start and stop ramps, s.
     pub end_ramp_s: f64,
+    /// Where the speed leaves the process speed: the end ramps, then the corners and speed
+    /// changes in path order (overlapping ones as one).
+    pub departures: Vec<Departure>,
+    /// When each section's process speed starts, s, and the speed, mm/s.
+    pub sections: Vec<(f64, f64)>,
 }
 
-/// A smoothstep speed ramp from `v1` to `v2` (mm/s, both >= 0) lasting `t` s.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Ramp {
-    v1: f64,
-    v2: f64,
-    t: f64,
-}
-
-/// Fraction of the acceleration limit the ramps are designed for: the sampled law's second
-/// differences (Hermite inversion, base chords) may exceed the continuous peak by a few
-/// parts in a million, and the limit is a promise.
-pub const ACCEL_MARGIN: f64 = 0.999;
-
-impl Ramp {
-    fn new(v1: f64, v2: f64, a_max: f64, t_min: f64) -> Self {
-        Self {
-            v1,
-            v2,
-            t: (1.5 * (v2 - v1).abs() / (a_max * ACCEL_MARGIN)).max(t_min),
-        }
-    }
-
-    /// Distance covered by the whole ramp, mm.
-    fn length(&self) -> f64 {
-        0.5 * self.t * (self.v1 + self.v2)
-    }
-
-    fn speed(&self, tau: f64) -> f64 {
-        self.v1 + (self.v2 - self.v1) * tau * tau * (3.0 - 2.0 * tau)
-    }
-
-    /// Distance at fraction `tau` of the ramp: T (v1 tau + dv (tau^3 - tau^4 / 2)).
-    fn distance(&self, tau: f64) -> f64 {
-        let t3 = tau * tau * tau;
-        self.t * (self.v1 * tau + (self.v2 - self.v1) * (t3 - 0.5 * t3 * tau))
-    }
-
-    /// The fraction tau at which the ramp has covered `d` mm (0 <= d <= length): Newton's
-    /// method on the monotone distance, kept inside a bisection bracket where v is near 0.
-    fn tau_at(&self, d: f64) -> f64 {
-        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-        let mut tau = (d / self.length()).clamp(0.0, 1.0);
-        for _ in 0..60 {
-            let f = self.distance(tau) - d;
-            if f.abs() <= 1e-13 * self.length().max(1.0) {
-                break;
-            }
-            if f > 0.0 {
-                hi = tau;
-            } else {
-                lo = tau;
-            }
-            let slope = self.t * self.speed(tau);
-            let next = tau - f / slope;
-            tau = if slope > 0.0 && next > lo && next < hi {
-                next
-            } else {
-                0.5 * (lo + hi)
-            };
-        }
-        tau
-    }
-
-    /// Speed after `d` mm of the ramp: v1 before it, v2 after it.
-    fn speed_after(&self, d: f64) -> f64 {
-        if d <= 0.0 {
-            self.v1
-        } else if d >= self.length() {
-            self.v2
-        } else {
-            self.speed(self.tau_at(d))
-        }
-    }
-}
-
-/// The lower envelope v(s) of the cruise, zone and end ramps.
-struct Profile<'a> {
-    law: &'a Law<'a>,
-    length_mm: f64,
-    end: Ramp,
-    zone_ramps: Vec<Ramp>,
-}
-
-impl Profile<'_> {
-    /// Speed at arc `s`, with `zi` the zone pointer of a forward walk.
-    fn speed(&self, s: f64, zi: &mut usize) -> f64 {
-        let zones = self.law.zones;
-        while *zi < zones.len() && s > zones[*zi].to_mm {
-            *zi += 1;
-        }
-        let mut v = match zones.get(*zi) {
-            Some(z) if s >= z.from_mm => {
-                // The ramp in from the zone's start and the ramp out to its end (the first
-                // mirrored): whichever is nearer the cruise speed holds.
-                let r = &self.zone_ramps[*zi];
-                let (from, to) = self.ramped_span(z, r);
-                let (into, out) = (r.speed_after(s - from), r.speed_after(to - s));
-                if r.v2 <= r.v1 {
-                    into.max(out)
-                } else {
-                    into.min(out)
-                }
-            }
-            _ => self.law.cruise_mm_s,
-        };
-        let (from_start, to_stop) = (s, self.length_mm - s);
-        if from_start < self.end.length() {
-            v = v.min(self.end.speed_after(from_start));
-        }
-        if to_stop < self.end.length() {
-            v = v.min(self.end.speed_after(to_stop));
-        }
-        v
-    }
-
-    /// Where zone `z`'s ramp in starts and its ramp out ends. A zone slower than cruise
-    /// ramps over its own span. A zone faster than cruise ramps only where the end ramps
-    /// have reached cruise: the start ramp ends at v_c and stops bounding the speed there,
-    /// so a faster zone's ramp begun earlier would be met at its higher speed in one sample
-    /// (a step of 15 m/s^2 on a random part, seed 777). Begun where the start ramp ends, it
-    /// takes over at v_c with no acceleration, as the smoothsteps meet; the same before the
-    /// stop ramp. A faster zone inside an end ramp then runs at cruise.
-    fn ramped_span(&self, z: &ZoneSpan, r: &Ramp) -> (f64, f64) {
-        if r.v2 <= r.v1 {
-            return (z.from_mm, z.to_mm);
-        }
-        let end = self.end.length();
-        (z.from_mm.max(end), z.to_mm.min(self.length_mm - end))
-    }
-
-    /// Time the end ramp takes to cover `d` mm from rest (or to come to rest), s.
-    fn end_time(&self, d: f64) -> f64 {
-        self.end.t * self.end.tau_at(d.min(self.end.length()))
-    }
+/// The speed the path asks at each base sample before its corners (the process speed,
+/// the zones' ramps), and the bound its bends' curvature sets there:
+/// sqrt(share a_max / kappa) (infinite on a straight segment), each a base segment.
+pub fn asked_and_allowed(law: &Law<'_>) -> (Vec<f64>, Vec<f64>) {
+    let profile = Profile::asking(law);
+    let mut cur = Cursor::default();
+    let asked = law
+        .arc_mm
+        .iter()
+        .map(|&s| profile.level(s, &mut cur))
+        .collect();
+    let allowed = law
+        .curvature_per_mm
+        .iter()
+        .map(|&k| bend_bound(k, law.max_accel_mm_s2))
+        .collect();
+    (asked, allowed)
 }
 
 /// Samples the time law every Ts. `law.arc_mm` must start at 0 and not decrease. Fails
@@ -221,25 +171,17 @@ impl Profile<'_> {
 pub fn solve(law: &Law<'_>) -> Result<Timing, usize> {
     let arc = law.arc_mm;
     let length_mm = arc.last().copied().unwrap_or(0.0);
-    let vc = law.cruise_mm_s;
-    let profile = Profile {
-        law,
-        length_mm,
-        end: Ramp::new(0.0, vc, law.end_accel_mm_s2, law.min_end_ramp_s),
-        zone_ramps: law
-            .zones
-            .iter()
-            .map(|z| Ramp::new(vc, z.speed_mm_s, law.max_accel_mm_s2, z.min_ramp_s))
-            .collect(),
-    };
     let positive = |x: f64| x.is_finite() && x > 0.0;
-    if !positive(length_mm) || !positive(vc) {
+    if !positive(length_mm) || !law.sections.iter().all(|s| positive(s.speed_mm_s)) {
         return Ok(Timing {
             s_mm: vec![0.0],
             turn_mm: vec![0.0],
             end_ramp_s: 0.0,
+            departures: Vec::new(),
+            sections: Vec::new(),
         });
     }
+    let profile = Profile::new(law);
     let (s, v, t) = time_table(&profile, arc);
     let total = t[t.len() - 1];
     let count = (total / law.ts_s).ceil();
@@ -265,103 +207,153 @@ pub fn solve(law: &Law<'_>) -> Result<Timing, usize> {
         }
         s_mm.push(hermite(&s, &v, &t, j, tk).clamp(s[j], s[j + 1]));
     }
-    let turn_mm = turn_arc(law, &s, &v, &s_mm);
+    let turn_mm = turn::turn_arc(&profile, &s, &v, &s_mm);
+    let nodes = Nodes {
+        s: &s,
+        v: &v,
+        t: &t,
+    };
+    let mut departures = departures(&profile, &nodes);
+    // The samples end on the grid, at or just after the law's end.
+    let last_s = count as f64 * law.ts_s;
+    for d in &mut departures {
+        if d.to_s >= total {
+            d.to_s = last_s;
+        }
+    }
     Ok(Timing {
         s_mm,
         turn_mm,
-        end_ramp_s: profile.end.t,
+        end_ramp_s: profile.start.t.max(profile.stop.t),
+        departures,
+        sections: law
+            .sections
+            .iter()
+            .map(|x| (nodes.time_at(x.from_mm), x.speed_mm_s))
+            .collect(),
     })
 }
 
-/// Where the samples take their orientation: sigma(s) = s outside the zones slower than
-/// cruise. For zone [a, b] of plateau speed v_z, with A <= a and B >= b a few knots before
-/// and after it, sigma' is
-///
-///   1 - smoothstep((s - A) / (a - A)) on [A, a),   mirrored on (b, B],
-///   g w(s) on [a, b],   w = clamp((v_c - v) / (v_c - v_z), 0, 1)^2,
-///
-/// with g such that sigma(B) = B. The taught turn of a zone starts before its first
-/// via-point (the interpolating spline and the cascade carry it a few knots out), where the
-/// tool runs at cruise and then brakes: there the joints would turn the wrist at the cruise
-/// speed squared times the turn's curvature (10x their acceleration limits on crowded seal
-/// corners). With sigma the orientation's progress slows to a stop over the technological
-/// knots before the zone, stays while the tool brakes, turns where it is slow, and has
-/// finished the turn before the tool speeds up again. sigma' is continuous (1 at A and B,
-/// 0 where the ramps start), so the angular velocity has no step. Positions keep their own
-/// arc: the path is untouched. A zone too short for a plateau turns around its slowest
-/// point.
-fn turn_arc(law: &Law<'_>, s: &[f64], v: &[f64], s_mm: &[f64]) -> Vec<f64> {
-    let mut turn = s_mm.to_vec();
-    let vc = law.cruise_mm_s;
-    // W on the nodes, trapezoidal, restarted at each zone's start.
-    let mut big_w = vec![0.0; s.len()];
-    let (mut i, mut k) = (0, 0);
-    for z in law.zones {
-        if !(z.speed_mm_s < vc && z.to_mm > z.from_mm) {
-            continue;
-        }
-        let weight = |x: f64| ((vc - x) / (vc - z.speed_mm_s)).clamp(0.0, 1.0).powi(2);
-        while i + 1 < s.len() && s[i + 1] <= z.from_mm {
-            i += 1;
-        }
-        let first = i;
-        big_w[first] = 0.0;
-        while i + 1 < s.len() && s[i] < z.to_mm {
-            big_w[i + 1] = big_w[i] + 0.5 * (weight(v[i]) + weight(v[i + 1])) * (s[i + 1] - s[i]);
-            i += 1;
-        }
-        let nodes = first..i + 1;
-        if nodes.len() < 2 {
-            continue;
-        }
-        let (s_z, w_z) = (&s[nodes.clone()], &big_w[nodes]);
-        let w_a = lerp_at(s_z, w_z, z.from_mm, &mut 0);
-        let w_b = lerp_at(s_z, w_z, z.to_mm, &mut 0);
-        if w_b <= w_a || w_b.is_nan() {
-            continue;
-        }
-        while k < s_mm.len() && s_mm[k] < z.turn_from_mm {
-            k += 1;
-        }
-        let (a, b) = (z.turn_from_mm, z.turn_to_mm);
-        let (l_in, l_out) = (z.from_mm - a, b - z.to_mm);
-        let gain = ((b - a) - 0.5 * (l_in + l_out)) / (w_b - w_a);
-        let mut j = 0;
-        while k < s_mm.len() && s_mm[k] <= b {
-            let x = s_mm[k];
-            turn[k] = if x < z.from_mm {
-                a + l_in * slowing((x - a) / l_in)
-            } else if x > z.to_mm {
-                b - l_out * slowing((b - x) / l_out)
-            } else {
-                a + 0.5 * l_in + gain * (lerp_at(s_z, w_z, x, &mut j) - w_a)
-            };
-            k += 1;
-        }
-    }
-    turn
+/// The law's nodes: arc, speed and time.
+struct Nodes<'a> {
+    s: &'a [f64],
+    v: &'a [f64],
+    t: &'a [f64],
 }
 
-/// G(u) = integral_0^u (1 - smoothstep): the arc the orientation covers over a fraction u
-/// of a hold while its rate falls smoothly from 1 to 0; G(1) = 1/2.
-fn slowing(u: f64) -> f64 {
-    let u = u.clamp(0.0, 1.0);
-    u - u * u * u + 0.5 * u * u * u * u
+impl Nodes<'_> {
+    /// Time at arc `x`, by linear interpolation between nodes, s.
+    fn time_at(&self, x: f64) -> f64 {
+        let (s, t) = (self.s, self.t);
+        let i = s.partition_point(|a| *a <= x).clamp(1, s.len() - 1);
+        let h = s[i] - s[i - 1];
+        let f = if h > 0.0 {
+            ((x - s[i - 1]) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        t[i - 1] + f * (t[i] - t[i - 1])
+    }
+
+    /// Where, within arcs `reach`, the nodes run below the speed the path asks
+    /// ([`Profile::level`], by more than a thousandth): the first and last such node's
+    /// arc, or None.
+    fn below_level(&self, profile: &Profile<'_>, (lo, hi): (f64, f64)) -> Option<(f64, f64)> {
+        let first = self.s.partition_point(|a| *a < lo);
+        let mut cur = Cursor::default();
+        let mut span: Option<(f64, f64)> = None;
+        for (x, v) in self.s[first..].iter().zip(&self.v[first..]) {
+            if *x > hi {
+                break;
+            }
+            if *v < (1.0 - 1e-3) * profile.level(*x, &mut cur) {
+                span = Some(span.map_or((*x, *x), |(a, _)| (a, *x)));
+            }
+        }
+        span
+    }
+
+    /// The lowest node speed over arcs `lo..=hi`, mm/s.
+    fn lowest(&self, lo: f64, hi: f64) -> f64 {
+        let first = self.s.partition_point(|a| *a < lo);
+        let last = self.s.partition_point(|a| *a <= hi);
+        self.v[first..last.max(first)]
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
-/// y(x) by linear interpolation on increasing nodes `xs` (at least two), clamped at both
-/// ends; `j` is the node pointer of a forward walk.
-fn lerp_at(xs: &[f64], ys: &[f64], x: f64, j: &mut usize) -> f64 {
-    while *j + 2 < xs.len() && xs[*j + 1] <= x {
-        *j += 1;
-    }
-    let h = xs[*j + 1] - xs[*j];
-    let f = if h > 0.0 {
-        ((x - xs[*j]) / h).clamp(0.0, 1.0)
-    } else {
-        0.0
+/// The end ramps, then the corners' and speed changes' dips in path order, overlapping
+/// ones merged, each with its lowest speed and the time it costs beyond the speed the
+/// path asks there ([`Profile::level`]).
+fn departures(profile: &Profile<'_>, nodes: &Nodes<'_>) -> Vec<Departure> {
+    let length = profile.length_mm;
+    let total = nodes.t[nodes.t.len() - 1];
+    let at_level = |lo: f64, hi: f64| level_time(profile, lo, hi);
+    let departure = |kind, lo: f64, hi: f64| Departure {
+        kind,
+        from_s: nodes.time_at(lo),
+        to_s: nodes.time_at(hi),
+        from_mm: lo,
+        to_mm: hi,
+        lowest_mm_s: nodes.lowest(lo, hi),
+        lost_s: (nodes.time_at(hi) - nodes.time_at(lo) - at_level(lo, hi)).max(0.0),
     };
-    ys[*j] + f * (ys[*j + 1] - ys[*j])
+    let start_to = profile.start.length().min(length);
+    let stop_from = (length - profile.stop.length()).max(0.0);
+    let mut out = vec![
+        Departure {
+            from_s: 0.0,
+            to_s: profile.start.t.min(total),
+            ..departure(DepartureKind::Start, 0.0, start_to)
+        },
+        Departure {
+            from_s: (total - profile.stop.t).max(0.0),
+            to_s: total,
+            ..departure(DepartureKind::Stop, stop_from, length)
+        },
+    ];
+    // Overlapping dips of one kind as one, with the lowest speed their stretches hold.
+    let mut merged: Vec<(DepartureKind, f64, f64, f64)> = Vec::new();
+    for (dip, cause) in &profile.dips {
+        let Some((lo, hi)) = nodes.below_level(profile, dip.reach()) else {
+            continue;
+        };
+        let kind = match cause {
+            DipCause::Corner => DepartureKind::Corner,
+            DipCause::SpeedChange => DepartureKind::SpeedChange,
+        };
+        match merged.last_mut() {
+            Some((k, _, end, low)) if *k == kind && lo <= *end => {
+                *end = end.max(hi);
+                *low = low.min(dip.speed_mm_s);
+            }
+            _ => merged.push((kind, lo, hi, dip.speed_mm_s)),
+        }
+    }
+    out.extend(merged.into_iter().map(|(kind, lo, hi, low)| Departure {
+        lowest_mm_s: low.max(nodes.lowest(lo, hi)),
+        ..departure(kind, lo, hi)
+    }));
+    out
+}
+
+/// Time over arcs `lo..hi` at the speed the path asks there ([`Profile::level`]), s:
+/// the midpoint rule on steps of at most a thousandth of the stretch.
+fn level_time(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
+    if hi <= lo {
+        return 0.0;
+    }
+    let steps = 1000;
+    let h = (hi - lo) / steps as f64;
+    let mut cur = Cursor::default();
+    (0..steps)
+        .map(|i| {
+            let v = profile.level(lo + (i as f64 + 0.5) * h, &mut cur);
+            if v > 0.0 { h / v } else { 0.0 }
+        })
+        .sum()
 }
 
 /// Nodes (s, v, t) of the law on the distinct arc positions of the base: t by Simpson's rule
@@ -373,16 +365,15 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
             s.push(x);
         }
     }
-    let mut zi = 0;
-    let v: Vec<f64> = s.iter().map(|x| profile.speed(*x, &mut zi)).collect();
-    let (s, v) = thin_cruise(s, v, profile.law.cruise_mm_s);
+    let v = profile.speeds(&s);
+    let (s, v) = thin_steady(s, v);
     let n = s.len();
-    let end_speed = |x: f64| profile.end.speed_after(x);
+    let (start, stop) = (&profile.start, &profile.stop);
     // Leading nodes on the start ramp alone, trailing nodes on the stop ramp alone.
     let head = s
         .iter()
         .zip(&v)
-        .take_while(|(x, vx)| **x < profile.end.length() && **vx >= end_speed(**x))
+        .take_while(|(x, vx)| **x < start.length() && **vx >= start.speed_after(**x))
         .count()
         .max(1);
     let length = s[n - 1];
@@ -390,7 +381,7 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
         .rev()
         .take_while(|&i| {
             let d = length - s[i];
-            d < profile.end.length() && v[i] >= end_speed(d)
+            d < stop.length() && v[i] >= stop.speed_after(d)
         })
         .last()
         .unwrap_or(n - 1)
@@ -398,37 +389,52 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
     // tail_from >= head - 1: the two closed-form runs may meet but not overlap.
     let mut t = vec![0.0; n];
     for i in 1..head {
-        t[i] = profile.end_time(s[i]);
+        t[i] = profile.start_time(s[i]);
     }
-    let mut zi = 0;
+    let mids: Vec<f64> = (1..n).map(|i| 0.5 * (s[i - 1] + s[i])).collect();
+    let v_mid = profile.speeds(&mids);
     for i in head.max(1)..=tail_from {
-        let mid = 0.5 * (s[i - 1] + s[i]);
-        let vm = profile.speed(mid, &mut zi);
+        let vm = v_mid[i - 1];
         let inv = |x: f64| if x > 0.0 { 1.0 / x } else { 0.0 };
-        let simpson = (s[i] - s[i - 1]) / 6.0 * (inv(v[i - 1]) + 4.0 * inv(vm) + inv(v[i]));
-        // From rest (v = 0 at s = 0) Simpson's rule misses the singular start: the end ramp
-        // alone is then a lower bound on the time.
-        t[i] = (t[i - 1] + simpson).max(if i == 1 { profile.end_time(s[1]) } else { 0.0 });
+        let h = s[i] - s[i - 1];
+        // Next to rest (an end node where an end ramp has all but stopped the tool while
+        // a slower corner held the node before) 1 / v is singular: the midpoint rule there.
+        // Either way the end ramps alone over the step are a lower bound on its time (the
+        // speed is at most theirs).
+        let step = if v[i - 1].min(v[i]) < SINGULAR * vm {
+            h * inv(vm)
+        } else {
+            h / 6.0 * (inv(v[i - 1]) + 4.0 * inv(vm) + inv(v[i]))
+        };
+        let ends = (profile.start_time(s[i]) - profile.start_time(s[i - 1]))
+            .max(profile.stop_time(length - s[i - 1]) - profile.stop_time(length - s[i]));
+        t[i] = t[i - 1] + step.max(ends);
     }
-    let total = t[tail_from] + profile.end_time(length - s[tail_from]);
+    let total = t[tail_from] + profile.stop_time(length - s[tail_from]);
     for i in tail_from + 1..n {
-        t[i] = total - profile.end_time(length - s[i]);
+        t[i] = total - profile.stop_time(length - s[i]);
     }
     (s, v, t)
 }
 
-/// Nodes kept every [`CRUISE_NODE_STRIDE`]th along a steady cruise, all of them elsewhere.
-/// Where v = v_c at a node and at both its neighbours, t(s) is linear between them (every
-/// ramp lasts at least a filter period, far longer than a base step, so none fits between
-/// two nodes), and so are Simpson's rule and the Hermite inversion on the kept nodes: the
-/// same law at a fraction of the nodes, which matters where the base is sampled densely
-/// for a slow zone.
-fn thin_cruise(s: Vec<f64>, v: Vec<f64>, vc: f64) -> (Vec<f64>, Vec<f64>) {
+/// A node speed below this fraction of its step's middle speed is taken as rest
+/// ([`time_table`]).
+const SINGULAR: f64 = 1e-3;
+
+/// Nodes kept every [`STEADY_NODE_STRIDE`]th along a steady speed, all of them elsewhere.
+/// Where v is the same at a node and at both its neighbours, t(s) is linear between them
+/// (every ramp lasts at least a filter period, far longer than a base step, so none fits
+/// between two nodes), and so are Simpson's rule and the Hermite inversion on the kept
+/// nodes: the same law at a fraction of the nodes, which matters where the base is sampled
+/// densely for a slow zone.
+fn thin_steady(s: Vec<f64>, v: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
     let n = s.len();
-    let steady =
-        |i: usize| v[i] == vc && v[i.saturating_sub(1)] == vc && v[(i + 1).min(n - 1)] == vc;
+    let steady = |i: usize| {
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        v[a] == v[i] && v[b] == v[i]
+    };
     let keep: Vec<usize> = (0..n)
-        .filter(|&i| i == 0 || i + 1 == n || i % CRUISE_NODE_STRIDE == 0 || !steady(i))
+        .filter(|&i| i == 0 || i + 1 == n || i % STEADY_NODE_STRIDE == 0 || !steady(i))
         .collect();
     if keep.len() == n {
         return (s, v);
@@ -439,8 +445,8 @@ fn thin_cruise(s: Vec<f64>, v: Vec<f64>, vc: f64) -> (Vec<f64>, Vec<f64>) {
     )
 }
 
-/// See [`thin_cruise`].
-pub const CRUISE_NODE_STRIDE: usize = 8;
+/// See [`thin_steady`].
+pub const STEADY_NODE_STRIDE: usize = 8;
 
 /// Cubic Hermite interpolation of s(t) on node interval `j`, with slopes v.
 fn hermite(s: &[f64], v: &[f64], t: &[f64], j: usize, tk: f64) -> f64 {
@@ -461,10 +467,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn thinning_keeps_every_node_off_a_steady_cruise() {
+    fn thinning_keeps_every_node_off_a_steady_speed() {
         let vc = 100.0;
         let s: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
-        // Cruise, a zone slower from node 50 to 80, cruise again, a ramp from 190.
+        // Cruise, a zone slower from node 50 to 80 (steady too), cruise again, a ramp from
+        // 190.
         let v: Vec<f64> = (0..200)
             .map(|i| match i {
                 50..=80 => 40.0,
@@ -472,11 +479,11 @@ mod tests {
                 _ => vc,
             })
             .collect();
-        let (ts, tv) = thin_cruise(s.clone(), v.clone(), vc);
+        let (ts, tv) = thin_steady(s.clone(), v.clone());
         assert!(ts.len() < 100, "{} nodes kept", ts.len());
         for i in 0..200usize {
-            let near_change = (i.saturating_sub(1)..=(i + 1).min(199)).any(|j| v[j] != vc);
-            if near_change || i % CRUISE_NODE_STRIDE == 0 || i == 199 {
+            let near_change = (i.saturating_sub(1)..=(i + 1).min(199)).any(|j| v[j] != v[i]);
+            if near_change || i % STEADY_NODE_STRIDE == 0 || i == 199 {
                 let k = ts.iter().position(|x| *x == s[i]).expect("kept");
                 assert_eq!(tv[k], v[i]);
             }
@@ -489,15 +496,22 @@ mod tests {
         (0..n).map(|i| len * i as f64 / (n - 1) as f64).collect()
     }
 
+    const CRUISE: [Section; 1] = [Section {
+        from_mm: 0.0,
+        speed_mm_s: 136.6,
+    }];
+
     /// A law at 136.6 mm/s, 2 m/s^2 and 2 ms along `arc`.
     fn law<'a>(arc: &'a [f64], zones: &'a [ZoneSpan], min_end_ramp_s: f64) -> Law<'a> {
         Law {
             arc_mm: arc,
-            cruise_mm_s: 136.6,
+            sections: &CRUISE,
             zones,
+            curvature_per_mm: &[],
             max_accel_mm_s2: 2000.0,
             end_accel_mm_s2: 2000.0,
             min_end_ramp_s,
+            min_ramp_s: 0.01,
             ts_s: 0.002,
             max_samples: 1_000_000,
         }
@@ -505,17 +519,6 @@ mod tests {
 
     fn speeds(t: &Timing, ts: f64) -> Vec<f64> {
         t.s_mm.windows(2).map(|w| (w[1] - w[0]) / ts).collect()
-    }
-
-    #[test]
-    fn ramp_distance_inverts() {
-        let r = Ramp::new(0.0, 136.6, 2000.0, 0.01);
-        for d in [0.0, 1e-6, 0.3, 3.0, r.length() * 0.999] {
-            let tau = r.tau_at(d);
-            assert!((r.distance(tau) - d).abs() < 1e-9, "{d}");
-        }
-        approx::assert_abs_diff_eq!(r.t, 1.5 * 136.6 / (2000.0 * ACCEL_MARGIN), epsilon = 1e-12);
-        approx::assert_abs_diff_eq!(r.length(), 0.5 * r.t * 136.6, epsilon = 1e-12);
     }
 
     #[test]

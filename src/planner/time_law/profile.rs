@@ -1,0 +1,290 @@
+//! The speed profile v(s): the lowest of the process speed (section by section), the zones'
+//! ramps, the dips (corners, slower sections) and the start and stop ramps. Every ramp's
+//! tangential acceleration leaves room for the centripetal one the path's curvature asks
+//! along it, so that the two together stay within the tool's limit ([`Profile::ramp`]).
+
+use super::corners;
+use super::ramp::{Dip, Ramp};
+use super::{Law, ZoneSpan};
+
+/// The share of the tool's acceleration limit the centripetal acceleration v^2 kappa may
+/// take anywhere (`corners` holds it); the tangential one then has at least
+/// sqrt(1 - 0.9^2) = 0.44 of the limit where the path turns hardest.
+pub const CENTRIPETAL_SHARE: f64 = 0.9;
+
+/// Stretches a ramp is checked on ([`Profile::fits`]).
+pub const RAMP_CHECKS: usize = 24;
+
+/// A walk's place among the sections, zones and dips (queries at increasing arcs).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Cursor {
+    section: usize,
+    zone: usize,
+}
+
+/// What bounds a dip, for the report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum DipCause {
+    Corner,
+    SpeedChange,
+}
+
+pub(super) struct Profile<'a> {
+    pub law: &'a Law<'a>,
+    pub length_mm: f64,
+    /// From rest to the first section's speed, and (mirrored) from the last one's to rest.
+    pub start: Ramp,
+    pub stop: Ramp,
+    /// Each zone's ramp in (from the speed before it to its own) and out (from the speed
+    /// after it to its own, mirrored).
+    pub zone_ramps: Vec<(Ramp, Ramp)>,
+    /// Sorted by where their reach starts.
+    pub dips: Vec<(Dip, DipCause)>,
+    /// The corners' pieces, in path order ([`corners::pieces`]).
+    pub pieces: Vec<corners::Piece>,
+}
+
+impl<'a> Profile<'a> {
+    /// The profile of `law`: its sections, zones, speed changes and corners.
+    pub fn new(law: &'a Law<'a>) -> Self {
+        let mut p = Self::asking(law);
+        let first = law.sections.first().map_or(0.0, |s| s.speed_mm_s);
+        let last = law.sections.last().map_or(0.0, |s| s.speed_mm_s);
+        p.pieces = corners::pieces(&p);
+        let (a_end, t_end) = (law.end_accel_mm_s2, law.min_end_ramp_s);
+        p.start = p.ramp(0.0, first, a_end, t_end, (0.0, 1.0));
+        p.stop = p.ramp(0.0, last, a_end, t_end, (p.length_mm, -1.0));
+        let mut dips: Vec<(Dip, DipCause)> = p
+            .speed_changes()
+            .into_iter()
+            .map(|d| (d, DipCause::SpeedChange))
+            .collect();
+        dips.extend(corners::dips(&p).into_iter().map(|d| (d, DipCause::Corner)));
+        dips.sort_by(|a, b| a.0.reach().0.total_cmp(&b.0.reach().0));
+        p.dips = dips;
+        p
+    }
+
+    /// The profile's sections and zones alone: enough for [`Profile::level`], the speed
+    /// the path asks before its corners.
+    pub fn asking(law: &'a Law<'a>) -> Self {
+        let length_mm = law.arc_mm.last().copied().unwrap_or(0.0);
+        let first = law.sections.first().map_or(0.0, |s| s.speed_mm_s);
+        let last = law.sections.last().map_or(0.0, |s| s.speed_mm_s);
+        let mut p = Profile {
+            law,
+            length_mm,
+            start: Ramp::new(0.0, first, law.end_accel_mm_s2, law.min_end_ramp_s),
+            stop: Ramp::new(0.0, last, law.end_accel_mm_s2, law.min_end_ramp_s),
+            zone_ramps: Vec::new(),
+            dips: Vec::new(),
+            pieces: Vec::new(),
+        };
+        // The zones' ramps first: the corners are found against the speed they ask.
+        p.zone_ramps = law
+            .zones
+            .iter()
+            .map(|z| {
+                let (v_in, v_out) = (p.section_speed(z.from_mm), p.section_speed(z.to_mm));
+                let a = law.max_accel_mm_s2;
+                (
+                    p.ramp(v_in, z.speed_mm_s, a, z.min_ramp_s, (z.from_mm, 1.0)),
+                    p.ramp(v_out, z.speed_mm_s, a, z.min_ramp_s, (z.to_mm, -1.0)),
+                )
+            })
+            .collect();
+        p
+    }
+
+    /// A ramp from `v1` to `v2` whose tangential acceleration, with the centripetal one of
+    /// the path along it, stays within `a_max`: sqrt(a_t^2 + (v^2 kappa)^2) <= a_max at
+    /// every point of it ([`Profile::fits`]). Its `v1` end lies at arc `at`, and it runs
+    /// forward from there (`dir` 1) or backward (-1). The ramp is tried at `a_max` and made gentler until it fits (a longer ramp
+    /// may reach a sharper bend, so each try is checked where it lies), or set to the floor
+    /// sqrt(1 - share^2) a_max that any bend leaves, v^2 kappa being at most
+    /// [`CENTRIPETAL_SHARE`] a_max anywhere ([`corners`]).
+    pub fn ramp(&self, v1: f64, v2: f64, a_max: f64, t_min: f64, (at, dir): (f64, f64)) -> Ramp {
+        let mut a = a_max;
+        for _ in 0..12 {
+            let r = Ramp::new(v1, v2, a, t_min);
+            if self.fits(&r, (at, dir), a_max) {
+                return r;
+            }
+            a *= 0.85;
+        }
+        let floor = (1.0 - CENTRIPETAL_SHARE * CENTRIPETAL_SHARE).sqrt() * a_max;
+        Ramp::new(v1, v2, floor.min(a), t_min)
+    }
+
+    /// Whether ramp `r`, its `v1` end at arc `at` and running in direction `dir`, keeps
+    /// sqrt(a_t^2 + (v^2 kappa)^2) within `a_max`, checked on [`RAMP_CHECKS`] stretches of
+    /// it, each with its own largest speed, tangential acceleration and curvature: a bound
+    /// of every point, not a sample. Where the ramp runs faster than the corner pieces
+    /// covering a stretch, a piece holds the speed there and the ramp is not followed:
+    /// the stretch is not the ramp's to check. Elsewhere, where the ramp is followed, its
+    /// speed is within the bends' bound, so v^2 kappa is at most its share of `a_max`.
+    fn fits(&self, r: &Ramp, (at, dir): (f64, f64), a_max: f64) -> bool {
+        if self.law.curvature_per_mm.is_empty() || r.t <= 0.0 {
+            return true;
+        }
+        let dv = (r.v2 - r.v1).abs();
+        let peak_tangential = 1.5 * dv / r.t;
+        let tangential = |tau: f64| 6.0 * dv / r.t * tau * (1.0 - tau);
+        let n = RAMP_CHECKS;
+        (0..n).all(|i| {
+            let (t0, t1) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+            let (d0, d1) = (r.distance(t0), r.distance(t1));
+            let a_t = if t0 <= 0.5 && t1 >= 0.5 {
+                peak_tangential
+            } else {
+                tangential(t0).max(tangential(t1))
+            };
+            let (v0, v1) = (r.speed_after(d0), r.speed_after(d1));
+            let (x0, x1) = (at + dir * d0, at + dir * d1);
+            let (lo, hi) = (x0.min(x1), x0.max(x1));
+            if corners::covering_speed(&self.pieces, lo, hi).is_some_and(|p| v0.min(v1) > p) {
+                return true;
+            }
+            let v = v0.max(v1);
+            let a_n =
+                (v * v * corners::max_curvature(self.law, lo, hi)).min(CENTRIPETAL_SHARE * a_max);
+            a_t * a_t + a_n * a_n <= a_max * a_max
+        })
+    }
+
+    /// The highest speed the path asks anywhere: of its sections and zones.
+    pub fn top_speed(&self) -> f64 {
+        let sections = self.law.sections.iter().map(|s| s.speed_mm_s);
+        let zones = self.law.zones.iter().map(|z| z.speed_mm_s);
+        sections.chain(zones).fold(0.0, f64::max)
+    }
+
+    /// The process speed of the section holding arc `s`.
+    pub fn section_speed(&self, s: f64) -> f64 {
+        let sections = self.law.sections;
+        let i = sections
+            .partition_point(|x| x.from_mm <= s)
+            .saturating_sub(1);
+        sections.get(i).map_or(0.0, |x| x.speed_mm_s)
+    }
+
+    /// Each slower section's dip: its own speed over its stretch, ramps up into a faster
+    /// neighbour outside it (to the top speed, [`Profile::top_speed`], as a corner's), so
+    /// that a process change holds from its via-point on (or up to it) at the slower of
+    /// the two speeds.
+    fn speed_changes(&self) -> Vec<Dip> {
+        let sections = self.law.sections;
+        let a = self.law.max_accel_mm_s2;
+        let t_min = self.law.min_ramp_s;
+        (0..sections.len())
+            .filter_map(|k| {
+                let v = sections[k].speed_mm_s;
+                let from = sections[k].from_mm;
+                let to = sections.get(k + 1).map_or(self.length_mm, |x| x.from_mm);
+                let top = self.top_speed();
+                let faster = |n: Option<f64>| n.filter(|n| *n > v).map(|_| top);
+                let before = faster(k.checked_sub(1).map(|i| sections[i].speed_mm_s))
+                    .map(|n| self.ramp(v, n, a, t_min, (from, -1.0)));
+                let after = faster(sections.get(k + 1).map(|n| n.speed_mm_s))
+                    .map(|n| self.ramp(v, n, a, t_min, (to, 1.0)));
+                (before.is_some() || after.is_some()).then_some(Dip {
+                    from_mm: from,
+                    to_mm: to,
+                    speed_mm_s: v,
+                    before,
+                    after,
+                })
+            })
+            .collect()
+    }
+
+    /// The speed the path asks at arc `s` before corners, speed changes and the end ramps:
+    /// the section's process speed, or inside a zone the zone's ramps.
+    pub fn level(&self, s: f64, cur: &mut Cursor) -> f64 {
+        let sections = self.law.sections;
+        while cur.section + 1 < sections.len() && sections[cur.section + 1].from_mm <= s {
+            cur.section += 1;
+        }
+        let zones = self.law.zones;
+        while cur.zone < zones.len() && s > zones[cur.zone].to_mm {
+            cur.zone += 1;
+        }
+        match zones.get(cur.zone) {
+            Some(z) if s >= z.from_mm => {
+                // The ramp in from the zone's start and the ramp out to its end (mirrored):
+                // whichever is nearer the speed outside the zone holds.
+                let (r_in, r_out) = &self.zone_ramps[cur.zone];
+                let (from, to) = self.ramped_span(z, r_in);
+                let (into, out) = (r_in.speed_after(s - from), r_out.speed_after(to - s));
+                if z.speed_mm_s <= r_in.v1 {
+                    into.max(out)
+                } else {
+                    into.min(out)
+                }
+            }
+            _ => sections.get(cur.section).map_or(0.0, |x| x.speed_mm_s),
+        }
+    }
+
+    /// The speed at each of the increasing arcs `xs`: the lowest of [`Profile::level`],
+    /// the dips and the end ramps. Each dip is laid over the arcs in its reach alone (many
+    /// overlap where a scan's bends crowd).
+    pub fn speeds(&self, xs: &[f64]) -> Vec<f64> {
+        let mut cur = Cursor::default();
+        let mut v: Vec<f64> = xs
+            .iter()
+            .map(|&s| self.ends(s, self.level(s, &mut cur)))
+            .collect();
+        for (dip, _) in &self.dips {
+            let (lo, hi) = dip.reach();
+            let first = xs.partition_point(|x| *x < lo);
+            let mut taus = (1.0, 0.0);
+            for (x, v) in xs[first..].iter().zip(&mut v[first..]) {
+                if *x > hi {
+                    break;
+                }
+                *v = v.min(dip.speed_near(*x, &mut taus));
+            }
+        }
+        v
+    }
+
+    /// `v` bounded by the start and stop ramps at arc `s`.
+    fn ends(&self, s: f64, mut v: f64) -> f64 {
+        let (from_start, to_stop) = (s, self.length_mm - s);
+        if from_start < self.start.length() {
+            v = v.min(self.start.speed_after(from_start));
+        }
+        if to_stop < self.stop.length() {
+            v = v.min(self.stop.speed_after(to_stop));
+        }
+        v
+    }
+
+    /// Where zone `z`'s ramp in starts and its ramp out ends. A zone slower than the speed
+    /// before it ramps over its own span. A zone faster ramps only where the end ramps have
+    /// reached their speed: the start ramp stops bounding the speed at its end, so a faster
+    /// zone's ramp begun earlier would be met at its higher speed in one sample (a step of
+    /// 15 m/s^2 on a random part, seed 777). Begun where the start ramp ends, it takes over
+    /// with no acceleration, as the smoothsteps meet; the same before the stop ramp. A
+    /// faster zone inside an end ramp then runs at the section's speed.
+    fn ramped_span(&self, z: &ZoneSpan, r_in: &Ramp) -> (f64, f64) {
+        if z.speed_mm_s <= r_in.v1 {
+            return (z.from_mm, z.to_mm);
+        }
+        (
+            z.from_mm.max(self.start.length()),
+            z.to_mm.min(self.length_mm - self.stop.length()),
+        )
+    }
+
+    /// Time the start ramp takes to cover `d` mm from rest, s.
+    pub fn start_time(&self, d: f64) -> f64 {
+        self.start.time_at(d)
+    }
+
+    /// Time the stop ramp takes to cover its last `d` mm to rest, s.
+    pub fn stop_time(&self, d: f64) -> f64 {
+        self.stop.time_at(d)
+    }
+}
