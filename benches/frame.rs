@@ -33,6 +33,8 @@ fn bench(c: &mut Criterion) {
         params: Some(Params::default()),
         ephemeral: true,
         plot_tab: None,
+        show_arrows: None,
+        show_frames: None,
         robot: None,
         recorded: None,
     };

@@ -160,6 +160,8 @@ fn main() {
         params: None,
         ephemeral: true,
         plot_tab: None,
+        show_arrows: None,
+        show_frames: None,
         robot: None,
         recorded: None,
     };

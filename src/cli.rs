@@ -64,6 +64,12 @@ pub struct RenderCmd {
     /// The plot shown in the bottom panel.
     #[arg(long, value_enum, default_value_t = PlotTab::Speed)]
     pub plot: PlotTab,
+    /// Leave out the curvature arrows (they scale with the part by default).
+    #[arg(long)]
+    pub no_arrows: bool,
+    /// Leave out the tool frames along the path.
+    #[arg(long)]
+    pub no_frames: bool,
 }
 
 /// The plan options shared by every command.
@@ -114,7 +120,15 @@ pub struct PlanArgs {
         default_value_t = 0.0
     )]
     pub abscissa_smoothing: f64,
-    /// Tool acceleration limit of the start, stop and zone ramps, m/s^2 (0.05..50).
+    /// Path tolerance, mm (0.01..100): via-points farther than this from the path are
+    /// reported; corners are rounded within half of it.
+    #[arg(long, value_name = "MM", allow_negative_numbers = true,
+          default_value_t = planner::params::DEFAULT_TOLERANCE_MM)]
+    pub tolerance: f64,
+    /// Keep the geometry at corners: slow for them only, rounding none.
+    #[arg(long)]
+    pub keep_corners: bool,
+    /// Tool acceleration limit, tangential and centripetal together, m/s^2 (0.05..50).
     #[arg(long, value_name = "M_S2", allow_negative_numbers = true,
           default_value_t = planner::params::DEFAULT_MAX_TOOL_ACCEL_M_S2)]
     pub max_tool_accel: f64,
@@ -171,6 +185,8 @@ impl PlanArgs {
             abscissa_smoothing_s: self.abscissa_smoothing,
             max_tool_accel_m_s2: self.max_tool_accel,
             end_ramp_accel_m_s2: self.end_ramp_accel,
+            tolerance_mm: self.tolerance,
+            round_corners: !self.keep_corners,
             ..Params::default()
         }
     }
@@ -252,33 +268,21 @@ pub enum PlaceMode {
     Auto,
 }
 
-/// The export's options (seed listing 4.1 values by default).
+/// The export's options (seed listing 4.1 values by default; the frames the robot's).
 #[derive(Args, Debug, Clone)]
 pub struct ExportArgs {
-    /// $TOOL as x,y,z,a,e,r (mm, ZYZ degrees).
-    #[arg(
-        long,
-        value_name = "POS",
-        default_value = "0,0,0,0,0,0",
-        allow_hyphen_values = true
-    )]
-    pub tool: Pos,
-    /// $UFRAME as x,y,z,a,e,r (mm, ZYZ degrees).
-    #[arg(
-        long,
-        value_name = "POS",
-        default_value = "0,0,0,0,0,0",
-        allow_hyphen_values = true
-    )]
-    pub uframe: Pos,
-    /// $BASE as x,y,z,a,e,r (mm, ZYZ degrees).
-    #[arg(
-        long,
-        value_name = "POS",
-        default_value = "0,0,0,0,0,0",
-        allow_hyphen_values = true
-    )]
-    pub base: Pos,
+    /// $TOOL as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [tool] in the
+    /// joint-space check and in the export alike.
+    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
+    pub tool: Option<Pos>,
+    /// $UFRAME as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [uframe], in
+    /// the check and the export.
+    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
+    pub uframe: Option<Pos>,
+    /// $BASE as x,y,z,a,e,r (mm, ZYZ degrees): the robot's base in the world (default
+    /// the robot file's [base], or none), in the check and the export.
+    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
+    pub base: Option<Pos>,
     /// $RPL_DIR_PATH, where the controller finds the log.
     #[arg(long, value_name = "DIR", default_value = export::DEFAULT_RPL_DIR)]
     pub rpl_dir: String,
@@ -302,17 +306,29 @@ pub struct ExportArgs {
 }
 
 impl ExportArgs {
-    pub fn options(&self) -> ExportOptions {
+    /// The options, with the frames of `robot` (the joint-space check's).
+    pub fn options(&self, robot: &Robot) -> ExportOptions {
         ExportOptions {
-            base: self.base,
-            tool: self.tool,
-            uframe: self.uframe,
             rpl_dir: self.rpl_dir.clone(),
             program: self.program.clone(),
             safe_pose: self.safe_pose,
             record_angles: self.record_angles,
             robot_name: self.robot_name.clone(),
             ..ExportOptions::default()
+        }
+        .with_frames(robot)
+    }
+
+    /// `robot` with the frames given on the command line in place of its file's.
+    pub fn frame(&self, robot: &mut Robot) {
+        if let Some(t) = self.tool {
+            robot.tool = t;
+        }
+        if let Some(u) = self.uframe {
+            robot.uframe = u;
+        }
+        if let Some(b) = self.base {
+            robot.base = b;
         }
     }
 }
@@ -387,6 +403,12 @@ impl From<atomic_write::WriteError> for Failure {
     }
 }
 
+/// A warning on standard error: the run goes on.
+fn warn(text: &str) {
+    // A closed stderr leaves nothing to tell.
+    let _ = writeln!(std::io::stderr(), "pathtune: warning: {text}");
+}
+
 /// Writes `text` to standard output: a closed pipe ends the run quietly, any other failure
 /// (a full disk) is exit 1 with a message.
 fn to_stdout(text: &[u8]) -> Result<(), Failure> {
@@ -422,13 +444,8 @@ fn place(part: &LoadedPoints, params: &Params, robot: &mut Robot) -> Result<Stri
     })?;
     robot.uframe = placed.uframe;
     Ok(format!(
-        "Placement found ({} candidates): largest joint speed {:.0} % of its limit, axis 5 \
-         at least {:.1} deg from its singularity, every axis at least {:.1} deg inside its \
-         range. Paste into the robot file:\n{}",
-        placed.candidates,
-        100.0 * placed.max_joint_speed_ratio,
-        placed.min_wrist_deg,
-        placed.min_range_deg,
+        "{}. Paste into the robot file (the export sets it as $UFRAME):\n{}",
+        placed.describe(),
         placed.toml()
     ))
 }
@@ -438,7 +455,7 @@ fn place(part: &LoadedPoints, params: &Params, robot: &mut Robot) -> Result<Stri
 fn write_outputs(
     cmd: &PlanCmd,
     plan: &Plan,
-    joints: &robot::JointPath,
+    (robot, joints): (&Robot, &robot::JointPath),
     json: Option<Vec<u8>>,
 ) -> Result<Option<Vec<u8>>, Failure> {
     let targets = export::Targets {
@@ -447,7 +464,7 @@ fn write_outputs(
         csv: cmd.csv.clone(),
         joints: cmd.joints.clone(),
     };
-    let options = cmd.export.options();
+    let options = cmd.export.options(robot);
     let files =
         export::file_bytes(plan, Some(joints), &options, export::now(), &targets).map_err(|e| {
             match e {
@@ -478,9 +495,13 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     check_outputs(cmd)?;
     let part = cmd.plan.load()?;
     let mut robot = cmd.plan.load_robot()?;
+    cmd.export.frame(&mut robot);
     robot
         .check_pose("--safe-pose", &cmd.export.safe_pose.0)
         .map_err(Failure::Input)?;
+    if cmd.moni.is_some() {
+        export::moni::period_ms(cmd.plan.ts).map_err(Failure::Input)?;
+    }
     check_zone_count(&cmd.plan.reorient_freq, &part)?;
     let recorded = cmd.plan.load_recorded()?;
     let mut params = cmd.plan.params();
@@ -507,6 +528,14 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
             recorded::compare(&plan, &r.log).map_err(|e| Failure::Input(format!("{}: {e}", r.name)))
         })
         .transpose()?;
+    for w in part
+        .warnings
+        .iter()
+        .cloned()
+        .chain(report::unreached_speed(plan.metrics(), plan.params()))
+    {
+        warn(&w);
+    }
     let line = |i: usize| part.lines.get(i).copied().unwrap_or(0);
     let corners = report::corner_rows(&plan, &line);
     let json = cmd.json.as_ref().map(|_| {
@@ -518,12 +547,13 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         )
         .into_bytes()
     });
-    if let Some(stdout) = write_outputs(cmd, &plan, &joints, json)? {
+    if let Some(stdout) = write_outputs(cmd, &plan, (&robot, &joints), json)? {
         return to_stdout(&stdout);
     }
     let mut text = report::table(&part.name, plan.params(), plan.metrics());
     text += &report::corner_lines(&corners, 8);
     text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);
+    text += &report::range_lines(&joints.metrics, &plan, &line);
     if let (Some(r), Some(c)) = (&recorded, &comparison) {
         text += &report::recorded_table(r, c);
     }
@@ -614,6 +644,9 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
 /// Checks the parameters before a window or render starts, so a bad one is exit 2.
 fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failure> {
     let part = args.load()?;
+    for w in &part.warnings {
+        warn(w);
+    }
     let params = args.params();
     params
         .validate()
@@ -626,6 +659,8 @@ fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failu
         params,
         ephemeral,
         plot_tab: None,
+        show_arrows: None,
+        show_frames: None,
         robot,
         recorded: args.load_recorded()?,
     })
@@ -658,6 +693,8 @@ fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
         .map_err(Failure::Input)?;
     let start = StartOptions {
         plot_tab: Some(cmd.plot),
+        show_arrows: Some(!cmd.no_arrows),
+        show_frames: Some(!cmd.no_frames),
         ..start_options(&cmd.plan, true)?
     };
     headless::render_to_file(start, cmd.width, cmd.height, &cmd.out)

@@ -20,6 +20,12 @@ use crate::planner::{PlanError, Region, ViaPoint, ViaPoints};
 pub const COLUMNS: [&str; 8] = ["x", "y", "z", "qw", "qx", "qy", "qz", "region"];
 /// The columns of the normal form, in order; the last is optional.
 pub const NORMAL_COLUMNS: [&str; 7] = ["x", "y", "z", "nx", "ny", "nz", "region"];
+/// The optional column of a process speed from a via-point on, mm/s (empty: the speed
+/// before goes on); after the form's columns, before or after `region`.
+pub const SPEED_COLUMN: &str = "speed_mm_s";
+
+/// A part whose positions span less than this, mm, is taken for one given in metres.
+pub const SMALL_PART_MM: f64 = 10.0;
 
 /// A bad via-point file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -62,6 +68,9 @@ impl ToolTip {
 /// Via-points with where they came from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedPoints {
+    /// What the reader noticed and did not refuse, each naming the file (and line): a
+    /// repeated point dropped, a part so small its unit looks like metres.
+    pub warnings: Vec<String>,
     /// File name as the user gave it (or a label for the embedded hood).
     pub name: String,
     pub via: ViaPoints,
@@ -103,8 +112,11 @@ impl LoadedPoints {
             .zip(regions)
             .map(|(p, r)| ViaPoint { region: *r, ..*p })
             .collect();
+        let via = ViaPoints::new(points)
+            .and_then(|v| v.with_speeds(self.via.speeds().to_vec()))
+            .expect("only the regions changed");
         LoadedPoints {
-            via: ViaPoints::new(points).expect("only the regions changed"),
+            via,
             ..self.clone()
         }
     }
@@ -129,39 +141,47 @@ impl LoadedPoints {
             .zip(quats)
             .map(|(p, quat)| ViaPoint { quat, ..*p })
             .collect();
+        let via = ViaPoints::new(points)
+            .and_then(|v| v.with_speeds(self.via.speeds().to_vec()))
+            .map_err(|e| error_at(&self.name, &self.lines, e))?;
         Ok(LoadedPoints {
-            via: ViaPoints::new(points).map_err(|e| error_at(&self.name, &self.lines, e))?,
+            via,
             tip,
             ..self.clone()
         })
     }
 
     /// The part as CSV text, in the form it was read (normals stay normals), with the
-    /// regions it has now: what **Save part...** writes.
+    /// regions it has now and its via-points' speeds: what **Save part...** writes.
     pub fn to_csv(&self) -> String {
         let mut out = String::from("# saved by pathtune\n");
         let points = self.via.points();
-        match &self.normals {
-            Some(normals) => {
-                out += &NORMAL_COLUMNS.join(",");
-                out.push('\n');
-                for (p, n) in points.iter().zip(normals) {
-                    let [x, y, z] = p.pos_mm;
-                    let [nx, ny, nz] = *n;
-                    let r = p.region.as_str();
-                    out += &format!("{x},{y},{z},{nx},{ny},{nz},{r}\n");
+        let speeds = self.via.speeds();
+        out += &match &self.normals {
+            Some(_) => NORMAL_COLUMNS.join(","),
+            None => COLUMNS.join(","),
+        };
+        if !speeds.is_empty() {
+            out += &format!(",{SPEED_COLUMN}");
+        }
+        out.push('\n');
+        for (i, p) in points.iter().enumerate() {
+            let [x, y, z] = p.pos_mm;
+            let r = p.region.as_str();
+            out += &match &self.normals {
+                Some(normals) => {
+                    let [nx, ny, nz] = normals[i];
+                    format!("{x},{y},{z},{nx},{ny},{nz},{r}")
                 }
-            }
-            None => {
-                out += &COLUMNS.join(",");
-                out.push('\n');
-                for p in points {
-                    let [x, y, z] = p.pos_mm;
+                None => {
                     let [w, qx, qy, qz] = p.quat;
-                    let r = p.region.as_str();
-                    out += &format!("{x},{y},{z},{w},{qx},{qy},{qz},{r}\n");
+                    format!("{x},{y},{z},{w},{qx},{qy},{qz},{r}")
                 }
+            };
+            if let Some(speed) = speeds.get(i) {
+                out += &speed.map_or(",".to_string(), |v| format!(",{v}"));
             }
+            out.push('\n');
         }
         out
     }
@@ -207,11 +227,14 @@ pub fn load(path: &Path, tip: ToolTip) -> Result<LoadedPoints, PointsError> {
     parse(&file, &bytes, tip)
 }
 
-/// The file's columns: which form, and whether the region column is there.
+/// The file's columns: which form, and where its optional columns are.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Layout {
+    /// The form's columns, `region` last.
     names: &'static [&'static str],
     ncols: usize,
+    region: Option<usize>,
+    speed: Option<usize>,
 }
 
 impl Layout {
@@ -219,26 +242,61 @@ impl Layout {
         self.names[3] == "nx"
     }
 
-    /// The layout a header line names, if it is one of the two forms.
-    fn of(record: &[&str]) -> Option<Layout> {
+    /// The numbers every row has: the form's columns but `region`.
+    fn numbers(&self) -> usize {
+        self.names.len() - 1
+    }
+
+    /// The layout a header line names: one of the two forms' columns in order, then
+    /// `region` and `speed_mm_s` in either order, each optional; or what is wrong with it.
+    fn of(record: &[&str]) -> Result<Layout, String> {
         let names: Vec<String> = record.iter().map(|f| f.to_ascii_lowercase()).collect();
-        [&COLUMNS[..], &NORMAL_COLUMNS[..]]
+        let form = [&COLUMNS[..], &NORMAL_COLUMNS[..]]
             .into_iter()
             .find(|form| {
-                let n = names.len();
-                (n == form.len() || n == form.len() - 1) && names[..] == form[..n]
+                let n = form.len() - 1;
+                names.len() >= n && names[..n] == form[..n]
             })
-            .map(|form| Layout {
-                names: form,
-                ncols: names.len(),
-            })
+            .ok_or_else(|| {
+                format!(
+                    "expected the header `{}` or `{}` (region and {SPEED_COLUMN} optional), \
+                     found `{}`",
+                    COLUMNS.join(","),
+                    NORMAL_COLUMNS.join(","),
+                    clip(&names.join(","))
+                )
+            })?;
+        let mut layout = Layout {
+            names: form,
+            ncols: names.len(),
+            region: None,
+            speed: None,
+        };
+        for (i, name) in names.iter().enumerate().skip(form.len() - 1) {
+            let slot = match name.as_str() {
+                "region" => &mut layout.region,
+                SPEED_COLUMN => &mut layout.speed,
+                other => {
+                    return Err(format!(
+                        "header: unknown column `{}` (after the positions and orientations \
+                         only `region` and `{SPEED_COLUMN}` may follow)",
+                        clip(other)
+                    ));
+                }
+            };
+            if slot.replace(i).is_some() {
+                return Err(format!("header: column `{name}` given twice"));
+            }
+        }
+        Ok(layout)
     }
 }
 
-/// One data line: the numbers before the region column, and the region.
+/// One data line: the numbers before the optional columns, the region and the speed.
 struct Row {
     values: Vec<f64>,
     region: Region,
+    speed_mm_s: Option<f64>,
 }
 
 /// `bytes` as text, or the line of the first byte that is not.
@@ -262,7 +320,22 @@ fn text_of<'a>(
     Ok(text)
 }
 
-/// The numbers and region of one data line; errors name the column.
+/// A finite number from a field; the error names its column.
+fn number(field: &str, name: &str) -> Result<f64, String> {
+    let value: f64 = field
+        .parse()
+        .map_err(|_| format!("column {name}: `{}` is not a number", clip(field)))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!(
+            "column {name}: `{}` is not a finite number",
+            clip(field)
+        ))
+    }
+}
+
+/// The numbers, region and speed of one data line; errors name the column.
 fn row(layout: Layout, record: &[&str]) -> Result<Row, String> {
     let ncols = layout.ncols;
     if record.len() != ncols {
@@ -276,21 +349,12 @@ fn row(layout: Layout, record: &[&str]) -> Result<Row, String> {
             record.len()
         ));
     }
-    let numbers = layout.names.len() - 1;
+    let numbers = layout.numbers();
     let mut values = Vec::with_capacity(numbers);
     for (field, name) in record.iter().zip(&layout.names[..numbers]) {
-        let value: f64 = field
-            .parse()
-            .map_err(|_| format!("column {name}: `{}` is not a number", clip(field)))?;
-        if !value.is_finite() {
-            return Err(format!(
-                "column {name}: `{}` is not a finite number",
-                clip(field)
-            ));
-        }
-        values.push(value);
+        values.push(number(field, name)?);
     }
-    let region = match record.get(numbers).map(|r| r.to_ascii_lowercase()) {
+    let region = match layout.region.map(|i| record[i].to_ascii_lowercase()) {
         None => Region::Tech,
         Some(r) => match r.as_str() {
             "" | "tech" => Region::Tech,
@@ -303,10 +367,75 @@ fn row(layout: Layout, record: &[&str]) -> Result<Row, String> {
             }
         },
     };
+    let speed_mm_s = match layout.speed.map(|i| record[i]) {
+        None | Some("") => None,
+        Some(field) => {
+            let v = number(field, SPEED_COLUMN)?;
+            let (lo, hi) = crate::planner::params::SPEED_RANGE_MM_S;
+            if !(lo..=hi).contains(&v) {
+                return Err(format!(
+                    "column {SPEED_COLUMN}: {v} mm/s is outside its valid range {lo}..{hi} mm/s"
+                ));
+            }
+            Some(v)
+        }
+    };
     if !layout.normal() && values[3..].iter().all(|q| *q == 0.0) {
         return Err("columns qw,qx,qy,qz: the quaternion is zero".into());
     }
-    Ok(Row { values, region })
+    Ok(Row {
+        values,
+        region,
+        speed_mm_s,
+    })
+}
+
+/// Drops each row at the position of the row before it (within
+/// [`crate::planner::via_points::MIN_SPACING_MM`]): robot programs repeat a point for a
+/// dwell or a turn in place, which a path parameterised by its arc cannot hold. Returns a
+/// warning for each, naming its line.
+fn drop_repeats(file: &str, rows: &mut Vec<Row>, lines: &mut Vec<usize>) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let mut kept_rows: Vec<Row> = Vec::with_capacity(rows.len());
+    let mut kept_lines: Vec<usize> = Vec::with_capacity(lines.len());
+    for (r, line) in rows.drain(..).zip(lines.drain(..)) {
+        let position = |r: &Row| [r.values[0], r.values[1], r.values[2]];
+        if let (Some(p), Some(kept)) = (kept_rows.last(), kept_lines.last()) {
+            let d = crate::planner::via_points::dist(position(p), position(&r));
+            if d < crate::planner::via_points::MIN_SPACING_MM {
+                warnings.push(format!(
+                    "{file}:{line}: the position of line {kept} again (a dwell or a turn in \
+                     place): dropped, the path keeps line {kept}'s point"
+                ));
+                continue;
+            }
+        }
+        kept_rows.push(r);
+        kept_lines.push(line);
+    }
+    *rows = kept_rows;
+    *lines = kept_lines;
+    warnings
+}
+
+/// A warning when the part spans less than [`SMALL_PART_MM`]: positions in metres read as
+/// millimetres make a seam of a few millimetres, planned at absurd turning rates.
+fn size_warning(file: &str, rows: &[Row]) -> Option<String> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for r in rows {
+        for c in 0..3 {
+            lo[c] = lo[c].min(r.values[c]);
+            hi[c] = hi[c].max(r.values[c]);
+        }
+    }
+    let span = crate::planner::via_points::dist(lo, hi);
+    (span.is_finite() && span < SMALL_PART_MM).then(|| {
+        format!(
+            "{file}: the part spans only {span:.3} mm: pathtune reads positions in \
+             millimetres; if these are metres, multiply them by 1000"
+        )
+    })
 }
 
 /// Parses via-point CSV text; `file` names it in errors, `tip` tips a tool set from normals.
@@ -328,17 +457,7 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
         }
         let record: Vec<&str> = trimmed.split(',').map(str::trim).collect();
         let Some(layout) = layout else {
-            layout = Some(Layout::of(&record).ok_or_else(|| {
-                at(
-                    line,
-                    format!(
-                        "expected the header `{}` or `{}` (region optional), found `{}`",
-                        COLUMNS.join(","),
-                        NORMAL_COLUMNS.join(","),
-                        clip(&record.join(",").to_ascii_lowercase())
-                    ),
-                )
-            })?);
+            layout = Some(Layout::of(&record).map_err(|m| at(line, m))?);
             continue;
         };
         rows.push(row(layout, &record).map_err(|m| at(line, m))?);
@@ -350,6 +469,9 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
             message: "empty: no header and no via-points".into(),
         });
     };
+    let mut warnings = drop_repeats(file, &mut rows, &mut lines);
+    warnings.extend(size_warning(file, &rows));
+    let speeds: Vec<Option<f64>> = rows.iter().map(|r| r.speed_mm_s).collect();
     let point = |r: &Row, quat: [f64; 4]| ViaPoint {
         pos_mm: [r.values[0], r.values[1], r.values[2]],
         quat,
@@ -370,8 +492,11 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
         (quats.collect(), None)
     };
     let points = rows.iter().zip(quats).map(|(r, q)| point(r, q)).collect();
-    let via = ViaPoints::new(points).map_err(|e| error_at(file, &lines, e))?;
+    let via = ViaPoints::new(points)
+        .and_then(|v| v.with_speeds(speeds))
+        .map_err(|e| error_at(file, &lines, e))?;
     let part = LoadedPoints {
+        warnings,
         name: file.into(),
         via,
         lines,
@@ -465,11 +590,12 @@ mod tests {
                 .to_string()
                 .contains("not a text file")
         );
+        // A repeated point is dropped (with a warning), leaving two.
         assert!(
             err(&format!(
                 "{HEAD}0,0,0,1,0,0,0,tech\n0,0,0,1,0,0,0,tech\n5,0,0,1,0,0,0,tech\n"
             ))
-            .starts_with("f.csv:3: coincides")
+            .contains("too few via-points")
         );
     }
 
@@ -528,7 +654,7 @@ mod tests {
             e("0,0,0,0,0,1\n10,0,0,0,nan,1\n20,0,0,0,0,1\n"),
             "f.csv:3: column ny: `nan` is not a finite number"
         );
-        assert!(e("0,0,0,0,0,1\n0,0,0,0,0,1\n20,0,0,0,0,1\n").starts_with("f.csv:3: coincides"));
+        assert!(e("0,0,0,0,0,1\n0,0,0,0,0,1\n20,0,0,0,0,1\n").contains("too few via-points"));
         assert!(err("x,y,z,nx,ny\n").contains("expected the header"));
     }
 
@@ -538,5 +664,88 @@ mod tests {
         let again = parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).unwrap();
         assert_eq!(again.via, p.via);
         assert!(again.normals.is_none());
+    }
+
+    #[test]
+    fn a_speed_column_sets_the_process_speed_from_its_via_point_on() {
+        let t = "x,y,z,qw,qx,qy,qz,speed_mm_s,region\n\
+                 0,0,0,1,0,0,0,150,tech\n10,0,0,1,0,0,0,,tech\n20,0,0,1,0,0,0,40,reorient\n\
+                 30,0,0,1,0,0,0,,\n";
+        let p = parse("f.csv", t.as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(p.via.speeds(), &[Some(150.0), None, Some(40.0), None]);
+        assert_eq!(p.via.points()[2].region, Region::Reorient);
+        assert_eq!(p.via.points()[3].region, Region::Tech);
+        // Saved and read back, in its own column order.
+        let again = parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(again.via, p.via);
+        // A tipped or re-marked part keeps its speeds.
+        assert_eq!(
+            p.with_regions(&[Region::Tech; 4]).via.speeds(),
+            p.via.speeds()
+        );
+        // Without a region column, and with normals.
+        let t = "x,y,z,nx,ny,nz,speed_mm_s\n0,0,0,0,0,1,5\n10,0,0,0,0,1,\n20,0,0,0,0,1,8\n";
+        let p = parse("f.csv", t.as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(p.via.speeds(), &[Some(5.0), None, Some(8.0)]);
+        let tipped = p
+            .tipped(ToolTip {
+                lead_deg: 10.0,
+                tilt_deg: 0.0,
+            })
+            .unwrap();
+        assert_eq!(tipped.via.speeds(), p.via.speeds());
+        assert!(parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).is_ok());
+    }
+
+    #[test]
+    fn bad_speeds_and_headers_name_their_line_and_column() {
+        let e = |text: &str| err(text);
+        assert_eq!(
+            e("x,y,z,qw,qx,qy,qz,speed_mm_s\n0,0,0,1,0,0,0,fast\n"),
+            "f.csv:2: column speed_mm_s: `fast` is not a number"
+        );
+        assert_eq!(
+            e("x,y,z,qw,qx,qy,qz,speed_mm_s\n0,0,0,1,0,0,0,-3\n"),
+            "f.csv:2: column speed_mm_s: -3 mm/s is outside its valid range 0.1..5000 mm/s"
+        );
+        assert!(
+            e("x,y,z,qw,qx,qy,qz,speed\n0,0,0,1,0,0,0,3\n")
+                .starts_with("f.csv:1: header: unknown column `speed`")
+        );
+        assert!(
+            e("x,y,z,qw,qx,qy,qz,region,region\n")
+                .starts_with("f.csv:1: header: column `region` given twice")
+        );
+    }
+
+    #[test]
+    fn a_repeated_point_is_dropped_with_a_warning_naming_its_line() {
+        let t = format!(
+            "{HEAD}0,0,0,1,0,0,0,tech\n10,0,0,1,0,0,0,tech\n10,0,0.0001,0,1,0,0,tech\n\
+             20,0,0,1,0,0,0,tech\n"
+        );
+        let p = parse("f.csv", t.as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(p.via.len(), 3);
+        assert_eq!(p.lines, vec![2, 3, 5]);
+        assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
+        assert!(
+            p.warnings[0].starts_with("f.csv:4: the position of line 3 again"),
+            "{}",
+            p.warnings[0]
+        );
+    }
+
+    #[test]
+    fn a_part_a_few_millimetres_across_is_taken_for_metres() {
+        let t = "x,y,z,qw,qx,qy,qz\n0,0,0,1,0,0,0\n0.9,0,0,1,0,0,0\n1.8,0.1,0,1,0,0,0\n";
+        let p = parse("m.csv", t.as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(p.warnings.len(), 1);
+        assert!(
+            p.warnings[0].starts_with("m.csv: the part spans only 1.80"),
+            "{:?}",
+            p.warnings
+        );
+        let hood = crate::hood::hood().unwrap();
+        assert!(hood.warnings.is_empty(), "{:?}", hood.warnings);
     }
 }

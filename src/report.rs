@@ -256,6 +256,52 @@ pub fn joint_table(robot: &str, j: &JointMetrics, ts_s: f64) -> String {
     out
 }
 
+/// Each axis outside its range, one line each: how far, where (time and via-point lines)
+/// and what to do. A range is broken by where the part is, not by how fast it is run.
+pub fn range_lines(j: &JointMetrics, plan: &Plan, line: &dyn Fn(usize) -> usize) -> String {
+    let ts = plan.params().ts_s;
+    j.range_breaches
+        .iter()
+        .map(|b| {
+            let (first, last) = plan.via_span(b.first_sample, b.last_sample);
+            format!(
+                "  Axis {} outside its range: {:.1} deg, outside {}..{} deg, t = {:.2}-{:.2} s \
+                 (via-point lines {}-{}, {}): the part must move (--place auto)\n",
+                b.axis,
+                b.worst_deg,
+                bounded(b.min_deg),
+                bounded(b.max_deg),
+                b.first_sample as f64 * ts,
+                b.last_sample as f64 * ts,
+                line(first),
+                line(last),
+                crate::words::counted(b.samples, "sample")
+            )
+        })
+        .collect()
+}
+
+/// A warning when the tool never reaches the process speed on the technological path:
+/// the part is too short for it within the tool's acceleration (the thesis's (3.28)
+/// cruise on sparse via-points can be metres a second).
+pub fn unreached_speed(m: &Metrics, params: &Params) -> Option<String> {
+    let asked = m.process_speed_m_s;
+    (asked > 0.0 && m.max_velocity_tech_m_s < 0.99 * asked).then(|| {
+        let how = if params.speed_mm_s.is_some() {
+            "lower --speed or raise --max-tool-accel"
+        } else {
+            "the seed's Velocity sets it from the closest pair of via-points: ask a speed in \
+             mm/s with --speed"
+        };
+        format!(
+            "the tool never reaches the process speed {:.4} m/s (at most {:.4} m/s on the \
+             technological path): the part is too short for it within the tool's \
+             acceleration; {how}",
+            asked, m.max_velocity_tech_m_s
+        )
+    })
+}
+
 /// The comparison with a recorded log as (label, value) rows, for the table and the window.
 pub fn recorded_rows(c: &Comparison) -> Vec<(&'static str, String)> {
     // Rounded first, here and below: no "-0.000" for what is zero to the digits shown.

@@ -19,6 +19,8 @@ fn start(params: Params) -> StartOptions {
         params: Some(params),
         ephemeral: true,
         plot_tab: None,
+        show_arrows: None,
+        show_frames: None,
         robot: None,
         recorded: None,
     }

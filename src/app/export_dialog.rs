@@ -8,7 +8,7 @@ use egui::{Color32, DragValue, RichText};
 use crate::export::{self, AngleUnit, ExportOptions};
 use crate::frames::Pos;
 use crate::planner::Plan;
-use crate::robot::JointPath;
+use crate::robot::{JointPath, Robot};
 
 /// The dialog's state (options persist with the settings).
 #[derive(Clone, Debug)]
@@ -21,29 +21,25 @@ pub struct ExportDialog {
     message: Option<Result<String, String>>,
 }
 
-fn pos_ui(ui: &mut egui::Ui, label: &str, p: &mut Pos) {
-    ui.label(label);
-    ui.horizontal(|ui| {
-        for (v, s) in p.xyz_mm.iter_mut().zip(["x", "y", "z"]) {
-            ui.add(
-                DragValue::new(v)
-                    .speed(1.0)
-                    .range(-crate::frames::POS_LIMIT_MM..=crate::frames::POS_LIMIT_MM)
-                    .prefix(format!("{s} "))
-                    .suffix(" mm"),
-            );
-        }
-    });
-    ui.horizontal(|ui| {
-        for (v, s) in p.zyz_deg.iter_mut().zip(["a", "e", "r"]) {
-            ui.add(
-                DragValue::new(v)
-                    .speed(0.5)
-                    .range(-360.0..=360.0)
-                    .prefix(format!("{s} "))
-                    .suffix(" deg"),
-            );
-        }
+/// The frames the program sets, read-only: those the joint-space figures were checked
+/// with (the robot file's, the placement's), so that the robot replays what was checked.
+fn frames_ui(ui: &mut egui::Ui, opts: &ExportOptions, robot: Option<&Robot>) {
+    let line = |ui: &mut egui::Ui, label: &str, p: &Pos| {
+        let [x, y, z, a, e, r] = p.values();
+        ui.monospace(format!(
+            "{label:<8} {x:.1}, {y:.1}, {z:.1}, {a:.1}, {e:.1}, {r:.1}"
+        ));
+    };
+    line(ui, "$BASE", &opts.base);
+    line(ui, "$UFRAME", &opts.uframe);
+    line(ui, "$TOOL", &opts.tool);
+    ui.label(match robot {
+        Some(r) => format!(
+            "The frames of {} as checked: change them in its robot file, or with Place part \
+             automatically",
+            r.name
+        ),
+        None => "No robot: the frames are zero".to_string(),
     });
 }
 
@@ -82,7 +78,7 @@ impl ExportDialog {
         ctx: &egui::Context,
         opts: &mut ExportOptions,
         plan: Option<&Plan>,
-        joints: Option<&JointPath>,
+        (robot, joints): (Option<&Robot>, Option<&JointPath>),
     ) {
         let mut open = self.open;
         egui::Window::new("Export for the C5G")
@@ -90,16 +86,16 @@ impl ExportDialog {
             .resizable(false)
             .show(ctx, |ui| {
                 self.names_ui(ui, opts);
-                pos_ui(ui, "$TOOL", &mut opts.tool);
-                pos_ui(ui, "$UFRAME", &mut opts.uframe);
                 safe_pose_ui(ui, opts);
+                let framed = robot.map_or_else(|| opts.clone(), |r| opts.with_frames(r));
+                frames_ui(ui, &framed, robot);
                 ui.separator();
                 let targets = export::targets_in(
                     std::path::Path::new(&self.folder),
                     &self.base,
                     joints.is_some(),
                 );
-                self.export_ui(ui, opts, plan, joints, &targets);
+                self.export_ui(ui, &framed, plan, joints, &targets);
                 self.message_ui(ui);
             });
         self.open = open;

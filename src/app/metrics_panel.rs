@@ -47,6 +47,47 @@ pub fn metrics_ui(ui: &mut egui::Ui, current: &Metrics, baseline: Option<&Metric
         });
 }
 
+/// The corners slowed for the tool's acceleration (drawn on the path as a magenta band):
+/// their via-point lines, lowest speed and time lost, folded when there are many.
+pub fn corners_ui(ui: &mut egui::Ui, corners: &[report::CornerRow]) {
+    if corners.is_empty() {
+        return;
+    }
+    let title = format!(
+        "Corner slow-downs: {}",
+        crate::words::counted(corners.len(), "corner")
+    );
+    egui::CollapsingHeader::new(title)
+        .default_open(corners.len() <= 6)
+        .show(ui, |ui| {
+            egui::Grid::new("corners")
+                .num_columns(3)
+                .striped(true)
+                .spacing([8.0, 2.0])
+                .show(ui, |ui| {
+                    ui.label(RichText::new("lines").small());
+                    ui.label(RichText::new("lowest").small());
+                    ui.label(RichText::new("lost").small());
+                    ui.end_row();
+                    for c in corners.iter().take(MAX_CORNER_ROWS) {
+                        ui.label(format!("{}-{}", c.via_lines[0], c.via_lines[1]));
+                        ui.label(
+                            RichText::new(format!("{:.1} mm/s", c.lowest_speed_m_s * 1000.0))
+                                .monospace(),
+                        );
+                        ui.label(RichText::new(format!("{:.3} s", c.time_lost_s)).monospace());
+                        ui.end_row();
+                    }
+                });
+            if corners.len() > MAX_CORNER_ROWS {
+                ui.label(format!("... and {} more", corners.len() - MAX_CORNER_ROWS));
+            }
+        });
+}
+
+/// The most corner slow-downs listed in the panel.
+pub const MAX_CORNER_ROWS: usize = 40;
+
 /// The joint-space figures: speed and acceleration use, violations, reachability.
 pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
     let normal = ui.visuals().text_color();
@@ -108,6 +149,22 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                     .color(warn(j.wrist_singular_samples > 0)),
             );
             ui.end_row();
+            for b in &j.range_breaches {
+                ui.label(format!("Axis {} outside its range", b.axis));
+                ui.label(
+                    RichText::new(format!(
+                        "{:.1} deg ({}..{}), {:.2}-{:.2} s",
+                        b.worst_deg,
+                        report::bounded(b.min_deg),
+                        report::bounded(b.max_deg),
+                        b.first_sample as f64 * ts_s,
+                        b.last_sample as f64 * ts_s
+                    ))
+                    .monospace()
+                    .color(warn(true)),
+                );
+                ui.end_row();
+            }
         });
 }
 

@@ -25,6 +25,7 @@ use crate::planner::{Params, Plan, PlanError, ViaPoints, ZoneInfo};
 use crate::points_csv::{self, LoadedPoints};
 use crate::recorded::{Comparison, Recorded};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
+use crate::report;
 use crate::robot::auto_reorient::AutoReorient;
 use crate::robot::placement::Placement;
 use crate::robot::{self, JointPath, Robot};
@@ -49,6 +50,9 @@ pub struct StartOptions {
     pub ephemeral: bool,
     /// The plot to show first instead of the remembered one.
     pub plot_tab: Option<settings::PlotTab>,
+    /// Show the curvature arrows and the tool frames, instead of the remembered choice.
+    pub show_arrows: Option<bool>,
+    pub show_frames: Option<bool>,
     /// The robot for the joint-space figures (None: the embedded NJ130-2.6).
     pub robot: Option<Robot>,
     /// A log recorded on the controller, to compare with the plan.
@@ -138,6 +142,12 @@ impl App {
         if let Some(t) = start.plot_tab {
             settings.plot_tab = t;
         }
+        if let Some(a) = start.show_arrows {
+            settings.show_arrows = a;
+        }
+        if let Some(f) = start.show_frames {
+            settings.show_frames = f;
+        }
         // A part given by normals arrives tipped as the command line asked.
         if start.part.normals.is_some() {
             settings.tip = start.part.tip;
@@ -182,6 +192,9 @@ impl App {
             }),
         };
         app.history = History::new(app.edit_state());
+        if !app.part.warnings.is_empty() {
+            app.notice = Some(app.part.warnings.join("; "));
+        }
         if !notes.is_empty() {
             app.notice = Some(format!(
                 "saved settings: {} could not be used; started on the defaults for them",
@@ -319,7 +332,10 @@ impl App {
                 self.history = History::new(self.edit_state());
                 self.baseline = None;
                 self.error = None;
-                self.notice = Some(format!("loaded {}", self.part.name));
+                self.notice = Some(match self.part.warnings.as_slice() {
+                    [] => format!("loaded {}", self.part.name),
+                    w => format!("loaded with warnings: {}", w.join("; ")),
+                });
                 self.replan_if_needed();
                 self.camera = self.framing_camera();
             }
@@ -411,12 +427,7 @@ impl App {
                     }));
                     self.planned = None;
                 }
-                self.notice = Some(format!(
-                    "placed: the whole path within reach, largest joint speed {:.0} % of its limit, wrist {:.0} deg from its singularity, every axis {:.1} deg inside its range",
-                    100.0 * placed.max_joint_speed_ratio,
-                    placed.min_wrist_deg,
-                    placed.min_range_deg
-                ));
+                self.notice = Some(placed.describe());
                 self.placement_toml = Some(placed.toml());
             }
             Some(Ok(None)) => {
@@ -560,7 +571,7 @@ impl App {
             ui.ctx(),
             &mut self.settings.export,
             self.plan.as_deref(),
-            self.joints.as_deref(),
+            (self.robot.as_deref(), self.joints.as_deref()),
         );
         self.placement_window(ui.ctx());
         if self.busy() {
@@ -674,6 +685,9 @@ impl App {
                         RichText::new("third column: change against the pinned baseline").small(),
                     );
                 }
+                let lines = &self.part.lines;
+                let corners = report::corner_rows(p, &|i| lines.get(i).copied().unwrap_or(0));
+                metrics_panel::corners_ui(ui, &corners);
             }
             None => {
                 ui.label("No plan yet.");

@@ -209,7 +209,8 @@ pub fn plots_ui(
     }
 }
 
-/// Fig. 3.16: the speed, the pinned speed and the cruise line.
+/// Fig. 3.16: the speed, the pinned speed and the process speed asked (a step at each
+/// via-point that sets its own).
 fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     t.pinned(p, "pinned speed", |b| {
@@ -223,10 +224,22 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
         });
         p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
     }
-    p.hline(
-        HLine::new("cruise", plan.metrics().cruise_velocity_m_s)
-            .color(Color32::from_rgb(120, 120, 120)),
-    );
+    let asked = plan.process_speeds();
+    let grey = Color32::from_rgb(120, 120, 120);
+    match asked.as_slice() {
+        [] => {}
+        [(_, v)] => p.hline(HLine::new("process speed", *v).color(grey)),
+        _ => {
+            let end = plan.metrics().total_time_s;
+            let mut steps = Vec::with_capacity(2 * asked.len());
+            for (i, (t0, v)) in asked.iter().enumerate() {
+                let t1 = asked.get(i + 1).map_or(end, |(t, _)| *t);
+                steps.push([*t0, *v]);
+                steps.push([t1, *v]);
+            }
+            p.line(Line::new("process speed", steps).color(grey));
+        }
+    }
     t.time_hover(p)
 }
 

@@ -17,10 +17,20 @@ pub const MAX_PATH_SEGMENTS: usize = 4000;
 pub const PATH_TOLERANCE: f64 = 1e-4;
 /// Most samples one path segment spans.
 pub const MAX_PATH_STRIDE: usize = 200;
-/// Longest curvature arrow, mm (at the largest curvature of the part).
+/// Longest curvature arrow, mm (at the largest curvature of the part), on a part as large
+/// as the hood; a smaller part's are shorter, [`ARROW_SHARE`] of its size.
 pub const ARROW_MAX_MM: f64 = 120.0;
-/// Length of a tool frame's axes, mm.
+/// Length of a tool frame's axes, mm, on a part as large as the hood; a smaller part's
+/// are [`FRAME_SHARE`] of its size.
 pub const FRAME_AXIS_MM: f64 = 50.0;
+/// The longest curvature arrow as a share of the part's size (its via-points' box's
+/// diagonal): a 40 mm weld circle's arrows, at 120 mm, buried it.
+pub const ARROW_SHARE: f64 = 0.06;
+/// A tool frame's axes as a share of the part's size.
+pub const FRAME_SHARE: f64 = 0.025;
+/// The band under the path where it slows for a corner (a magenta, darkened: the path's
+/// colours are viridis, the zones' band orange, violations red).
+pub const CORNER_BAND_COLOUR: Color32 = Color32::from_rgb(150, 40, 130);
 /// Colours of a tool frame's x, y and z axes.
 pub const AXIS_COLOURS: [Color32; 3] = [
     Color32::from_rgb(235, 60, 60),
@@ -219,14 +229,14 @@ fn path_colours(
 }
 
 /// Tool frame axes at sample `k`: x red, y green, z blue.
-fn frame(out: &mut Vec<Segment>, plan: &Plan, k: usize) {
+fn frame(out: &mut Vec<Segment>, plan: &Plan, k: usize, axis_mm: f64) {
     let s = &plan.samples()[k];
     let r = crate::frames::euler::matrix_from_quat(s.quat);
     for (axis, colour) in AXIS_COLOURS.iter().enumerate() {
         let dir = [r[0][axis], r[1][axis], r[2][axis]];
         out.push(Segment::new(
             f3(s.pos_mm),
-            f3(add(s.pos_mm, dir, FRAME_AXIS_MM)),
+            f3(add(s.pos_mm, dir, axis_mm)),
             2.0,
             *colour,
         ));
@@ -253,22 +263,31 @@ pub fn build(
     // add up where they overlap at their joints, so a translucent band's shade would
     // follow how the path is cut into segments (with one segment every few samples it
     // added up to yellow).
+    let corners: Vec<(f64, f64)> = plan
+        .corner_slowdowns()
+        .map(|d| (d.from_s, d.to_s))
+        .collect();
     path_segments(&mut out, plan, 12.0, |k| {
-        if plan.samples()[k].region == Region::Reorient {
+        let s = &plan.samples()[k];
+        if s.region == Region::Reorient {
             ZONE_BAND_COLOUR
+        } else if corners.iter().any(|(a, b)| s.t_s >= *a && s.t_s <= *b) {
+            CORNER_BAND_COLOUR
         } else {
             Color32::TRANSPARENT
         }
     });
     out.retain(|s| s.color[3] > 0.0);
     path_colours(&mut out, plan, joints, recorded, opts.colour);
+    let size = part_size(plan);
     if opts.arrows {
-        curvature_arrows(&mut out, plan);
+        curvature_arrows(&mut out, plan, ARROW_MAX_MM.min(ARROW_SHARE * size));
     }
     if opts.frames && plan.samples().len() > 1 {
         let every = ((opts.frame_every_s / plan.params().ts_s).round() as usize).max(1);
+        let axis = FRAME_AXIS_MM.min(FRAME_SHARE * size);
         for k in (0..plan.samples().len()).step_by(every) {
-            frame(&mut out, plan, k);
+            frame(&mut out, plan, k, axis);
         }
     }
     via_points(&mut out, plan, opts.tolerance_mm);
@@ -296,9 +315,18 @@ fn grid(out: &mut Vec<Segment>, plan: &Plan) {
     }
 }
 
+/// The part's size: its via-points' box's diagonal, mm.
+fn part_size(plan: &Plan) -> f64 {
+    let (lo, hi) = bounds(plan);
+    (0..3)
+        .map(|c| f64::from(hi[c] - lo[c]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
 /// Figure 3.9: an arrow at each via-point along its curvature direction, as long as its
-/// curvature (the longest [`ARROW_MAX_MM`]).
-fn curvature_arrows(out: &mut Vec<Segment>, plan: &Plan) {
+/// curvature (the longest `longest_mm`).
+fn curvature_arrows(out: &mut Vec<Segment>, plan: &Plan, longest_mm: f64) {
     let kmax = plan
         .via()
         .iter()
@@ -307,8 +335,9 @@ fn curvature_arrows(out: &mut Vec<Segment>, plan: &Plan) {
     if kmax > 0.0 {
         let colour = Color32::from_rgb(190, 120, 255);
         for v in plan.via() {
-            let len = ARROW_MAX_MM * v.curvature_per_mm / kmax;
-            if len < 2.0 {
+            let len = longest_mm * v.curvature_per_mm / kmax;
+            // Shorter than a sixtieth of the longest: a dot, not an arrow.
+            if len < longest_mm / 60.0 {
                 continue;
             }
             let tip = add(v.pos_mm, v.curvature_dir, len);

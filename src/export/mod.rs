@@ -65,6 +65,18 @@ pub enum ExportError {
 }
 
 impl ExportOptions {
+    /// These options with the frames the joint-space figures were checked with: the
+    /// robot's $BASE, $UFRAME (the part's placement) and $TOOL, so that the program
+    /// replays the motion that was checked.
+    pub fn with_frames(&self, robot: &crate::robot::Robot) -> ExportOptions {
+        ExportOptions {
+            base: robot.base,
+            tool: robot.tool,
+            uframe: robot.uframe,
+            ..self.clone()
+        }
+    }
+
     /// Checks what would make a program the controller refuses.
     pub fn validate(&self) -> Result<(), ExportError> {
         let ok_ident = self
@@ -130,7 +142,10 @@ fn pose_at(plan: &Plan, angles_deg: &[[f64; 3]], k: usize) -> Pos {
 pub fn moni_log(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
     let angles = sample_angles_deg(plan);
     let n = plan.samples().len();
-    let period_ms = (plan.params().ts_s * 1000.0).round() as i8;
+    // Exports check the period first ([`moni::period_ms`]); a log made straight from a plan
+    // with another sampling time carries the nearest.
+    let period_ms = moni::period_ms(plan.params().ts_s)
+        .unwrap_or_else(|_| (plan.params().ts_s * 1000.0).round().clamp(1.0, 127.0) as i8);
     let records = plan
         .samples()
         .iter()
@@ -207,6 +222,9 @@ pub fn file_bytes(
 ) -> Result<Vec<(PathBuf, Vec<u8>)>, ExportError> {
     opts.validate()?;
     let mut files = Vec::new();
+    if targets.moni.is_some() {
+        moni::period_ms(plan.params().ts_s).map_err(ExportError::Options)?;
+    }
     if let Some(p) = &targets.moni {
         files.push((p.clone(), moni::encode(&moni_log(plan, opts, stamp))));
     }

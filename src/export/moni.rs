@@ -324,6 +324,23 @@ pub fn decode(bytes: &[u8]) -> Result<MoniLog, MoniError> {
     Ok(log)
 }
 
+/// The log's period for sampling time `ts_s`, whole milliseconds: the controller replays
+/// one record a period, so a sampling time the period cannot say (1.4 ms) would replay
+/// faster or slower than planned. The error names `--ts` and the values that work.
+pub fn period_ms(ts_s: f64) -> Result<i8, String> {
+    let ms = ts_s * 1000.0;
+    let whole = ms.round();
+    if ms.is_finite() && (1.0..=127.0).contains(&whole) && (ms - whole).abs() <= 1e-9 * whole {
+        return Ok(whole as i8);
+    }
+    Err(format!(
+        "--ts {ts_s} s cannot be written to a moni log: its period is a whole number of \
+         milliseconds and the controller replays one record a period, so the robot would \
+         run at another speed than planned; plan with --ts 0.001, 0.002, ... (whole \
+         milliseconds, 0.001..0.02 s) to export"
+    ))
+}
+
 /// Refuses a log the controller cannot replay: no sampling period, an impossible date or
 /// time, positions or speeds that are not finite numbers.
 fn replayable(log: &MoniLog) -> Result<(), MoniError> {

@@ -21,6 +21,14 @@ pub fn from_pos(pos: &super::Pos) -> Pose {
     )
 }
 
+/// As a Comau POS (mm, ZYZ degrees, the first angle taken near 0 where the second is 0).
+pub fn to_pos(pose: &Pose) -> super::Pos {
+    super::Pos {
+        xyz_mm: pose.translation.vector.into(),
+        zyz_deg: super::euler::zyz_from_matrix(rows(pose), 0.0).map(f64::to_degrees),
+    }
+}
+
 /// From a position (mm) and a unit quaternion `[w, x, y, z]`.
 pub fn from_quat(p: [f64; 3], q: [f64; 4]) -> Pose {
     pose(super::euler::matrix_from_quat(q), p)

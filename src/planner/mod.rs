@@ -367,16 +367,80 @@ fn base_and_law(
     let ctrl = solver::control_points(&q7);
     let ts = params.ts_s;
     let n_tech = samples_per_knot(params.freq_hz, ts);
-    let n_zone: Vec<usize> = zones
+    let n_slowest = zones
         .iter()
         .map(|z| samples_per_knot(z.freq_hz, ts))
-        .collect();
-    let n_slowest = n_zone.iter().copied().fold(n_tech, usize::max);
+        .fold(n_tech, usize::max);
     let n_base = if params.raw {
         n_slowest
     } else {
         n_slowest.min(BASE_SAMPLES_PER_KNOT)
     };
+    let zone_knots: Vec<bool> = point_zone.iter().map(Option::is_some).collect();
+    let at = |n_base: usize, dense: &[bool]| {
+        cascade(&ctrl, (n_base, n_tech), dense, point_zone, params.raw, ts)
+    };
+    let (mut base, mut base_zone, mut index) = at(n_base, &zone_knots)?;
+    if params.raw {
+        return Ok(Lawful {
+            base,
+            index,
+            arc: Vec::new(),
+            base_zone,
+            timing: None,
+        });
+    }
+    let mut arc = arc_of_base(&base);
+    let mut curvature = sampling::segment_curvature(&base, &arc);
+    let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
+    let mut n_base = n_base;
+    let bent = bends(
+        &curvature,
+        (n_base, n_tech),
+        (spacing, zone_knots.len()),
+        index.as_deref(),
+    );
+    if let Some((n_dense, bend_knots)) = bent {
+        let dense: Vec<bool> = zone_knots
+            .iter()
+            .zip(&bend_knots)
+            .map(|(z, b)| *z || *b)
+            .collect();
+        n_base = n_dense;
+        (base, base_zone, index) = at(n_base, &dense)?;
+        arc = arc_of_base(&base);
+        curvature = sampling::segment_curvature(&base, &arc);
+    }
+    widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
+    let timing = timing_along(
+        (&mut base, &mut arc, curvature),
+        &base_zone,
+        pre,
+        input,
+        params,
+    )?;
+    Ok(Lawful {
+        base,
+        index,
+        arc,
+        base_zone,
+        timing: Some(timing),
+    })
+}
+
+/// The base of the control points `ctrl`: the cascade at `n.0` samples a knot (`n.1` on
+/// the technological path), thinned away from the knots `dense` marks ([`thinning`]), with
+/// each sample's zone and, where thinned, its cascade index.
+type Cascaded = (Vec<[f64; 7]>, Vec<Option<usize>>, Option<Vec<f64>>);
+
+fn cascade(
+    ctrl: &[[f64; 7]],
+    (n_base, n_tech): (usize, usize),
+    dense: &[bool],
+    point_zone: &[Option<usize>],
+    raw: bool,
+    ts: f64,
+) -> Result<Cascaded, PlanError> {
     let expected = (ctrl.len() + 3) * n_base;
     if expected > MAX_SAMPLES {
         return Err(PlanError::TooLong {
@@ -390,40 +454,20 @@ fn base_and_law(
     // Away from slow zones only the samples the later stages read ([`thinning`]).
     let skip = n_base - 1;
     let len = fir_cascade::output_len(ctrl.len(), n_base, skip);
-    let keep = (!params.raw)
-        .then(|| thinning::kept(len, point_zone, n_base, n_tech))
+    let keep = (!raw)
+        .then(|| thinning::kept(len, dense, n_base, n_tech))
         .flatten();
-    let (base, base_zone, index) = match keep {
+    Ok(match keep {
         None => (
-            fir_cascade::held_cascade_from(&ctrl, n_base, skip),
+            fir_cascade::held_cascade_from(ctrl, n_base, skip),
             zone_of_base(len, n_base, point_zone),
             None,
         ),
         Some(keep) => (
-            fir_cascade::held_cascade_at(&ctrl, n_base, skip, &keep),
+            fir_cascade::held_cascade_at(ctrl, n_base, skip, &keep),
             zone_of_base_at(keep.iter().copied(), n_base, point_zone),
             Some(keep.iter().map(|&j| j as f64).collect()),
         ),
-    };
-    if params.raw {
-        return Ok(Lawful {
-            base,
-            index,
-            arc: Vec::new(),
-            base_zone,
-            timing: None,
-        });
-    }
-    let (mut base, mut base_zone) = (base, base_zone);
-    let mut arc = arc_of_base(&base);
-    widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
-    let timing = timing_along(&mut base, &mut arc, &base_zone, pre, input, params)?;
-    Ok(Lawful {
-        base,
-        index,
-        arc,
-        base_zone,
-        timing: Some(timing),
     })
 }
 
@@ -437,14 +481,12 @@ fn arc_of_base(base: &[[f64; 7]]) -> Vec<f64> {
 /// the process speed cannot take within the tool's acceleration are first rounded within
 /// the tolerance ([`rounding`]), which moves the base (and its arc `arc`).
 fn timing_along(
-    base: &mut [[f64; 7]],
-    arc: &mut Vec<f64>,
+    (base, arc, mut curvature): (&mut [[f64; 7]], &mut Vec<f64>, Vec<f64>),
     base_zone: &[Option<usize>],
     pre: &PreElaborated,
     input: &Input,
     params: &Params,
 ) -> Result<time_law::Timing, PlanError> {
-    let mut curvature = sampling::segment_curvature(base, arc);
     let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
     let (asked, allowed) =
         time_law::asked_and_allowed(&law(params, arc, &sections, &zones, &curvature));
@@ -571,6 +613,56 @@ fn sections(
         }
     }
     out
+}
+
+/// The base's turn per sample at most, rad: the cubic in arc length through the base's
+/// samples ([`sampling`]) is off unit speed by about (kappa h)^2 / 24, so the speed between
+/// two output samples by (0.35)^2 / 24, half a per cent, at this turn a sample.
+pub const BEND_STEP_RAD: f64 = 0.35;
+
+/// Whether the base's bends want it denser, and how: the samples a knot the tightest
+/// wants ([`BEND_STEP_RAD`] a sample at most: kappa times the knots' spacing `spacing` over
+/// the step) and which of the `knots` want more than `n.1` (the technological density a
+/// thinned base keeps); None where the base at `n.0` samples a knot is dense enough. A
+/// hatch's step-over of half a millimetre turns 90 degrees within a knot, and at 5 samples
+/// a knot the speed was 1.3 % off. `index`: the cascade index of each base sample, where
+/// thinned.
+fn bends(
+    curvature: &[f64],
+    (n_base, n_tech): (usize, usize),
+    (spacing, knots): (f64, usize),
+    index: Option<&[f64]>,
+) -> Option<(usize, Vec<bool>)> {
+    let want = |k: f64| (k * spacing / BEND_STEP_RAD).ceil();
+    let most = curvature.iter().copied().fold(0.0, f64::max);
+    let most = want(most);
+    if !(most.is_finite() && most > n_base as f64) {
+        return None;
+    }
+    // No denser than a whole cascade at it can hold.
+    let n_dense = (most as usize)
+        .min(BASE_SAMPLES_PER_KNOT)
+        .min(MAX_SAMPLES / (knots + 3))
+        .max(n_base);
+    if n_dense == n_base {
+        return None;
+    }
+    // Each base sample's knot, counted as the zones are ([`zone_of_base_at`]).
+    let samples = curvature.len();
+    let knot_ids: Vec<Option<usize>> = (0..knots).map(Some).collect();
+    let knot_of = match index {
+        None => zone_of_base_at(0..samples, n_base, &knot_ids),
+        Some(ix) => zone_of_base_at(ix.iter().map(|&j| j as usize), n_base, &knot_ids),
+    };
+    let mut dense = vec![false; knots];
+    for (k, m) in curvature.iter().zip(&knot_of) {
+        if let Some(m) = m
+            && want(*k) > n_tech as f64
+        {
+            dense[*m] = true;
+        }
+    }
+    Some((n_dense, dense))
 }
 
 /// Zone of each of `len` base samples of a cascade at `n_base` samples a knot: that of its

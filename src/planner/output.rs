@@ -129,6 +129,15 @@ impl Plan {
         self.sections.get(i).map_or(0.0, |(_, v)| v / 1000.0)
     }
 
+    /// When each process speed starts, s, and the speed, m/s, in order (one for a part
+    /// that sets no speeds of its own; none with `raw`).
+    pub fn process_speeds(&self) -> Vec<(f64, f64)> {
+        self.sections
+            .iter()
+            .map(|(t, v)| (*t, v / 1000.0))
+            .collect()
+    }
+
     /// Whether sample time `t_s` lies in a departure from the process speed.
     pub fn departs_at(&self, t_s: f64) -> bool {
         self.departures

@@ -9,7 +9,7 @@
 //! samples costs the stages after the cascade (arc, zones, time law, the walk along the
 //! base) without being read. So there only every (N_base / N_tech)-th base sample is kept:
 //! the same curve, at the density of a plan without slow zones; near a zone every sample is
-//! kept.
+//! kept. The same holds near a tight bend that made the base denser ([`super::bends`]).
 
 use super::{TURN_HOLD_KNOTS, TURN_TAIL_KNOTS};
 
@@ -19,25 +19,21 @@ use super::{TURN_HOLD_KNOTS, TURN_TAIL_KNOTS};
 pub const DENSE_REACH_KNOTS: usize = TURN_TAIL_KNOTS + TURN_HOLD_KNOTS + 2;
 
 /// The cascade samples kept of a base of `len` samples at `n_base` a knot, whose knot m
-/// has the zone `knot_zone[m]` (m counted as in [`super::zone_of_base`]): every sample of a
-/// knot within [`DENSE_REACH_KNOTS`] of a zone knot or of either end, every
-/// `n_base / n_tech`-th elsewhere. `None` when every sample is kept (no zone slower than
-/// cruise). Found knot by knot, without visiting the samples left out.
-pub fn kept(
-    len: usize,
-    knot_zone: &[Option<usize>],
-    n_base: usize,
-    n_tech: usize,
-) -> Option<Vec<usize>> {
+/// is kept dense where `dense[m]` (a zone's knot, or a bend's that wants the base's full
+/// density; m counted as in [`super::zone_of_base`]): every sample of a knot within
+/// [`DENSE_REACH_KNOTS`] of a dense knot or of either end, every `n_base / n_tech`-th
+/// elsewhere. `None` when every sample is kept (the base no denser than cruise's). Found
+/// knot by knot, without visiting the samples left out.
+pub fn kept(len: usize, dense: &[bool], n_base: usize, n_tech: usize) -> Option<Vec<usize>> {
     let stride = n_base / n_tech.max(1);
-    let knots = knot_zone.len();
-    if stride < 2 || len < 3 || knots == 0 || knot_zone.iter().all(Option::is_none) {
+    let knots = dense.len();
+    if stride < 2 || len < 3 || knots == 0 || !dense.iter().any(|d| *d) {
         return None;
     }
-    // Knots within the reach of a zone knot, by a pass either way.
+    // Knots within the reach of a dense knot, by a pass either way.
     let mut near = vec![false; knots];
-    mark_near(knot_zone, &mut near, 0..knots);
-    mark_near(knot_zone, &mut near, (0..knots).rev());
+    mark_near(dense, &mut near, 0..knots);
+    mark_near(dense, &mut near, (0..knots).rev());
     // And the ends: the start and stop ramps read the base closely, and the last kept gap
     // of a thinned tail would be uneven.
     for m in (0..knots.min(DENSE_REACH_KNOTS)).chain(knots.saturating_sub(DENSE_REACH_KNOTS)..knots)
@@ -56,11 +52,11 @@ pub fn kept(
     Some(keep)
 }
 
-/// Marks the knots `order` reaches within [`DENSE_REACH_KNOTS`] after a zone knot.
-fn mark_near(knot_zone: &[Option<usize>], near: &mut [bool], order: impl Iterator<Item = usize>) {
+/// Marks the knots `order` reaches within [`DENSE_REACH_KNOTS`] after a dense knot.
+fn mark_near(dense: &[bool], near: &mut [bool], order: impl Iterator<Item = usize>) {
     let mut since: Option<usize> = None;
     for m in order {
-        since = if knot_zone[m].is_some() {
+        since = if dense[m] {
             Some(0)
         } else {
             since.map(|d| d + 1)
@@ -94,7 +90,8 @@ mod tests {
         let mut knot_zone = vec![None; knots];
         knot_zone[80..84].fill(Some(0));
         knot_zone[250] = Some(1);
-        let keep = kept(len, &knot_zone, n_base, n_tech).expect("thinned");
+        let dense: Vec<bool> = knot_zone.iter().map(Option::is_some).collect();
+        let keep = kept(len, &dense, n_base, n_tech).expect("thinned");
         assert!(keep.windows(2).all(|w| w[0] < w[1]));
         assert_eq!((keep[0], keep[keep.len() - 1]), (0, len - 1));
         // The reference: each sample's knot counted as the base's zones are.
@@ -124,15 +121,11 @@ mod tests {
 
     #[test]
     fn nothing_is_thinned_without_a_slow_zone() {
-        let mut knot_zone = vec![None; 100];
-        assert_eq!(kept(1000, &knot_zone, 10, 5), None, "no zone");
-        knot_zone[50] = Some(0);
-        assert_eq!(kept(1000, &knot_zone, 5, 5), None, "zone at cruise N");
-        assert_eq!(
-            kept(1000, &knot_zone, 9, 5),
-            None,
-            "a stride of one keeps all"
-        );
-        assert!(kept(1000, &knot_zone, 10, 5).is_some());
+        let mut dense = vec![false; 100];
+        assert_eq!(kept(1000, &dense, 10, 5), None, "no zone");
+        dense[50] = true;
+        assert_eq!(kept(1000, &dense, 5, 5), None, "zone at cruise N");
+        assert_eq!(kept(1000, &dense, 9, 5), None, "a stride of one keeps all");
+        assert!(kept(1000, &dense, 10, 5).is_some());
     }
 }

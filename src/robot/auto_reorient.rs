@@ -179,15 +179,24 @@ impl AutoReorient {
             );
         }
         let saved = a.seed_setting_total_time_s - a.total_time_s;
-        out += &format!(
-            "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} tried\n",
-            a.total_time_s,
-            saved.abs(),
-            if saved < 0.0 { "longer" } else { "shorter" },
-            TECH_FLOOR_HZ,
-            a.seed_setting_total_time_s,
-            counted(a.plans_evaluated, "plan")
-        );
+        if a.zones.is_empty() {
+            // Nothing to compare with: the part has no zone to slow.
+            out += &format!(
+                "  no re-orientation zone: cycle time {:.2} s; {} tried\n",
+                a.total_time_s,
+                counted(a.plans_evaluated, "plan")
+            );
+        } else {
+            out += &format!(
+                "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} tried\n",
+                a.total_time_s,
+                saved.abs(),
+                if saved < 0.0 { "longer" } else { "shorter" },
+                TECH_FLOOR_HZ,
+                a.seed_setting_total_time_s,
+                counted(a.plans_evaluated, "plan")
+            );
+        }
         out += &format!(
             "  samples over a joint limit: {} before, {} after\n",
             a.violations_before, a.violations
@@ -891,6 +900,14 @@ mod tests {
             "{text}"
         );
         assert!(!text.contains("tool acceleration"), "{text}");
+        // A part without zones has no zone frequency to compare with.
+        let mut none = result(12.0, 13.0);
+        none.zones.clear();
+        let text = none.describe(&|i| i + 2);
+        assert!(
+            text.contains("no re-orientation zone: cycle time 12.00 s") && !text.contains("Hz"),
+            "{text}"
+        );
     }
 
     #[test]

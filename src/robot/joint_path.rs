@@ -53,6 +53,62 @@ pub struct JointMetrics {
     pub branch_changes: usize,
     /// First sample over a limit, and the axis (1-based; 0 if unreachable there).
     pub first_violation: Option<(usize, usize)>,
+    /// Each axis that leaves its range: how far, and over which samples. A range is a
+    /// placement's matter, not the timing's: reported apart from speeds and accelerations.
+    pub range_breaches: Vec<RangeBreach>,
+}
+
+/// An axis outside its range over some samples.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, Default)]
+pub struct RangeBreach {
+    /// 1-based.
+    pub axis: usize,
+    /// The value farthest outside the range, degrees, and the range.
+    pub worst_deg: f64,
+    pub min_deg: f64,
+    pub max_deg: f64,
+    /// The first and last sample outside it, and how many are.
+    pub first_sample: usize,
+    pub last_sample: usize,
+    pub samples: usize,
+}
+
+/// The axes outside their ranges among the samples `violation` marks (reachable ones).
+fn range_breaches(
+    q: &[[f64; 6]],
+    violation: &[bool],
+    reachable: &[bool],
+    limits: &[super::JointLimits],
+) -> Vec<RangeBreach> {
+    let mut out: [Option<RangeBreach>; 6] = [None; 6];
+    for (i, x) in q.iter().enumerate() {
+        if !violation[i] || !reachable[i] {
+            continue;
+        }
+        for (a, l) in limits.iter().enumerate() {
+            let d = x[a].to_degrees();
+            let excess = (l.min_deg - d).max(d - l.max_deg);
+            if excess <= 0.0 {
+                continue;
+            }
+            let b = out[a].get_or_insert(RangeBreach {
+                axis: a + 1,
+                worst_deg: d,
+                min_deg: l.min_deg,
+                max_deg: l.max_deg,
+                first_sample: i,
+                last_sample: i,
+                samples: 0,
+            });
+            let worst = (l.min_deg - b.worst_deg).max(b.worst_deg - l.max_deg);
+            if excess > worst {
+                b.worst_deg = d;
+            }
+            b.last_sample = i;
+            b.samples += 1;
+        }
+    }
+    out.into_iter().flatten().collect()
 }
 
 /// Joint values (rad), speeds (rad/s) and accelerations (rad/s^2) at every sample.
@@ -337,7 +393,7 @@ struct Frames {
 impl Frames {
     fn of(robot: &Robot) -> Self {
         Self {
-            base_from_part: pose::from_pos(&robot.uframe),
+            base_from_part: robot.base_from_part(),
             tool_inv: pose::from_pos(&robot.tool).inverse(),
         }
     }
@@ -622,6 +678,7 @@ fn against_limits(
             .unwrap_or(0);
     }
     metrics.joint_limit_violations = violation.iter().filter(|v| **v).count();
+    metrics.range_breaches = range_breaches(&q, &violation, &reachable, limits);
     let limits_rad_s = std::array::from_fn(|a| limits[a].max_speed_deg_s.to_radians());
     JointPath {
         q,
@@ -684,6 +741,35 @@ mod tests {
             violation.push(over);
         }
         m.joint_limit_violations = violation.iter().filter(|v| **v).count();
+        // Each axis outside its range among the reachable samples, axis by axis.
+        for (a, l) in limits.iter().enumerate() {
+            let out: Vec<usize> = (0..n)
+                .filter(|&i| {
+                    let d = q[i][a].to_degrees();
+                    reachable[i] && (d < l.min_deg || d > l.max_deg)
+                })
+                .collect();
+            let Some((&first, &last)) = out.first().zip(out.last()) else {
+                continue;
+            };
+            let excess = |i: &&usize| {
+                let d = q[**i][a].to_degrees();
+                (l.min_deg - d).max(d - l.max_deg)
+            };
+            let worst = *out
+                .iter()
+                .max_by(|x, y| excess(x).total_cmp(&excess(y)))
+                .unwrap();
+            m.range_breaches.push(RangeBreach {
+                axis: a + 1,
+                worst_deg: q[worst][a].to_degrees(),
+                min_deg: l.min_deg,
+                max_deg: l.max_deg,
+                first_sample: first,
+                last_sample: last,
+                samples: out.len(),
+            });
+        }
         (speed_ratio, violation, m)
     }
 
@@ -741,7 +827,7 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         let robot = Robot::nj130().unwrap();
         let (k, home) = (&robot.kinematics, robot.home_deg.map(f64::to_radians));
-        let part_from_base = pose::from_pos(&robot.uframe).inverse();
+        let part_from_base = robot.base_from_part().inverse();
         let tool = pose::from_pos(&robot.tool);
         let sample = |q: [f64; 6], far: f64| {
             let mut p = part_from_base * k.forward(q) * tool;
@@ -815,7 +901,7 @@ mod tests {
         let robot = Robot::nj130().unwrap();
         let (k, home) = (&robot.kinematics, robot.home_deg.map(f64::to_radians));
         let inside = [-0.8, 14.9, -137.0, 0.0, 43.0, -109.8].map(f64::to_radians);
-        let part_from_base = pose::from_pos(&robot.uframe).inverse();
+        let part_from_base = robot.base_from_part().inverse();
         let p = part_from_base * k.forward(inside) * pose::from_pos(&robot.tool);
         let quat = nalgebra::UnitQuaternion::from_rotation_matrix(&p.rotation);
         let sample = crate::planner::Sample {

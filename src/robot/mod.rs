@@ -41,10 +41,13 @@ pub struct Robot {
     /// Preferred joint values for the first sample, degrees.
     pub home_deg: [f64; 6],
     pub joints: Vec<JointLimits>,
-    /// The part's frame in the robot's base frame (Comau $UFRAME).
+    /// The part's frame in the world (Comau $UFRAME).
     pub uframe: Pos,
     /// The tool centre point in the flange frame (Comau $TOOL).
     pub tool: Pos,
+    /// The robot's base in the world (Comau $BASE); none given: the world is the base.
+    #[serde(default, skip_serializing_if = "Pos::is_zero")]
+    pub base: Pos,
 }
 
 /// A bad robot file.
@@ -134,10 +137,22 @@ impl Robot {
         }
         self.uframe.check().map_err(|e| format!("uframe: {e}"))?;
         self.tool.check().map_err(|e| format!("tool: {e}"))?;
+        self.base.check().map_err(|e| format!("base: {e}"))?;
         if self.home_deg.iter().any(|v| !v.is_finite()) {
             return Err("home_deg: values must be finite".into());
         }
         Ok(())
+    }
+
+    /// The part's frame in the robot's base frame: $BASE^-1 $UFRAME, what the inverse
+    /// kinematics takes a sample into.
+    pub fn base_from_part(&self) -> crate::frames::pose::Pose {
+        use crate::frames::pose::from_pos;
+        if self.base.is_zero() {
+            // No product with an identity: its rounding would move the figures' last bits.
+            return from_pos(&self.uframe);
+        }
+        from_pos(&self.base).inverse() * from_pos(&self.uframe)
     }
 
     /// Refuses a joint pose outside the axes' ranges, naming the axis.

@@ -31,8 +31,15 @@ const FINE_SAMPLES: usize = 400;
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Placement {
     pub uframe: Pos,
-    /// Largest joint speed ratio over the whole plan at this placement.
+    /// Largest joint speed ratio over the whole plan at this placement, and its axis
+    /// (1-based).
     pub max_joint_speed_ratio: f64,
+    pub worst_axis: usize,
+    /// Largest joint acceleration ratio over the whole plan.
+    pub max_joint_accel_ratio: f64,
+    /// Samples over a speed or acceleration limit at this placement (0: every joint
+    /// within its limits).
+    pub violations: usize,
     /// Smallest |axis 5| over the plan, degrees.
     pub min_wrist_deg: f64,
     /// Smallest distance of an axis from either end of its range over the plan, degrees.
@@ -41,6 +48,37 @@ pub struct Placement {
 }
 
 impl Placement {
+    /// What the search found, in words: a placement that keeps every limit, or plainly
+    /// that none does and what the best one breaks.
+    pub fn describe(&self) -> String {
+        let figures = format!(
+            "largest joint speed {:.0} % of its limit (axis {}), acceleration {:.0} %, axis 5 \
+             at least {:.1} deg from its singularity, every axis at least {:.1} deg inside its \
+             range",
+            100.0 * self.max_joint_speed_ratio,
+            self.worst_axis,
+            100.0 * self.max_joint_accel_ratio,
+            self.min_wrist_deg,
+            self.min_range_deg
+        );
+        if self.violations == 0 {
+            format!(
+                "Placement found ({} candidates): the whole path reachable and every joint \
+                 within its limits; {figures}",
+                self.candidates
+            )
+        } else {
+            format!(
+                "No placement keeps every joint within its limits ({} candidates tried): the \
+                 best found, given here, reaches the whole path but leaves {} over a speed or \
+                 acceleration limit; {figures}. Slow the plan where they are (--auto-reorient, \
+                 a lower --speed)",
+                self.candidates,
+                crate::words::counted(self.violations, "sample")
+            )
+        }
+    }
+
     /// The `[uframe]` block to paste into a robot file.
     pub fn toml(&self) -> String {
         let [x, y, z] = self.uframe.xyz_mm;
@@ -93,18 +131,24 @@ fn spread(plan: &Plan, count: usize) -> (Vec<Sample>, f64) {
 }
 
 /// The part's frame placed with its centre at `centre` (base frame, mm) and turned by
-/// `turn_deg` about the base's z, keeping `robot.uframe`'s tilt.
+/// `turn_deg` about the base's z, keeping its tilt in the base frame; as a $UFRAME, in the
+/// world ($BASE times it).
 fn candidate(robot: &Robot, centre_part: [f64; 3], centre: [f64; 3], turn_deg: f64) -> Pos {
-    let [a, e, r] = robot.uframe.zyz_deg;
+    use crate::frames::pose;
+    let [a, e, r] = pose::to_pos(&robot.base_from_part()).zyz_deg;
     let zyz_deg = [wrap_deg(a + turn_deg), e, r];
     let rot = crate::frames::euler::matrix_from_zyz(zyz_deg.map(f64::to_radians));
     let moved: [f64; 3] = std::array::from_fn(|i| {
         centre[i] - (0..3).map(|k| rot[i][k] * centre_part[k]).sum::<f64>()
     });
-    Pos {
+    let in_base = Pos {
         xyz_mm: moved,
         zyz_deg,
+    };
+    if robot.base.is_zero() {
+        return in_base;
     }
+    pose::to_pos(&(pose::from_pos(&robot.base) * pose::from_pos(&in_base)))
 }
 
 fn wrap_deg(a: f64) -> f64 {
@@ -183,9 +227,13 @@ pub fn search(plan: &Plan, robot: &Robot) -> Option<Placement> {
     let (x, _) = best?;
     let placed = at(&x);
     let (_, ratio, wrist, inside) = score(plan.samples(), plan.params().ts_s, &placed)?;
+    let whole = joint_path::solve(plan, &placed).metrics;
     Some(Placement {
         uframe: placed.uframe,
         max_joint_speed_ratio: ratio,
+        worst_axis: whole.worst_axis,
+        max_joint_accel_ratio: whole.max_joint_accel_ratio,
+        violations: whole.joint_limit_violations,
         min_wrist_deg: wrist,
         min_range_deg: inside,
         candidates: tried,

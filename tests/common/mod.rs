@@ -46,6 +46,7 @@ pub fn seed_and_cases(default_cases: usize) -> (u64, usize) {
         .unwrap_or(default_cases);
     (seed, cases)
 }
+pub mod programs;
 pub mod seal;
 
 /// The plan's moni log as if recorded on the controller: `delay` records late (waiting at

@@ -6,7 +6,6 @@
 //! kappa is the curvature of the geometry the samples are read from (the base's cubic in
 //! arc length, [`crate::planner`]'s sampling), per base segment.
 
-use super::Law;
 use super::profile::{CENTRIPETAL_SHARE, Cursor, Profile};
 use super::ramp::{ACCEL_MARGIN, Dip};
 
@@ -27,18 +26,15 @@ pub fn bound(kappa: f64, a_max: f64) -> f64 {
 }
 
 /// The largest curvature of the segments of the base that meet arcs `lo..=hi`, 1/mm (0
-/// where the law gives none).
-pub(super) fn max_curvature(law: &Law<'_>, lo: f64, hi: f64) -> f64 {
-    let (arc, kappa) = (law.arc_mm, law.curvature_per_mm);
-    if kappa.is_empty() || arc.len() < 2 || hi < lo {
+/// where the law gives none), from the profile's tree of them.
+pub(super) fn max_curvature(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
+    let arc = profile.law.arc_mm;
+    if profile.law.curvature_per_mm.is_empty() || arc.len() < 2 || hi < lo {
         return 0.0;
     }
     let first = arc.partition_point(|a| *a < lo).saturating_sub(1);
-    let last = arc.partition_point(|a| *a <= hi).min(kappa.len());
-    kappa[first.min(last)..last]
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
+    let last = arc.partition_point(|a| *a <= hi);
+    profile.curvature.max(first.min(last), last).max(0.0)
 }
 
 /// The corners' dips. Each maximal run of base segments whose curvature bound
@@ -121,20 +117,20 @@ pub(super) fn dips(profile: &Profile<'_>) -> Vec<Dip> {
         .collect()
 }
 
-/// The highest speed of the pieces over arcs `lo..=hi`, if pieces cover all of it.
-pub(super) fn covering_speed(pieces: &[Piece], lo: f64, hi: f64) -> Option<f64> {
+/// Whether pieces cover all of arcs `lo..=hi`, each slower than `v`: there a ramp at
+/// least as fast as `v` is not followed.
+pub(super) fn held_below(pieces: &[Piece], lo: f64, hi: f64, v: f64) -> bool {
     let mut i = pieces.partition_point(|p| p.to_mm < lo);
-    let (mut reached, mut top) = (lo, 0.0_f64);
+    let mut reached = lo;
     while let Some(p) = pieces.get(i) {
-        if p.from_mm > reached {
-            return None;
+        if p.from_mm > reached || p.speed_mm_s >= v {
+            return false;
         }
-        top = top.max(p.speed_mm_s);
         reached = p.to_mm;
         if reached >= hi {
-            return Some(top);
+            return true;
         }
         i += 1;
     }
-    None
+    false
 }

@@ -45,6 +45,7 @@
 //! chord of a step equals the arc the law asked for to parts per million.
 
 mod corners;
+mod max_tree;
 mod profile;
 mod ramp;
 mod turn;
@@ -255,24 +256,6 @@ impl Nodes<'_> {
         t[i - 1] + f * (t[i] - t[i - 1])
     }
 
-    /// Where, within arcs `reach`, the nodes run below the speed the path asks
-    /// ([`Profile::level`], by more than a thousandth): the first and last such node's
-    /// arc, or None.
-    fn below_level(&self, profile: &Profile<'_>, (lo, hi): (f64, f64)) -> Option<(f64, f64)> {
-        let first = self.s.partition_point(|a| *a < lo);
-        let mut cur = Cursor::default();
-        let mut span: Option<(f64, f64)> = None;
-        for (x, v) in self.s[first..].iter().zip(&self.v[first..]) {
-            if *x > hi {
-                break;
-            }
-            if *v < (1.0 - 1e-3) * profile.level(*x, &mut cur) {
-                span = Some(span.map_or((*x, *x), |(a, _)| (a, *x)));
-            }
-        }
-        span
-    }
-
     /// The lowest node speed over arcs `lo..=hi`, mm/s.
     fn lowest(&self, lo: f64, hi: f64) -> f64 {
         let first = self.s.partition_point(|a| *a < lo);
@@ -284,12 +267,14 @@ impl Nodes<'_> {
     }
 }
 
-/// The end ramps, then the corners' and speed changes' dips in path order, overlapping
-/// ones merged, each with its lowest speed and the time it costs beyond the speed the
-/// path asks there ([`Profile::level`]).
+/// The end ramps, then the stretches where the speed runs below what the path asks there
+/// ([`Profile::level`], by more than a thousandth) and a corner or a speed change lies, in
+/// path order: each from two nodes before its first such node to two after its last (the
+/// speed between two nodes is their Hermite's, below the level up to the next node at it,
+/// and over the interval before that where a ramp starts inside it), with its lowest speed
+/// and the time it costs beyond the level's.
 fn departures(profile: &Profile<'_>, nodes: &Nodes<'_>) -> Vec<Departure> {
     let length = profile.length_mm;
-    let total = nodes.t[nodes.t.len() - 1];
     let at_level = |lo: f64, hi: f64| level_time(profile, lo, hi);
     let departure = |kind, lo: f64, hi: f64| Departure {
         kind,
@@ -300,42 +285,67 @@ fn departures(profile: &Profile<'_>, nodes: &Nodes<'_>) -> Vec<Departure> {
         lowest_mm_s: nodes.lowest(lo, hi),
         lost_s: (nodes.time_at(hi) - nodes.time_at(lo) - at_level(lo, hi)).max(0.0),
     };
-    let start_to = profile.start.length().min(length);
-    let stop_from = (length - profile.stop.length()).max(0.0);
+    // In time where the law reaches those arcs: a corner inside an end ramp makes it
+    // longer than its own duration.
     let mut out = vec![
-        Departure {
-            from_s: 0.0,
-            to_s: profile.start.t.min(total),
-            ..departure(DepartureKind::Start, 0.0, start_to)
-        },
-        Departure {
-            from_s: (total - profile.stop.t).max(0.0),
-            to_s: total,
-            ..departure(DepartureKind::Stop, stop_from, length)
-        },
+        departure(
+            DepartureKind::Start,
+            0.0,
+            profile.start.length().min(length),
+        ),
+        departure(
+            DepartureKind::Stop,
+            (length - profile.stop.length()).max(0.0),
+            length,
+        ),
     ];
-    // Overlapping dips of one kind as one, with the lowest speed their stretches hold.
-    let mut merged: Vec<(DepartureKind, f64, f64, f64)> = Vec::new();
-    for (dip, cause) in &profile.dips {
-        let Some((lo, hi)) = nodes.below_level(profile, dip.reach()) else {
+    let (s, v) = (nodes.s, nodes.v);
+    let mut cur = Cursor::default();
+    let below: Vec<bool> = s
+        .iter()
+        .zip(v)
+        .map(|(x, v)| *v < (1.0 - 1e-3) * profile.level(*x, &mut cur))
+        .collect();
+    let last = s.len() - 1;
+    let mut runs: Vec<(f64, f64)> = Vec::new();
+    let mut i = 0;
+    while i <= last {
+        if !below[i] {
+            i += 1;
             continue;
-        };
-        let kind = match cause {
-            DipCause::Corner => DepartureKind::Corner,
-            DipCause::SpeedChange => DepartureKind::SpeedChange,
-        };
-        match merged.last_mut() {
-            Some((k, _, end, low)) if *k == kind && lo <= *end => {
-                *end = end.max(hi);
-                *low = low.min(dip.speed_mm_s);
-            }
-            _ => merged.push((kind, lo, hi, dip.speed_mm_s)),
+        }
+        let first = i;
+        while i <= last && below[i] {
+            i += 1;
+        }
+        let (lo, hi) = (s[first.saturating_sub(2)], s[(i + 1).min(last)]);
+        match runs.last_mut() {
+            Some((_, end)) if lo <= *end => *end = hi,
+            _ => runs.push((lo, hi)),
         }
     }
-    out.extend(merged.into_iter().map(|(kind, lo, hi, low)| Departure {
-        lowest_mm_s: low.max(nodes.lowest(lo, hi)),
-        ..departure(kind, lo, hi)
-    }));
+    for (lo, hi) in runs {
+        let inside = |cause: DipCause| {
+            profile
+                .dips
+                .iter()
+                .filter(move |(d, c)| *c == cause && d.to_mm >= lo && d.from_mm <= hi)
+                .map(|(d, _)| d.speed_mm_s)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (corner, change) = (inside(DipCause::Corner), inside(DipCause::SpeedChange));
+        let (kind, low) = if corner.is_finite() {
+            (DepartureKind::Corner, corner)
+        } else if change.is_finite() {
+            (DepartureKind::SpeedChange, change)
+        } else {
+            continue;
+        };
+        out.push(Departure {
+            lowest_mm_s: low.max(nodes.lowest(lo, hi)),
+            ..departure(kind, lo, hi)
+        });
+    }
     out
 }
 
@@ -356,18 +366,38 @@ fn level_time(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
         .sum()
 }
 
-/// Nodes (s, v, t) of the law on the distinct arc positions of the base: t by Simpson's rule
-/// on 1 / v between nodes, and in closed form where an end ramp alone sets the speed.
+/// Nodes (s, v, t) of the law on the distinct arc positions of the base and inside its
+/// ramps ([`Profile::ramp_nodes`]): t by Simpson's rule on 1 / v between nodes, and in
+/// closed form where an end ramp alone sets the speed.
 fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let mut s: Vec<f64> = Vec::with_capacity(arc.len());
+    let mut extra = profile.ramp_nodes();
+    extra.sort_by(f64::total_cmp);
+    let mut s: Vec<f64> = Vec::with_capacity(arc.len() + extra.len());
+    let mut more = extra.iter().copied().peekable();
     for &x in arc {
+        while let Some(e) = more.next_if(|e| *e < x) {
+            if s.last().is_none_or(|l| e > *l) {
+                s.push(e);
+            }
+        }
         if s.last().is_none_or(|l| x > *l) {
             s.push(x);
         }
     }
-    let v = profile.speeds(&s);
-    let (s, v) = thin_steady(s, v);
+    // The speeds at the nodes and at the middles between them, in one walk of the dips:
+    // Simpson's rule then reads one profile ([`Profile::speeds`] hands a ramp over where
+    // it meets a slower one, wherever the arcs it is given fall).
     let n = s.len();
+    let mut both = Vec::with_capacity(2 * n);
+    for i in 0..n {
+        if i > 0 {
+            both.push(0.5 * (s[i - 1] + s[i]));
+        }
+        both.push(s[i]);
+    }
+    let speeds = profile.speeds(&both);
+    let v: Vec<f64> = speeds.iter().step_by(2).copied().collect();
+    let v_mid: Vec<f64> = speeds.iter().skip(1).step_by(2).copied().collect();
     let (start, stop) = (&profile.start, &profile.stop);
     // Leading nodes on the start ramp alone, trailing nodes on the stop ramp alone.
     let head = s
@@ -391,8 +421,6 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
     for i in 1..head {
         t[i] = profile.start_time(s[i]);
     }
-    let mids: Vec<f64> = (1..n).map(|i| 0.5 * (s[i - 1] + s[i])).collect();
-    let v_mid = profile.speeds(&mids);
     for i in head.max(1)..=tail_from {
         let vm = v_mid[i - 1];
         let inv = |x: f64| if x > 0.0 { 1.0 / x } else { 0.0 };
@@ -414,7 +442,7 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
     for i in tail_from + 1..n {
         t[i] = total - profile.stop_time(length - s[i]);
     }
-    (s, v, t)
+    thin_steady(s, v, t)
 }
 
 /// A node speed below this fraction of its step's middle speed is taken as rest
@@ -423,11 +451,10 @@ const SINGULAR: f64 = 1e-3;
 
 /// Nodes kept every [`STEADY_NODE_STRIDE`]th along a steady speed, all of them elsewhere.
 /// Where v is the same at a node and at both its neighbours, t(s) is linear between them
-/// (every ramp lasts at least a filter period, far longer than a base step, so none fits
-/// between two nodes), and so are Simpson's rule and the Hermite inversion on the kept
-/// nodes: the same law at a fraction of the nodes, which matters where the base is sampled
-/// densely for a slow zone.
-fn thin_steady(s: Vec<f64>, v: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
+/// (every ramp and dip starts and ends at a node, [`Profile::ramp_nodes`]), and so is the
+/// Hermite inversion on the kept nodes: the same law at a fraction of the nodes for the
+/// output's walk, which matters where the base is sampled densely for a slow zone.
+fn thin_steady(s: Vec<f64>, v: Vec<f64>, t: Vec<f64>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = s.len();
     let steady = |i: usize| {
         let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
@@ -437,11 +464,12 @@ fn thin_steady(s: Vec<f64>, v: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
         .filter(|&i| i == 0 || i + 1 == n || i % STEADY_NODE_STRIDE == 0 || !steady(i))
         .collect();
     if keep.len() == n {
-        return (s, v);
+        return (s, v, t);
     }
     (
         keep.iter().map(|&i| s[i]).collect(),
         keep.iter().map(|&i| v[i]).collect(),
+        keep.iter().map(|&i| t[i]).collect(),
     )
 }
 
@@ -479,7 +507,9 @@ mod tests {
                 _ => vc,
             })
             .collect();
-        let (ts, tv) = thin_steady(s.clone(), v.clone());
+        let t: Vec<f64> = (0..200).map(|i| i as f64).collect();
+        let (ts, tv, tt) = thin_steady(s.clone(), v.clone(), t);
+        assert!(ts.iter().zip(&tt).all(|(x, t)| (x * 10.0 - t).abs() < 1e-9));
         assert!(ts.len() < 100, "{} nodes kept", ts.len());
         for i in 0..200usize {
             let near_change = (i.saturating_sub(1)..=(i + 1).min(199)).any(|j| v[j] != v[i]);

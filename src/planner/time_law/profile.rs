@@ -4,6 +4,7 @@
 //! along it, so that the two together stay within the tool's limit ([`Profile::ramp`]).
 
 use super::corners;
+use super::max_tree::MaxTree;
 use super::ramp::{Dip, Ramp};
 use super::{Law, ZoneSpan};
 
@@ -11,6 +12,14 @@ use super::{Law, ZoneSpan};
 /// take anywhere (`corners` holds it); the tangential one then has at least
 /// sqrt(1 - 0.9^2) = 0.44 of the limit where the path turns hardest.
 pub const CENTRIPETAL_SHARE: f64 = 0.9;
+
+/// What the centripetal acceleration of a ramp's bends is taken at, over its estimate
+/// ([`Profile::fits`]): the samples' second differences read the curvature between the
+/// checked stretches' bounds and the base's chords, a few parts in a thousand above it.
+pub const FIT_MARGIN: f64 = 0.99;
+
+/// Nodes of the time law inside each ramp ([`Profile::ramp_nodes`]).
+pub const RAMP_NODES: usize = 12;
 
 /// Stretches a ramp is checked on ([`Profile::fits`]).
 pub const RAMP_CHECKS: usize = 24;
@@ -42,6 +51,8 @@ pub(super) struct Profile<'a> {
     pub dips: Vec<(Dip, DipCause)>,
     /// The corners' pieces, in path order ([`corners::pieces`]).
     pub pieces: Vec<corners::Piece>,
+    /// The law's curvature per base segment, for range maxima.
+    pub curvature: MaxTree,
 }
 
 impl<'a> Profile<'a> {
@@ -79,6 +90,7 @@ impl<'a> Profile<'a> {
             zone_ramps: Vec::new(),
             dips: Vec::new(),
             pieces: Vec::new(),
+            curvature: MaxTree::new(law.curvature_per_mm),
         };
         // The zones' ramps first: the corners are found against the speed they ask.
         p.zone_ramps = law
@@ -105,12 +117,12 @@ impl<'a> Profile<'a> {
     /// [`CENTRIPETAL_SHARE`] a_max anywhere ([`corners`]).
     pub fn ramp(&self, v1: f64, v2: f64, a_max: f64, t_min: f64, (at, dir): (f64, f64)) -> Ramp {
         let mut a = a_max;
-        for _ in 0..12 {
+        for _ in 0..24 {
             let r = Ramp::new(v1, v2, a, t_min);
             if self.fits(&r, (at, dir), a_max) {
                 return r;
             }
-            a *= 0.85;
+            a *= 0.93;
         }
         let floor = (1.0 - CENTRIPETAL_SHARE * CENTRIPETAL_SHARE).sqrt() * a_max;
         Ramp::new(v1, v2, floor.min(a), t_min)
@@ -142,14 +154,48 @@ impl<'a> Profile<'a> {
             let (v0, v1) = (r.speed_after(d0), r.speed_after(d1));
             let (x0, x1) = (at + dir * d0, at + dir * d1);
             let (lo, hi) = (x0.min(x1), x0.max(x1));
-            if corners::covering_speed(&self.pieces, lo, hi).is_some_and(|p| v0.min(v1) > p) {
+            if corners::held_below(&self.pieces, lo, hi, v0.min(v1)) {
                 return true;
             }
             let v = v0.max(v1);
-            let a_n =
-                (v * v * corners::max_curvature(self.law, lo, hi)).min(CENTRIPETAL_SHARE * a_max);
+            let a_n = (v * v * corners::max_curvature(self, lo, hi)).min(CENTRIPETAL_SHARE * a_max);
+            // The curvature read by the samples' second differences, a little above the
+            // bound of the base's cubic; the ramp's own peak already has its margin.
+            let a_n = a_n / FIT_MARGIN;
             a_t * a_t + a_n * a_n <= a_max * a_max
         })
+    }
+
+    /// Arcs inside every ramp (start, stop, zones', dips'), [`RAMP_NODES`] a ramp evenly in
+    /// its time, for the time law's nodes: a ramp shorter than the base's spacing (a slow
+    /// weld's start ramp is a tenth of a millimetre) would otherwise fall between two nodes,
+    /// and the inversion's cubic would stretch it over the whole gap.
+    pub fn ramp_nodes(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        let lay = |out: &mut Vec<f64>, r: &Ramp, at: f64, dir: f64| {
+            for i in 1..RAMP_NODES {
+                out.push(at + dir * r.distance(i as f64 / RAMP_NODES as f64));
+            }
+            out.push(at + dir * r.length());
+        };
+        lay(&mut out, &self.start, 0.0, 1.0);
+        lay(&mut out, &self.stop, self.length_mm, -1.0);
+        for (z, (r_in, r_out)) in self.law.zones.iter().zip(&self.zone_ramps) {
+            let (from, to) = self.ramped_span(z, r_in);
+            lay(&mut out, r_in, from, 1.0);
+            lay(&mut out, r_out, to, -1.0);
+        }
+        for (d, _) in &self.dips {
+            out.extend([d.from_mm, d.to_mm]);
+            if let Some(r) = &d.before {
+                lay(&mut out, r, d.from_mm, -1.0);
+            }
+            if let Some(r) = &d.after {
+                lay(&mut out, r, d.to_mm, 1.0);
+            }
+        }
+        out.retain(|x| *x > 0.0 && *x < self.length_mm);
+        out
     }
 
     /// The highest speed the path asks anywhere: of its sections and zones.
@@ -227,23 +273,46 @@ impl<'a> Profile<'a> {
     }
 
     /// The speed at each of the increasing arcs `xs`: the lowest of [`Profile::level`],
-    /// the dips and the end ramps. Each dip is laid over the arcs in its reach alone (many
-    /// overlap where a scan's bends crowd).
+    /// the dips and the end ramps. Each dip is laid on the arcs from its stretch outwards,
+    /// slowest dips first, and its ramp stops where it no longer lowers what is there: a
+    /// ramp only rises away from its stretch, and what lies further out was lowered by a
+    /// slower dip whose ramp (all of them within the tool's acceleration) takes over there,
+    /// so the speed stays one of them everywhere, continuous at each hand-over. Without
+    /// the stop, a part with thousands of corners, each ramp a metre long, laid every
+    /// ramp over every node (seconds a plan).
     pub fn speeds(&self, xs: &[f64]) -> Vec<f64> {
         let mut cur = Cursor::default();
         let mut v: Vec<f64> = xs
             .iter()
             .map(|&s| self.ends(s, self.level(s, &mut cur)))
             .collect();
-        for (dip, _) in &self.dips {
+        let mut order: Vec<&Dip> = self.dips.iter().map(|(d, _)| d).collect();
+        order.sort_by(|a, b| a.speed_mm_s.total_cmp(&b.speed_mm_s));
+        for dip in order {
             let (lo, hi) = dip.reach();
-            let first = xs.partition_point(|x| *x < lo);
+            let first = xs.partition_point(|x| *x < dip.from_mm);
+            let mut j = first;
+            while j < xs.len() && xs[j] <= dip.to_mm {
+                v[j] = v[j].min(dip.speed_mm_s);
+                j += 1;
+            }
             let mut taus = (1.0, 0.0);
-            for (x, v) in xs[first..].iter().zip(&mut v[first..]) {
-                if *x > hi {
+            while j < xs.len() && xs[j] <= hi {
+                let d = dip.speed_near(xs[j], &mut taus);
+                if d >= v[j] {
                     break;
                 }
-                *v = v.min(dip.speed_near(*x, &mut taus));
+                v[j] = d;
+                j += 1;
+            }
+            let mut k = first;
+            while k > 0 && xs[k - 1] >= lo {
+                k -= 1;
+                let d = dip.speed_near(xs[k], &mut taus);
+                if d >= v[k] {
+                    break;
+                }
+                v[k] = d;
             }
         }
         v

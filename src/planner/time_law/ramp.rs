@@ -2,9 +2,10 @@
 //! may not exceed, entered and left by ramps outside it).
 
 /// Fraction of the acceleration limit the ramps are designed for: the sampled law's second
-/// differences (Hermite inversion, base chords) may exceed the continuous peak by a few
-/// parts in a million, and the limit is a promise.
-pub const ACCEL_MARGIN: f64 = 0.999;
+/// differences (Hermite inversion, base chords, the base's cubic slightly off unit speed
+/// next to rest) exceeded the continuous peak by up to 0.11 % on program-like parts, and
+/// the limit is a promise.
+pub const ACCEL_MARGIN: f64 = 0.995;
 
 /// A smoothstep speed ramp from `v1` to `v2` (mm/s, both >= 0) lasting `t` s:
 /// v(tau) = v1 + (v2 - v1)(3 tau^2 - 2 tau^3), tau = t / T. Speed and acceleration are
