@@ -297,3 +297,78 @@ fn a_part_given_by_surface_normals_plans_and_takes_lead_and_tilt() {
         stderr(&o)
     );
 }
+
+#[test]
+fn an_axis_outside_its_range_is_named_apart_from_speeds() {
+    // The hood 1.7 m out in front: in reach, but axis 2 leaves its -75..60 deg.
+    let o = pathtune(&["plan", "--uframe", "1700,0,200,0,0,0"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let line = out
+        .lines()
+        .find(|l| l.contains("Axis 2 outside its range"))
+        .unwrap_or_else(|| panic!("no range line in\n{out}"));
+    assert!(
+        line.contains("deg, outside -75..60 deg, t = ")
+            && line.contains("via-point lines ")
+            && line.contains("the part must move (--place auto)"),
+        "{line}"
+    );
+}
+
+#[test]
+fn place_auto_says_plainly_when_no_placement_keeps_every_limit() {
+    let o = pathtune(&["plan", "--speed", "600", "--place", "auto"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("No placement keeps every joint within its limits")
+            && out.contains("over a speed or acceleration limit")
+            && !out.contains("Placement found"),
+        "{out}"
+    );
+    let o = pathtune(&["plan", "--place", "auto"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("Placement found") || out.contains("No placement"),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_part_in_metres_is_warned_about_and_planned() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "m.csv",
+        b"x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0\n0.9,0,0,0,1,0,0\n1.8,0.1,0,0,1,0,0\n",
+    );
+    let o = pathtune(&["plan", "--points", &p]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning: ") && err.contains("m.csv: the part spans only 1.80"),
+        "{err}"
+    );
+}
+
+#[test]
+fn render_can_leave_out_the_arrows_and_the_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    let with = dir.path().join("with.png");
+    let without = dir.path().join("without.png");
+    let o = pathtune(&["render", "--out", with.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = pathtune(&[
+        "render",
+        "--out",
+        without.to_str().unwrap(),
+        "--no-arrows",
+        "--no-frames",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_ne!(
+        std::fs::read(&with).unwrap(),
+        std::fs::read(&without).unwrap()
+    );
+}

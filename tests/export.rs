@@ -15,6 +15,10 @@ use rand::{RngExt, SeedableRng};
 
 use common::pathtune;
 
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
 const STAMP: Stamp = Stamp {
     date: [14, 12, 26],
     time: [4, 19, 35, 25],
@@ -339,4 +343,141 @@ fn export_into_a_read_only_folder_fails_cleanly() {
     if ro.starts_with(tmp.path()) {
         assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
     }
+}
+
+/// The six values of `$NAME := POS(...)` in a PDL program (all zero for `POS(0)`).
+fn pdl_pos(text: &str, name: &str) -> [f64; 6] {
+    let line = text
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with(&format!("{name} := POS(")))
+        .unwrap_or_else(|| panic!("no {name} in\n{text}"));
+    let inner = &line[line.find('(').unwrap() + 1..line.rfind(')').unwrap()];
+    let values: Vec<f64> = inner
+        .split(',')
+        .filter_map(|v| v.trim().parse().ok())
+        .collect();
+    match values.as_slice() {
+        [0.0] => [0.0; 6],
+        v => v[..6].try_into().unwrap(),
+    }
+}
+
+fn near(a: [f64; 6], b: [f64; 6], tol: f64) -> bool {
+    a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= tol)
+}
+
+#[test]
+fn the_program_and_the_log_set_the_frames_the_joints_were_checked_with() {
+    let robot = pathtune::robot::Robot::nj130().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str], base: &str| {
+        let log = dir.path().join(format!("{base}.log"));
+        let pdl = dir.path().join(format!("{base}.pdl"));
+        let json = dir.path().join(format!("{base}.json"));
+        let mut args = vec![
+            "plan",
+            "--moni",
+            log.to_str().unwrap(),
+            "--pdl",
+            pdl.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = pathtune(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let text = std::fs::read_to_string(&pdl).unwrap();
+        let bytes = std::fs::read(&log).unwrap();
+        let decoded = moni::decode(&bytes).unwrap();
+        let metrics: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        (
+            text,
+            decoded,
+            metrics,
+            String::from_utf8_lossy(&o.stdout).to_string(),
+        )
+    };
+    // Defaults: the robot file's [uframe] and [tool], no base, in the program and the
+    // log's header alike (the log's frames are f32).
+    let (text, log, plain, _) = run(&[], "plain");
+    assert!(near(pdl_pos(&text, "$TOOL"), robot.tool.values(), 1e-9));
+    assert!(near(pdl_pos(&text, "$UFRAME"), robot.uframe.values(), 1e-9));
+    assert_eq!(pdl_pos(&text, "$BASE"), [0.0; 6]);
+    let header = |i: usize| log.positions[i].0.values();
+    assert!(near(header(0), [0.0; 6], 0.0));
+    assert!(near(header(1), robot.uframe.values(), 1e-3));
+    assert!(near(header(2), robot.tool.values(), 1e-3));
+    assert!(!robot.tool.is_zero() && !robot.uframe.is_zero());
+    // --tool changes the check and the export together: a longer nozzle moves the flange,
+    // so the joint figures change, and the program sets that nozzle.
+    let (text, log, longer, _) = run(&["--tool", "0,0,400,0,0,0"], "longer");
+    assert_eq!(pdl_pos(&text, "$TOOL"), [0.0, 0.0, 400.0, 0.0, 0.0, 0.0]);
+    assert!(near(
+        log.positions[2].0.values(),
+        [0.0, 0.0, 400.0, 0.0, 0.0, 0.0],
+        1e-3
+    ));
+    assert_ne!(
+        plain["max_joint_speed_ratio"], longer["max_joint_speed_ratio"],
+        "the check took the new tool"
+    );
+    // --base moves the robot in the world: the program and the log say so, and the
+    // part's place relative to the robot moves with it (other joint figures).
+    let (text, log, based, _) = run(&["--base", "0,0,-200,0,0,0"], "based");
+    assert_eq!(pdl_pos(&text, "$BASE"), [0.0, 0.0, -200.0, 0.0, 0.0, 0.0]);
+    assert!(near(
+        log.positions[0].0.values(),
+        [0.0, 0.0, -200.0, 0.0, 0.0, 0.0],
+        1e-3
+    ));
+    assert_ne!(
+        plain["max_joint_speed_ratio"],
+        based["max_joint_speed_ratio"]
+    );
+    // A placement found by --place auto is exported as it is: the program's $UFRAME is
+    // the [uframe] it prints (to its one decimal).
+    let (text, _, _, out) = run(&["--place", "auto"], "placed");
+    let block = &out[out.find("[uframe]").expect("the placement's block")..];
+    let numbers: Vec<f64> = block
+        .lines()
+        .skip(1)
+        .take(2)
+        .flat_map(|l| {
+            let inner = &l[l.find('[').unwrap() + 1..l.rfind(']').unwrap()];
+            inner
+                .split(',')
+                .map(|v| v.trim().parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let printed: [f64; 6] = numbers.try_into().unwrap();
+    assert!(
+        near(pdl_pos(&text, "$UFRAME"), printed, 0.051),
+        "{:?} vs {printed:?}",
+        pdl_pos(&text, "$UFRAME")
+    );
+}
+
+#[test]
+fn a_sampling_time_the_log_cannot_say_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("m.log");
+    for ts in ["0.0014", "0.0005", "0.0025"] {
+        let o = pathtune(&["plan", "--ts", ts, "--moni", log.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "--ts {ts}");
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!("--ts {ts} s cannot be written to a moni log"))
+                && err.contains("0.001, 0.002"),
+            "{err}"
+        );
+        assert!(!log.exists(), "nothing written");
+    }
+    // Whole milliseconds are written with their own period.
+    let o = pathtune(&["plan", "--ts", "0.004", "--moni", log.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let decoded = moni::decode(&std::fs::read(&log).unwrap()).unwrap();
+    assert_eq!(decoded.period_ms, 4);
 }

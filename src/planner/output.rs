@@ -138,11 +138,14 @@ impl Plan {
             .collect()
     }
 
-    /// Whether sample time `t_s` lies in a departure from the process speed.
+    /// Whether the sample at time `t_s` lies in a departure from the process speed: its
+    /// speed is its chord's from the sample before, so a departure holds it up to one
+    /// sampling time after its end.
     pub fn departs_at(&self, t_s: f64) -> bool {
+        let ts = self.params.ts_s;
         self.departures
             .iter()
-            .any(|d| t_s >= d.from_s && t_s <= d.to_s)
+            .any(|d| t_s >= d.from_s && t_s <= d.to_s + ts)
     }
 
     /// Records how long planning took (the planner has no clock; its caller times it).

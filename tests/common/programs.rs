@@ -5,6 +5,7 @@
 //! whose spacing jumps from 1 mm on their arcs to 100 mm on their straights. Each is
 //! written as via-point CSV and read back through the loader, as a user's file would be.
 
+use pathtune::planner::{DepartureKind, Params, Plan, Region};
 use pathtune::points_csv::{self, LoadedPoints, ToolTip};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -161,4 +162,74 @@ fn bead(rng: &mut StdRng, length: f64) -> (&'static str, Vec<Vec<f64>>) {
         }
     }
     (NORMALS, out)
+}
+
+/// What a family's plans came to, for the summary.
+#[derive(Default)]
+pub struct Tally {
+    pub parts: usize,
+    pub with_corners: usize,
+    pub corners: usize,
+    pub worst_speed_error: f64,
+    pub worst_accel_share: f64,
+    pub worst_error_share: f64,
+}
+
+/// The promises on one plan at its asked speed: every technological sample away from the
+/// plan's departures within 1 % of the process speed, no sample over the tool's
+/// acceleration, every via-point within the tolerance, the corners reported as slower
+/// than the process speed. Panics naming `ctx`; adds the plan's figures to `tally`.
+pub fn check(p: &Plan, params: &Params, ctx: &str, tally: &mut Tally) {
+    let m = p.metrics();
+    let asked = params.speed_mm_s.unwrap() / 1000.0;
+    assert!(
+        (m.process_speed_m_s - asked).abs() <= 1e-12 * asked,
+        "{ctx}: process speed {}",
+        m.process_speed_m_s
+    );
+    let mut worst = (0.0_f64, 0.0);
+    for s in p.samples() {
+        if s.region == Region::Tech && !p.departs_at(s.t_s) {
+            let e = (s.speed_m_s / p.process_speed_m_s(s.t_s) - 1.0).abs();
+            if e > worst.0 {
+                worst = (e, s.t_s);
+            }
+        }
+    }
+    assert!(
+        worst.0 <= 0.01,
+        "{ctx}: speed {:.3} % off the {asked} m/s asked at t = {:.3} s",
+        100.0 * worst.0,
+        worst.1
+    );
+    let limit = params.max_tool_accel_m_s2;
+    assert!(
+        m.max_acceleration_m_s2 <= limit * (1.0 + 1e-6),
+        "{ctx}: the tool accelerates at {} m/s^2 (limit {limit})",
+        m.max_acceleration_m_s2
+    );
+    assert!(
+        m.max_path_error_mm <= params.tolerance_mm,
+        "{ctx}: a via-point {} mm from the path",
+        m.max_path_error_mm
+    );
+    let corners: Vec<_> = p.corner_slowdowns().collect();
+    for c in &corners {
+        assert!(
+            c.lowest_mm_s < asked * 1000.0 && c.lost_s >= 0.0 && c.to_s > c.from_s,
+            "{ctx}: corner {c:?}"
+        );
+    }
+    assert_eq!(m.corner_slowdown_count, corners.len(), "{ctx}");
+    // Departures lie within the plan and in order of kind: the end ramps first.
+    let d = p.departures();
+    assert!(d.len() >= 2 && d[0].kind == DepartureKind::Start && d[1].kind == DepartureKind::Stop);
+    tally.parts += 1;
+    tally.with_corners += usize::from(!corners.is_empty());
+    tally.corners += corners.len();
+    tally.worst_speed_error = tally.worst_speed_error.max(worst.0);
+    tally.worst_accel_share = tally.worst_accel_share.max(m.max_acceleration_m_s2 / limit);
+    tally.worst_error_share = tally
+        .worst_error_share
+        .max(m.max_path_error_mm / params.tolerance_mm);
 }
