@@ -488,22 +488,31 @@ fn timing_along(
     params: &Params,
 ) -> Result<time_law::Timing, PlanError> {
     let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
-    let (asked, allowed) =
-        time_law::asked_and_allowed(&law(params, arc, &sections, &zones, &curvature));
-    let bends: Vec<bool> = (0..allowed.len())
-        .map(|j| j + 1 < asked.len() && allowed[j] < asked[j].max(asked[j + 1]))
-        .collect();
-    let shift = rounding::ROUNDING_SHARE_OF_TOLERANCE * params.tolerance_mm;
     let a_max = params.max_tool_accel_m_s2 * 1000.0;
-    let judge = rounding::Judge {
-        accel: 0.5 * a_max,
-        curvature: &sampling::segment_curvature,
-        allowed: &|k| time_law::bend_bound(k, a_max),
-        asked: &asked,
-    };
-    if params.round_corners && rounding::round(base, arc, &bends, shift, &judge) {
-        *arc = arc_of_base(base);
-        curvature = sampling::segment_curvature(base, arc);
+    // Only a bend too tight for the fastest speed asked can be a corner to round.
+    let top = sections
+        .iter()
+        .map(|x| x.speed_mm_s)
+        .chain(zones.iter().map(|z| z.speed_mm_s))
+        .fold(0.0, f64::max);
+    let tightest = curvature.iter().copied().fold(0.0, f64::max);
+    if params.round_corners && time_law::bend_bound(tightest, a_max) < top {
+        let (asked, allowed) =
+            time_law::asked_and_allowed(&law(params, arc, &sections, &zones, &curvature));
+        let bends: Vec<bool> = (0..allowed.len())
+            .map(|j| j + 1 < asked.len() && allowed[j] < asked[j].max(asked[j + 1]))
+            .collect();
+        let shift = rounding::ROUNDING_SHARE_OF_TOLERANCE * params.tolerance_mm;
+        let judge = rounding::Judge {
+            accel: 0.5 * a_max,
+            curvature: &sampling::segment_curvature,
+            allowed: &|k| time_law::bend_bound(k, a_max),
+            asked: &asked,
+        };
+        if rounding::round(base, arc, &bends, shift, &judge) {
+            *arc = arc_of_base(base);
+            curvature = sampling::segment_curvature(base, arc);
+        }
     }
     let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
     time_law::solve(&law(params, arc, &sections, &zones, &curvature)).map_err(|samples| {

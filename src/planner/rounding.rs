@@ -88,7 +88,7 @@ pub(super) fn round(
     judge: &Judge<'_>,
 ) -> bool {
     let n = base.len();
-    if n < 3 || max_shift_mm <= 0.0 {
+    if n < 3 || max_shift_mm <= 0.0 || !bends.iter().any(|b| *b) {
         return false;
     }
     let widest = WIDEST_WINDOW_IN_SHIFTS * max_shift_mm;

@@ -272,19 +272,22 @@ fn catmull_rom_weights(t: f64) -> [f64; 3] {
 /// P'' is linear along the segment and P' nearly constant on a base this dense, so the
 /// three bound it closely; it is what the samples' second differences see at corners.
 pub(super) fn segment_curvature(values: &[[f64; 7]], arc: &[f64]) -> Vec<f64> {
-    use nalgebra::Vector3;
     let n = values.len();
     if n < 2 {
         return vec![0.0; n];
     }
-    let p = |m: usize| {
+    let p = |m: usize| -> [f64; 3] {
         let v = &values[m.min(n - 1)];
-        Vector3::new(v[0], v[1], v[2])
+        [v[0], v[1], v[2]]
     };
-    let kappa = |d1: Vector3<f64>, d2: Vector3<f64>| {
-        let speed = d1.norm();
-        if speed > 0.0 {
-            d1.cross(&d2).norm() / (speed * speed * speed)
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    // kappa^2 = |d1 x d2|^2 / |d1|^6 = (|d1|^2 |d2|^2 - (d1.d2)^2) / |d1|^6: squares only,
+    // one root a segment.
+    let kappa2 = |d1: [f64; 3], d2: [f64; 3]| {
+        let s1 = dot(d1, d1);
+        if s1 > 0.0 {
+            ((s1 * dot(d2, d2) - dot(d1, d2).powi(2)) / (s1 * s1 * s1)).max(0.0)
         } else {
             0.0
         }
@@ -297,13 +300,19 @@ pub(super) fn segment_curvature(values: &[[f64; 7]], arc: &[f64]) -> Vec<f64> {
             }
             let ((a1, b1), (a2, b2)) = tangents.around(j);
             let (p0, p1, p2, p3) = (p(j.saturating_sub(1)), p(j), p(j + 1), p(j + 2));
-            let d = p2 - p1;
-            let m1 = a1 * (p1 - p0) + b1 * d;
-            let m2 = a2 * d + b2 * (p3 - p2);
-            let at_start = kappa(m1, 6.0 * d - 4.0 * m1 - 2.0 * m2);
-            let at_middle = kappa(1.5 * d - 0.25 * (m1 + m2), m2 - m1);
-            let at_end = kappa(m2, -6.0 * d + 2.0 * m1 + 4.0 * m2);
-            at_start.max(at_middle).max(at_end)
+            let (before, d, after) = (sub(p1, p0), sub(p2, p1), sub(p3, p2));
+            let comb = |x: f64, u: [f64; 3], y: f64, v: [f64; 3]| -> [f64; 3] {
+                std::array::from_fn(|c| x * u[c] + y * v[c])
+            };
+            let m1 = comb(a1, before, b1, d);
+            let m2 = comb(a2, d, b2, after);
+            let lin = |x: f64, y: f64, z: f64| -> [f64; 3] {
+                std::array::from_fn(|c| x * d[c] + y * m1[c] + z * m2[c])
+            };
+            let at_start = kappa2(m1, lin(6.0, -4.0, -2.0));
+            let at_middle = kappa2(lin(1.5, -0.25, -0.25), lin(0.0, -1.0, 1.0));
+            let at_end = kappa2(m2, lin(-6.0, 2.0, 4.0));
+            at_start.max(at_middle).max(at_end).sqrt()
         })
         .collect()
 }

@@ -53,9 +53,13 @@ pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
         return Vec::new();
     }
     let cap = |k: f64| bound(k, law.max_accel_mm_s2);
+    let top = profile.top_speed();
+    // No bend that the fastest speed asked cannot take: no corner (the common case).
+    if cap(profile.curvature.max(0, kappa.len())) >= top {
+        return Vec::new();
+    }
     let mut cur = Cursor::default();
     let level_at: Vec<f64> = arc.iter().map(|&s| profile.level(s, &mut cur)).collect();
-    let top = profile.top_speed();
     let mut out = Vec::new();
     // The piece being gathered: its first segment and its lowest and highest bounds.
     let mut piece: Option<(usize, f64, f64)> = None;

@@ -149,15 +149,16 @@ pub struct Timing {
 }
 
 /// The speed the path asks at each base sample before its corners (the process speed,
-/// the zones' ramps), and the bound its bends' curvature sets there:
-/// sqrt(share a_max / kappa) (infinite on a straight segment), each a base segment.
+/// the zones' ramps, the start and stop ramps), and the bound its bends' curvature sets
+/// there: sqrt(share a_max / kappa) (infinite on a straight segment), each a base segment.
+/// (A spline's ends bend hard where the tool has all but stopped.)
 pub fn asked_and_allowed(law: &Law<'_>) -> (Vec<f64>, Vec<f64>) {
     let profile = Profile::asking(law);
     let mut cur = Cursor::default();
     let asked = law
         .arc_mm
         .iter()
-        .map(|&s| profile.level(s, &mut cur))
+        .map(|&s| profile.ends(s, profile.level(s, &mut cur)))
         .collect();
     let allowed = law
         .curvature_per_mm
@@ -299,6 +300,9 @@ fn departures(profile: &Profile<'_>, nodes: &Nodes<'_>) -> Vec<Departure> {
             length,
         ),
     ];
+    if profile.dips.is_empty() {
+        return out;
+    }
     let (s, v) = (nodes.s, nodes.v);
     let mut cur = Cursor::default();
     let below: Vec<bool> = s
@@ -384,20 +388,8 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
             s.push(x);
         }
     }
-    // The speeds at the nodes and at the middles between them, in one walk of the dips:
-    // Simpson's rule then reads one profile ([`Profile::speeds`] hands a ramp over where
-    // it meets a slower one, wherever the arcs it is given fall).
+    let (s, v, v_mid) = speeds_and_middles(profile, s);
     let n = s.len();
-    let mut both = Vec::with_capacity(2 * n);
-    for i in 0..n {
-        if i > 0 {
-            both.push(0.5 * (s[i - 1] + s[i]));
-        }
-        both.push(s[i]);
-    }
-    let speeds = profile.speeds(&both);
-    let v: Vec<f64> = speeds.iter().step_by(2).copied().collect();
-    let v_mid: Vec<f64> = speeds.iter().skip(1).step_by(2).copied().collect();
     let (start, stop) = (&profile.start, &profile.stop);
     // Leading nodes on the start ramp alone, trailing nodes on the stop ramp alone.
     let head = s
@@ -434,8 +426,15 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
         } else {
             h / 6.0 * (inv(v[i - 1]) + 4.0 * inv(vm) + inv(v[i]))
         };
-        let ends = (profile.start_time(s[i]) - profile.start_time(s[i - 1]))
-            .max(profile.stop_time(length - s[i - 1]) - profile.stop_time(length - s[i]));
+        // (Only where an end ramp reaches: elsewhere it bounds nothing.)
+        let mut ends = 0.0_f64;
+        if s[i - 1] < start.length() {
+            ends = profile.start_time(s[i]) - profile.start_time(s[i - 1]);
+        }
+        if length - s[i] < stop.length() {
+            ends =
+                ends.max(profile.stop_time(length - s[i - 1]) - profile.stop_time(length - s[i]));
+        }
         t[i] = t[i - 1] + step.max(ends);
     }
     let total = t[tail_from] + profile.stop_time(length - s[tail_from]);
@@ -445,11 +444,39 @@ fn time_table(profile: &Profile<'_>, arc: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
     thin_steady(s, v, t)
 }
 
+/// The speeds at the nodes `s` and at the middles between them. With dips, in one walk of
+/// them over both: Simpson's rule then reads one profile ([`Profile::speeds`] hands a ramp
+/// over where it meets a slower one, wherever the arcs it is given fall). Without, the
+/// profile is a function of the arc alone: the steady nodes are thinned first
+/// ([`thin_steady`]), and the middles are those of the nodes kept.
+fn speeds_and_middles(profile: &Profile<'_>, s: Vec<f64>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let middles = |s: &[f64]| -> Vec<f64> { s.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect() };
+    if profile.dips.is_empty() {
+        let v = profile.speeds(&s);
+        let (s, v, _) = thin_steady(s, v, Vec::new());
+        let v_mid = profile.speeds(&middles(&s));
+        return (s, v, v_mid);
+    }
+    let n = s.len();
+    let mut both = Vec::with_capacity(2 * n);
+    for (i, m) in std::iter::once(f64::NAN).chain(middles(&s)).enumerate() {
+        if i > 0 {
+            both.push(m);
+        }
+        both.push(s[i]);
+    }
+    let speeds = profile.speeds(&both);
+    let v: Vec<f64> = speeds.iter().step_by(2).copied().collect();
+    let v_mid: Vec<f64> = speeds.iter().skip(1).step_by(2).copied().collect();
+    (s, v, v_mid)
+}
+
 /// A node speed below this fraction of its step's middle speed is taken as rest
 /// ([`time_table`]).
 const SINGULAR: f64 = 1e-3;
 
-/// Nodes kept every [`STEADY_NODE_STRIDE`]th along a steady speed, all of them elsewhere.
+/// Nodes (and their times, if given) kept every [`STEADY_NODE_STRIDE`]th along a steady
+/// speed, all of them elsewhere.
 /// Where v is the same at a node and at both its neighbours, t(s) is linear between them
 /// (every ramp and dip starts and ends at a node, [`Profile::ramp_nodes`]), and so is the
 /// Hermite inversion on the kept nodes: the same law at a fraction of the nodes for the
@@ -469,7 +496,8 @@ fn thin_steady(s: Vec<f64>, v: Vec<f64>, t: Vec<f64>) -> (Vec<f64>, Vec<f64>, Ve
     (
         keep.iter().map(|&i| s[i]).collect(),
         keep.iter().map(|&i| v[i]).collect(),
-        keep.iter().map(|&i| t[i]).collect(),
+        // `t` may be empty: thinning before the times are known.
+        keep.iter().filter_map(|&i| t.get(i).copied()).collect(),
     )
 }
 

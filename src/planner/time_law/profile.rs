@@ -319,7 +319,7 @@ impl<'a> Profile<'a> {
     }
 
     /// `v` bounded by the start and stop ramps at arc `s`.
-    fn ends(&self, s: f64, mut v: f64) -> f64 {
+    pub fn ends(&self, s: f64, mut v: f64) -> f64 {
         let (from_start, to_stop) = (s, self.length_mm - s);
         if from_start < self.start.length() {
             v = v.min(self.start.speed_after(from_start));
