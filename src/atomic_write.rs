@@ -1,9 +1,11 @@
 //! Output files are written whole or not at all: each goes to a temporary file in its target
 //! folder, is flushed and synced, and only then renamed over the target.
 //!
-//! A symbolic link is followed: its target is replaced, never the link. A device or a FIFO
-//! (`/dev/null`, a named pipe) is written in place, after every regular output is ready: a
-//! rename would put a regular file where the device was. A folder is refused.
+//! A symbolic link is followed: its target is replaced, never the link. A device, a FIFO or
+//! a pipe (`/dev/null`, a named pipe, `/dev/stdout` on a pipe) is written in place once
+//! every regular output's temporary file is ready and before any is renamed, so that a
+//! failure there (`/dev/full`) commits none of them: a rename would put a regular file
+//! where the device was. A folder is refused.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -30,8 +32,9 @@ enum Target {
     InPlace(PathBuf),
 }
 
-/// `path` with its symbolic links followed (at most 40, as the kernel does).
-fn follow_links(path: &Path) -> PathBuf {
+/// `path` with its symbolic links followed (at most 40, as the kernel does), dangling ones
+/// too: the file a write through them would create.
+pub fn follow_links(path: &Path) -> PathBuf {
     let mut p = path.to_path_buf();
     for _ in 0..40 {
         match std::fs::symlink_metadata(&p) {
@@ -46,15 +49,19 @@ fn follow_links(path: &Path) -> PathBuf {
     p
 }
 
+/// Where `path` goes: what it is is asked of the kernel through the path itself (which
+/// follows `/proc/self/fd` links to a pipe that no path names), what a rename replaces is
+/// the file its links lead to.
 fn target(path: &Path) -> Result<Target, WriteError> {
-    let p = follow_links(path);
-    match std::fs::metadata(&p) {
+    match std::fs::metadata(path) {
         Ok(m) if m.is_dir() => Err(WriteError::Folder {
             path: path.to_path_buf(),
         }),
-        Ok(m) if m.is_file() => Ok(Target::Replace(p)),
-        Ok(_) => Ok(Target::InPlace(p)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Target::Replace(p)),
+        Ok(m) if m.is_file() => Ok(Target::Replace(follow_links(path))),
+        Ok(_) => Ok(Target::InPlace(path.to_path_buf())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Ok(Target::Replace(follow_links(path)))
+        }
         Err(source) => Err(WriteError::Io {
             path: path.to_path_buf(),
             source,
@@ -73,9 +80,11 @@ pub fn check(path: &Path, overwrite: bool) -> Result<(), WriteError> {
     }
 }
 
-/// Writes every `(path, bytes)` atomically. All temporary files are written before any is
-/// renamed, and existing targets are refused up front unless `overwrite`; a failure before
-/// the renames leaves every target untouched and no temporary file behind.
+/// Writes every `(path, bytes)` atomically. All temporary files are written, then the
+/// devices and pipes, then the temporary files renamed; existing targets are refused up
+/// front unless `overwrite`, and the rename without it never replaces a file made since
+/// (a no-replace link). A failure before the renames leaves every target untouched and no
+/// temporary file behind.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), WriteError> {
     let mut targets = Vec::with_capacity(files.len());
     for (path, _) in files {
@@ -117,6 +126,16 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
         tmp.as_file().sync_all().map_err(io)?;
         temps.push((tmp, real, path));
     }
+    for (real, path, bytes) in in_place {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open(&real)
+            .and_then(|mut f| f.write_all(bytes).and_then(|_| f.flush()))
+            .map_err(|source| WriteError::Io {
+                path: path.clone(),
+                source,
+            })?;
+    }
     for (tmp, real, path) in temps {
         let result = if overwrite {
             tmp.persist(&real)
@@ -127,16 +146,6 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
             path: path.clone(),
             source: e.error,
         })?;
-    }
-    for (real, path, bytes) in in_place {
-        std::fs::OpenOptions::new()
-            .write(true)
-            .open(&real)
-            .and_then(|mut f| f.write_all(bytes))
-            .map_err(|source| WriteError::Io {
-                path: path.clone(),
-                source,
-            })?;
     }
     Ok(())
 }

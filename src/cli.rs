@@ -502,17 +502,13 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     if cmd.moni.is_some() {
         export::moni::period_ms(cmd.plan.ts).map_err(Failure::Input)?;
     }
-    check_zone_count(&cmd.plan.reorient_freq, &part)?;
+    let mut params = check_plan_args(&cmd.plan, &part)?;
     let recorded = cmd.plan.load_recorded()?;
-    let mut params = cmd.plan.params();
     let place_note = match cmd.place {
         Some(PlaceMode::Auto) => Some(place(&part, &params, &mut robot)?),
         None => None,
     };
     let auto_note = if cmd.auto_reorient {
-        params
-            .validate()
-            .map_err(|e| Failure::Input(e.to_string()))?;
         let auto = robot::auto_reorient::search(&part.via, &params, &robot)
             .map_err(|e| Failure::Input(part.describe(&e)))?;
         params = auto.params.clone();
@@ -642,15 +638,23 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
 }
 
 /// Checks the parameters before a window or render starts, so a bad one is exit 2.
+/// The plan options' checks every entry point makes before any work: the parameters'
+/// ranges and the zone frequencies' count against the part.
+fn check_plan_args(args: &PlanArgs, part: &LoadedPoints) -> Result<Params, Failure> {
+    let params = args.params();
+    params
+        .validate()
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    check_zone_count(&args.reorient_freq, part)?;
+    Ok(params)
+}
+
 fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failure> {
     let part = args.load()?;
     for w in &part.warnings {
         warn(w);
     }
-    let params = args.params();
-    params
-        .validate()
-        .map_err(|e| Failure::Input(e.to_string()))?;
+    let params = check_plan_args(args, &part)?;
     // The window keeps the remembered parameters unless the command line changed one.
     let params = (ephemeral || params != Params::default()).then_some(params);
     let robot = Some(args.load_robot()?);
@@ -691,6 +695,8 @@ fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
     .collect();
     output_paths::check(&[("--out", cmd.out.as_path())], &inputs, &["--out"])
         .map_err(Failure::Input)?;
+    // A folder (or a file that cannot be) refused before the render's work.
+    atomic_write::check(&cmd.out, true)?;
     let start = StartOptions {
         plot_tab: Some(cmd.plot),
         show_arrows: Some(!cmd.no_arrows),

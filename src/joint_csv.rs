@@ -1,22 +1,36 @@
-//! The joint CSV: `t_s,a1_deg,..,a6_deg`, one row a trajectory sample (the rows of the
-//! trajectory CSV), in the controller's axis conventions (`assets/nj130-2.6.toml`).
+//! The joint CSV: `t_s,a1_deg,..,a6_deg,reachable`, one row a trajectory sample (the rows
+//! of the trajectory CSV), in the controller's axis conventions (`assets/nj130-2.6.toml`).
+//! A sample out of the robot's reach has no joint values: its cells are empty and its
+//! `reachable` 0, never a pose the robot would not take.
 
 use crate::planner::Plan;
 use crate::robot::JointPath;
 
 /// The header line's fields.
-pub const HEADER: [&str; 7] = [
-    "t_s", "a1_deg", "a2_deg", "a3_deg", "a4_deg", "a5_deg", "a6_deg",
+pub const HEADER: [&str; 8] = [
+    "t_s",
+    "a1_deg",
+    "a2_deg",
+    "a3_deg",
+    "a4_deg",
+    "a5_deg",
+    "a6_deg",
+    "reachable",
 ];
 
 /// The whole file as bytes; `joints` must be the joint path of `plan`.
 pub fn to_bytes(plan: &Plan, joints: &JointPath) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples().len() * 80));
     w.write_record(HEADER)?;
-    for (s, q) in plan.samples().iter().zip(&joints.q) {
-        let mut row = Vec::with_capacity(7);
+    for ((s, q), ok) in plan.samples().iter().zip(&joints.q).zip(&joints.reachable) {
+        let mut row = Vec::with_capacity(HEADER.len());
         row.push(format!("{:.4}", s.t_s));
-        row.extend(q.iter().map(|a| format!("{:.6}", a.to_degrees())));
+        if *ok {
+            row.extend(q.iter().map(|a| format!("{:.6}", a.to_degrees())));
+        } else {
+            row.extend(std::iter::repeat_n(String::new(), 6));
+        }
+        row.push(u8::from(*ok).to_string());
         w.write_record(&row)?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))

@@ -9,11 +9,13 @@ pub fn is_stdout(path: &Path) -> bool {
 }
 
 /// `path` made absolute with its links resolved, as far as it exists (a file not yet
-/// written resolves through its folder).
+/// written, or behind a dangling link, resolves through its folder: the file a write
+/// would create).
 fn canonical(path: &Path) -> PathBuf {
     if let Ok(p) = std::fs::canonicalize(path) {
         return p;
     }
+    let path = &crate::atomic_write::follow_links(path);
     let parent = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

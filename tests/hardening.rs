@@ -411,3 +411,157 @@ fn absurd_parts_are_refused_before_any_work_naming_their_segment() {
     let o = pathtune(&["plan", "--points", &long, "--raw"]);
     assert_eq!(o.status.code(), Some(0), "{}", err(&o));
 }
+
+#[test]
+fn a_dangling_link_cannot_make_one_output_overwrite_another() {
+    let dir = tempfile::tempdir().unwrap();
+    let q = dir.path();
+    std::os::unix::fs::symlink("s.csv", q.join("lnk.csv")).unwrap();
+    let o = pathtune(&[
+        "plan",
+        "--csv",
+        q.join("s.csv").to_str().unwrap(),
+        "--joints",
+        q.join("lnk.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(
+        err(&o).contains("--csv and --joints name the same file"),
+        "{}",
+        err(&o)
+    );
+    assert!(!q.join("s.csv").exists());
+}
+
+#[test]
+fn standard_output_by_its_device_name_is_written_in_place_on_a_pipe() {
+    for name in ["/dev/stdout", "/dev/fd/1"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+            .args(["plan", "--json", name])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", err(&out));
+        // The JSON, then the table (the JSON went to a file, as far as pathtune knows).
+        let m: serde_json::Value = serde_json::Deserializer::from_slice(&out.stdout)
+            .into_iter()
+            .next()
+            .expect("a JSON object")
+            .unwrap_or_else(|e| panic!("{name}: {e}: {}", String::from_utf8_lossy(&out.stdout)));
+        assert!(m["total_time_s"].as_f64().unwrap() > 28.0);
+    }
+}
+
+#[test]
+fn one_output_failing_commits_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let ok = dir.path().join("ok.csv");
+    let o = pathtune(&["plan", "--csv", ok.to_str().unwrap(), "--json", "/dev/full"]);
+    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
+    assert!(err(&o).contains("/dev/full"), "{}", err(&o));
+    assert!(
+        !ok.exists(),
+        "the trajectory was committed without its JSON"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "no temporary file"
+    );
+}
+
+#[test]
+fn render_and_the_window_check_the_plan_options_as_plan_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("r.png");
+    let o = pathtune(&[
+        "render",
+        "--out",
+        png.to_str().unwrap(),
+        "--reorient-freq",
+        "1,2,3,4,5",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("--reorient-freq: 5 values"), "{}", err(&o));
+    assert!(!png.exists());
+    // A folder as the picture: refused before the render's work.
+    let t = std::time::Instant::now();
+    let o = pathtune(&["render", "--out", &format!("{}/", dir.path().display())]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("is a folder"), "{}", err(&o));
+    assert!(t.elapsed().as_secs_f64() < 5.0);
+}
+
+#[test]
+fn robot_numbers_and_arrays_are_checked_with_their_field() {
+    let base = pathtune::robot::NJ130_TOML;
+    for (from, to, needle) in [
+        (
+            "offsets_deg = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
+            "offsets_deg = [nan, 0.0, 0.0, 0.0, 0.0, 0.0]",
+            "kinematics.offsets_deg[1]: NaN is outside -360..360 deg",
+        ),
+        (
+            "c2 = 1160.0",
+            "c2 = 1e300",
+            "kinematics.c2: 1.000e300 mm is outside",
+        ),
+        (
+            "home_deg = [0.0, 20.0, -110.0, 0.0, 90.0, 0.0]",
+            "home_deg = [0,20,-110,0,90,0,\"junk\"]",
+            "home_deg: 7 values given, it takes 6",
+        ),
+        (
+            "signs = [-1, 1, -1, -1, 1, -1]",
+            "signs = [-1, 1, -1, -1, 1, -1, 1]",
+            "kinematics.signs: 7 values given, it takes 6",
+        ),
+        (
+            "xyz_mm = [0.0, 0.0, 250.0]",
+            "xyz_mm = [0.0, 0.0, 250.0, 4.0]",
+            "tool.xyz_mm: 4 values given, it takes 3",
+        ),
+        (
+            "max_speed_deg_s = 230.0",
+            "max_speed_deg_s = 5e-324",
+            "max_speed_deg_s: 4.941e-324 is outside its valid range 0.001..",
+        ),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let bad = base.replacen(from, to, 1);
+        let e = pathtune::robot::Robot::parse("r.toml", &bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("r.toml: ") && e.contains(needle), "{e}");
+    }
+}
+
+#[test]
+fn the_joint_csv_marks_what_is_out_of_reach_instead_of_inventing_a_pose() {
+    let dir = tempfile::tempdir().unwrap();
+    let joints = dir.path().join("j.csv");
+    // The hood 3.4 m out in front: partly out of reach.
+    let o = pathtune(&[
+        "plan",
+        "--uframe",
+        "2200,0,-300,0,0,0",
+        "--joints",
+        joints.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let text = std::fs::read_to_string(&joints).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let out: Vec<&Vec<&str>> = rows.iter().filter(|r| r[7] == "0").collect();
+    assert!(!out.is_empty(), "some samples out of reach");
+    assert!(out.iter().all(|r| r[1..7].iter().all(|c| c.is_empty())));
+    assert!(
+        rows.iter()
+            .filter(|r| r[7] == "1")
+            .all(|r| r[1..7].iter().all(|c| c.parse::<f64>().is_ok()))
+    );
+}

@@ -343,7 +343,7 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("t_s,a1_deg,a2_deg,a3_deg,a4_deg,a5_deg,a6_deg")
+        Some("t_s,a1_deg,a2_deg,a3_deg,a4_deg,a5_deg,a6_deg,reachable")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
@@ -353,6 +353,7 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
     assert_eq!(rows.len() as u64, m["samples"].as_u64().unwrap());
     let robot = Robot::nj130().unwrap();
     for r in &rows {
+        assert_eq!(r[7], 1.0, "every sample of the hood is in reach");
         for a in 0..6 {
             let l = &robot.joints[a];
             assert!(

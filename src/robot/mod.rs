@@ -50,6 +50,62 @@ pub struct Robot {
     pub base: Pos,
 }
 
+/// The longest link an arm description may give, mm (100 m: no arm; beyond it a unit
+/// mistake, and 1e300 printed joint angles of 0.000000).
+pub const MAX_LINK_MM: f64 = 100_000.0;
+/// The widest joint range, degrees (ten turns: axis 6 of some arms turns +-2700).
+pub const MAX_RANGE_DEG: f64 = 3600.0;
+/// The valid range of a joint's speed, acceleration and jerk limits (deg/s, deg/s^2,
+/// deg/s^3): below it a limit no axis moves within (5e-324 printed "inf%").
+pub const MIN_LIMIT: f64 = 1e-3;
+pub const MAX_LIMIT: f64 = 1e9;
+
+/// The arrays of a robot file and their lengths: serde's fixed arrays take the first six
+/// of seven elements and drop the rest without a word.
+const ARRAYS: [(&str, &str, usize); 9] = [
+    ("", "home_deg", 6),
+    ("kinematics", "offsets_deg", 6),
+    ("kinematics", "signs", 6),
+    ("uframe", "xyz_mm", 3),
+    ("uframe", "zyz_deg", 3),
+    ("tool", "xyz_mm", 3),
+    ("tool", "zyz_deg", 3),
+    ("base", "xyz_mm", 3),
+    ("base", "zyz_deg", 3),
+];
+
+/// Refuses an array of a robot file with another length than its own, naming it and its
+/// line.
+fn array_lengths(text: &str) -> Result<(), String> {
+    let value: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    for (table, key, len) in ARRAYS {
+        let holder = if table.is_empty() {
+            Some(&value)
+        } else {
+            value.get(table).and_then(|t| t.as_table())
+        };
+        let Some(toml::Value::Array(items)) = holder.and_then(|t| t.get(key)) else {
+            continue;
+        };
+        if items.len() != len {
+            let name = if table.is_empty() {
+                key.to_string()
+            } else {
+                format!("{table}.{key}")
+            };
+            let line = text
+                .lines()
+                .position(|l| l.trim_start().starts_with(key))
+                .map_or(String::new(), |i| format!("line {}: ", i + 1));
+            return Err(format!(
+                "{line}{name}: {} values given, it takes {len}",
+                items.len()
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A bad robot file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}: {message}")]
@@ -86,12 +142,22 @@ impl Robot {
         };
         let robot: Robot =
             toml::from_str(text).map_err(|e| err(e.to_string().trim_end().replace('\n', " ")))?;
+        array_lengths(text).map_err(err)?;
         robot.validate().map_err(err)?;
         Ok(robot)
     }
 
     fn validate(&self) -> Result<(), String> {
         let k = &self.kinematics;
+        for (i, v) in k.offsets_deg.iter().enumerate() {
+            if !(v.is_finite() && v.abs() <= 360.0) {
+                return Err(format!(
+                    "kinematics.offsets_deg[{}]: {} is outside -360..360 deg",
+                    i + 1,
+                    crate::report::bounded(*v)
+                ));
+            }
+        }
         for (name, v) in [
             ("a1", k.a1),
             ("a2", k.a2),
@@ -103,6 +169,12 @@ impl Robot {
         ] {
             if !v.is_finite() {
                 return Err(format!("kinematics.{name}: not a finite number"));
+            }
+            if v.abs() > MAX_LINK_MM {
+                return Err(format!(
+                    "kinematics.{name}: {} mm is outside -{MAX_LINK_MM}..{MAX_LINK_MM} mm",
+                    crate::report::bounded(v)
+                ));
             }
         }
         if k.c2 <= 0.0 || k.c3 <= 0.0 {
@@ -125,21 +197,40 @@ impl Robot {
                     at("min_deg/max_deg")
                 ));
             }
-            if !(j.max_speed_deg_s.is_finite() && j.max_speed_deg_s > 0.0) {
-                return Err(format!("{}: must be > 0", at("max_speed_deg_s")));
+            if j.min_deg.abs() > MAX_RANGE_DEG || j.max_deg.abs() > MAX_RANGE_DEG {
+                return Err(format!(
+                    "{}: outside -{MAX_RANGE_DEG}..{MAX_RANGE_DEG} deg",
+                    at("min_deg/max_deg")
+                ));
             }
-            if !(j.max_accel_deg_s2.is_finite() && j.max_accel_deg_s2 > 0.0) {
-                return Err(format!("{}: must be > 0", at("max_accel_deg_s2")));
-            }
-            if !(j.max_jerk_deg_s3.is_finite() && j.max_jerk_deg_s3 > 0.0) {
-                return Err(format!("{}: must be > 0", at("max_jerk_deg_s3")));
+            for (name, v) in [
+                ("max_speed_deg_s", j.max_speed_deg_s),
+                ("max_accel_deg_s2", j.max_accel_deg_s2),
+                ("max_jerk_deg_s3", j.max_jerk_deg_s3),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(format!("{}: must be > 0", at(name)));
+                }
+                if !(MIN_LIMIT..=MAX_LIMIT).contains(&v) {
+                    return Err(format!(
+                        "{}: {} is outside its valid range {MIN_LIMIT}..{MAX_LIMIT}",
+                        at(name),
+                        crate::report::bounded(v)
+                    ));
+                }
             }
         }
         self.uframe.check().map_err(|e| format!("uframe: {e}"))?;
         self.tool.check().map_err(|e| format!("tool: {e}"))?;
         self.base.check().map_err(|e| format!("base: {e}"))?;
-        if self.home_deg.iter().any(|v| !v.is_finite()) {
-            return Err("home_deg: values must be finite".into());
+        if self
+            .home_deg
+            .iter()
+            .any(|v| !(v.is_finite() && v.abs() <= MAX_RANGE_DEG))
+        {
+            return Err(format!(
+                "home_deg: values must be finite, within -{MAX_RANGE_DEG}..{MAX_RANGE_DEG} deg"
+            ));
         }
         Ok(())
     }
