@@ -109,6 +109,7 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => Path::new(".").to_path_buf(),
         };
+        remove_stale_temporaries(&dir);
         let mut tmp = tempfile::Builder::new()
             .prefix(".pathtune-")
             .suffix(".tmp")
@@ -148,6 +149,37 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
         })?;
     }
     Ok(())
+}
+
+/// A temporary file of pathtune's own naming older than this is a killed run's (a write
+/// lasts seconds), s.
+pub const STALE_TEMPORARY_S: u64 = 600;
+
+/// Removes the temporary files a killed run left in `dir` (`.pathtune-*.tmp`, older than
+/// [`STALE_TEMPORARY_S`]): a kill -9 mid-write left up to 450 MB behind. Quietly: a file
+/// it cannot remove is left as it is.
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let now = std::time::SystemTime::now();
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        if !(name.starts_with(".pathtune-") && name.ends_with(".tmp")) {
+            continue;
+        }
+        let old = e
+            .metadata()
+            .ok()
+            .filter(std::fs::Metadata::is_file)
+            .and_then(|m| m.modified().ok())
+            .and_then(|t| now.duration_since(t).ok())
+            .is_some_and(|age| age.as_secs() > STALE_TEMPORARY_S);
+        if old {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
 }
 
 /// One file, atomically.

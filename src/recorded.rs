@@ -154,6 +154,18 @@ fn best_lag(plan: &Track, rec: &Track, near: Option<f64>) -> f64 {
     (a + b) / 2.0
 }
 
+/// The longest step between two records a log may have, s.
+pub const MAX_RECORD_STEP_S: f64 = 0.1;
+/// A log lasts at most this many times the plan (and a minute): the approach and the
+/// return of one replay, not a day of production.
+pub const MAX_LOG_OVER_PLAN: f64 = 10.0;
+/// The fewest records a comparison takes.
+pub const MIN_RECORDS: usize = 20;
+/// The largest deviation from the plan a log of its part may show, mm: beyond it the
+/// log is of another part (743 mm on the hood against another seam's log), or corrupt (a
+/// record at 3e38 mm).
+pub const MAX_DEVIATION_MM: f64 = 100.0;
+
 /// Compares a recorded log with the plan it replayed (module doc).
 pub fn compare(plan: &Plan, log: &MoniLog) -> Result<Comparison, String> {
     compare_near(plan, log, None)
@@ -171,6 +183,23 @@ pub fn compare_near(plan: &Plan, log: &MoniLog, near: Option<f64>) -> Result<Com
         ));
     }
     let ts = plan.params().ts_s;
+    let plan_s = plan.metrics().total_time_s.max(ts);
+    // The header's decimation and period are the log's word for its own time: a record
+    // every 65 s (period 2 ms, decimation 32767) was searched for minutes and "compared"
+    // on one record.
+    if !(rec_dt > 0.0 && rec_dt <= MAX_RECORD_STEP_S) {
+        return Err(format!(
+            "a record every {rec_dt} s (period {} ms x decimation {}): a recorded log has \
+             one every {MAX_RECORD_STEP_S} s at most",
+            log.period_ms, log.decimation
+        ));
+    }
+    let log_s = log.records.len() as f64 * rec_dt;
+    if log_s > MAX_LOG_OVER_PLAN * plan_s + 60.0 {
+        return Err(format!(
+            "the log lasts {log_s:.0} s, the plan {plan_s:.1} s: is it the log of this part?"
+        ));
+    }
     let plan_pos: Vec<Vector3<f64>> = plan.samples().iter().map(|s| s.pos_mm.into()).collect();
     let rec_pos: Vec<Vector3<f64>> = log
         .records
@@ -188,12 +217,26 @@ pub fn compare_near(plan: &Plan, log: &MoniLog, near: Option<f64>) -> Result<Com
     let lag = best_lag(&track, &rec, near);
     let mut out = against_the_plan(plan, &track, &rec, lag);
     let covered = out.recorded_samples as f64 * rec_dt / track.duration().max(ts);
-    if covered < MIN_COVERAGE {
+    if covered < MIN_COVERAGE || out.recorded_samples < MIN_RECORDS {
         return Err(format!(
-            "the log covers {:.0} % of the plan once aligned (at least {:.0} % needed): is it \
-             the log of this part?",
+            "the log covers {:.0} % of the plan once aligned, {} (at least {:.0} % and {} \
+             needed): is it the log of this part?",
             100.0 * covered.min(1.0),
-            100.0 * MIN_COVERAGE
+            crate::words::counted(out.recorded_samples, "record"),
+            100.0 * MIN_COVERAGE,
+            MIN_RECORDS
+        ));
+    }
+    let start_off = (rec.at(lag.max(0.0)) - plan_pos[0]).norm();
+    if !(out.recorded_max_deviation_mm <= MAX_DEVIATION_MM) {
+        return Err(format!(
+            "the log does not follow this plan: once aligned it starts {} mm from it and \
+             strays {} mm at most, over {:.0} % of the plan (a log of this part strays \
+             millimetres; at most {MAX_DEVIATION_MM} mm is compared): is it the log of this \
+             part?",
+            crate::report::bounded((start_off * 10.0).round() / 10.0),
+            crate::report::bounded((out.recorded_max_deviation_mm * 10.0).round() / 10.0),
+            100.0 * covered.min(1.0)
         ));
     }
     out.sample_deviation_mm = plan_pos

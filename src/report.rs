@@ -108,13 +108,7 @@ pub fn table(part: &str, params: &Params, m: &Metrics) -> String {
 
 /// A number as a person reads it: up to six significant digits, never 300.
 pub fn bounded(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
-        format!("{v:.3e}")
-    } else {
-        let s = format!("{v:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    }
+    crate::planner::params::shown(v)
 }
 
 /// One corner slow-down as the table, the JSON and the window give it.

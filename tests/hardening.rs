@@ -216,7 +216,11 @@ fn ranges_zone_counts_and_negative_numbers_are_checked() {
         ),
         (
             vec!["--safe-pose", "999,0,0,0,0,0"],
-            "j1: 999 deg is outside",
+            "j1 = 999 deg is outside axis 1's range -180..180 deg",
+        ),
+        (
+            vec!["--safe-pose", "9999,0,0,0,0,0"],
+            "j1: 9999 deg is outside its valid range -3600..3600 deg",
         ),
         (
             vec!["--safe-pose", "0,80,-90,0,90,0"],
@@ -564,4 +568,144 @@ fn the_joint_csv_marks_what_is_out_of_reach_instead_of_inventing_a_pose() {
             .filter(|r| r[7] == "1")
             .all(|r| r[1..7].iter().all(|c| c.parse::<f64>().is_ok()))
     );
+}
+
+/// A moni log of `args`' plan, written by pathtune into `dir` as `name`.
+fn log_of(dir: &std::path::Path, name: &str, args: &[&str]) -> std::path::PathBuf {
+    let path = dir.join(name);
+    let mut all = vec!["plan", "--moni", path.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let o = pathtune(&all);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    path
+}
+
+#[test]
+fn a_recorded_log_is_held_to_its_own_time_and_to_this_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = log_of(dir.path(), "good.log", &[]);
+    let bytes = std::fs::read(&good).unwrap();
+    // The preamble's decimation (bytes 5-6) at 32767: a record every 65 s.
+    let mut slow = bytes.clone();
+    slow[5..7].copy_from_slice(&32767_i16.to_le_bytes());
+    let slow_path = dir.path().join("slow.log");
+    std::fs::write(&slow_path, &slow).unwrap();
+    let t = std::time::Instant::now();
+    let o = pathtune(&["plan", "--recorded", slow_path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("a record every 65.534 s"), "{}", err(&o));
+    assert!(t.elapsed().as_secs_f64() < 10.0, "refused at once");
+    // moni-info counts the decimation in the duration, and escapes the header's name.
+    let o = pathtune(&["moni-info", slow_path.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("one every 65534 ms (period 2 ms x decimation 32767)"),
+        "{out}"
+    );
+    let at = bytes
+        .windows(9)
+        .position(|w| w == b"NJ1_06016")
+        .expect("the robot's name in the header");
+    let mut forged = bytes.clone();
+    forged[at..at + 9].copy_from_slice(b"\x1b[2J\r\nOK!");
+    let forged_path = dir.path().join("forged.log");
+    std::fs::write(&forged_path, &forged).unwrap();
+    let o = pathtune(&["moni-info", forged_path.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("robot: \\x1b[2J\\x0d\\x0aOK!") && !out.contains('\x1b'),
+        "{out}"
+    );
+    // The log of another part, compared with the hood: refused, saying how far off it is.
+    let raster = dir.path().join("raster.csv");
+    std::fs::write(
+        &raster,
+        common::programs::program(0, 3, 136.6, 28.0).to_csv(),
+    )
+    .unwrap();
+    let other = log_of(
+        dir.path(),
+        "other.log",
+        &["--points", raster.to_str().unwrap(), "--speed", "136.6"],
+    );
+    let o = pathtune(&["plan", "--recorded", other.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(
+        err(&o).contains("the log does not follow this plan")
+            && err(&o).contains("mm from it")
+            && err(&o).contains("is it the log of this part?"),
+        "{}",
+        err(&o)
+    );
+    // The hood's own log is compared.
+    let o = pathtune(&["plan", "--recorded", good.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+}
+
+#[test]
+fn small_things_stay_small() {
+    // A 120 KB program name is not echoed whole.
+    let long = "x".repeat(120_000);
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("m.log");
+    let pdl = dir.path().join("m.pdl");
+    let o = pathtune(&[
+        "plan",
+        "--moni",
+        log.to_str().unwrap(),
+        "--pdl",
+        pdl.to_str().unwrap(),
+        "--program",
+        &format!("1{long}"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).len() < 400, "{} bytes of message", err(&o).len());
+    // A number far out of range is printed short.
+    let o = pathtune(&["plan", "--velocity", "1e308"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("1.000e308") && err(&o).len() < 200,
+        "{}",
+        err(&o)
+    );
+    // The safe pose's axes against their own ranges: axis 6 of the NJ130 turns +-2700.
+    let o = pathtune(&["plan", "--safe-pose", "0,0,-90,0,90,400"]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let o = pathtune(&["plan", "--safe-pose", "0,0,-90,0,90,2800"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("j6 = 2800 deg is outside axis 6's range"),
+        "{}",
+        err(&o)
+    );
+    // A killed run's temporary file in the output's folder is removed by the next run.
+    let stale = dir.path().join(".pathtune-killed.tmp");
+    std::fs::write(&stale, vec![0u8; 1000]).unwrap();
+    let old = std::time::SystemTime::now() - std::time::Duration::from_secs(3600);
+    std::fs::File::options()
+        .write(true)
+        .open(&stale)
+        .unwrap()
+        .set_modified(old)
+        .unwrap();
+    let fresh = dir.path().join(".pathtune-other-run.tmp");
+    std::fs::write(&fresh, b"a run writing now").unwrap();
+    let csv = dir.path().join("t.csv");
+    let o = pathtune(&["plan", "--csv", csv.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    assert!(!stale.exists(), "the stale temporary file is gone");
+    assert!(fresh.exists(), "a fresh one may be another run's");
+}
+
+#[test]
+fn huge_and_tiny_normals_are_normals_in_a_file_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("n.csv");
+    std::fs::write(
+        &p,
+        "x,y,z,nx,ny,nz\n0,0,0,0,0,1e155\n10,0,0,0,0,1e-170\n20,0,0,0,0,1\n",
+    )
+    .unwrap();
+    let o = pathtune(&["plan", "--points", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
 }

@@ -2,6 +2,19 @@
 
 use super::moni::{self, MoniLog};
 
+/// `text` with what a terminal would act on escaped: control characters (an ESC, a CR, a
+/// line feed in a header's name forged a "checksum: OK" line) as `\xNN`, and a backslash
+/// doubled.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            '\\' => "\\\\".to_string(),
+            c if c.is_control() => format!("\\x{:02x}", c as u32),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
 /// Header, checksum verdict and a summary of the records.
 pub fn describe(name: &str, bytes: &[u8], log: &MoniLog) -> String {
     let mut out = format!("{name}: C5G moni log, {} bytes\n", bytes.len());
@@ -38,7 +51,7 @@ pub fn describe(name: &str, bytes: &[u8], log: &MoniLog) -> String {
         "  speeds: start {:.4}, max {:.4}, end {:.4} m/s\n",
         log.start_speed_m_s, log.max_speed_m_s, log.end_speed_m_s
     );
-    out += &format!("  robot: {}\n", log.robot_name);
+    out += &format!("  robot: {}\n", printable(&log.robot_name));
     let verdict = if moni::has_pathtune_checksum(bytes, log) {
         "matches pathtune's checksum (wrapping u32 sum of the record bytes; the controller's own function is not published)"
     } else {
@@ -46,10 +59,13 @@ pub fn describe(name: &str, bytes: &[u8], log: &MoniLog) -> String {
     };
     out += &format!("  checksum: {:#010x} {verdict}\n", log.checksum as u32);
     let n = log.records.len();
+    let step_ms = f64::from(log.period_ms) * f64::from(log.decimation.max(1));
     out += &format!(
-        "  records: {n}, duration {:.3} s at {} ms\n",
-        n as f64 * log.period_ms as f64 / 1000.0,
-        log.period_ms
+        "  records: {n}, duration {:.3} s, one every {} ms (period {} ms x decimation {})\n",
+        n as f64 * step_ms / 1000.0,
+        step_ms,
+        log.period_ms,
+        log.decimation
     );
     if let (Some(first), Some(last)) = (log.records.first(), log.records.last()) {
         let (lo, hi) = log

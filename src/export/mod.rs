@@ -90,9 +90,15 @@ impl ExportOptions {
                 .all(|c| c.is_ascii_alphanumeric() || c == '_')
             && self.program.len() <= 32;
         if !ok_ident {
+            let shown: String = self.program.chars().take(40).collect();
+            let more = if self.program.chars().count() > 40 {
+                format!("... ({} bytes)", self.program.len())
+            } else {
+                String::new()
+            };
             return Err(ExportError::Options(format!(
-                "program name `{}`: a PDL2 name starts with a letter and has at most 32 letters, digits or '_'",
-                self.program
+                "program name `{}{more}`: a PDL2 name starts with a letter and has at most 32 letters, digits or '_'",
+                shown.escape_debug()
             )));
         }
         if self.rpl_dir.contains('\'') || self.rpl_dir.contains('\n') {

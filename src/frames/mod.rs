@@ -7,5 +7,5 @@ pub mod normal;
 mod pos;
 pub mod pose;
 
-pub use pos::{ANGLE_LIMIT_DEG, JointPose, POS_LIMIT_MM, Pos, parse_six, short};
+pub use pos::{ANGLE_LIMIT_DEG, JOINT_LIMIT_DEG, JointPose, POS_LIMIT_MM, Pos, parse_six, short};
 pub use pose::Pose;

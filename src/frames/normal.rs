@@ -61,12 +61,14 @@ pub fn tool_quaternion(
     lead_rad: f64,
     tilt_rad: f64,
 ) -> Result<[f64; 4], NormalError> {
-    let n = Vector3::from(normal);
-    let len = n.norm();
-    if len == 0.0 || !len.is_finite() {
+    // Scaled by its largest component first: (0, 0, 1e155) squared overflows to infinity,
+    // (0, 0, 1e-170) to zero.
+    let big = normal.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if big == 0.0 || !big.is_finite() {
         return Err(NormalError::Zero);
     }
-    let z = -n / len;
+    let n = Vector3::from(normal) / big;
+    let z = -n / n.norm();
     let t = Vector3::from(tangent).normalize();
     let across = t - z * t.dot(&z);
     let angle_deg = across.norm().clamp(0.0, 1.0).asin().to_degrees();
@@ -93,6 +95,16 @@ mod tests {
 
     fn close(a: [f64; 3], b: [f64; 3]) -> bool {
         (Vector3::from(a) - Vector3::from(b)).norm() < 1e-12
+    }
+
+    #[test]
+    fn huge_and_tiny_normals_are_normals() {
+        let unit = tool_quaternion([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.0, 0.0).unwrap();
+        for scale in [1e155, 1e300, 1e-170, 1e-300] {
+            let q = tool_quaternion([1.0, 0.0, 0.0], [0.0, 0.0, scale], 0.0, 0.0).unwrap();
+            assert_eq!(q, unit, "{scale}");
+        }
+        assert!(tool_quaternion([1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.0, 0.0).is_err());
     }
 
     #[test]

@@ -54,8 +54,11 @@ pub fn short(v: f64) -> String {
 
 /// The largest |x|, |y| or |z| of a POS, mm (100 m: any robot cell).
 pub const POS_LIMIT_MM: f64 = 100_000.0;
-/// The largest |angle| of a POS or a joint pose, degrees.
+/// The largest |angle| of a POS, degrees.
 pub const ANGLE_LIMIT_DEG: f64 = 360.0;
+/// The largest |angle| of a joint pose, degrees (ten turns: some arms' axis 6 turns
+/// +-2700); each axis is then held to its robot's own range.
+pub const JOINT_LIMIT_DEG: f64 = 3600.0;
 
 impl fmt::Display for Pos {
     /// `x,y,z,a,e,r`, as the command line takes it.
@@ -108,9 +111,9 @@ impl FromStr for JointPose {
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let v = parse_six(s)?;
-        if let Some(i) = v.iter().position(|a| a.abs() > ANGLE_LIMIT_DEG) {
+        if let Some(i) = v.iter().position(|a| a.abs() > JOINT_LIMIT_DEG) {
             return Err(format!(
-                "j{}: {} deg is outside its valid range -{ANGLE_LIMIT_DEG}..{ANGLE_LIMIT_DEG} deg",
+                "j{}: {} deg is outside its valid range -{JOINT_LIMIT_DEG}..{JOINT_LIMIT_DEG} deg",
                 i + 1,
                 short(v[i])
             ));

@@ -113,13 +113,27 @@ impl Default for Params {
     }
 }
 
+/// A number as a person reads it in a message: up to six significant digits, in
+/// scientific notation beyond a million or below 1e-4 (a `--velocity 1e308` was printed
+/// with its 309 digits).
+pub fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e6 || v.abs() < 1e-4) {
+        format!("{v:.3e}")
+    } else if v.is_finite() {
+        let s = format!("{v:.6}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v}")
+    }
+}
+
 fn check_range(field: &'static str, value: f64, (lo, hi): (f64, f64)) -> Result<(), PlanError> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
         Err(PlanError::Param {
             field,
-            message: format!("{value} is outside its valid range {lo}..{hi}"),
+            message: format!("{} is outside its valid range {lo}..{hi}", shown(value)),
         })
     }
 }
@@ -256,6 +270,23 @@ mod tests {
                 .to_string()
                 .contains("reorient_freq_hz")
         );
+    }
+
+    #[test]
+    fn numbers_in_messages_stay_short() {
+        let p = Params {
+            velocity: 1e308,
+            ..Params::default()
+        };
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.contains("1.000e308 is outside") && msg.len() < 80,
+            "{msg}"
+        );
+        assert_eq!(shown(1.2), "1.2");
+        assert_eq!(shown(-0.0005), "-0.0005");
+        assert_eq!(shown(5e-324), "4.941e-324");
+        assert_eq!(shown(f64::NAN), "NaN");
     }
 
     #[test]

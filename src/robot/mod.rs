@@ -54,7 +54,7 @@ pub struct Robot {
 /// mistake, and 1e300 printed joint angles of 0.000000).
 pub const MAX_LINK_MM: f64 = 100_000.0;
 /// The widest joint range, degrees (ten turns: axis 6 of some arms turns +-2700).
-pub const MAX_RANGE_DEG: f64 = 3600.0;
+pub const MAX_RANGE_DEG: f64 = crate::frames::JOINT_LIMIT_DEG;
 /// The valid range of a joint's speed, acceleration and jerk limits (deg/s, deg/s^2,
 /// deg/s^3): below it a limit no axis moves within (5e-324 printed "inf%").
 pub const MIN_LIMIT: f64 = 1e-3;
