@@ -10,8 +10,10 @@ use std::path::Path;
 pub const POINTS_CAP: u64 = 64 << 20;
 /// Robot description: 1 MiB (the NJ130-2.6's is 3 KiB).
 pub const ROBOT_CAP: u64 = 1 << 20;
-/// Moni log: 512 MiB (a plan at the largest sample count the planner makes is about 200 MiB).
-pub const MONI_CAP: u64 = 512 << 20;
+/// Moni log: 256 MiB, 3.7 hours of records at 2 ms (a plan at the largest sample count the
+/// planner makes is about 115 MiB). At 512 MiB, reading one held the bytes and their
+/// decoded records at once: 1.17 GB.
+pub const MONI_CAP: u64 = 256 << 20;
 
 /// The whole of text file `path`, or why not, in words (the caller adds the file name).
 /// It is read in chunks, so a NUL byte, which no text file has, refuses a binary file or a

@@ -1,0 +1,84 @@
+//! The memory a run takes, asserted: the largest part the planner's bounds let through and
+//! a moni log at the reader's cap each stay under 1 GB (the peak resident size of the
+//! `pathtune` process, from the kernel's account of this test's children).
+
+mod common;
+
+use pathtune::export::{self, ExportOptions, moni};
+
+/// The largest peak resident size of this process's waited-for children so far, bytes.
+fn children_peak_bytes() -> u64 {
+    // SAFETY: getrusage only writes the struct it is given.
+    let usage = unsafe {
+        let mut u: libc::rusage = std::mem::zeroed();
+        assert_eq!(libc::getrusage(libc::RUSAGE_CHILDREN, &mut u), 0);
+        u
+    };
+    usage.ru_maxrss as u64 * 1024
+}
+
+/// The bound asserted, bytes.
+const GIGABYTE: u64 = 1 << 30;
+
+#[test]
+fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
+    let dir = tempfile::tempdir().unwrap();
+    // A seam of normals whose one gap of 1.1 um sets n_samp (A.3): 2.65 million samples,
+    // the most the bounds let through at the seed's Velocity (a longer seam is refused).
+    let mut text = String::from("x,y,z,nx,ny,nz\n");
+    let mut x = 0.0_f64;
+    for i in 0..80 {
+        text += &format!("{x},{},0,0,0,1\n", 10.0 * (x / 100.0).sin());
+        x += if i == 40 { 0.0011 } else { 9.0 };
+    }
+    let seam = dir.path().join("gap.csv");
+    std::fs::write(&seam, text).unwrap();
+    let o = common::pathtune(&["plan", "--points", seam.to_str().unwrap(), "--json", "-"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        m["samples"].as_u64().unwrap() > 2_000_000,
+        "{}",
+        m["samples"]
+    );
+    // A moni log at the reader's cap: the hood's records repeated.
+    let hood = common::hood_plan(&Default::default());
+    let stamp = export::Stamp {
+        date: [20, 12, 26],
+        time: [9, 0, 0, 0],
+    };
+    let mut log = export::moni_log(&hood, &ExportOptions::default(), stamp);
+    let cap = pathtune::input_file::MONI_CAP as usize;
+    let records = (cap - 496) / 40;
+    let one = log.records.clone();
+    log.records = one.iter().cycle().take(records).copied().collect();
+    let bytes = moni::encode(&log);
+    assert!(
+        bytes.len() <= cap && bytes.len() > cap - 40,
+        "{}",
+        bytes.len()
+    );
+    let big = dir.path().join("big.log");
+    std::fs::write(&big, &bytes).unwrap();
+    drop((bytes, log, one));
+    let o = common::pathtune(&["moni-info", big.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("records: {records}")));
+    let peak = children_peak_bytes();
+    eprintln!("peak resident size of a run: {:.0} MB", peak as f64 / 1e6);
+    assert!(
+        peak < GIGABYTE,
+        "a run took {:.0} MB at its peak",
+        peak as f64 / 1e6
+    );
+}
