@@ -86,6 +86,19 @@ pub fn check(path: &Path, overwrite: bool) -> Result<(), WriteError> {
 /// (a no-replace link). A failure before the renames leaves every target untouched and no
 /// temporary file behind.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), WriteError> {
+    prepare(files, overwrite)?.commit()
+}
+
+/// A run's outputs made ready: their temporary files written, the devices and pipes still
+/// to write, nothing committed ([`write_all`] in two steps).
+struct Prepared<'a> {
+    temps: Vec<(tempfile::NamedTempFile, PathBuf, &'a PathBuf)>,
+    in_place: Vec<(PathBuf, &'a PathBuf, &'a [u8])>,
+    overwrite: bool,
+}
+
+/// Checks every target and writes the temporary files of the regular ones.
+fn prepare(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<Prepared<'_>, WriteError> {
     let mut targets = Vec::with_capacity(files.len());
     for (path, _) in files {
         check(path, overwrite)?;
@@ -100,7 +113,7 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
         };
         let real = match target {
             Target::InPlace(p) => {
-                in_place.push((p, path, bytes));
+                in_place.push((p, path, bytes.as_slice()));
                 continue;
             }
             Target::Replace(p) => p,
@@ -127,28 +140,41 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), Wr
         tmp.as_file().sync_all().map_err(io)?;
         temps.push((tmp, real, path));
     }
-    for (real, path, bytes) in in_place {
-        std::fs::OpenOptions::new()
-            .write(true)
-            .open(&real)
-            .and_then(|mut f| f.write_all(bytes).and_then(|_| f.flush()))
-            .map_err(|source| WriteError::Io {
+    Ok(Prepared {
+        temps,
+        in_place,
+        overwrite,
+    })
+}
+
+impl Prepared<'_> {
+    /// Writes the devices and pipes, then renames the temporary files over their targets:
+    /// without `overwrite` by a no-replace link, so that a file made since the check is
+    /// never replaced.
+    fn commit(self) -> Result<(), WriteError> {
+        for (real, path, bytes) in self.in_place {
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open(&real)
+                .and_then(|mut f| f.write_all(bytes).and_then(|_| f.flush()))
+                .map_err(|source| WriteError::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+        }
+        for (tmp, real, path) in self.temps {
+            let result = if self.overwrite {
+                tmp.persist(&real)
+            } else {
+                tmp.persist_noclobber(&real)
+            };
+            result.map_err(|e| WriteError::Io {
                 path: path.clone(),
-                source,
+                source: e.error,
             })?;
+        }
+        Ok(())
     }
-    for (tmp, real, path) in temps {
-        let result = if overwrite {
-            tmp.persist(&real)
-        } else {
-            tmp.persist_noclobber(&real)
-        };
-        result.map_err(|e| WriteError::Io {
-            path: path.clone(),
-            source: e.error,
-        })?;
-    }
-    Ok(())
 }
 
 /// A temporary file of pathtune's own naming older than this is a killed run's (a write
@@ -229,6 +255,32 @@ mod tests {
             write(dir.path(), b"x", true),
             Err(WriteError::Folder { .. })
         ));
+    }
+
+    #[test]
+    fn a_file_made_after_the_check_is_not_replaced_without_force() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.csv");
+        let files = [(p.clone(), b"ours".to_vec())];
+        let ready = prepare(&files, false).unwrap();
+        // Another program writes the file between the check and the rename.
+        std::fs::write(&p, b"theirs").unwrap();
+        match ready.commit() {
+            Err(WriteError::Io { source, .. }) => {
+                assert_eq!(source.kind(), std::io::ErrorKind::AlreadyExists)
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(std::fs::read(&p).unwrap(), b"theirs");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+        // With --force it is replaced, as asked.
+        let ready = prepare(&files, true).unwrap();
+        ready.commit().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"ours");
     }
 
     #[test]

@@ -228,3 +228,106 @@ fn saved_settings_survive_mutation() {
     });
     assert!(unreadable > 0, "the mutations never broke the file");
 }
+
+#[test]
+fn moni_preambles_are_refused_or_compared_at_once() {
+    // A log pathtune wrote of a short seam, its 8-byte preamble (period, axis mask, mode,
+    // decimation, version) mutated: every decodable one is described and compared with
+    // the plan without a panic, quickly, and one whose record step passes 0.1 s is refused.
+    let via = ViaPoints::new(
+        (0..6)
+            .map(|i| ViaPoint {
+                pos_mm: [1500.0 + 30.0 * i as f64, 0.0, 500.0],
+                quat: [0.0, 1.0, 0.0, 0.0],
+                region: Region::Tech,
+            })
+            .collect(),
+    )
+    .unwrap();
+    let p = plan(&via, &Params::default()).unwrap();
+    let stamp = Stamp {
+        date: [14, 12, 26],
+        time: [4, 19, 35, 25],
+    };
+    let bytes = moni::encode(&export::moni_log(&p, &ExportOptions::default(), stamp));
+    let (seed, cases) = common::seed_and_cases(600);
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x0b7e_0001);
+    let (mut compared, mut refused_step) = (0, 0);
+    for case in 0..cases {
+        let mut b = bytes.clone();
+        b[0] = rng.random_range(0..=255u8);
+        if rng.random_range(0.0..1.0) < 0.7 {
+            let d: i16 = match rng.random_range(0..3) {
+                0 => rng.random_range(i16::MIN..=i16::MAX),
+                1 => rng.random_range(-3..60),
+                _ => 1,
+            };
+            b[5..7].copy_from_slice(&d.to_le_bytes());
+        }
+        let Ok(log) = moni::decode(&b) else { continue };
+        let _ = export::info::describe("m.log", &b, &log);
+        let t = Instant::now();
+        let step = f64::from(log.period_ms) * f64::from(log.decimation.max(1)) * 1e-3;
+        let result = catch_unwind(AssertUnwindSafe(|| pathtune::recorded::compare(&p, &log)))
+            .unwrap_or_else(|_| panic!("case {case}: compare panicked"));
+        assert!(
+            t.elapsed() < Duration::from_secs(2),
+            "case {case}: {:?} comparing",
+            t.elapsed()
+        );
+        if step > pathtune::recorded::MAX_RECORD_STEP_S {
+            assert!(
+                result.is_err(),
+                "case {case}: a record every {step} s compared"
+            );
+            refused_step += 1;
+        }
+        compared += 1;
+    }
+    assert!(
+        compared > cases / 4 && refused_step > cases / 40,
+        "{compared} compared, {refused_step} refused for their step"
+    );
+}
+
+#[test]
+fn robot_arrays_of_another_length_are_refused_with_their_field() {
+    let text = pathtune::robot::NJ130_TOML;
+    let (seed, cases) = common::seed_and_cases(500);
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x0b7e_0002);
+    let fields = [
+        ("home_deg = [", 6, "home_deg"),
+        ("offsets_deg = [", 6, "kinematics.offsets_deg"),
+        ("signs = [", 6, "kinematics.signs"),
+        ("xyz_mm = [", 3, ".xyz_mm"),
+        ("zyz_deg = [", 3, ".zyz_deg"),
+    ];
+    for case in 0..cases {
+        let (start, len, name) = fields[rng.random_range(0..fields.len())];
+        let at = text.find(start).unwrap() + start.len();
+        let end = at + text[at..].find(']').unwrap();
+        let n = loop {
+            let n = rng.random_range(0..12usize);
+            if n != len {
+                break n;
+            }
+        };
+        let items: Vec<String> = (0..n)
+            .map(|i| {
+                if i < len {
+                    "1".into()
+                } else {
+                    "\"junk\"".to_string()
+                }
+            })
+            .collect();
+        let bad = format!("{}{}{}", &text[..at], items.join(", "), &text[end..]);
+        let e = Robot::parse("m.toml", &bad);
+        let msg = e.as_ref().err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.is_err(), "case {case}: {name} with {n} values accepted");
+        assert!(
+            msg.contains(name) || msg.contains("invalid length") || msg.contains("invalid type"),
+            "case {case}: {name} with {n} values: {msg}"
+        );
+    }
+}
