@@ -228,7 +228,8 @@ pub fn compare_near(plan: &Plan, log: &MoniLog, near: Option<f64>) -> Result<Com
         ));
     }
     let start_off = (rec.at(lag.max(0.0)) - plan_pos[0]).norm();
-    if !(out.recorded_max_deviation_mm <= MAX_DEVIATION_MM) {
+    let strays = out.recorded_max_deviation_mm;
+    if strays.is_nan() || strays > MAX_DEVIATION_MM {
         return Err(format!(
             "the log does not follow this plan: once aligned it starts {} mm from it and \
              strays {} mm at most, over {:.0} % of the plan (a log of this part strays \
