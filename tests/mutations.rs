@@ -185,13 +185,13 @@ fn robot_toml_survives_mutation() {
     });
 }
 
-#[test]
-fn moni_log_survives_mutation() {
-    // A short straight seam: a log of a few hundred records.
+/// A straight seam of `n` via-points `step` mm apart, its plan and the moni log pathtune
+/// writes of it.
+fn straight_seam_log(n: usize, step: f64) -> (pathtune::planner::Plan, Vec<u8>) {
     let via = ViaPoints::new(
-        (0..4)
+        (0..n)
             .map(|i| ViaPoint {
-                pos_mm: [1500.0 + 20.0 * i as f64, 0.0, 500.0],
+                pos_mm: [1500.0 + step * i as f64, 0.0, 500.0],
                 quat: [0.0, 1.0, 0.0, 0.0],
                 region: Region::Tech,
             })
@@ -204,6 +204,13 @@ fn moni_log_survives_mutation() {
         time: [4, 19, 35, 25],
     };
     let bytes = moni::encode(&export::moni_log(&p, &ExportOptions::default(), stamp));
+    (p, bytes)
+}
+
+#[test]
+fn moni_log_survives_mutation() {
+    // A short straight seam: a log of a few hundred records.
+    let (_, bytes) = straight_seam_log(4, 20.0);
     let mut read = 0;
     let kept = fuzz("moni", &bytes, &mut |b, _| {
         if let Ok(log) = moni::decode(b) {
@@ -234,22 +241,7 @@ fn moni_preambles_are_refused_or_compared_at_once() {
     // A log pathtune wrote of a short seam, its 8-byte preamble (period, axis mask, mode,
     // decimation, version) mutated: every decodable one is described and compared with
     // the plan without a panic, quickly, and one whose record step passes 0.1 s is refused.
-    let via = ViaPoints::new(
-        (0..6)
-            .map(|i| ViaPoint {
-                pos_mm: [1500.0 + 30.0 * i as f64, 0.0, 500.0],
-                quat: [0.0, 1.0, 0.0, 0.0],
-                region: Region::Tech,
-            })
-            .collect(),
-    )
-    .unwrap();
-    let p = plan(&via, &Params::default()).unwrap();
-    let stamp = Stamp {
-        date: [14, 12, 26],
-        time: [4, 19, 35, 25],
-    };
-    let bytes = moni::encode(&export::moni_log(&p, &ExportOptions::default(), stamp));
+    let (p, bytes) = straight_seam_log(6, 30.0);
     let (seed, cases) = common::seed_and_cases(600);
     let mut rng = StdRng::seed_from_u64(seed ^ 0x0b7e_0001);
     let (mut compared, mut refused_step) = (0, 0);
