@@ -271,11 +271,16 @@ fn catmull_rom_weights(t: f64) -> [f64; 3] {
 ///
 /// P'' is linear along the segment and P' nearly constant on a base this dense, so the
 /// three bound it closely; it is what the samples' second differences see at corners.
+/// Where the base turns little over a segment (kappa h below [`PRECISE_TURN_RAD`], kappa
+/// of the circles through each end and its neighbours) the cubic's curvature is that of
+/// those circles to (kappa h)^2, and they stand for it: the cubic is worked out where it
+/// bends, a few segments of a part.
 pub(super) fn segment_curvature(values: &[[f64; 7]], arc: &[f64]) -> Vec<f64> {
     let n = values.len();
     if n < 2 {
         return vec![0.0; n];
     }
+    let circle = circle_curvature(values);
     let p = |m: usize| -> [f64; 3] {
         let v = &values[m.min(n - 1)];
         [v[0], v[1], v[2]]
@@ -298,6 +303,10 @@ pub(super) fn segment_curvature(values: &[[f64; 7]], arc: &[f64]) -> Vec<f64> {
             if j + 1 >= n || arc[j + 1] <= arc[j] {
                 return 0.0;
             }
+            let rough = circle[j].max(circle[j + 1]);
+            if rough * (arc[j + 1] - arc[j]) < PRECISE_TURN_RAD {
+                return rough;
+            }
             let ((a1, b1), (a2, b2)) = tangents.around(j);
             let (p0, p1, p2, p3) = (p(j.saturating_sub(1)), p(j), p(j + 1), p(j + 2));
             let (before, d, after) = (sub(p1, p0), sub(p2, p1), sub(p3, p2));
@@ -313,6 +322,40 @@ pub(super) fn segment_curvature(values: &[[f64; 7]], arc: &[f64]) -> Vec<f64> {
             let at_middle = kappa2(lin(1.5, -0.25, -0.25), lin(0.0, -1.0, 1.0));
             let at_end = kappa2(m2, lin(-6.0, 2.0, 4.0));
             at_start.max(at_middle).max(at_end).sqrt()
+        })
+        .collect()
+}
+
+/// The turn over a base segment below which [`segment_curvature`] takes the circles
+/// through its ends, rad.
+pub const PRECISE_TURN_RAD: f64 = 0.02;
+
+/// The curvature of the circle through each base sample and its neighbours, 1/mm (0 at the
+/// ends and where two coincide): 2 |a x b| / (|a| |b| |a + b|) of the chords a and b.
+fn circle_curvature(values: &[[f64; 7]]) -> Vec<f64> {
+    let n = values.len();
+    let p = |m: usize| -> [f64; 3] { [values[m][0], values[m][1], values[m][2]] };
+    (0..n)
+        .map(|m| {
+            if m == 0 || m + 1 >= n {
+                return 0.0;
+            }
+            let (p0, p1, p2) = (p(m - 1), p(m), p(m + 1));
+            let a: [f64; 3] = std::array::from_fn(|c| p1[c] - p0[c]);
+            let b: [f64; 3] = std::array::from_fn(|c| p2[c] - p1[c]);
+            let ab: [f64; 3] = std::array::from_fn(|c| a[c] + b[c]);
+            let cross = [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ];
+            let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let den = norm(a) * norm(b) * norm(ab);
+            if den > 0.0 {
+                2.0 * norm(cross) / den
+            } else {
+                0.0
+            }
         })
         .collect()
 }
