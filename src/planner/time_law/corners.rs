@@ -37,15 +37,16 @@ pub(super) fn max_curvature(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
     profile.curvature.max(first.min(last), last).max(0.0)
 }
 
-/// The corners' dips. Each maximal run of base segments whose curvature bound
+/// The corners' pieces. Each maximal run of base segments whose curvature bound
 /// sqrt(share a_max / kappa) is below the speed the profile asks at either end
 /// ([`Profile::level`]) is cut into pieces over which the bound varies by at most
 /// [`PIECE_RATIO`], each held at its piece's lowest bound with ramps outside it up to the
 /// highest speed the path asks anywhere ([`Profile::top_speed`]; a ramp that stopped at
 /// the speed asked at its piece would leave the speed to step where the asked speed goes
-/// on rising, out of a zone): the speed follows the bend's own bound within a few per cent (a circle of
-/// constant radius at its one speed, not at the lowest its spline's ends reach), and the
-/// pieces' ramps keep the changes between them within the tool's acceleration.
+/// on rising, out of a zone). The speed follows the bend's own bound within a few per
+/// cent (a circle of constant radius at its one speed, not at the lowest its spline's
+/// ends reach), and the pieces' ramps keep the changes between them within the tool's
+/// acceleration.
 pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
     let law = profile.law;
     let (arc, kappa) = (law.arc_mm, law.curvature_per_mm);
@@ -81,7 +82,7 @@ pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
                     from_mm: arc[first],
                     to_mm: arc[j],
                     speed_mm_s: low,
-                    up: (top.max(low), top.max(low)),
+                    up: top.max(low),
                 });
                 cornered.then_some((j, bound, bound))
             }
@@ -94,17 +95,17 @@ pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
 /// The most a corner piece's curvature bound varies over it (highest over lowest).
 pub const PIECE_RATIO: f64 = 1.05;
 
-/// A stretch of a corner held at one speed, and the speeds its ramps rise to either side.
+/// A stretch of a corner held at one speed, and the speed its ramps rise to on either side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Piece {
     pub from_mm: f64,
     pub to_mm: f64,
     pub speed_mm_s: f64,
-    pub up: (f64, f64),
+    pub up: f64,
 }
 
-/// The dip of each corner piece: held at its speed, with ramps up to the speeds the path
-/// asks at either end, outside it.
+/// The dip of each corner piece: held at its speed, with ramps outside it up to its
+/// piece's `up`.
 pub(super) fn dips(profile: &Profile<'_>) -> Vec<Dip> {
     let law = profile.law;
     let (a, t_min) = (law.max_accel_mm_s2, law.min_ramp_s);
@@ -115,8 +116,8 @@ pub(super) fn dips(profile: &Profile<'_>) -> Vec<Dip> {
             from_mm: p.from_mm,
             to_mm: p.to_mm,
             speed_mm_s: p.speed_mm_s,
-            before: Some(profile.ramp(p.speed_mm_s, p.up.0, a, t_min, (p.from_mm, -1.0))),
-            after: Some(profile.ramp(p.speed_mm_s, p.up.1, a, t_min, (p.to_mm, 1.0))),
+            before: Some(profile.ramp(p.speed_mm_s, p.up, a, t_min, (p.from_mm, -1.0))),
+            after: Some(profile.ramp(p.speed_mm_s, p.up, a, t_min, (p.to_mm, 1.0))),
         })
         .collect()
 }

@@ -111,10 +111,10 @@ impl<'a> Profile<'a> {
     /// A ramp from `v1` to `v2` whose tangential acceleration, with the centripetal one of
     /// the path along it, stays within `a_max`: sqrt(a_t^2 + (v^2 kappa)^2) <= a_max at
     /// every point of it ([`Profile::fits`]). Its `v1` end lies at arc `at`, and it runs
-    /// forward from there (`dir` 1) or backward (-1). The ramp is tried at `a_max` and made gentler until it fits (a longer ramp
-    /// may reach a sharper bend, so each try is checked where it lies), or set to the floor
-    /// sqrt(1 - share^2) a_max that any bend leaves, v^2 kappa being at most
-    /// [`CENTRIPETAL_SHARE`] a_max anywhere ([`corners`]).
+    /// forward from there (`dir` 1) or backward (-1). The ramp is tried at `a_max` and made
+    /// gentler until it fits (a longer ramp may reach a sharper bend, so each try is
+    /// checked where it lies), or set to the floor sqrt(1 - share^2) a_max that any bend
+    /// leaves, v^2 kappa being at most [`CENTRIPETAL_SHARE`] a_max anywhere ([`corners`]).
     pub fn ramp(&self, v1: f64, v2: f64, a_max: f64, t_min: f64, (at, dir): (f64, f64)) -> Ramp {
         let mut a = a_max;
         for _ in 0..24 {

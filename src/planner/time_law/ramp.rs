@@ -123,8 +123,9 @@ impl Dip {
         )
     }
 
-    /// Its bound on the speed at arc `s` (infinite outside its reach), with the fractions of its two ramps found from `taus` (a nearby
-    /// arc's), which it then holds: a walk along the dip.
+    /// Its bound on the speed at arc `s` (infinite outside its reach), with the fractions
+    /// of its two ramps found from `taus` (a nearby arc's), which it then holds: a walk
+    /// along the dip.
     pub fn speed_near(&self, s: f64, taus: &mut (f64, f64)) -> f64 {
         let ramp = |r: Option<Ramp>, d: f64, tau: &mut f64| match r {
             Some(r) if d < r.length() => r.speed_near(d, tau),
