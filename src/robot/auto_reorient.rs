@@ -109,6 +109,9 @@ pub struct AutoReorient {
     pub passing_velocity: Option<f64>,
     /// The highest technological frequency that passes at the given Velocity, Hz.
     pub passing_freq_hz: Option<f64>,
+    /// With a process speed asked (`Params::speed_mm_s`), the highest that passes, mm/s,
+    /// in place of a Velocity and a frequency (which no longer set the speed).
+    pub passing_speed_mm_s: Option<f64>,
     pub plans_evaluated: usize,
     /// Where the search chose a lower tool acceleration for the zones' ramps
     /// (`params.max_tool_accel_m_s2`).
@@ -226,6 +229,16 @@ impl AutoReorient {
                     "    ... and {}\n",
                     counted(a.outside.len() - 8, "more stretch")
                 );
+            }
+            if a.params.speed_mm_s.is_some() {
+                match a.passing_speed_mm_s {
+                    Some(v) => {
+                        out +=
+                            &format!("  what would pass: a process speed of {v:.1} mm/s or lower\n")
+                    }
+                    None => out += "  no process speed in range passes\n",
+                }
+                return out;
             }
             match a.passing_velocity {
                 Some(v) => out += &format!("  what would pass: Velocity {v:.2} or lower\n"),
@@ -646,9 +659,15 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
     if best.violations_outside_zones > 0 {
         let n_tech_floor =
             planner::samples_per_knot(TECH_FLOOR_HZ.min(params.freq_hz), params.ts_s);
-        let (v, f, n) = what_passes(via, &best.params, robot, n_tech_floor)?;
-        (best.passing_velocity, best.passing_freq_hz) = (v, f);
-        plans += n;
+        if let Some(speed) = best.params.speed_mm_s {
+            let (v, n) = passing_speed(via, &best.params, robot, speed)?;
+            best.passing_speed_mm_s = v;
+            plans += n;
+        } else {
+            let (v, f, n) = what_passes(via, &best.params, robot, n_tech_floor)?;
+            (best.passing_velocity, best.passing_freq_hz) = (v, f);
+            plans += n;
+        }
     }
     best.plans_evaluated = plans;
     Ok(best)
@@ -753,6 +772,7 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         violations_on_end_ramps: on_end_ramps(&plan, &jp, robot),
         passing_velocity: None,
         passing_freq_hz: None,
+        passing_speed_mm_s: None,
         plans_evaluated: plans,
         tool_accel_lowered: None,
         end_ramp_accel_lowered: None,
@@ -789,6 +809,40 @@ fn stretches(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<Stre
             }
         })
         .collect()
+}
+
+/// The highest process speed, from the lowest in range up to `asked` (mm/s), with no
+/// violation outside the zones: bisection on a log scale, with the plans it took.
+fn passing_speed(
+    via: &ViaPoints,
+    p: &Params,
+    robot: &Robot,
+    asked: f64,
+) -> Result<(Option<f64>, usize), PlanError> {
+    let mut plans = 0;
+    let mut outside = |v: f64| -> Result<bool, PlanError> {
+        plans += 1;
+        let q = Params {
+            speed_mm_s: Some(v),
+            ..p.clone()
+        };
+        let (_, _, counts) = evaluate(via, &q, robot)?;
+        Ok(counts[counts.len() - 1] == 0)
+    };
+    let lowest = planner::params::SPEED_RANGE_MM_S.0;
+    if !outside(lowest)? {
+        return Ok((None, plans));
+    }
+    let (mut good, mut bad) = (lowest.ln(), asked.ln());
+    for _ in 0..12 {
+        let mid = 0.5 * (good + bad);
+        if outside(mid.exp())? {
+            good = mid
+        } else {
+            bad = mid
+        }
+    }
+    Ok((Some(good.exp()), plans))
 }
 
 /// The highest Velocity (at the chosen frequencies) and the highest technological frequency
@@ -879,6 +933,7 @@ mod tests {
             outside: Vec::new(),
             passing_velocity: None,
             passing_freq_hz: None,
+            passing_speed_mm_s: None,
             plans_evaluated: 4,
             tool_accel_lowered: None,
             end_ramp_accel_lowered: None,
@@ -907,6 +962,27 @@ mod tests {
         assert!(
             text.contains("no re-orientation zone: cycle time 12.00 s") && !text.contains("Hz"),
             "{text}"
+        );
+    }
+
+    #[test]
+    fn with_a_speed_asked_what_would_pass_is_a_speed() {
+        let mut a = result(30.0, 40.0);
+        a.violations_outside_zones = 3;
+        a.params.speed_mm_s = Some(150.0);
+        a.passing_speed_mm_s = Some(62.5);
+        a.passing_velocity = Some(2.0);
+        let text = a.describe(&|i| i + 2);
+        assert!(
+            text.contains("what would pass: a process speed of 62.5 mm/s or lower")
+                && !text.contains("Velocity")
+                && !text.contains("technological frequency"),
+            "{text}"
+        );
+        a.passing_speed_mm_s = None;
+        assert!(
+            a.describe(&|i| i + 2)
+                .contains("no process speed in range passes")
         );
     }
 
