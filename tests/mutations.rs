@@ -165,14 +165,23 @@ fn via_point_csv_survives_mutation() {
 
 #[test]
 fn robot_toml_survives_mutation() {
+    let (mut read, mut refused) = (0, 0);
     let kept = fuzz(
         "robot",
         pathtune::robot::NJ130_TOML.as_bytes(),
         &mut |b, _| {
             if let Ok(text) = std::str::from_utf8(b) {
-                let _ = Robot::parse("m.toml", text);
+                match Robot::parse("m.toml", text) {
+                    Ok(_) => read += 1,
+                    Err(_) => refused += 1,
+                }
             }
         },
+    );
+    // Both paths are exercised: mutations in comments leave a robot, others break it.
+    assert!(
+        read > 100 && refused > 100,
+        "{read} parsed, {refused} refused"
     );
     through_the_command_line(&kept, "m.toml", &|p| {
         vec![

@@ -446,26 +446,46 @@ fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_b
     let params = Params::default();
     let auto = auto_reorient::search(&hood.via, &params, &robot).unwrap();
     assert!(auto.violations_before > 0);
-    if auto.violations_outside_zones > 0 {
-        assert!(!auto.outside.is_empty());
-        let text = auto.describe(&|i| hood.lines[i]);
-        assert!(text.contains("via-point lines"), "{text}");
-        let Some(v) = auto.passing_velocity else {
-            assert!(text.contains("no Velocity in range passes"), "{text}");
-            return;
-        };
-        assert!(text.contains("what would pass"), "{text}");
-        let passing = Params {
-            velocity: v,
-            ..auto.params.clone()
-        };
-        let plan = pathtune::planner::plan(&hood.via, &passing).unwrap();
+    // At 35 deg/s the wrist breaks its limit on the technological path itself.
+    assert!(auto.violations_outside_zones > 0, "{auto:?}");
+    assert!(!auto.outside.is_empty());
+    let text = auto.describe(&|i| hood.lines[i]);
+    assert!(text.contains("via-point lines"), "{text}");
+    let outside_after = |p: &Params| {
+        let plan = pathtune::planner::plan(&hood.via, p).unwrap();
         let jp = joint_path::solve(&plan, &robot);
-        let outside = *auto_reorient::violations_by_zone(&plan, &jp)
+        *auto_reorient::violations_by_zone(&plan, &jp)
             .last()
-            .unwrap();
-        assert_eq!(outside, 0, "Velocity {v} was said to pass");
-    } else {
-        assert_eq!(auto.violations, 0);
+            .unwrap()
+    };
+    // What is said to pass passes: the Velocity, if one does, and the frequency.
+    match auto.passing_velocity {
+        Some(v) => {
+            assert!(text.contains("what would pass: Velocity"), "{text}");
+            let passing = Params {
+                velocity: v,
+                ..auto.params.clone()
+            };
+            assert_eq!(outside_after(&passing), 0, "Velocity {v} was said to pass");
+        }
+        None => assert!(text.contains("no Velocity in range passes"), "{text}"),
     }
+    let f = auto
+        .passing_freq_hz
+        .expect("a technological frequency passes");
+    assert!(
+        text.contains(&format!("the technological frequency at {f:.1} Hz")),
+        "{text}"
+    );
+    let passing = Params {
+        freq_hz: f,
+        reorient_freq_hz: auto
+            .params
+            .reorient_freq_hz
+            .iter()
+            .map(|z| z.min(f))
+            .collect(),
+        ..auto.params.clone()
+    };
+    assert_eq!(outside_after(&passing), 0, "{f} Hz was said to pass");
 }

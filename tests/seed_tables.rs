@@ -55,7 +55,8 @@ fn test_2_table_3_7_beats_the_seed() {
     let vmax = m["max_velocity_tech_m_s"].as_f64().unwrap();
     let err = m["max_path_error_mm"].as_f64().unwrap();
     assert!(vmax <= cruise * 1.01, "max {vmax} against cruise {cruise}");
-    assert!(err <= 5.0, "max error {err} mm (seed: 10.33)");
+    // 1.163 mm here; the seed's 10.33 mm was with Acc_pos moving the via-points themselves.
+    assert!(err <= 1.3, "max error {err} mm (seed: 10.33)");
     approx::assert_abs_diff_eq!(
         m["total_time_s"].as_f64().unwrap() / 28.86,
         1.0,
