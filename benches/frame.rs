@@ -29,7 +29,7 @@ fn bench(c: &mut Criterion) {
         info.name, info.backend, info.driver_info
     );
     let start = StartOptions {
-        part: pathtune::hood::hood().expect("hood"),
+        part: pathtune::io::hood::hood().expect("hood"),
         params: Some(Params::default()),
         ephemeral: true,
         plot_tab: None,

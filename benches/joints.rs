@@ -12,14 +12,14 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use pathtune::planner::{Params, plan};
-use pathtune::robot::{Robot, auto_reorient, joint_path, placement};
+use pathtune::robot::{auto_reorient, joint_path, placement};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     // As the binary runs (src/process.rs).
     pathtune::process::no_transparent_huge_pages();
-    let hood = pathtune::hood::hood().expect("hood");
-    let robot = Robot::nj130().expect("robot");
+    let hood = pathtune::io::hood::hood().expect("hood");
+    let robot = pathtune::io::robot_file::nj130().expect("robot");
     let params = Params {
         acc_pos: 0.4,
         acc_or: 0.6,
@@ -33,9 +33,10 @@ fn bench(c: &mut Criterion) {
         ),
         |b| b.iter(|| joint_path::solve(black_box(&p), black_box(&robot))),
     );
-    let slow = Robot::parse(
+    let slow = pathtune::io::robot_file::parse(
         "slow wrist",
-        &pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0"),
+        &pathtune::io::robot_file::NJ130_TOML
+            .replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0"),
     )
     .expect("robot");
     let mut group = c.benchmark_group("auto re-orientation");

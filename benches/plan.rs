@@ -39,7 +39,7 @@ fn synthetic(n: usize) -> ViaPoints {
 fn bench(c: &mut Criterion) {
     // As the binary runs (src/process.rs).
     pathtune::process::no_transparent_huge_pages();
-    let hood = pathtune::hood::hood().expect("hood");
+    let hood = pathtune::io::hood::hood().expect("hood");
     let params = Params::default();
     c.bench_function("hood replan (defaults)", |b| {
         b.iter(|| plan(black_box(&hood.via), black_box(&params)))

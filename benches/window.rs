@@ -156,7 +156,7 @@ fn main() {
     pathtune::process::no_transparent_huge_pages();
     let options = pathtune::app::native_options("pathtune window bench");
     let start = StartOptions {
-        part: pathtune::hood::hood().expect("hood"),
+        part: pathtune::io::hood::hood().expect("hood"),
         params: None,
         ephemeral: true,
         plot_tab: None,

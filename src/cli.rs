@@ -12,11 +12,12 @@ use crate::app::settings::PlotTab;
 use crate::app::{self, StartOptions};
 use crate::export::{self, AngleUnit, ExportOptions};
 use crate::frames::{JointPose, Pos};
+use crate::io::points_csv::{self, LoadedPoints};
+use crate::io::{atomic_write, hood, output_paths};
 use crate::planner::{self, Params, Plan};
-use crate::points_csv::{self, LoadedPoints};
 use crate::robot::{self, Robot};
 use crate::words::counted;
-use crate::{atomic_write, headless, hood, output_paths, recorded, report};
+use crate::{headless, recorded, report};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -166,8 +167,8 @@ impl PlanArgs {
     /// The robot: the file given, or the embedded NJ130-2.6.
     pub fn load_robot(&self) -> Result<Robot, Failure> {
         match &self.robot {
-            Some(p) => Robot::load(p).map_err(|e| Failure::Input(e.to_string())),
-            None => Robot::nj130()
+            Some(p) => crate::io::robot_file::load(p).map_err(|e| Failure::Input(e.to_string())),
+            None => crate::io::robot_file::nj130()
                 .map_err(|e| Failure::Other(format!("the embedded robot is broken: {e}"))),
         }
     }
@@ -301,7 +302,7 @@ pub struct ExportArgs {
     #[arg(long, value_enum, default_value_t = AngleUnit::Rad)]
     pub record_angles: AngleUnit,
     /// The robot's file name in the moni header.
-    #[arg(long, value_name = "NAME", default_value = export::moni::DEFAULT_ROBOT_NAME)]
+    #[arg(long, value_name = "NAME", default_value = crate::io::moni::DEFAULT_ROBOT_NAME)]
     pub robot_name: String,
 }
 
@@ -500,7 +501,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         .check_pose("--safe-pose", &cmd.export.safe_pose.0)
         .map_err(Failure::Input)?;
     if cmd.moni.is_some() {
-        export::moni::period_ms(cmd.plan.ts).map_err(Failure::Input)?;
+        crate::io::moni::period_ms(cmd.plan.ts).map_err(Failure::Input)?;
     }
     let mut params = check_plan_args(&cmd.plan, &part)?;
     let recorded = cmd.plan.load_recorded()?;
@@ -671,9 +672,9 @@ fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failu
 }
 
 fn run_moni_info(file: &std::path::Path) -> Result<(), Failure> {
-    let bytes = crate::input_file::read_moni(file, crate::input_file::MONI_CAP)
+    let bytes = crate::io::input_file::read_moni(file, crate::io::input_file::MONI_CAP)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
-    let log = export::moni::decode(&bytes)
+    let log = crate::io::moni::decode(&bytes)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
     to_stdout(export::info::describe(&file.display().to_string(), &bytes, &log).as_bytes())
 }

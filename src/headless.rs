@@ -19,7 +19,7 @@ pub enum HeadlessError {
     #[error("rendering failed: {0}")]
     Render(String),
     #[error(transparent)]
-    Write(#[from] crate::atomic_write::WriteError),
+    Write(#[from] crate::io::atomic_write::WriteError),
 }
 
 /// An egui_wgpu render state on the preferred (software) adapter, or why there is none,
@@ -131,6 +131,6 @@ pub fn render_to_file(
     path: &Path,
 ) -> Result<(), HeadlessError> {
     let bytes = render_png(start, width, height)?;
-    crate::atomic_write::write(path, &bytes, true)?;
+    crate::io::atomic_write::write(path, &bytes, true)?;
     Ok(())
 }

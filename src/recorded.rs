@@ -2,7 +2,7 @@
 //! compared with the plan (the thesis's chapter 4 compared the recorded speed with the
 //! planned one).
 //!
-//! The log has the layout of the one pathtune writes ([`crate::export::moni`]). Its
+//! The log has the layout of the one pathtune writes ([`crate::io::moni`]). Its
 //! checksum is the controller's, whose algorithm is not public: a foreign checksum is
 //! reported, never a reason to refuse the file.
 //!
@@ -28,7 +28,7 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use crate::export::moni::{self, MoniLog};
+use crate::io::moni::{self, MoniLog};
 use crate::planner::Plan;
 
 /// The coarse search uses at most this many records (every k-th).
@@ -53,7 +53,7 @@ pub struct Recorded {
 /// Reads a recorded moni log; errors name the file.
 pub fn read(path: &Path) -> Result<Recorded, String> {
     let name = path.display().to_string();
-    let bytes = crate::input_file::read_moni(path, crate::input_file::MONI_CAP)
+    let bytes = crate::io::input_file::read_moni(path, crate::io::input_file::MONI_CAP)
         .map_err(|e| format!("{name}: {e}"))?;
     let log = moni::decode(&bytes).map_err(|e| format!("{name}: {e}"))?;
     Ok(Recorded {
@@ -235,8 +235,8 @@ pub fn compare_near(plan: &Plan, log: &MoniLog, near: Option<f64>) -> Result<Com
              strays {} mm at most, over {:.0} % of the plan (a log of this part strays \
              millimetres; at most {MAX_DEVIATION_MM} mm is compared): is it the log of this \
              part?",
-            crate::report::bounded((start_off * 10.0).round() / 10.0),
-            crate::report::bounded((out.recorded_max_deviation_mm * 10.0).round() / 10.0),
+            crate::words::bounded((start_off * 10.0).round() / 10.0),
+            crate::words::bounded((out.recorded_max_deviation_mm * 10.0).round() / 10.0),
             100.0 * covered.min(1.0)
         ));
     }
@@ -334,7 +334,7 @@ mod tests {
 
     #[test]
     fn the_lag_and_offset_applied_to_a_log_are_recovered() {
-        let part = crate::hood::hood().unwrap();
+        let part = crate::io::hood::hood().unwrap();
         let plan = crate::planner::plan(&part.via, &Default::default()).unwrap();
         let offset = [0.4f32, -0.3, 0.2];
         let norm = Vector3::new(0.4f64, -0.3, 0.2).norm();
@@ -356,7 +356,7 @@ mod tests {
 
     #[test]
     fn a_log_of_another_part_is_refused() {
-        let part = crate::hood::hood().unwrap();
+        let part = crate::io::hood::hood().unwrap();
         let plan = crate::planner::plan(&part.via, &Default::default()).unwrap();
         let mut log = delayed(&plan, 0.0, [0.0; 3]);
         log.records.truncate(log.records.len() / 4);

@@ -3,6 +3,7 @@
 use crate::planner::{Metrics, Params, Plan};
 use crate::recorded::{Comparison, Recorded};
 use crate::robot::JointMetrics;
+use crate::words::bounded;
 
 /// Label of the wall-time row (the only figure that differs between two identical plans).
 pub const PLAN_TIME_ROW: &str = "Plan time [ms]";
@@ -104,11 +105,6 @@ pub fn table(part: &str, params: &Params, m: &Metrics) -> String {
         ));
     }
     out
-}
-
-/// A number as a person reads it: up to six significant digits, never 300.
-pub fn bounded(v: f64) -> String {
-    crate::planner::params::shown(v)
 }
 
 /// One corner slow-down as the table, the JSON and the window give it.

@@ -1,5 +1,11 @@
-//! Counts in words, one rule for every message: the reports, the command line, the window's
-//! status and the robot's searches.
+//! Counts and numbers in words, one rule for every message: the reports, the command line,
+//! the window's status and the robot's searches.
+
+/// A number as a person reads it: up to six significant digits, never 300 (the planner's
+/// own rule for its parameter errors, [`crate::planner::params::shown`]).
+pub fn bounded(v: f64) -> String {
+    crate::planner::params::shown(v)
+}
 
 /// `n` and its noun, plural but for one: "1 re-orientation zone", "70 via-points",
 /// "2 stretches" (English's regular plural: "-es" after a sibilant).

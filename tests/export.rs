@@ -6,9 +6,10 @@ mod common;
 
 use std::path::Path;
 
-use pathtune::export::{self, AngleUnit, ExportOptions, Stamp, Targets, moni};
+use pathtune::export::{self, AngleUnit, ExportOptions, Stamp, Targets};
 use pathtune::frames::euler::{matrix_from_quat, matrix_from_zyz, zyz_sequence};
 use pathtune::frames::{JointPose, Pos};
+use pathtune::io::moni;
 use pathtune::planner::Params;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -369,7 +370,7 @@ fn near(a: [f64; 6], b: [f64; 6], tol: f64) -> bool {
 
 #[test]
 fn the_program_and_the_log_set_the_frames_the_joints_were_checked_with() {
-    let robot = pathtune::robot::Robot::nj130().unwrap();
+    let robot = pathtune::io::robot_file::nj130().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let run = |extra: &[&str], base: &str| {
         let log = dir.path().join(format!("{base}.log"));

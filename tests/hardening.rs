@@ -25,7 +25,7 @@ fn outputs_may_not_name_inputs_or_each_other() {
     );
     assert!(!dir.path().join("s.out").exists());
     let robot = d("r.toml");
-    std::fs::write(&robot, pathtune::robot::NJ130_TOML).unwrap();
+    std::fs::write(&robot, pathtune::io::robot_file::NJ130_TOML).unwrap();
     let o = pathtune(&["plan", "--robot", &robot, "--json", &robot]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
@@ -35,7 +35,7 @@ fn outputs_may_not_name_inputs_or_each_other() {
     );
     assert_eq!(
         std::fs::read_to_string(&robot).unwrap(),
-        pathtune::robot::NJ130_TOML
+        pathtune::io::robot_file::NJ130_TOML
     );
 }
 
@@ -159,8 +159,11 @@ fn endless_inputs_are_read_up_to_a_cap() {
 fn unknown_robot_keys_pdl_quotes_and_a_byte_order_mark() {
     let dir = tempfile::tempdir().unwrap();
     let robot = dir.path().join("typo.toml");
-    let text =
-        pathtune::robot::NJ130_TOML.replacen("[tool]", "[tool]\nxyz_nm = [0.0, 0.0, 0.0]", 1);
+    let text = pathtune::io::robot_file::NJ130_TOML.replacen(
+        "[tool]",
+        "[tool]\nxyz_nm = [0.0, 0.0, 0.0]",
+        1,
+    );
     std::fs::write(&robot, text).unwrap();
     let o = pathtune(&["plan", "--robot", robot.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
@@ -284,7 +287,8 @@ fn messages_name_the_absurd_line_and_stay_short() {
 
 #[test]
 fn moni_info_refuses_a_log_that_cannot_be_replayed() {
-    use pathtune::export::{self, ExportOptions, Stamp, moni};
+    use pathtune::export::{self, ExportOptions, Stamp};
+    use pathtune::io::moni;
     let plan = common::hood_plan(&pathtune::planner::Params::default());
     let stamp = Stamp {
         date: [14, 12, 26],
@@ -499,7 +503,7 @@ fn render_and_the_window_check_the_plan_options_as_plan_does() {
 
 #[test]
 fn robot_numbers_and_arrays_are_checked_with_their_field() {
-    let base = pathtune::robot::NJ130_TOML;
+    let base = pathtune::io::robot_file::NJ130_TOML;
     for (from, to, needle) in [
         (
             "offsets_deg = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
@@ -534,7 +538,7 @@ fn robot_numbers_and_arrays_are_checked_with_their_field() {
     ] {
         assert!(base.contains(from), "{from}");
         let bad = base.replacen(from, to, 1);
-        let e = pathtune::robot::Robot::parse("r.toml", &bad)
+        let e = pathtune::io::robot_file::parse("r.toml", &bad)
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("r.toml: ") && e.contains(needle), "{e}");

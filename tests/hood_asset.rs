@@ -16,7 +16,8 @@
 //!   to the technological spacing, which is chosen so the whole path has exactly 70 points.
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
-use pathtune::planner::redistribution::{n_samp, polygonal_arc};
+use pathtune::planner::arc::polygonal_arc;
+use pathtune::planner::redistribution::n_samp;
 use pathtune::planner::{Region, hemisphere};
 
 const TARGET_LENGTH_MM: f64 = 3955.0;
@@ -238,9 +239,9 @@ fn the_asset_is_what_the_generator_makes() {
         std::fs::write(asset_path(), &generated).unwrap();
     }
     let asset = std::fs::read_to_string(asset_path()).unwrap();
-    let a = pathtune::points_csv::parse("asset", asset.as_bytes(), Default::default()).unwrap();
-    let g =
-        pathtune::points_csv::parse("generated", generated.as_bytes(), Default::default()).unwrap();
+    let a = pathtune::io::points_csv::parse("asset", asset.as_bytes(), Default::default()).unwrap();
+    let g = pathtune::io::points_csv::parse("generated", generated.as_bytes(), Default::default())
+        .unwrap();
     assert_eq!(a.via.len(), g.via.len());
     for (p, q) in a.via.points().iter().zip(g.via.points()) {
         for c in 0..3 {
@@ -255,7 +256,7 @@ fn the_asset_is_what_the_generator_makes() {
 
 #[test]
 fn the_hood_has_the_seeds_properties() {
-    let hood = pathtune::hood::hood().unwrap();
+    let hood = pathtune::io::hood::hood().unwrap();
     let pts = hood.via.points();
     assert_eq!(pts.len(), 70);
     let pos: Vec<[f64; 3]> = pts.iter().map(|p| p.pos_mm).collect();

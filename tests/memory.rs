@@ -4,7 +4,8 @@
 
 mod common;
 
-use pathtune::export::{self, ExportOptions, moni};
+use pathtune::export::{self, ExportOptions};
+use pathtune::io::moni;
 
 /// The largest peak resident size of this process's waited-for children so far, bytes.
 fn children_peak_bytes() -> u64 {
@@ -53,7 +54,7 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
         time: [9, 0, 0, 0],
     };
     let mut log = export::moni_log(&hood, &ExportOptions::default(), stamp);
-    let cap = pathtune::input_file::MONI_CAP as usize;
+    let cap = pathtune::io::input_file::MONI_CAP as usize;
     let records = (cap - 496) / 40;
     let one = log.records.clone();
     log.records = one.iter().cycle().take(records).copied().collect();

@@ -11,9 +11,9 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
 use pathtune::app::settings::Settings;
-use pathtune::export::{self, ExportOptions, Stamp, moni};
+use pathtune::export::{self, ExportOptions, Stamp};
+use pathtune::io::moni;
 use pathtune::planner::{Params, Region, ViaPoint, ViaPoints, plan};
-use pathtune::robot::Robot;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
@@ -137,9 +137,9 @@ fn via_point_csv_survives_mutation() {
     let (mut read, mut planned) = (0, 0);
     let kept = fuzz(
         "points",
-        pathtune::hood::HOOD_CSV.as_bytes(),
+        pathtune::io::hood::HOOD_CSV.as_bytes(),
         &mut |b, case| {
-            if let Ok(p) = pathtune::points_csv::parse("m.csv", b, Default::default()) {
+            if let Ok(p) = pathtune::io::points_csv::parse("m.csv", b, Default::default()) {
                 read += 1;
                 if case % 50 == 0 {
                     planned += usize::from(plan(&p.via, &params).is_ok());
@@ -168,10 +168,10 @@ fn robot_toml_survives_mutation() {
     let (mut read, mut refused) = (0, 0);
     let kept = fuzz(
         "robot",
-        pathtune::robot::NJ130_TOML.as_bytes(),
+        pathtune::io::robot_file::NJ130_TOML.as_bytes(),
         &mut |b, _| {
             if let Ok(text) = std::str::from_utf8(b) {
-                match Robot::parse("m.toml", text) {
+                match pathtune::io::robot_file::parse("m.toml", text) {
                     Ok(_) => read += 1,
                     Err(_) => refused += 1,
                 }
@@ -293,7 +293,7 @@ fn moni_preambles_are_refused_or_compared_at_once() {
 
 #[test]
 fn robot_arrays_of_another_length_are_refused_with_their_field() {
-    let text = pathtune::robot::NJ130_TOML;
+    let text = pathtune::io::robot_file::NJ130_TOML;
     let (seed, cases) = common::seed_and_cases(500);
     let mut rng = StdRng::seed_from_u64(seed ^ 0x0b7e_0002);
     let fields = [
@@ -323,7 +323,7 @@ fn robot_arrays_of_another_length_are_refused_with_their_field() {
             })
             .collect();
         let bad = format!("{}{}{}", &text[..at], items.join(", "), &text[end..]);
-        let e = Robot::parse("m.toml", &bad);
+        let e = pathtune::io::robot_file::parse("m.toml", &bad);
         let msg = e.as_ref().err().map(|e| e.to_string()).unwrap_or_default();
         assert!(e.is_err(), "case {case}: {name} with {n} values accepted");
         assert!(

@@ -61,10 +61,10 @@ fn the_speed_does_not_follow_the_via_points_spacing_where_velocity_did() {
                 format!("{x},{},0,0,1,0,0\n", 40.0 * (x / 200.0).sin())
             }))
             .collect();
-        pathtune::points_csv::parse("seam.csv", text.as_bytes(), Default::default()).unwrap()
+        pathtune::io::points_csv::parse("seam.csv", text.as_bytes(), Default::default()).unwrap()
     };
     let (sparse, dense) = (seam(20.0), seam(10.0));
-    let speed = |part: &pathtune::points_csv::LoadedPoints, params: &Params| {
+    let speed = |part: &pathtune::io::points_csv::LoadedPoints, params: &Params| {
         let p = plan(&part.via, params).unwrap();
         (
             p.metrics().process_speed_m_s,
@@ -113,7 +113,8 @@ fn a_speed_column_changes_the_speed_from_its_via_point_on_within_the_tool_accele
         };
         text += &format!("{},0,0,0,1,0,0,{speed}\n", i * 10);
     }
-    let part = pathtune::points_csv::parse("s.csv", text.as_bytes(), Default::default()).unwrap();
+    let part =
+        pathtune::io::points_csv::parse("s.csv", text.as_bytes(), Default::default()).unwrap();
     let params = Params::default();
     let p = plan(&part.via, &params).unwrap();
     // Each sample at its section's speed away from the changes, the slow section slow all

@@ -34,7 +34,7 @@ fn direct_cascade(x: &[f64], n: usize, tail: usize) -> Vec<f64> {
 
 #[test]
 fn raw_positions_are_a_window_of_the_direct_cascade() {
-    let hood = pathtune::hood::hood().unwrap();
+    let hood = pathtune::io::hood::hood().unwrap();
     for freq_hz in [100.0, 40.0] {
         let params = Params {
             raw: true,

@@ -7,9 +7,9 @@ mod common;
 use common::programs::{Tally, check};
 use pathtune::planner::{Params, plan};
 
-fn program(name: &str) -> pathtune::points_csv::LoadedPoints {
+fn program(name: &str) -> pathtune::io::points_csv::LoadedPoints {
     let path = format!("{}/tests/programs/{name}", env!("CARGO_MANIFEST_DIR"));
-    pathtune::points_csv::load(std::path::Path::new(&path), Default::default())
+    pathtune::io::points_csv::load(std::path::Path::new(&path), Default::default())
         .unwrap_or_else(|e| panic!("{e}"))
 }
 

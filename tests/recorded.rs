@@ -5,7 +5,7 @@
 mod common;
 
 use common::pathtune;
-use pathtune::export::moni;
+use pathtune::io::moni;
 
 #[test]
 fn a_delayed_and_offset_log_gives_back_its_lag_and_offset() {

@@ -5,7 +5,7 @@ mod common;
 
 use pathtune::frames::Pose;
 use pathtune::planner::{Params, Region};
-use pathtune::robot::{Robot, auto_reorient, joint_path};
+use pathtune::robot::{auto_reorient, joint_path};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
@@ -16,7 +16,7 @@ fn close_pose(a: &Pose, b: &Pose, tol_mm: f64, tol_r: f64) -> bool {
 
 #[test]
 fn forward_of_inverse_returns_the_pose_on_every_branch() {
-    let robot = Robot::nj130().unwrap();
+    let robot = pathtune::io::robot_file::nj130().unwrap();
     let k = robot.kinematics;
     let (seed, cases) = common::seed_and_cases(500);
     let mut rng = StdRng::seed_from_u64(seed);
@@ -86,7 +86,7 @@ fn urdf_forward(q_deg: [f64; 6]) -> ([f64; 3], [f64; 3]) {
 
 #[test]
 fn the_controller_axes_match_the_published_urdf() {
-    let k = Robot::nj130().unwrap().kinematics;
+    let k = pathtune::io::robot_file::nj130().unwrap().kinematics;
     let opw = |q_deg: [f64; 6]| {
         let pose = k.forward(q_deg.map(f64::to_radians));
         let z = pose.rotation.matrix().column(2).into_owned();
@@ -106,7 +106,7 @@ fn the_controller_axes_match_the_published_urdf() {
     assert!(c[1] < -700.0, "{c:?}");
     let (seed, cases) = common::seed_and_cases(200);
     let mut rng = StdRng::seed_from_u64(seed);
-    let robot = Robot::nj130().unwrap();
+    let robot = pathtune::io::robot_file::nj130().unwrap();
     for case in 0..cases.max(100) {
         let q: [f64; 6] = std::array::from_fn(|a| {
             let j = &robot.joints[a];
@@ -132,7 +132,7 @@ fn the_controller_axes_match_the_published_urdf() {
 
 #[test]
 fn the_hood_is_reachable_on_one_branch_and_the_zone_is_worst_for_the_wrist() {
-    let robot = Robot::nj130().unwrap();
+    let robot = pathtune::io::robot_file::nj130().unwrap();
     let plan = common::hood_plan(&Params {
         acc_pos: 0.4,
         acc_or: 0.6,
@@ -169,14 +169,14 @@ fn the_hood_is_reachable_on_one_branch_and_the_zone_is_worst_for_the_wrist() {
 #[test]
 fn auto_reorientation_removes_the_violations_and_reports_the_cost() {
     // A wrist slower than the default's, so that the seed's Test 2 at 100 Hz breaks it.
-    let slow = pathtune::robot::NJ130_TOML
+    let slow = pathtune::io::robot_file::NJ130_TOML
         .replace(
             "max_speed_deg_s = 190.0\nmax_accel_deg_s2 = 3300.0",
             "max_speed_deg_s = 60.0\nmax_accel_deg_s2 = 3300.0",
         )
         .replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0");
-    let robot = Robot::parse("slow-wrist.toml", &slow).unwrap();
-    let hood = pathtune::hood::hood().unwrap();
+    let robot = pathtune::io::robot_file::parse("slow-wrist.toml", &slow).unwrap();
+    let hood = pathtune::io::hood::hood().unwrap();
     let params = Params {
         acc_pos: 0.4,
         acc_or: 0.6,
@@ -243,11 +243,11 @@ fn plan_zone_violations(
 
 #[test]
 fn an_unreachable_part_names_its_first_sample() {
-    let far = pathtune::robot::NJ130_TOML.replace(
+    let far = pathtune::io::robot_file::NJ130_TOML.replace(
         "xyz_mm = [715.5, 438.6, 558.0]",
         "xyz_mm = [3400.0, 0.0, 300.0]",
     );
-    let robot = Robot::parse("far.toml", &far).unwrap();
+    let robot = pathtune::io::robot_file::parse("far.toml", &far).unwrap();
     let plan = common::hood_plan(&Params::default());
     let jp = joint_path::solve(&plan, &robot);
     assert!(jp.metrics.unreachable_samples > 0);
@@ -280,7 +280,8 @@ fn command_line_reports_joint_space_and_refuses_bad_robots() {
     let bad = dir.path().join("bad.toml");
     std::fs::write(
         &bad,
-        pathtune::robot::NJ130_TOML.replace("max_accel_deg_s2 = 600.0", "max_accel_deg_s2 = 0.0"),
+        pathtune::io::robot_file::NJ130_TOML
+            .replace("max_accel_deg_s2 = 600.0", "max_accel_deg_s2 = 0.0"),
     )
     .unwrap();
     let o = run(&["plan", "--robot", bad.to_str().unwrap()]);
@@ -293,7 +294,7 @@ fn command_line_reports_joint_space_and_refuses_bad_robots() {
     let far = dir.path().join("far.toml");
     std::fs::write(
         &far,
-        pathtune::robot::NJ130_TOML.replace(
+        pathtune::io::robot_file::NJ130_TOML.replace(
             "xyz_mm = [715.5, 438.6, 558.0]",
             "xyz_mm = [3400.0, 0.0, 300.0]",
         ),
@@ -351,7 +352,7 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
     let traj_rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
     assert_eq!(rows.len(), traj_rows, "one joint row a trajectory row");
     assert_eq!(rows.len() as u64, m["samples"].as_u64().unwrap());
-    let robot = Robot::nj130().unwrap();
+    let robot = pathtune::io::robot_file::nj130().unwrap();
     for r in &rows {
         assert_eq!(r[7], 1.0, "every sample of the hood is in reach");
         for a in 0..6 {
@@ -402,7 +403,7 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
     let far = dir.path().join("far.toml");
     std::fs::write(
         &far,
-        pathtune::robot::NJ130_TOML.replace(
+        pathtune::io::robot_file::NJ130_TOML.replace(
             "xyz_mm = [715.5, 438.6, 558.0]",
             "xyz_mm = [3400.0, 0.0, 300.0]",
         ),
@@ -439,10 +440,10 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
 fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_breaks() {
     // A wrist so slow that the technological path itself breaks it: auto must say where
     // and what Velocity would pass, and that Velocity must pass.
-    let slow =
-        pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 35.0");
-    let robot = Robot::parse("very-slow.toml", &slow).unwrap();
-    let hood = pathtune::hood::hood().unwrap();
+    let slow = pathtune::io::robot_file::NJ130_TOML
+        .replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 35.0");
+    let robot = pathtune::io::robot_file::parse("very-slow.toml", &slow).unwrap();
+    let hood = pathtune::io::hood::hood().unwrap();
     let params = Params::default();
     let auto = auto_reorient::search(&hood.via, &params, &robot).unwrap();
     assert!(auto.violations_before > 0);

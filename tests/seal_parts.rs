@@ -165,7 +165,7 @@ fn assert_near_the_fastest(
 fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
     // The parts come in the robot's base frame; many lie where the arm cannot follow them
     // (axis 2's range, the wrist singularity), so each is placed first, as `--place auto`.
-    let mut robot = Robot::nj130().unwrap();
+    let mut robot = pathtune::io::robot_file::nj130().unwrap();
     robot.uframe = Pos::default();
     let (seed, cases) = common::seed_and_cases(8);
     let (mut unplaced, mut fixed) = (0, 0);

@@ -15,7 +15,7 @@ const H: u32 = 800;
 
 fn start(params: Params) -> StartOptions {
     StartOptions {
-        part: pathtune::hood::hood().unwrap(),
+        part: pathtune::io::hood::hood().unwrap(),
         params: Some(params),
         ephemeral: true,
         plot_tab: None,
@@ -214,9 +214,9 @@ fn export_dialog_writes_the_files_and_asks_before_replacing() {
 #[test]
 fn joint_speeds_plot_and_auto_reorientation_button() {
     let rs = headless::render_state().unwrap();
-    let slow =
-        pathtune::robot::NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0");
-    let robot = pathtune::robot::Robot::parse("slow.toml", &slow).unwrap();
+    let slow = pathtune::io::robot_file::NJ130_TOML
+        .replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 60.0");
+    let robot = pathtune::io::robot_file::parse("slow.toml", &slow).unwrap();
     let start = StartOptions {
         robot: Some(robot),
         plot_tab: Some(pathtune::app::settings::PlotTab::JointSpeed),
@@ -376,12 +376,12 @@ fn hovering_a_plot_marks_the_instant_on_the_path() {
 fn place_part_button_finds_a_placement_and_applies_it() {
     let rs = headless::render_state().unwrap();
     // The hood 3.4 m in front of the robot: out of reach.
-    let far = pathtune::robot::NJ130_TOML.replace(
+    let far = pathtune::io::robot_file::NJ130_TOML.replace(
         "xyz_mm = [715.5, 438.6, 558.0]",
         "xyz_mm = [3400.0, 0.0, 300.0]",
     );
     let start = StartOptions {
-        robot: Some(pathtune::robot::Robot::parse("far.toml", &far).unwrap()),
+        robot: Some(pathtune::io::robot_file::parse("far.toml", &far).unwrap()),
         ..start(Params::default())
     };
     let mut h = headless::harness(start, W, H, rs);
@@ -588,7 +588,7 @@ fn picking_via_points_and_marking_a_new_zone_with_undo_redo_and_save() {
     let path = dir.path().join("hood_two_zones.csv");
     h.state_mut().save_part(&path);
     settle(&mut h);
-    let saved = pathtune::points_csv::load(&path, Default::default()).unwrap();
+    let saved = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
     assert_eq!(saved.via, h.state().part().via);
     assert_eq!(saved.via.zones().len(), 2);
     h.get_by_label_contains("saved ");

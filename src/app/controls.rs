@@ -4,12 +4,12 @@
 use egui::{Slider, SliderClamping};
 
 use super::settings::{PathColour, Settings};
+use crate::io::points_csv::TIP_LIMIT_DEG;
 use crate::planner::params::{
     ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, FREQ_RANGE_HZ, OVERSAMPLING_RANGE,
     SPEED_RANGE_MM_S, TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S, VELOCITY_RANGE,
 };
 use crate::planner::{Params, Region, ZoneInfo};
-use crate::points_csv::TIP_LIMIT_DEG;
 
 /// Actions from the panel, applied after layout.
 #[derive(Clone, Debug, PartialEq)]

@@ -10,8 +10,8 @@ use super::App;
 use super::controls::PartInfo;
 use super::history::EditState;
 use super::selection::Pick;
+use crate::io::points_csv::LoadedPoints;
 use crate::planner::Region;
-use crate::points_csv::LoadedPoints;
 use crate::words::counted;
 
 impl App {
@@ -166,7 +166,7 @@ impl App {
     /// Writes the part as it is now, whole or not at all; it is then the part's file.
     pub fn save_part(&mut self, path: &Path) {
         let text = self.part.to_csv();
-        match crate::atomic_write::write(path, text.as_bytes(), true) {
+        match crate::io::atomic_write::write(path, text.as_bytes(), true) {
             Ok(()) => {
                 self.part.name = path.display().to_string();
                 // The saved file's lines: a comment, the header, then one a via-point.

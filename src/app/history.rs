@@ -2,8 +2,8 @@
 //! via-points' regions and the tool's lead and tilt. A slider drag is one step: a state is
 //! recorded once the pointer is released.
 
+use crate::io::points_csv::ToolTip;
 use crate::planner::{Params, Region};
-use crate::points_csv::ToolTip;
 
 /// Most steps kept to undo.
 pub const MAX_UNDO: usize = 200;

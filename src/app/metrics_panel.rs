@@ -155,8 +155,8 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                     RichText::new(format!(
                         "{:.1} deg ({}..{}), {:.2}-{:.2} s",
                         b.worst_deg,
-                        report::bounded(b.min_deg),
-                        report::bounded(b.max_deg),
+                        crate::words::bounded(b.min_deg),
+                        crate::words::bounded(b.max_deg),
                         b.first_sample as f64 * ts_s,
                         b.last_sample as f64 * ts_s
                     ))

@@ -21,8 +21,8 @@ use std::sync::Arc;
 
 use egui::{Color32, RichText};
 
+use crate::io::points_csv::{self, LoadedPoints};
 use crate::planner::{Params, Plan, PlanError, ViaPoints, ZoneInfo};
-use crate::points_csv::{self, LoadedPoints};
 use crate::recorded::{Comparison, Recorded};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
 use crate::report;
@@ -162,7 +162,7 @@ impl App {
             robot: start
                 .robot
                 .clone()
-                .or_else(|| Robot::nj130().ok())
+                .or_else(|| crate::io::robot_file::nj130().ok())
                 .map(Arc::new),
             planned: None,
             baseline: None,
@@ -345,7 +345,7 @@ impl App {
 
     /// Loads a robot description; a bad one keeps the current robot and shows why.
     pub fn load_robot(&mut self, path: &Path) {
-        match Robot::load(path) {
+        match crate::io::robot_file::load(path) {
             Ok(r) => {
                 self.notice = Some(format!("robot: {}", r.name));
                 self.robot = Some(Arc::new(r));

@@ -193,7 +193,7 @@ mod tests {
     #[test]
     fn slow_plans_move_off_the_ui_thread_and_the_newest_wins() {
         let via = big_part();
-        let hood = Arc::new(crate::hood::hood().unwrap().via);
+        let hood = Arc::new(crate::io::hood::hood().unwrap().via);
         // A budget between the two plans' own times on this machine now (their geometric
         // mean), so that a loaded machine cannot make the hood "slow".
         let time = |v: &ViaPoints| {

@@ -376,7 +376,7 @@ mod tests {
 
     #[test]
     fn scene_has_path_points_and_marks_violations() {
-        let hood = crate::hood::hood().unwrap();
+        let hood = crate::io::hood::hood().unwrap();
         let plan = crate::planner::plan(&hood.via, &crate::planner::Params::default()).unwrap();
         let opts = SceneOptions {
             arrows: true,
@@ -451,7 +451,7 @@ mod tests {
 
     #[test]
     fn the_path_keeps_its_shape_and_colours_with_far_fewer_segments() {
-        let hood = crate::hood::hood().unwrap();
+        let hood = crate::io::hood::hood().unwrap();
         for params in [
             crate::planner::Params::default(),
             crate::planner::Params {

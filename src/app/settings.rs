@@ -73,7 +73,7 @@ pub struct Settings {
     pub camera: Option<OrbitCamera>,
     pub export: crate::export::ExportOptions,
     /// Lead and tilt of a tool set from surface normals.
-    pub tip: crate::points_csv::ToolTip,
+    pub tip: crate::io::points_csv::ToolTip,
 }
 
 impl Settings {
@@ -136,7 +136,7 @@ impl Default for Settings {
             plot_tab: PlotTab::Speed,
             camera: None,
             export: crate::export::ExportOptions::default(),
-            tip: crate::points_csv::ToolTip::default(),
+            tip: crate::io::points_csv::ToolTip::default(),
         }
     }
 }

@@ -1,6 +1,6 @@
 //! `pathtune moni-info`: a decoded moni log in words.
 
-use super::moni::{self, MoniLog};
+use crate::io::moni::{self, MoniLog};
 
 /// `text` with what a terminal would act on escaped: control characters (an ESC, a CR, a
 /// line feed in a header's name forged a "checksum: OK" line) as `\xNN`, and a backslash

@@ -2,16 +2,16 @@
 //! joint CSV, written together, whole or not at all.
 
 pub mod info;
-pub mod moni;
 pub mod pdl;
 
 use crate::frames::{JointPose, Pos};
 use std::path::{Path, PathBuf};
 
-use crate::atomic_write::{self, WriteError};
+use crate::io::atomic_write::{self, WriteError};
+use crate::io::moni;
+pub use crate::io::moni::{AngleUnit, MoniLog, Stamp};
 use crate::planner::Plan;
 use crate::robot::JointPath;
-pub use moni::{AngleUnit, MoniLog, Stamp};
 
 /// Default replay directory of listing 4.1.
 pub const DEFAULT_RPL_DIR: &str = "UD:\\\\usr\\\\Prova_1";
@@ -266,7 +266,7 @@ pub fn file_bytes(
         ));
     }
     if let Some(p) = &targets.csv {
-        let bytes = crate::trajectory_csv::to_bytes(plan).map_err(|e| ExportError::Encode {
+        let bytes = crate::io::trajectory_csv::to_bytes(plan).map_err(|e| ExportError::Encode {
             path: p.clone(),
             message: e.to_string(),
         })?;
@@ -276,7 +276,7 @@ pub fn file_bytes(
         let jp = joints.ok_or_else(|| {
             ExportError::Options("the joint CSV needs the plan's joint path (a robot)".into())
         })?;
-        let bytes = crate::joint_csv::to_bytes(plan, jp).map_err(|e| ExportError::Encode {
+        let bytes = crate::io::joint_csv::to_bytes(plan, jp).map_err(|e| ExportError::Encode {
             path: p.clone(),
             message: e.to_string(),
         })?;

@@ -10,9 +10,9 @@
 //! sequence is non-decreasing, so the path never runs backwards.
 
 use super::Sample;
+use super::arc::seek;
 use super::filters::centred_average;
 use super::hemisphere::{dot, normalised};
-use super::redistribution::seek;
 
 /// Moves `samples` (with arc lengths `arc_mm`) to their smoothed abscissa; `ts` is the
 /// sampling time. Returns the samples unchanged when the span is under three samples.

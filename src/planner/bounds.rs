@@ -136,7 +136,7 @@ mod tests {
             "raw costs a via-point, not a millimetre"
         );
         // The hood is far inside every bound.
-        let hood = crate::hood::hood().unwrap();
+        let hood = crate::io::hood::hood().unwrap();
         let pos: Vec<[f64; 3]> = hood.via.points().iter().map(|p| p.pos_mm).collect();
         let cost = check(&pos, Some(1.2)).unwrap();
         assert!(cost.resampled < 3000 && cost.knots < 200, "{cost:?}");

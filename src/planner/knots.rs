@@ -118,13 +118,13 @@ fn equal_arc_points(seg: &[[f64; 3]; 4], pieces: usize) -> Vec<[f64; 3]> {
     let dense: Vec<[f64; 3]> = (0..=steps)
         .map(|k| centripetal(seg, k as f64 / steps as f64))
         .collect();
-    let arc = super::redistribution::polygonal_arc(&dense);
+    let arc = super::arc::polygonal_arc(&dense);
     let total = arc[steps];
     let mut out = Vec::with_capacity(pieces - 1);
     let mut j = 0;
     for k in 1..pieces {
         let t;
-        (j, t) = super::redistribution::seek(&arc, j, total * k as f64 / pieces as f64);
+        (j, t) = super::arc::seek(&arc, j, total * k as f64 / pieces as f64);
         let (a, b) = (dense[j], dense[j + 1]);
         out.push(std::array::from_fn(|c| a[c] + t * (b[c] - a[c])));
     }

@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod abscissa_lowpass;
+pub mod arc;
 pub mod bounds;
 pub mod curvature;
 pub mod filters;
@@ -213,7 +214,7 @@ impl Input {
                 },
             })
             .collect();
-        let poly_arc = redistribution::polygonal_arc(&pos);
+        let poly_arc = arc::polygonal_arc(&pos);
         Self {
             quats: same_hemisphere(&pts.iter().map(|p| p.quat).collect::<Vec<_>>()),
             regions: pts.iter().map(|p| p.region).collect(),
@@ -473,7 +474,7 @@ fn cascade(
 
 /// Arc along the base's positions, mm.
 fn arc_of_base(base: &[[f64; 7]]) -> Vec<f64> {
-    redistribution::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]))
+    arc::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]))
 }
 
 /// The time law along the base ([`time_law`]): its process speed section by section, its

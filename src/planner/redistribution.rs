@@ -7,6 +7,7 @@
 //! which places the points equally along the curve within the chord's sagitta.
 
 use super::PlanError;
+use super::arc::{polygonal_arc_of, seek};
 use super::halves;
 use super::knots::Graded;
 use super::nurbs::Nurbs;
@@ -17,30 +18,7 @@ pub const DENSE_STEP_MM: f64 = 1.0;
 /// Most resampled points a plan may have (memory bound: about 5 samples each at 100 Hz).
 pub const MAX_RESAMPLED_POINTS: usize = 2_000_000;
 
-/// Polygonal arc length at each point (A.2), mm, starting at 0.
-pub fn polygonal_arc(points: &[[f64; 3]]) -> Vec<f64> {
-    polygonal_arc_of(points.iter().copied())
-}
-
-/// [`polygonal_arc`] of points as they come.
-pub fn polygonal_arc_of(points: impl ExactSizeIterator<Item = [f64; 3]>) -> Vec<f64> {
-    // Collected rather than pushed: with a push's capacity check (and its call to grow) in
-    // the loop, the running sum and the previous point lived on the stack, a store and a
-    // reload a point.
-    let mut s = 0.0;
-    let mut prev = None;
-    points
-        .map(|p| {
-            if let Some(q) = prev {
-                s += dist(q, p);
-            }
-            prev = Some(p);
-            s
-        })
-        .collect()
-}
-
-/// `n_samp` of A.3 from the polygonal arc of the points ([`polygonal_arc`]): the total
+/// `n_samp` of A.3 from the polygonal arc of the points ([`super::arc::polygonal_arc`]): the total
 /// length over the smallest spacing, rounded.
 pub fn n_samp(arc: &[f64]) -> usize {
     let total = arc[arc.len() - 1];
@@ -49,23 +27,6 @@ pub fn n_samp(arc: &[f64]) -> usize {
         .map(|w| w[1] - w[0])
         .fold(f64::INFINITY, f64::min);
     (total / min).round() as usize
-}
-
-/// The segment `j` of a non-decreasing arc table holding arc position `s`, searched forward
-/// from `from`, and the fraction `t` of the way along it (both clamped to the table). Walks
-/// that visit increasing positions cost O(1) a step.
-pub fn seek(arc: &[f64], from: usize, s: f64) -> (usize, f64) {
-    let mut j = from;
-    while j + 2 < arc.len() && arc[j + 1] < s {
-        j += 1;
-    }
-    let span = arc[j + 1] - arc[j];
-    let t = if span > 0.0 {
-        ((s - arc[j]) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (j, t)
 }
 
 /// Points equally spaced in arc length on a curve, with the curve parameter of each.
@@ -178,6 +139,7 @@ fn dense_points<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planner::arc::polygonal_arc;
     use crate::planner::solver::control_points;
 
     #[test]

@@ -18,7 +18,7 @@
 //! circle tightens it, and is then not done); orientations are untouched, each still
 //! taken with its own base sample.
 
-use super::redistribution::polygonal_arc_of;
+use super::arc::polygonal_arc_of;
 
 /// The share of the path tolerance a rounding may move the path by.
 pub const ROUNDING_SHARE_OF_TOLERANCE: f64 = 0.5;

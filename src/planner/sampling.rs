@@ -8,7 +8,7 @@
 
 use std::mem::MaybeUninit;
 
-use super::{PlanError, Region, Sample, halves, hemisphere, redistribution, time_law, via_points};
+use super::{PlanError, Region, Sample, halves, hemisphere, time_law, via_points};
 
 /// The output samples: with `raw` (no `timing`) the base itself, else taken along the base
 /// at the arcs the time law chose ([`warp`]); each made a [`Sample`] as it comes
@@ -142,12 +142,12 @@ impl Values for Warp<'_> {
         let mut got = 0;
         for (slot, (s, turn)) in at[..out.len()].iter_mut().zip(&mut self.arcs) {
             let t;
-            (self.j, t) = redistribution::seek(self.arc, self.j, *s);
+            (self.j, t) = super::arc::seek(self.arc, self.j, *s);
             *slot = if turn == s {
                 (self.j, t, self.j, t)
             } else {
                 let tq;
-                (self.jq, tq) = redistribution::seek(self.arc, self.jq, *turn);
+                (self.jq, tq) = super::arc::seek(self.arc, self.jq, *turn);
                 (self.j, t, self.jq, tq)
             };
             got += 1;
@@ -185,7 +185,7 @@ impl Values for Raw<'_> {
 }
 
 /// Where [`warp`]'s two forward walks stand after its samples before `from`, found without
-/// walking: a [`redistribution::seek`] walk from 0 over arcs s_0..s_k ends at the first
+/// walking: a [`super::arc::seek`] walk from 0 over arcs s_0..s_k ends at the first
 /// segment that holds max s_i (it moves only forward, to the first segment holding each
 /// arc), so that segment, found by bisection, is where it stands. The orientation's walk
 /// moves only for samples whose turn arc differs from their own.
@@ -539,7 +539,7 @@ mod tests {
                 ]
             })
             .collect();
-        let arc = redistribution::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]));
+        let arc = crate::planner::arc::polygonal_arc_of(base.iter().map(|v| [v[0], v[1], v[2]]));
         let length = arc[arc.len() - 1];
         let n = 4321;
         let s_mm: Vec<f64> = (0..n)

@@ -775,7 +775,7 @@ mod tests {
 
     #[test]
     fn the_limit_passes_find_what_the_sample_by_sample_loop_found() {
-        let robot = Robot::nj130().unwrap();
+        let robot = crate::io::robot_file::nj130().unwrap();
         let ts = 0.002;
         use rand::{RngExt, SeedableRng};
         let mut rng = rand::rngs::StdRng::seed_from_u64(7);
@@ -825,7 +825,7 @@ mod tests {
     #[test]
     fn the_walk_in_lanes_is_the_walk_sample_by_sample_bit_for_bit() {
         use rand::{RngExt, SeedableRng};
-        let robot = Robot::nj130().unwrap();
+        let robot = crate::io::robot_file::nj130().unwrap();
         let (k, home) = (&robot.kinematics, robot.home_deg.map(f64::to_radians));
         let part_from_base = robot.base_from_part().inverse();
         let tool = pose::from_pos(&robot.tool);
@@ -898,7 +898,7 @@ mod tests {
         // The first pose of a seeded seal part: axis 6 at -109.8 deg is the largest step
         // from home (0 deg) for the elbow above and the elbow below alike; below, axis 2 is
         // at 122 deg, outside its -75..60, and the tie once took it.
-        let robot = Robot::nj130().unwrap();
+        let robot = crate::io::robot_file::nj130().unwrap();
         let (k, home) = (&robot.kinematics, robot.home_deg.map(f64::to_radians));
         let inside = [-0.8, 14.9, -137.0, 0.0, 43.0, -109.8].map(f64::to_radians);
         let part_from_base = robot.base_from_part().inverse();
@@ -937,14 +937,14 @@ mod tests {
 
     #[test]
     fn the_parallel_walk_equals_the_sequential_one() {
-        let hood = crate::hood::hood().unwrap();
+        let hood = crate::io::hood::hood().unwrap();
         let params = crate::planner::Params {
             acc_pos: 0.4,
             acc_or: 0.6,
             ..Default::default()
         };
         let plan = crate::planner::plan(&hood.via, &params).unwrap();
-        let robot = Robot::nj130().unwrap();
+        let robot = crate::io::robot_file::nj130().unwrap();
         let home = robot.home_deg.map(f64::to_radians);
         assert!(plan.samples().len() >= PARALLEL_MIN_SAMPLES);
         let par =

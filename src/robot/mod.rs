@@ -17,9 +17,6 @@ use crate::frames::Pos;
 pub use joint_path::{JointMetrics, JointPath};
 pub use opw::Opw;
 
-/// The default robot description, compiled in.
-pub const NJ130_TOML: &str = include_str!("../../assets/nj130-2.6.toml");
-
 /// One axis: range, speed, acceleration and jerk limits (degrees).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -60,101 +57,17 @@ pub const MAX_RANGE_DEG: f64 = crate::frames::JOINT_LIMIT_DEG;
 pub const MIN_LIMIT: f64 = 1e-3;
 pub const MAX_LIMIT: f64 = 1e9;
 
-/// The arrays of a robot file and their lengths: serde's fixed arrays take the first six
-/// of seven elements and drop the rest without a word.
-const ARRAYS: [(&str, &str, usize); 9] = [
-    ("", "home_deg", 6),
-    ("kinematics", "offsets_deg", 6),
-    ("kinematics", "signs", 6),
-    ("uframe", "xyz_mm", 3),
-    ("uframe", "zyz_deg", 3),
-    ("tool", "xyz_mm", 3),
-    ("tool", "zyz_deg", 3),
-    ("base", "xyz_mm", 3),
-    ("base", "zyz_deg", 3),
-];
-
-/// Refuses an array of a robot file with another length than its own, naming it and its
-/// line.
-fn array_lengths(text: &str) -> Result<(), String> {
-    let value: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
-    for (table, key, len) in ARRAYS {
-        let holder = if table.is_empty() {
-            Some(&value)
-        } else {
-            value.get(table).and_then(|t| t.as_table())
-        };
-        let Some(toml::Value::Array(items)) = holder.and_then(|t| t.get(key)) else {
-            continue;
-        };
-        if items.len() != len {
-            let name = if table.is_empty() {
-                key.to_string()
-            } else {
-                format!("{table}.{key}")
-            };
-            let line = text
-                .lines()
-                .position(|l| l.trim_start().starts_with(key))
-                .map_or(String::new(), |i| format!("line {}: ", i + 1));
-            return Err(format!(
-                "{line}{name}: {} values given, it takes {len}",
-                items.len()
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// A bad robot file.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}: {message}")]
-pub struct RobotError {
-    pub file: String,
-    pub message: String,
-}
-
 impl Robot {
-    /// The default NJ130-2.6.
-    pub fn nj130() -> Result<Self, RobotError> {
-        Self::parse("nj130-2.6 (embedded)", NJ130_TOML)
-    }
-
-    /// Reads a robot file.
-    pub fn load(path: &std::path::Path) -> Result<Self, RobotError> {
-        let file = path.display().to_string();
-        let err = |message| RobotError {
-            file: file.clone(),
-            message,
-        };
-        let bytes =
-            crate::input_file::read_capped(path, crate::input_file::ROBOT_CAP).map_err(err)?;
-        let text =
-            String::from_utf8(bytes).map_err(|_| err("not a text file (invalid UTF-8)".into()))?;
-        Self::parse(&file, &text)
-    }
-
-    /// Parses and checks a robot description; errors name the field.
-    pub fn parse(file: &str, text: &str) -> Result<Self, RobotError> {
-        let err = |message: String| RobotError {
-            file: file.into(),
-            message,
-        };
-        let robot: Robot =
-            toml::from_str(text).map_err(|e| err(e.to_string().trim_end().replace('\n', " ")))?;
-        array_lengths(text).map_err(err)?;
-        robot.validate().map_err(err)?;
-        Ok(robot)
-    }
-
-    fn validate(&self) -> Result<(), String> {
+    /// Checks the description's values, each error naming its field: the ranges and
+    /// limits sane, six axes, the frames finite.
+    pub fn validate(&self) -> Result<(), String> {
         let k = &self.kinematics;
         for (i, v) in k.offsets_deg.iter().enumerate() {
             if !(v.is_finite() && v.abs() <= 360.0) {
                 return Err(format!(
                     "kinematics.offsets_deg[{}]: {} is outside -360..360 deg",
                     i + 1,
-                    crate::report::bounded(*v)
+                    crate::words::bounded(*v)
                 ));
             }
         }
@@ -173,7 +86,7 @@ impl Robot {
             if v.abs() > MAX_LINK_MM {
                 return Err(format!(
                     "kinematics.{name}: {} mm is outside -{MAX_LINK_MM}..{MAX_LINK_MM} mm",
-                    crate::report::bounded(v)
+                    crate::words::bounded(v)
                 ));
             }
         }
@@ -215,7 +128,7 @@ impl Robot {
                     return Err(format!(
                         "{}: {} is outside its valid range {MIN_LIMIT}..{MAX_LIMIT}",
                         at(name),
-                        crate::report::bounded(v)
+                        crate::words::bounded(v)
                     ));
                 }
             }
@@ -261,45 +174,5 @@ impl Robot {
             }
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_default_robot_parses() {
-        let r = Robot::nj130().unwrap();
-        assert_eq!(r.joints.len(), 6);
-        assert_eq!(r.kinematics.c3, 1105.58);
-    }
-
-    #[test]
-    fn bad_files_name_the_field() {
-        let bad = NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = -1.0");
-        let e = Robot::parse("r.toml", &bad).unwrap_err().to_string();
-        assert!(
-            e.contains("r.toml: joints[6].max_speed_deg_s: must be > 0"),
-            "{e}"
-        );
-        let bad = NJ130_TOML.replace("c2 = 1160.0", "c2 = \"long\"");
-        let e = Robot::parse("r.toml", &bad).unwrap_err().to_string();
-        assert!(e.contains("c2") && e.contains("r.toml"), "{e}");
-        let bad = NJ130_TOML.replace("c4 = 165.0", "c4 = 165.0\nc5 = 3.0");
-        assert!(
-            Robot::parse("r.toml", &bad)
-                .unwrap_err()
-                .to_string()
-                .contains("c5")
-        );
-        let five = NJ130_TOML
-            .rsplitn(2, "[[joints]]  # axis 6")
-            .last()
-            .unwrap()
-            .to_string()
-            + "\n[uframe]\nxyz_mm = [1550.0, 0.0, 0.0]\nzyz_deg = [0.0, 0.0, 0.0]\n[tool]\nxyz_mm = [0.0, 0.0, 250.0]\nzyz_deg = [0.0, 0.0, 0.0]\n";
-        let e = Robot::parse("r.toml", &five).unwrap_err().to_string();
-        assert!(e.contains("joints: 5 axes"), "{e}");
     }
 }

@@ -491,7 +491,7 @@ mod tests {
     use super::*;
 
     fn robot() -> Opw {
-        crate::robot::Robot::nj130().unwrap().kinematics
+        crate::io::robot_file::nj130().unwrap().kinematics
     }
 
     #[test]

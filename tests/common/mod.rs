@@ -14,7 +14,7 @@ pub fn pathtune(args: &[&str]) -> std::process::Output {
 
 /// The embedded hood planned with `params`.
 pub fn hood_plan(params: &Params) -> Plan {
-    let hood = pathtune::hood::hood().expect("the embedded hood parses");
+    let hood = pathtune::io::hood::hood().expect("the embedded hood parses");
     plan(&hood.via, params).expect("the hood plans")
 }
 
@@ -53,7 +53,8 @@ pub mod seal;
 /// the first pose meanwhile), `offset_mm` off, with a following error of `lag_s2` times the
 /// acceleration (a servo that lags in curves), and a checksum that is not pathtune's.
 pub fn recorded_log(plan: &Plan, delay: usize, offset_mm: [f32; 3], lag_s2: f64) -> Vec<u8> {
-    use pathtune::export::{ExportOptions, moni};
+    use pathtune::export::ExportOptions;
+    use pathtune::io::moni;
     let stamp = moni::Stamp::from_unix(1_797_221_975.0);
     let mut log = pathtune::export::moni_log(plan, &ExportOptions::default(), stamp);
     let ts = plan.params().ts_s;

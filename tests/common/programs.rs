@@ -5,8 +5,8 @@
 //! whose spacing jumps from 1 mm on their arcs to 100 mm on their straights. Each is
 //! written as via-point CSV and read back through the loader, as a user's file would be.
 
+use pathtune::io::points_csv::{self, LoadedPoints, ToolTip};
 use pathtune::planner::{DepartureKind, Params, Plan, Region};
-use pathtune::points_csv::{self, LoadedPoints, ToolTip};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 

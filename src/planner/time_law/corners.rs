@@ -6,7 +6,7 @@
 //! kappa is the curvature of the geometry the samples are read from (the base's cubic in
 //! arc length, [`crate::planner`]'s sampling), per base segment.
 
-use super::profile::{CENTRIPETAL_SHARE, Cursor, Profile};
+use super::profile::{CENTRIPETAL_SHARE, Cursor, Piece, Profile};
 use super::ramp::{ACCEL_MARGIN, Dip};
 
 /// The lowest speed a corner is held at, mm/s: a cusp of the geometry (a bend of almost
@@ -23,18 +23,6 @@ pub fn bound(kappa: f64, a_max: f64) -> f64 {
     } else {
         f64::INFINITY
     }
-}
-
-/// The largest curvature of the segments of the base that meet arcs `lo..=hi`, 1/mm (0
-/// where the law gives none), from the profile's tree of them.
-pub(super) fn max_curvature(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
-    let arc = profile.law.arc_mm;
-    if profile.law.curvature_per_mm.is_empty() || arc.len() < 2 || hi < lo {
-        return 0.0;
-    }
-    let first = arc.partition_point(|a| *a < lo).saturating_sub(1);
-    let last = arc.partition_point(|a| *a <= hi);
-    profile.curvature.max(first.min(last), last).max(0.0)
 }
 
 /// The corners' pieces. Each maximal run of base segments whose curvature bound
@@ -95,15 +83,6 @@ pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
 /// The most a corner piece's curvature bound varies over it (highest over lowest).
 pub const PIECE_RATIO: f64 = 1.05;
 
-/// A stretch of a corner held at one speed, and the speed its ramps rise to on either side.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Piece {
-    pub from_mm: f64,
-    pub to_mm: f64,
-    pub speed_mm_s: f64,
-    pub up: f64,
-}
-
 /// The dip of each corner piece: held at its speed, with ramps outside it up to its
 /// piece's `up`.
 pub(super) fn dips(profile: &Profile<'_>) -> Vec<Dip> {
@@ -120,22 +99,4 @@ pub(super) fn dips(profile: &Profile<'_>) -> Vec<Dip> {
             after: Some(profile.ramp(p.speed_mm_s, p.up, a, t_min, (p.to_mm, 1.0))),
         })
         .collect()
-}
-
-/// Whether pieces cover all of arcs `lo..=hi`, each slower than `v`: there a ramp at
-/// least as fast as `v` is not followed.
-pub(super) fn held_below(pieces: &[Piece], lo: f64, hi: f64, v: f64) -> bool {
-    let mut i = pieces.partition_point(|p| p.to_mm < lo);
-    let mut reached = lo;
-    while let Some(p) = pieces.get(i) {
-        if p.from_mm > reached || p.speed_mm_s >= v {
-            return false;
-        }
-        reached = p.to_mm;
-        if reached >= hi {
-            return true;
-        }
-        i += 1;
-    }
-    false
 }

@@ -55,6 +55,7 @@ pub use profile::CENTRIPETAL_SHARE;
 pub use ramp::ACCEL_MARGIN;
 
 use profile::{Cursor, DipCause, Profile};
+use ramp::Dip;
 
 /// A re-orientation zone along the base: its arc span (mm) and its plateau speed (mm/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -183,7 +184,7 @@ pub fn solve(law: &Law<'_>) -> Result<Timing, usize> {
             sections: Vec::new(),
         });
     }
-    let profile = Profile::new(law);
+    let profile = profile(law);
     let (s, v, t) = time_table(&profile, arc);
     let total = t[t.len() - 1];
     let count = (total / law.ts_s).ceil();
@@ -516,6 +517,27 @@ fn hermite(s: &[f64], v: &[f64], t: &[f64], j: usize, tk: f64) -> f64 {
         + (x3 - 2.0 * x2 + x) * h * v[j]
         + (-2.0 * x3 + 3.0 * x2) * s[j + 1]
         + (x3 - x2) * h * v[j + 1]
+}
+
+/// The profile of `law`: its sections, zones, speed changes and corners, composed from
+/// [`Profile::asking`] and the corners' pieces and dips (`corners`).
+fn profile<'a>(law: &'a Law<'a>) -> Profile<'a> {
+    let mut p = Profile::asking(law);
+    let first = law.sections.first().map_or(0.0, |s| s.speed_mm_s);
+    let last = law.sections.last().map_or(0.0, |s| s.speed_mm_s);
+    p.pieces = corners::pieces(&p);
+    let (a_end, t_end) = (law.end_accel_mm_s2, law.min_end_ramp_s);
+    p.start = p.ramp(0.0, first, a_end, t_end, (0.0, 1.0));
+    p.stop = p.ramp(0.0, last, a_end, t_end, (p.length_mm, -1.0));
+    let mut dips: Vec<(Dip, DipCause)> = p
+        .speed_changes()
+        .into_iter()
+        .map(|d| (d, DipCause::SpeedChange))
+        .collect();
+    dips.extend(corners::dips(&p).into_iter().map(|d| (d, DipCause::Corner)));
+    dips.sort_by(|a, b| a.0.reach().0.total_cmp(&b.0.reach().0));
+    p.dips = dips;
+    p
 }
 
 #[cfg(test)]

@@ -3,7 +3,6 @@
 //! tangential acceleration leaves room for the centripetal one the path's curvature asks
 //! along it, so that the two together stay within the tool's limit ([`Profile::ramp`]).
 
-use super::corners;
 use super::max_tree::MaxTree;
 use super::ramp::{Dip, Ramp};
 use super::{Law, ZoneSpan};
@@ -49,33 +48,13 @@ pub(super) struct Profile<'a> {
     pub zone_ramps: Vec<(Ramp, Ramp)>,
     /// Sorted by where their reach starts.
     pub dips: Vec<(Dip, DipCause)>,
-    /// The corners' pieces, in path order ([`corners::pieces`]).
-    pub pieces: Vec<corners::Piece>,
+    /// The corners' pieces, in path order (`corners::pieces`).
+    pub pieces: Vec<Piece>,
     /// The law's curvature per base segment, for range maxima.
     pub curvature: MaxTree,
 }
 
 impl<'a> Profile<'a> {
-    /// The profile of `law`: its sections, zones, speed changes and corners.
-    pub fn new(law: &'a Law<'a>) -> Self {
-        let mut p = Self::asking(law);
-        let first = law.sections.first().map_or(0.0, |s| s.speed_mm_s);
-        let last = law.sections.last().map_or(0.0, |s| s.speed_mm_s);
-        p.pieces = corners::pieces(&p);
-        let (a_end, t_end) = (law.end_accel_mm_s2, law.min_end_ramp_s);
-        p.start = p.ramp(0.0, first, a_end, t_end, (0.0, 1.0));
-        p.stop = p.ramp(0.0, last, a_end, t_end, (p.length_mm, -1.0));
-        let mut dips: Vec<(Dip, DipCause)> = p
-            .speed_changes()
-            .into_iter()
-            .map(|d| (d, DipCause::SpeedChange))
-            .collect();
-        dips.extend(corners::dips(&p).into_iter().map(|d| (d, DipCause::Corner)));
-        dips.sort_by(|a, b| a.0.reach().0.total_cmp(&b.0.reach().0));
-        p.dips = dips;
-        p
-    }
-
     /// The profile's sections and zones alone: enough for [`Profile::level`], the speed
     /// the path asks before its corners.
     pub fn asking(law: &'a Law<'a>) -> Self {
@@ -154,11 +133,11 @@ impl<'a> Profile<'a> {
             let (v0, v1) = (r.speed_after(d0), r.speed_after(d1));
             let (x0, x1) = (at + dir * d0, at + dir * d1);
             let (lo, hi) = (x0.min(x1), x0.max(x1));
-            if corners::held_below(&self.pieces, lo, hi, v0.min(v1)) {
+            if held_below(&self.pieces, lo, hi, v0.min(v1)) {
                 return true;
             }
             let v = v0.max(v1);
-            let a_n = (v * v * corners::max_curvature(self, lo, hi)).min(CENTRIPETAL_SHARE * a_max);
+            let a_n = (v * v * max_curvature(self, lo, hi)).min(CENTRIPETAL_SHARE * a_max);
             // The curvature read by the samples' second differences, a little above the
             // bound of the base's cubic; the ramp's own peak already has its margin.
             let a_n = a_n / FIT_MARGIN;
@@ -218,7 +197,7 @@ impl<'a> Profile<'a> {
     /// neighbour outside it (to the top speed, [`Profile::top_speed`], as a corner's), so
     /// that a process change holds from its via-point on (or up to it) at the slower of
     /// the two speeds.
-    fn speed_changes(&self) -> Vec<Dip> {
+    pub(super) fn speed_changes(&self) -> Vec<Dip> {
         let sections = self.law.sections;
         let a = self.law.max_accel_mm_s2;
         let t_min = self.law.min_ramp_s;
@@ -356,4 +335,43 @@ impl<'a> Profile<'a> {
     pub fn stop_time(&self, d: f64) -> f64 {
         self.stop.time_at(d)
     }
+}
+
+/// A stretch of a corner held at one speed, and the speed its ramps rise to on either side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Piece {
+    pub from_mm: f64,
+    pub to_mm: f64,
+    pub speed_mm_s: f64,
+    pub up: f64,
+}
+
+/// The largest curvature of the segments of the base that meet arcs `lo..=hi`, 1/mm (0
+/// where the law gives none), from the profile's tree of them.
+pub(super) fn max_curvature(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
+    let arc = profile.law.arc_mm;
+    if profile.law.curvature_per_mm.is_empty() || arc.len() < 2 || hi < lo {
+        return 0.0;
+    }
+    let first = arc.partition_point(|a| *a < lo).saturating_sub(1);
+    let last = arc.partition_point(|a| *a <= hi);
+    profile.curvature.max(first.min(last), last).max(0.0)
+}
+
+/// Whether pieces cover all of arcs `lo..=hi`, each slower than `v`: there a ramp at
+/// least as fast as `v` is not followed.
+pub(super) fn held_below(pieces: &[Piece], lo: f64, hi: f64, v: f64) -> bool {
+    let mut i = pieces.partition_point(|p| p.to_mm < lo);
+    let mut reached = lo;
+    while let Some(p) = pieces.get(i) {
+        if p.from_mm > reached || p.speed_mm_s >= v {
+            return false;
+        }
+        reached = p.to_mm;
+        if reached >= hi {
+            return true;
+        }
+        i += 1;
+    }
+    false
 }

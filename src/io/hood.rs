@@ -2,10 +2,10 @@
 //! one re-orientation zone). Made by the generator in `tests/hood_asset.rs`, which also checks
 //! its properties against the seed.
 
-use crate::points_csv::{self, LoadedPoints, PointsError};
+use crate::io::points_csv::{self, LoadedPoints, PointsError};
 
 /// `assets/hood.csv`, compiled in.
-pub const HOOD_CSV: &str = include_str!("../assets/hood.csv");
+pub const HOOD_CSV: &str = include_str!("../../assets/hood.csv");
 
 /// The label the embedded hood carries in messages.
 pub const HOOD_NAME: &str = "hood (embedded)";

@@ -217,12 +217,10 @@ fn clip(field: &str) -> String {
 /// Reads and parses a via-point file; a file in the normal form is tipped by `tip`.
 pub fn load(path: &Path, tip: ToolTip) -> Result<LoadedPoints, PointsError> {
     let file = path.display().to_string();
-    let bytes =
-        crate::input_file::read_capped(path, crate::input_file::POINTS_CAP).map_err(|message| {
-            PointsError::File {
-                file: file.clone(),
-                message,
-            }
+    let bytes = crate::io::input_file::read_capped(path, crate::io::input_file::POINTS_CAP)
+        .map_err(|message| PointsError::File {
+            file: file.clone(),
+            message,
         })?;
     parse(&file, &bytes, tip)
 }
@@ -660,7 +658,7 @@ mod tests {
 
     #[test]
     fn a_quaternion_part_saves_and_reads_back_the_same() {
-        let p = crate::hood::hood().unwrap();
+        let p = crate::io::hood::hood().unwrap();
         let again = parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).unwrap();
         assert_eq!(again.via, p.via);
         assert!(again.normals.is_none());
@@ -745,7 +743,7 @@ mod tests {
             "{:?}",
             p.warnings
         );
-        let hood = crate::hood::hood().unwrap();
+        let hood = crate::io::hood::hood().unwrap();
         assert!(hood.warnings.is_empty(), "{:?}", hood.warnings);
     }
 }

@@ -70,7 +70,7 @@ const CHUNK: usize = 64 << 10;
 /// more, so that a longer file is still seen as such), refused by the header when that is
 /// over `cap`.
 pub fn read_moni(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
-    use crate::export::moni;
+    use crate::io::moni;
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     if file.metadata().is_ok_and(|m| m.is_dir()) {
         return Err("is a folder, not a file".into());

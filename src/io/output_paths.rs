@@ -15,7 +15,7 @@ fn canonical(path: &Path) -> PathBuf {
     if let Ok(p) = std::fs::canonicalize(path) {
         return p;
     }
-    let path = &crate::atomic_write::follow_links(path);
+    let path = &crate::io::atomic_write::follow_links(path);
     let parent = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

@@ -1,0 +1,135 @@
+//! The robot description file (TOML): its loading, its parsing, and the NJ130-2.6 the
+//! binary embeds. The description's own checks are [`Robot::validate`]'s; this module adds
+//! what only the text shows (arrays of another length, a line to name).
+
+use std::path::Path;
+
+use crate::robot::Robot;
+
+/// The default robot description, compiled in.
+pub const NJ130_TOML: &str = include_str!("../../assets/nj130-2.6.toml");
+
+/// The default NJ130-2.6.
+pub fn nj130() -> Result<Robot, RobotError> {
+    parse("nj130-2.6 (embedded)", NJ130_TOML)
+}
+
+/// Reads a robot file.
+pub fn load(path: &Path) -> Result<Robot, RobotError> {
+    let file = path.display().to_string();
+    let err = |message| RobotError {
+        file: file.clone(),
+        message,
+    };
+    let bytes = super::input_file::read_capped(path, super::input_file::ROBOT_CAP).map_err(err)?;
+    let text =
+        String::from_utf8(bytes).map_err(|_| err("not a text file (invalid UTF-8)".into()))?;
+    parse(&file, &text)
+}
+
+/// Parses and checks a robot description; errors name the file and the field.
+pub fn parse(file: &str, text: &str) -> Result<Robot, RobotError> {
+    let err = |message: String| RobotError {
+        file: file.into(),
+        message,
+    };
+    let robot: Robot =
+        toml::from_str(text).map_err(|e| err(e.to_string().trim_end().replace('\n', " ")))?;
+    array_lengths(text).map_err(err)?;
+    robot.validate().map_err(err)?;
+    Ok(robot)
+}
+
+/// The arrays of a robot file and their lengths: serde's fixed arrays take the first six
+/// of seven elements and drop the rest without a word.
+const ARRAYS: [(&str, &str, usize); 9] = [
+    ("", "home_deg", 6),
+    ("kinematics", "offsets_deg", 6),
+    ("kinematics", "signs", 6),
+    ("uframe", "xyz_mm", 3),
+    ("uframe", "zyz_deg", 3),
+    ("tool", "xyz_mm", 3),
+    ("tool", "zyz_deg", 3),
+    ("base", "xyz_mm", 3),
+    ("base", "zyz_deg", 3),
+];
+
+/// Refuses an array of a robot file with another length than its own, naming it and its
+/// line.
+fn array_lengths(text: &str) -> Result<(), String> {
+    let value: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    for (table, key, len) in ARRAYS {
+        let holder = if table.is_empty() {
+            Some(&value)
+        } else {
+            value.get(table).and_then(|t| t.as_table())
+        };
+        let Some(toml::Value::Array(items)) = holder.and_then(|t| t.get(key)) else {
+            continue;
+        };
+        if items.len() != len {
+            let name = if table.is_empty() {
+                key.to_string()
+            } else {
+                format!("{table}.{key}")
+            };
+            let line = text
+                .lines()
+                .position(|l| l.trim_start().starts_with(key))
+                .map_or(String::new(), |i| format!("line {}: ", i + 1));
+            return Err(format!(
+                "{line}{name}: {} values given, it takes {len}",
+                items.len()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A bad robot file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct RobotError {
+    pub file: String,
+    pub message: String,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_robot_parses() {
+        let r = nj130().unwrap();
+        assert_eq!(r.joints.len(), 6);
+        assert_eq!(r.kinematics.c3, 1105.58);
+    }
+
+    #[test]
+    fn bad_files_name_the_field() {
+        let bad = NJ130_TOML.replace("max_speed_deg_s = 230.0", "max_speed_deg_s = -1.0");
+        let e = parse("r.toml", &bad).unwrap_err().to_string();
+        assert!(
+            e.contains("r.toml: joints[6].max_speed_deg_s: must be > 0"),
+            "{e}"
+        );
+        let bad = NJ130_TOML.replace("c2 = 1160.0", "c2 = \"long\"");
+        let e = parse("r.toml", &bad).unwrap_err().to_string();
+        assert!(e.contains("c2") && e.contains("r.toml"), "{e}");
+        let bad = NJ130_TOML.replace("c4 = 165.0", "c4 = 165.0\nc5 = 3.0");
+        assert!(
+            parse("r.toml", &bad)
+                .unwrap_err()
+                .to_string()
+                .contains("c5")
+        );
+        let five = NJ130_TOML
+            .rsplitn(2, "[[joints]]  # axis 6")
+            .last()
+            .unwrap()
+            .to_string()
+            + "\n[uframe]\nxyz_mm = [1550.0, 0.0, 0.0]\nzyz_deg = [0.0, 0.0, 0.0]\n[tool]\nxyz_mm = [0.0, 0.0, 250.0]\nzyz_deg = [0.0, 0.0, 0.0]\n";
+        let e = parse("r.toml", &five).unwrap_err().to_string();
+        assert!(e.contains("joints: 5 axes"), "{e}");
+    }
+}
