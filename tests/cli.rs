@@ -3,7 +3,7 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use common::pathtune;
 
@@ -195,11 +195,12 @@ fn a_plan_too_long_is_refused_not_allocated() {
     );
 }
 
+#[cfg(feature = "gui")]
 #[test]
 fn render_without_an_adapter_fails_clearly() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("w.png");
-    let o = Command::new(env!("CARGO_BIN_EXE_pathtune"))
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
         .args(["render", "--out", out.to_str().unwrap()])
         .env("WGPU_BACKEND", "vulkan")
         .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
@@ -352,6 +353,7 @@ fn a_part_in_metres_is_warned_about_and_planned() {
     );
 }
 
+#[cfg(feature = "gui")]
 #[test]
 fn render_can_leave_out_the_arrows_and_the_frames() {
     let dir = tempfile::tempdir().unwrap();

@@ -353,6 +353,7 @@ fn moni_info_refuses_a_log_that_cannot_be_replayed() {
     assert!(err(&o).contains("its header declares"), "{}", err(&o));
 }
 
+#[cfg(feature = "gui")]
 #[test]
 fn render_keeps_stderr_clean_when_nothing_is_wrong() {
     let dir = tempfile::tempdir().unwrap();
@@ -479,6 +480,7 @@ fn one_output_failing_commits_none() {
     );
 }
 
+#[cfg(feature = "gui")]
 #[test]
 fn render_and_the_window_check_the_plan_options_as_plan_does() {
     let dir = tempfile::tempdir().unwrap();

@@ -10,6 +10,7 @@ mod common;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
+#[cfg(feature = "gui")]
 use pathtune::app::settings::Settings;
 use pathtune::export::{self, ExportOptions, Stamp};
 use pathtune::io::moni;
@@ -231,6 +232,7 @@ fn moni_log_survives_mutation() {
     through_the_command_line(&kept, "m.log", &|p| vec!["moni-info".into(), p.into()]);
 }
 
+#[cfg(feature = "gui")]
 #[test]
 fn saved_settings_survive_mutation() {
     let text = ron::to_string(&Settings::default()).unwrap();

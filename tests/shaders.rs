@@ -2,6 +2,7 @@
 //! and validate with naga, the compiler wgpu uses, and have the entry points the pipelines
 //! name (`render/gpu.rs`: `vs_main`, `fs_main`); every WGSL file in `shaders/` is one of
 //! them.
+#![cfg(feature = "gui")]
 
 use naga::ShaderStage;
 

@@ -2,6 +2,7 @@
 //! whose glyphs grow the font atlas between renders, rounded shapes, and images on
 //! textures of every filter and wrap mode, must come out pixel for pixel the same, with the
 //! snapshots' options and with the window's, at one and more pixels a point.
+#![cfg(feature = "gui")]
 
 use egui::{Color32, ColorImage, Rect, TextureHandle, TextureOptions, pos2, vec2};
 use egui_kittest::Harness;

@@ -8,6 +8,8 @@
 //! overshoot; after the input ends, its last value is fed until every filter has settled, so
 //! the output ends at rest on the last point.
 
+use super::halves::{Filling, Slots, on_threads};
+
 /// Degree of the B-spline, i.e. the number of moving-average filters (seed: p = 3).
 pub const DEGREE: usize = 3;
 
@@ -52,21 +54,15 @@ pub fn held_cascade_at<const D: usize>(
     indices: &[usize],
 ) -> Vec<[f64; D]> {
     let n = n.max(1);
-    let mut out = Vec::with_capacity(indices.len());
     if ctrl.is_empty() {
-        return out;
+        return Vec::new();
     }
     let weights = phase_weights(n);
-    fill_at(
-        ctrl,
-        &weights,
-        offset,
-        indices,
-        &mut out.spare_capacity_mut()[..indices.len()],
-    );
-    // SAFETY: `fill_at` writes one slot an index, all `indices.len()` of them.
-    unsafe { out.set_len(indices.len()) };
-    out
+    let mut out = Filling::new(indices.len());
+    on_threads(out.runs(&[]), |mut slots| {
+        fill_at(ctrl, &weights, offset, indices, &mut slots);
+    });
+    out.finish("the cascade's samples at indices")
 }
 
 /// [`fill`] at samples `offset + indices[i]` into `out[i]`. The knot and phase of each
@@ -78,12 +74,12 @@ fn fill_at<const D: usize>(
     weights: &[[f64; 4]],
     offset: usize,
     indices: &[usize],
-    out: &mut [std::mem::MaybeUninit<[f64; D]>],
+    out: &mut Slots<'_, [f64; D]>,
 ) {
     let n = weights.len();
     let (mut b0, mut phase, mut at_k) = (0isize, 0usize, 0usize);
     let mut p = knot_points(ctrl, 0);
-    for (slot, j) in out.iter_mut().zip(indices) {
+    for j in &indices[..out.len()] {
         let k = offset + j;
         phase += k - at_k;
         at_k = k;
@@ -92,7 +88,7 @@ fn fill_at<const D: usize>(
             phase %= n;
             p = knot_points(ctrl, b0);
         }
-        slot.write(weigh(&weights[phase], &p));
+        out.push(weigh(&weights[phase], &p));
     }
 }
 
@@ -108,30 +104,13 @@ fn in_runs<const D: usize>(ctrl: &[[f64; D]], n: usize, skip: usize, runs: usize
     }
     let weights = phase_weights(n);
     let total = output_len(ctrl.len(), n, skip);
-    let mut out = Vec::with_capacity(total);
     let per_run = total.div_ceil(runs.max(1)).max(1);
-    let all = &mut out.spare_capacity_mut()[..total];
-    if all.len() <= per_run {
-        // One run: on this thread. A scope, even with nothing spawned, would run its body
-        // on the pool and wake it (a tenth of the hood's plan in scheduling).
-        fill(ctrl, &weights, skip, all);
-    } else {
-        rayon::scope(|scope| {
-            let (mut rest, mut from) = (all, skip);
-            while rest.len() > per_run {
-                let (run, tail) = rest.split_at_mut(per_run);
-                let weights = &weights;
-                scope.spawn(move |_| fill(ctrl, weights, from, run));
-                (rest, from) = (tail, from + per_run);
-            }
-            fill(ctrl, &weights, from, rest);
-        });
-    }
-    // SAFETY: the runs cover `out`'s first `total` slots and `fill` writes every slot of
-    // its run (its loop advances by `take` >= 1 slots until the run is full); a panic in a
-    // run ends the scope above before this line.
-    unsafe { out.set_len(total) };
-    out
+    let cuts: Vec<usize> = (1..runs.max(1)).map(|r| r * per_run).collect();
+    let mut out = Filling::new(total);
+    on_threads(out.runs(&cuts), |mut slots| {
+        fill(ctrl, &weights, skip + slots.first(), &mut slots);
+    });
+    out.finish("the cascade")
 }
 
 /// The fewest samples a run gets: handing a run to another core costs tens of
@@ -160,18 +139,15 @@ fn fill<const D: usize>(
     ctrl: &[[f64; D]],
     weights: &[[f64; 4]],
     from: usize,
-    out: &mut [std::mem::MaybeUninit<[f64; D]>],
+    out: &mut Slots<'_, [f64; D]>,
 ) {
     let n = weights.len();
     let (mut b0, mut phase, mut k) = ((from / n) as isize, from % n, 0);
     while k < out.len() {
         let p = knot_points(ctrl, b0);
         let take = (n - phase).min(out.len() - k);
-        for (slot, w) in out[k..k + take]
-            .iter_mut()
-            .zip(&weights[phase..phase + take])
-        {
-            slot.write(weigh(w, &p));
+        for w in &weights[phase..phase + take] {
+            out.push(weigh(w, &p));
         }
         (b0, phase, k) = (b0 + 1, 0, k + take);
     }

@@ -10,7 +10,7 @@ pub mod bounds;
 pub mod curvature;
 pub mod filters;
 pub mod fir_cascade;
-mod halves;
+pub mod halves;
 pub mod hemisphere;
 pub mod knots;
 pub mod metrics;

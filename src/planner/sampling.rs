@@ -6,7 +6,7 @@
 // Channel loops `for c in 0..D` mirror the equations' indices; iterator forms obscure them.
 #![allow(clippy::needless_range_loop)]
 
-use std::mem::MaybeUninit;
+use super::halves::{Filling, Slots, on_threads};
 
 use super::{PlanError, Region, Sample, halves, hemisphere, time_law, via_points};
 
@@ -55,7 +55,7 @@ fn samples_split_at(
 ) -> Result<(Vec<Sample>, f64), PlanError> {
     let n = timing.map_or(base.values.len(), |t| t.s_mm.len());
     let split = split.min(n);
-    let run = |from: usize, out: &mut [MaybeUninit<Sample>]| {
+    let run = |from: usize, out: &mut Slots<'_, Sample>| {
         let before = from.saturating_sub(1);
         match timing {
             None => {
@@ -68,21 +68,13 @@ fn samples_split_at(
             Some(timing) => make_samples(warp(base, timing, before), from, base.zone, ts, out),
         }
     };
-    let mut out = Vec::with_capacity(n);
-    let (head, tail) = out.spare_capacity_mut()[..n].split_at_mut(split);
-    let (a, b) = if tail.is_empty() {
-        (run(0, head), None)
-    } else {
-        let (a, b) = rayon::join(|| run(0, head), || run(split, tail));
-        (a, Some(b))
-    };
-    let mut max_quat_norm_error = a?;
-    if let Some(b) = b {
-        max_quat_norm_error = max_quat_norm_error.max(b?);
+    let mut filling = Filling::new(n);
+    let runs = filling.runs(&[split]);
+    let mut max_quat_norm_error: f64 = 0.0;
+    for r in on_threads(runs, |mut slots| run(slots.first(), &mut slots)) {
+        max_quat_norm_error = max_quat_norm_error.max(r?);
     }
-    // SAFETY: both runs succeeded, and `make_samples` wrote every slot of its run (it
-    // asserts so).
-    unsafe { out.set_len(n) };
+    let mut out = filling.finish("the output samples");
     if split > 0 && split < n && hemisphere::dot(out[split - 1].quat, out[split].quat) < 0.0 {
         for s in &mut out[split..] {
             s.quat = s.quat.map(|x| -x);
@@ -440,7 +432,7 @@ fn make_samples<V: Values>(
     from: usize,
     base_zone: &[Option<usize>],
     ts: f64,
-    out: &mut [MaybeUninit<Sample>],
+    out: &mut Slots<'_, Sample>,
 ) -> Result<f64, PlanError> {
     let mut max_quat_norm_error: f64 = 0.0;
     // The sample before's unit quaternion as normalised, and whether it was negated.
@@ -454,9 +446,10 @@ fn make_samples<V: Values>(
         None
     };
     let mut written = 0;
-    for chunk in out.chunks_mut(BLOCK) {
-        let got = values.fill(&mut block[..chunk.len()]);
-        for (slot, (v, j)) in chunk.iter_mut().zip(&block[..got]) {
+    while out.left() > 0 {
+        let want = out.left().min(BLOCK);
+        let got = values.fill(&mut block[..want]);
+        for (v, j) in &block[..got] {
             let k = from + written;
             written += 1;
             if v.iter().any(|x| !x.is_finite()) {
@@ -473,7 +466,7 @@ fn make_samples<V: Values>(
             let speed_m_s = prev_pos.map_or(0.0, |p| via_points::dist(p, pos_mm) * per_mm);
             prev_pos = Some(pos_mm);
             let zone = base_zone[((j + 0.5) as usize).min(base_zone.len() - 1)];
-            slot.write(Sample {
+            out.push(Sample {
                 t_s: k as f64 * ts,
                 pos_mm,
                 quat: q,
@@ -487,12 +480,11 @@ fn make_samples<V: Values>(
                 ..Sample::default()
             });
         }
-        if got < chunk.len() {
+        if got < want {
             break;
         }
     }
-    // The caller sets the output's length from this: every slot must have been written.
-    assert_eq!(written, out.len(), "fewer filtered values than samples");
+    // Fewer filtered values than samples: the output's [`Filling::finish`] refuses it.
     Ok(max_quat_norm_error)
 }
 

@@ -16,8 +16,8 @@
 //! counted; samples with |sin t5| below sin([`WRIST_SINGULAR_DEG`]) are reported as wrist
 //! singular. Speeds and accelerations are finite differences at Ts.
 
+use crate::planner::halves::{Filling, Slots, on_threads};
 use std::f64::consts::TAU;
-use std::mem::MaybeUninit;
 
 use super::Robot;
 use super::lanes::LANES;
@@ -191,25 +191,20 @@ fn walk(
     prev: Option<[f64; 6]>,
     branch: usize,
 ) -> Walk {
-    let n = samples.len();
-    let mut q = Vec::with_capacity(n);
-    let tally = walk_into(
-        &mut q.spare_capacity_mut()[..n],
-        samples,
-        robot,
-        home,
-        prev,
-        branch,
-    );
-    // SAFETY: `walk_into` wrote every slot of the slice it was given (it asserts so).
-    unsafe { q.set_len(n) };
+    let mut q = Filling::new(samples.len());
+    let tally = on_threads(q.runs(&[]), |mut slots| {
+        walk_into(&mut slots, samples, robot, home, prev, branch)
+    })
+    .pop()
+    .unwrap_or_default();
+    let q = q.finish("the joint path");
     Walk { q, tally }
 }
 
 /// [`walk`], each sample's joints written into its slot of `q` (as long as `samples`):
 /// the halves of a parallel walk write into one vector.
 fn walk_into(
-    q: &mut [MaybeUninit<[f64; 6]>],
+    q: &mut Slots<'_, [f64; 6]>,
     samples: &[crate::planner::Sample],
     robot: &Robot,
     home: [f64; 6],
@@ -232,12 +227,11 @@ fn walk_into(
         walker.one(&samples[i], i);
         i += 1;
     }
-    assert_eq!(walker.written, samples.len(), "one solution a sample");
     walker.w
 }
 
 /// The state of a [`walk`] between samples.
-struct Walker<'a> {
+struct Walker<'a, 'b> {
     k: &'a super::Opw,
     frames: Frames,
     home: [f64; 6],
@@ -248,13 +242,12 @@ struct Walker<'a> {
     prev: Option<[f64; 6]>,
     tracked: Option<Tracked>,
     branch: usize,
-    /// Each sample's joints, and how many are written.
-    q: &'a mut [MaybeUninit<[f64; 6]>],
-    written: usize,
+    /// Each sample's joints.
+    q: &'a mut Slots<'b, [f64; 6]>,
     w: Tally,
 }
 
-impl<'a> Walker<'a> {
+impl<'a, 'b> Walker<'a, 'b> {
     /// Before the first of `q.len()` samples, from `prev` on `branch`; solutions go into
     /// `q`, in order.
     fn new(
@@ -262,7 +255,7 @@ impl<'a> Walker<'a> {
         home: [f64; 6],
         prev: Option<[f64; 6]>,
         branch: usize,
-        q: &'a mut [MaybeUninit<[f64; 6]>],
+        q: &'a mut Slots<'b, [f64; 6]>,
     ) -> Self {
         let n = q.len();
         Self {
@@ -279,7 +272,6 @@ impl<'a> Walker<'a> {
             tracked: prev.map(|p| robot.kinematics.track(p)),
             branch,
             q,
-            written: 0,
             w: Tally {
                 reachable: Vec::with_capacity(n),
                 ..Tally::default()
@@ -289,8 +281,7 @@ impl<'a> Walker<'a> {
 
     /// The next sample's joints `x`.
     fn push(&mut self, x: [f64; 6], reachable: bool) {
-        self.q[self.written].write(x);
-        self.written += 1;
+        self.q.push(x);
         self.w.reachable.push(reachable);
     }
 
@@ -431,17 +422,19 @@ fn walk_parallel(
     let flange_mid = Frames::of(robot).flange(&samples[mid]);
     let q_mid = k.inverse_branch(&flange_mid, b0, k.model_t4(q0))?;
     // Both halves write into the whole path's vector: nothing is copied after.
-    let mut q = Vec::with_capacity(n);
-    let (head, tail) = q.spare_capacity_mut()[..n].split_at_mut(mid);
-    let (start, head) = head.split_at_mut(1);
-    start[0].write(q0);
+    let mut filling = Filling::new(n);
+    let mut runs = filling.runs(&[1, mid]);
+    let (Some(mut tail), Some(mut head), Some(mut start)) = (runs.pop(), runs.pop(), runs.pop())
+    else {
+        return None;
+    };
+    start.push(q0);
     let (a, b) = rayon::join(
-        || walk_into(head, &samples[1..mid], robot, home, Some(q0), b0),
-        || walk_into(tail, &samples[mid..], robot, home, Some(q_mid), b0),
+        || walk_into(&mut head, &samples[1..mid], robot, home, Some(q0), b0),
+        || walk_into(&mut tail, &samples[mid..], robot, home, Some(q_mid), b0),
     );
-    // SAFETY: `q0` is the first slot, and each walk wrote every slot of its slice (it
-    // asserts so; a panic in either ends `join` before this line).
-    unsafe { q.set_len(n) };
+    drop((start, head, tail, runs));
+    let mut q = filling.finish("the joint path's halves");
     if !(a.clean() && b.clean()) || first.tally.wrist_singular > 0 {
         return None;
     }
@@ -567,128 +560,159 @@ fn against_limits(
     ts: f64,
     mut metrics: JointMetrics,
 ) -> JointPath {
-    let n = q.len();
-    let inv_speed: [f64; 6] = std::array::from_fn(|a| 1.0 / limits[a].max_speed_deg_s.to_radians());
-    let inv_accel: [f64; 6] =
-        std::array::from_fn(|a| 1.0 / limits[a].max_accel_deg_s2.to_radians());
-    let range: [(f64, f64); 6] = std::array::from_fn(|a| {
-        (
-            limits[a].min_deg.to_radians(),
-            limits[a].max_deg.to_radians(),
-        )
-    });
-    let (inv_ts, inv_ts2) = (1.0 / ts, 1.0 / (ts * ts));
-    let ratios = |v: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|a| v[a].abs() * inv_speed[a]) };
-    let accel_ratios =
-        |v: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|a| v[a].abs() * inv_accel[a]) };
-    let axis_over = |r: &[f64; 6], ra: &[f64; 6], x: &[f64; 6]| -> [bool; 6] {
-        std::array::from_fn(|a| {
-            (r[a] > 1.0) | (ra[a] > 1.0) | (x[a] < range[a].0) | (x[a] > range[a].1)
-        })
-    };
-    // One pass writing every output at its index (`|` rather than `||`: no branch but at
-    // the two ends, which the processor predicts), so the samples are read once while in
-    // cache; the maxima are kept axis by axis and their samples found afterwards.
-    // Filled in place, not zeroed first: zeroing the four (1.5 MB on the hood) was 7 % of
-    // the joint path's instructions.
-    let mut speed = Vec::with_capacity(n);
-    let mut accel = Vec::with_capacity(n);
-    let mut speed_ratio = Vec::with_capacity(n);
-    let mut violation = Vec::with_capacity(n);
-    // Samples `first..` into the slices given (all four as long), and their largest ratios
-    // axis by axis. No sample's figures depend on another's, so long paths fill their two
-    // halves at once.
-    let fill = |first: usize,
-                speed: &mut [MaybeUninit<[f64; 6]>],
-                accel: &mut [MaybeUninit<[f64; 6]>],
-                speed_ratio: &mut [MaybeUninit<f64>],
-                violation: &mut [MaybeUninit<bool>]| {
-        let len = speed.len();
-        assert!(accel.len() == len && speed_ratio.len() == len && violation.len() == len);
-        let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
-        for k in 0..len {
-            let i = first + k;
-            let v: [f64; 6] = match i {
-                0 => [0.0; 6],
-                _ => std::array::from_fn(|a| (q[i][a] - q[i - 1][a]) * inv_ts),
-            };
-            let acc: [f64; 6] = match i {
-                _ if i == 0 || i + 1 == n => [0.0; 6],
-                _ => std::array::from_fn(|a| (q[i + 1][a] - 2.0 * q[i][a] + q[i - 1][a]) * inv_ts2),
-            };
-            let (r, ra) = (ratios(&v), accel_ratios(&acc));
-            speed[k].write(v);
-            accel[k].write(acc);
-            speed_ratio[k].write(r.into_iter().fold(0.0, f64::max));
-            let over = axis_over(&r, &ra, &q[i])
-                .into_iter()
-                .fold(false, |a, b| a | b);
-            violation[k].write(!reachable[i] | over);
-            top_speed = std::array::from_fn(|a| top_speed[a].max(r[a]));
-            top_accel = std::array::from_fn(|a| top_accel[a].max(ra[a]));
-        }
-        (top_speed, top_accel)
-    };
-    let (top_speed, top_accel): ([f64; 6], [f64; 6]) = {
-        let m = if n >= PARALLEL_MIN_SAMPLES { n / 2 } else { n };
-        let (s0, s1) = speed.spare_capacity_mut()[..n].split_at_mut(m);
-        let (a0, a1) = accel.spare_capacity_mut()[..n].split_at_mut(m);
-        let (r0, r1) = speed_ratio.spare_capacity_mut()[..n].split_at_mut(m);
-        let (v0, v1) = violation.spare_capacity_mut()[..n].split_at_mut(m);
-        let ((ts0, ta0), (ts1, ta1)) = if m < n {
-            rayon::join(|| fill(0, s0, a0, r0, v0), || fill(m, s1, a1, r1, v1))
-        } else {
-            (fill(0, s0, a0, r0, v0), ([0.0; 6], [0.0; 6]))
-        };
-        // The larger of the halves' maxima: the maxima of the whole, whatever the order.
-        (
-            std::array::from_fn(|a| ts0[a].max(ts1[a])),
-            std::array::from_fn(|a| ta0[a].max(ta1[a])),
-        )
-    };
-    // SAFETY: the halves cover the first `n` slots of all four, and `fill` wrote every slot
-    // of the slices it was given (its loop runs over their common length).
-    unsafe {
-        speed.set_len(n);
-        accel.set_len(n);
-        speed_ratio.set_len(n);
-        violation.set_len(n);
-    }
-    metrics.max_joint_speed_ratio_per_axis = top_speed;
-    metrics.max_joint_accel_ratio = top_accel.into_iter().fold(0.0, f64::max);
+    let scale = Scale::of(limits, ts);
+    let c = columns(&q, &reachable, &scale);
+    metrics.max_joint_speed_ratio_per_axis = c.top_speed;
+    metrics.max_joint_accel_ratio = c.top_accel.into_iter().fold(0.0, f64::max);
     // The first sample over a limit, with its first axis over (0 where unreachable).
-    metrics.first_violation = violation.iter().position(|v| *v).map(|i| {
-        let over = axis_over(&ratios(&speed[i]), &accel_ratios(&accel[i]), &q[i]);
+    metrics.first_violation = c.violation.iter().position(|v| *v).map(|i| {
+        let over = scale.over(&scale.speed(&c.speed[i]), &scale.accel(&c.accel[i]), &q[i]);
         let axis = over.iter().position(|o| *o).map_or(0, |a| a + 1);
         (i, if reachable[i] { axis } else { 0 })
     });
     // The largest speed ratio, at its first sample and that sample's first axis.
-    let top = metrics
-        .max_joint_speed_ratio_per_axis
-        .into_iter()
-        .fold(0.0, f64::max);
+    let top = c.top_speed.into_iter().fold(0.0, f64::max);
     if top > 0.0
-        && let Some(i) = speed_ratio.iter().position(|r| *r == top)
+        && let Some(i) = c.speed_ratio.iter().position(|r| *r == top)
     {
         metrics.max_joint_speed_ratio = top;
         metrics.worst_sample = i;
-        metrics.worst_axis = 1 + ratios(&speed[i])
+        metrics.worst_axis = 1 + scale
+            .speed(&c.speed[i])
             .iter()
             .position(|r| *r == top)
             .unwrap_or(0);
     }
-    metrics.joint_limit_violations = violation.iter().filter(|v| **v).count();
-    metrics.range_breaches = range_breaches(&q, &violation, &reachable, limits);
-    let limits_rad_s = std::array::from_fn(|a| limits[a].max_speed_deg_s.to_radians());
+    metrics.joint_limit_violations = c.violation.iter().filter(|v| **v).count();
+    metrics.range_breaches = range_breaches(&q, &c.violation, &reachable, limits);
     JointPath {
         q,
-        speed,
-        accel,
-        speed_ratio,
-        violation,
+        speed: c.speed,
+        accel: c.accel,
+        speed_ratio: c.speed_ratio,
+        violation: c.violation,
         reachable,
-        limits_rad_s,
+        limits_rad_s: std::array::from_fn(|a| limits[a].max_speed_deg_s.to_radians()),
         metrics,
+    }
+}
+
+/// The axes' limits as the per-sample pass reads them: reciprocals of the speed and
+/// acceleration limits (rad/s, rad/s^2), the ranges (rad), and 1 / ts, 1 / ts^2.
+struct Scale {
+    inv_speed: [f64; 6],
+    inv_accel: [f64; 6],
+    range: [(f64, f64); 6],
+    inv_ts: f64,
+    inv_ts2: f64,
+}
+
+impl Scale {
+    fn of(limits: &[super::JointLimits], ts: f64) -> Self {
+        Self {
+            inv_speed: std::array::from_fn(|a| 1.0 / limits[a].max_speed_deg_s.to_radians()),
+            inv_accel: std::array::from_fn(|a| 1.0 / limits[a].max_accel_deg_s2.to_radians()),
+            range: std::array::from_fn(|a| {
+                (
+                    limits[a].min_deg.to_radians(),
+                    limits[a].max_deg.to_radians(),
+                )
+            }),
+            inv_ts: 1.0 / ts,
+            inv_ts2: 1.0 / (ts * ts),
+        }
+    }
+
+    /// |q dot| / limit, axis by axis.
+    fn speed(&self, v: &[f64; 6]) -> [f64; 6] {
+        std::array::from_fn(|a| v[a].abs() * self.inv_speed[a])
+    }
+
+    /// |q ddot| / limit, axis by axis.
+    fn accel(&self, v: &[f64; 6]) -> [f64; 6] {
+        std::array::from_fn(|a| v[a].abs() * self.inv_accel[a])
+    }
+
+    /// Each axis over its speed or acceleration limit or outside its range (`|` rather
+    /// than `||`: no branch, which the per-sample pass would mispredict).
+    fn over(&self, r: &[f64; 6], ra: &[f64; 6], x: &[f64; 6]) -> [bool; 6] {
+        std::array::from_fn(|a| {
+            (r[a] > 1.0) | (ra[a] > 1.0) | (x[a] < self.range[a].0) | (x[a] > self.range[a].1)
+        })
+    }
+}
+
+/// The per-sample figures of a joint path and the largest ratios axis by axis.
+struct Columns {
+    speed: Vec<[f64; 6]>,
+    accel: Vec<[f64; 6]>,
+    speed_ratio: Vec<f64>,
+    violation: Vec<bool>,
+    top_speed: [f64; 6],
+    top_accel: [f64; 6],
+}
+
+/// One pass writing every output at its index, so the samples are read once while in
+/// cache; the maxima are kept axis by axis and their samples found afterwards. The
+/// columns are filled in place, not zeroed first: zeroing them was a noticeable share of
+/// the joint path's instructions. No sample's figures depend on another's, so long paths
+/// fill their two halves at once.
+fn columns(q: &[[f64; 6]], reachable: &[bool], scale: &Scale) -> Columns {
+    let n = q.len();
+    let cut = [crate::planner::halves::middle(n, PARALLEL_MIN_SAMPLES)];
+    let mut speed = Filling::new(n);
+    let mut accel = Filling::new(n);
+    let mut speed_ratio = Filling::new(n);
+    let mut violation = Filling::new(n);
+    let runs: Vec<_> = speed
+        .runs(&cut)
+        .into_iter()
+        .zip(accel.runs(&cut))
+        .zip(speed_ratio.runs(&cut))
+        .zip(violation.runs(&cut))
+        .map(|(((s, a), r), v)| (s, a, r, v))
+        .collect();
+    let tops = on_threads(runs, |(mut s, mut a, mut r, mut v)| {
+        let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
+        for i in s.first()..s.first() + s.len() {
+            let qd: [f64; 6] = match i {
+                0 => [0.0; 6],
+                _ => std::array::from_fn(|x| (q[i][x] - q[i - 1][x]) * scale.inv_ts),
+            };
+            let qdd: [f64; 6] = match i {
+                _ if i == 0 || i + 1 == n => [0.0; 6],
+                _ => std::array::from_fn(|x| {
+                    (q[i + 1][x] - 2.0 * q[i][x] + q[i - 1][x]) * scale.inv_ts2
+                }),
+            };
+            let (rs, ra) = (scale.speed(&qd), scale.accel(&qdd));
+            s.push(qd);
+            a.push(qdd);
+            r.push(rs.into_iter().fold(0.0, f64::max));
+            let over = scale
+                .over(&rs, &ra, &q[i])
+                .into_iter()
+                .fold(false, |a, b| a | b);
+            v.push(!reachable[i] | over);
+            top_speed = std::array::from_fn(|x| top_speed[x].max(rs[x]));
+            top_accel = std::array::from_fn(|x| top_accel[x].max(ra[x]));
+        }
+        (top_speed, top_accel)
+    });
+    // The larger of the halves' maxima: the maxima of the whole, whatever the order.
+    let larger = |m: [f64; 6], t: [f64; 6]| -> [f64; 6] { std::array::from_fn(|x| m[x].max(t[x])) };
+    let (top_speed, top_accel) = tops
+        .into_iter()
+        .fold(([0.0; 6], [0.0; 6]), |(s, a), (ts, ta)| {
+            (larger(s, ts), larger(a, ta))
+        });
+    Columns {
+        top_speed,
+        top_accel,
+        speed: speed.finish("joint speeds"),
+        accel: accel.finish("joint accelerations"),
+        speed_ratio: speed_ratio.finish("joint speed ratios"),
+        violation: violation.finish("joint violations"),
     }
 }
 
@@ -865,16 +889,18 @@ mod tests {
                 })
                 .collect();
             let lanes = walk(&samples, &robot, home, None, 0);
-            let mut q = vec![MaybeUninit::uninit(); samples.len()];
-            let mut walker = Walker::new(&robot, home, None, 0, &mut q);
+            let mut q = Filling::new(samples.len());
+            let mut runs = q.runs(&[]);
+            let mut walker = Walker::new(&robot, home, None, 0, &mut runs[0]);
             for (i, s) in samples.iter().enumerate() {
                 walker.one(s, i);
             }
-            assert_eq!(walker.written, samples.len());
             let tally = walker.w;
-            // SAFETY: `one` wrote one slot a sample, every sample (asserted above).
-            let q = q.into_iter().map(|x| unsafe { x.assume_init() }).collect();
-            let one = Walk { q, tally };
+            drop(runs);
+            let one = Walk {
+                q: q.finish("one sample at a time"),
+                tally,
+            };
             let bits =
                 |w: &Walk| -> Vec<[u64; 6]> { w.q.iter().map(|q| q.map(f64::to_bits)).collect() };
             assert_eq!(bits(&lanes), bits(&one), "trial {trial}");

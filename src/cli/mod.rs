@@ -8,8 +8,9 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::app::settings::PlotTab;
-use crate::app::{self, StartOptions};
+#[cfg(feature = "gui")]
+mod window;
+
 use crate::export::{self, AngleUnit, ExportOptions};
 use crate::frames::{JointPose, Pos};
 use crate::io::points_csv::{self, LoadedPoints};
@@ -17,7 +18,7 @@ use crate::io::{atomic_write, hood, output_paths};
 use crate::planner::{self, Params, Plan};
 use crate::robot::{self, Robot};
 use crate::words::counted;
-use crate::{headless, recorded, report};
+use crate::{recorded, report};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -41,36 +42,13 @@ pub enum Command {
     /// Plan and print the metrics table.
     Plan(PlanCmd),
     /// Render the window off-screen to a PNG (no display needed).
-    Render(RenderCmd),
+    #[cfg(feature = "gui")]
+    Render(window::RenderCmd),
     /// Decode and check a moni log; print its header and a summary of its records.
     MoniInfo {
         /// The moni log.
         file: PathBuf,
     },
-}
-
-#[derive(Args, Debug)]
-pub struct RenderCmd {
-    #[command(flatten)]
-    pub plan: PlanArgs,
-    /// The PNG to write.
-    #[arg(long, value_name = "FILE.png")]
-    pub out: PathBuf,
-    /// Width in pixels.
-    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(320..=7680))]
-    pub width: u32,
-    /// Height in pixels.
-    #[arg(long, default_value_t = 800, value_parser = clap::value_parser!(u32).range(240..=4320))]
-    pub height: u32,
-    /// The plot shown in the bottom panel.
-    #[arg(long, value_enum, default_value_t = PlotTab::Speed)]
-    pub plot: PlotTab,
-    /// Leave out the curvature arrows (they scale with the part by default).
-    #[arg(long)]
-    pub no_arrows: bool,
-    /// Leave out the tool frames along the path.
-    #[arg(long)]
-    pub no_frames: bool,
 }
 
 /// The plan options shared by every command.
@@ -334,27 +312,6 @@ impl ExportArgs {
     }
 }
 
-// clap stays in this module: the window's and the exporter's enums get their command-line
-// spellings here (kebab-case, as clap's derive would give them).
-impl clap::ValueEnum for PlotTab {
-    fn value_variants<'a>() -> &'a [Self] {
-        &PlotTab::ALL
-    }
-
-    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(match self {
-            PlotTab::Speed => "speed",
-            PlotTab::Error => "error",
-            PlotTab::Quaternions => "quaternions",
-            PlotTab::QuaternionVelocity => "quaternion-velocity",
-            PlotTab::Euler => "euler",
-            PlotTab::Acceleration => "acceleration",
-            PlotTab::JointSpeed => "joint-speed",
-            PlotTab::Deviation => "deviation",
-        }))
-    }
-}
-
 impl clap::ValueEnum for AngleUnit {
     fn value_variants<'a>() -> &'a [Self] {
         &[AngleUnit::Rad, AngleUnit::Deg]
@@ -405,14 +362,14 @@ impl From<atomic_write::WriteError> for Failure {
 }
 
 /// A warning on standard error: the run goes on.
-fn warn(text: &str) {
+pub(crate) fn warn(text: &str) {
     // A closed stderr leaves nothing to tell.
     let _ = writeln!(std::io::stderr(), "pathtune: warning: {text}");
 }
 
 /// Writes `text` to standard output: a closed pipe ends the run quietly, any other failure
 /// (a full disk) is exit 1 with a message.
-fn to_stdout(text: &[u8]) -> Result<(), Failure> {
+pub(crate) fn to_stdout(text: &[u8]) -> Result<(), Failure> {
     let mut out = std::io::stdout().lock();
     match out.write_all(text).and_then(|_| out.flush()) {
         Ok(()) => Ok(()),
@@ -641,7 +598,7 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
 /// Checks the parameters before a window or render starts, so a bad one is exit 2.
 /// The plan options' checks every entry point makes before any work: the parameters'
 /// ranges and the zone frequencies' count against the part.
-fn check_plan_args(args: &PlanArgs, part: &LoadedPoints) -> Result<Params, Failure> {
+pub(crate) fn check_plan_args(args: &PlanArgs, part: &LoadedPoints) -> Result<Params, Failure> {
     let params = args.params();
     params
         .validate()
@@ -650,68 +607,12 @@ fn check_plan_args(args: &PlanArgs, part: &LoadedPoints) -> Result<Params, Failu
     Ok(params)
 }
 
-fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failure> {
-    let part = args.load()?;
-    for w in &part.warnings {
-        warn(w);
-    }
-    let params = check_plan_args(args, &part)?;
-    // The window keeps the remembered parameters unless the command line changed one.
-    let params = (ephemeral || params != Params::default()).then_some(params);
-    let robot = Some(args.load_robot()?);
-    Ok(StartOptions {
-        part,
-        params,
-        ephemeral,
-        plot_tab: None,
-        show_arrows: None,
-        show_frames: None,
-        robot,
-        recorded: args.load_recorded()?,
-    })
-}
-
 fn run_moni_info(file: &std::path::Path) -> Result<(), Failure> {
     let bytes = crate::io::input_file::read_moni(file, crate::io::input_file::MONI_CAP)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
     let log = crate::io::moni::decode(&bytes)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
     to_stdout(export::info::describe(&file.display().to_string(), &bytes, &log).as_bytes())
-}
-
-fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
-    // Mesa's Vulkan driver prints "XDG_RUNTIME_DIR is invalid or not set" twice when it
-    // probes for a Wayland display it will not use; any value quiets it.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        // SAFETY: the command line runs on one thread until the renderer starts below.
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
-    }
-    let inputs: Vec<(&str, &std::path::Path)> = [
-        ("--points", &cmd.plan.points),
-        ("--robot", &cmd.plan.robot),
-        ("--recorded", &cmd.plan.recorded),
-    ]
-    .into_iter()
-    .filter_map(|(f, p)| p.as_deref().map(|p| (f, p)))
-    .collect();
-    output_paths::check(&[("--out", cmd.out.as_path())], &inputs, &["--out"])
-        .map_err(Failure::Input)?;
-    // A folder (or a file that cannot be) refused before the render's work.
-    atomic_write::check(&cmd.out, true)?;
-    let start = StartOptions {
-        plot_tab: Some(cmd.plot),
-        show_arrows: Some(!cmd.no_arrows),
-        show_frames: Some(!cmd.no_frames),
-        ..start_options(&cmd.plan, true)?
-    };
-    headless::render_to_file(start, cmd.width, cmd.height, &cmd.out)
-        .map_err(|e| Failure::Other(e.to_string()))?;
-    to_stdout(format!("wrote {}\n", cmd.out.display()).as_bytes())
-}
-
-fn run_window(args: &PlanArgs) -> Result<(), Failure> {
-    let start = start_options(args, false)?;
-    app::run_window(start).map_err(|e| Failure::Other(format!("cannot open the window: {e}")))
 }
 
 /// Parses the command line and runs it.
@@ -726,9 +627,15 @@ pub fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Some(Command::Plan(cmd)) => run_plan(cmd),
-        Some(Command::Render(cmd)) => run_render(cmd),
+        #[cfg(feature = "gui")]
+        Some(Command::Render(cmd)) => window::run_render(cmd),
         Some(Command::MoniInfo { file }) => run_moni_info(file),
-        None => run_window(&cli.plan),
+        #[cfg(feature = "gui")]
+        None => window::run_window(&cli.plan),
+        #[cfg(not(feature = "gui"))]
+        None => Err(Failure::Input(
+            "this pathtune was built without its window (the `gui` feature): run `pathtune plan`, or build with the default features".into(),
+        )),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
