@@ -1,5 +1,5 @@
 /// mimalloc keeps freed pages: glibc's allocator returned a replan's megabytes to the kernel
-/// and faulted them back in on the next, a third of the replan time on the hood.
+/// and faulted them back in on the next, a large share of a replan on the hood.
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

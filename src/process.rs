@@ -3,11 +3,12 @@
 
 /// Transparent huge pages off for this process (Linux's `PR_SET_THP_DISABLE`). With them the
 /// kernel clears a whole 2 MB page at the allocator's first touch of it:
-/// - a one-shot `pathtune plan` of the hood spent a quarter of its plan time clearing pages
-///   it barely used (median `plan_ms` 5.9 ms against 5.0 ms without, eight alternating
-///   runs), and one run in eight waited 40 ms for a huge page;
-/// - the window's UI thread spent two thirds of a moving slider's frames (the plan made on
-///   the worker) clearing pages for each new plan's scene and plot lines.
+/// - a one-shot `pathtune plan` of the hood spent a large share of its plan time clearing
+///   pages it barely used, and some runs waited tens of milliseconds for a huge page;
+/// - the window's UI thread spent most of a moving slider's frames (the plan made on the
+///   worker) clearing pages for each new plan's scene and plot lines.
+///
+/// The runs behind both are in `benches/HISTORY.md`.
 ///
 /// Warm replans and a 415k-sample part timed the same either way. A kernel without the call
 /// leaves them on; nothing else changes.

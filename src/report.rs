@@ -1,4 +1,4 @@
-//! The metrics as the seed's tables 3.5 and 3.7 (text) and as the metrics JSON (README, "Outputs").
+//! The metrics as the thesis's tables 3.5 and 3.7 (text) and as the metrics JSON (README, "Outputs").
 
 use crate::planner::{Metrics, Params, Plan};
 use crate::recorded::{Comparison, Recorded};
@@ -280,7 +280,7 @@ pub fn unreached_speed(m: &Metrics, params: &Params) -> Option<String> {
         let how = if params.speed_mm_s.is_some() {
             "lower --speed or raise --max-tool-accel"
         } else {
-            "the seed's Velocity sets it from the closest pair of via-points: ask a speed in \
+            "the thesis's Velocity sets it from the closest pair of via-points: ask a speed in \
              mm/s with --speed"
         };
         format!(

@@ -1,7 +1,7 @@
-//! How the embedded hood (`assets/hood.csv`) was made, and a check that it keeps the seed's
+//! How the embedded hood (`assets/hood.csv`) was made, and a check that it keeps the thesis's
 //! properties. `UPDATE_HOOD=1 cargo test --test hood_asset` rewrites the asset.
 //!
-//! The seed's case of study is the sealing bead of a car hood: 70 via-points, a polygonal
+//! The thesis's case of study is the sealing bead of a car hood: 70 via-points, a polygonal
 //! length of 3.93 m, one re-orientation zone of about 100 mm where the tool turns while the
 //! taught points crowd together (smallest spacing 1.14 mm, so n_samp = 3460, table 3.3). The
 //! hood's drawings are not public, so this is a plausible stand-in with those figures:
@@ -31,7 +31,7 @@ const TURN_DEG: f64 = 100.0;
 const RAMP_MM: f64 = 60.0;
 /// Growth of the spacing from one via-point to the next away from the zone's centre.
 const DIP_RATIO: f64 = 1.5;
-/// Smallest spacing, mm: the seed's n_samp = 3460 over its 3.93 m.
+/// Smallest spacing, mm: the thesis's n_samp = 3460 over its 3.93 m.
 const H_MIN_MM: f64 = 3930.0 / 3460.0;
 
 /// Plan-view point and unit tangent at arc s along the rounded rectangle of width `w`,

@@ -25,7 +25,7 @@ const GIGABYTE: u64 = 1 << 30;
 fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
     let dir = tempfile::tempdir().unwrap();
     // A seam of normals whose one gap of 1.1 um sets n_samp (A.3): 2.65 million samples,
-    // the most the bounds let through at the seed's Velocity (a longer seam is refused).
+    // the most the bounds let through at the thesis's Velocity (a longer seam is refused).
     let mut text = String::from("x,y,z,nx,ny,nz\n");
     let mut x = 0.0_f64;
     for i in 0..80 {

@@ -167,7 +167,7 @@ fn random_plans_keep_their_invariants() {
             );
         }
         // Per-region continuity against the plans at the single frequencies.
-        // (The optional abscissa low-pass re-times along the sample polyline: it is the seed's
+        // (The optional abscissa low-pass re-times along the sample polyline: it is the thesis's
         // baseline, outside this guarantee.)
         if !params.raw
             && params.abscissa_smoothing_s == 0.0

@@ -1,5 +1,5 @@
 //! The process speed asked in mm/s: from the command line on the hood, a sparse raster and
-//! a hatch; against the seed's Velocity; changed from a via-point on by a `speed_mm_s`
+//! a hatch; against the thesis's Velocity; changed from a via-point on by a `speed_mm_s`
 //! column, continuous within the tool's acceleration.
 
 mod common;
@@ -52,7 +52,7 @@ fn speed_150_is_held_on_the_hood_a_sparse_raster_and_a_hatch() {
 
 #[test]
 fn the_speed_does_not_follow_the_via_points_spacing_where_velocity_did() {
-    // One seam sampled twice as densely: the seed's Velocity runs it at another speed, a
+    // One seam sampled twice as densely: the thesis's Velocity runs it at another speed, a
     // speed in mm/s runs both alike.
     let seam = |step: f64| {
         let text: String = std::iter::once("x,y,z,qw,qx,qy,qz\n".to_string())

@@ -168,7 +168,7 @@ fn the_hood_is_reachable_on_one_branch_and_the_zone_is_worst_for_the_wrist() {
 
 #[test]
 fn auto_reorientation_removes_the_violations_and_reports_the_cost() {
-    // A wrist slower than the default's, so that the seed's Test 2 at 100 Hz breaks it.
+    // A wrist slower than the default's, so that the thesis's Test 2 at 100 Hz breaks it.
     let slow = pathtune::io::robot_file::NJ130_TOML
         .replace(
             "max_speed_deg_s = 190.0\nmax_accel_deg_s2 = 3300.0",

@@ -1,4 +1,4 @@
-//! The window, headless: snapshots of the whole window on the hood (the seed's Test 1 and
+//! The window, headless: snapshots of the whole window on the hood (the thesis's Test 1 and
 //! Test 2, and a second re-orientation frequency) on the software renderer, and the sliders
 //! driving the plan and the picture. `UPDATE_SNAPSHOTS=1` rewrites the snapshots.
 #![cfg(feature = "gui")]

@@ -1,4 +1,4 @@
-//! The side panel: the seed's parameters as sliders, one frequency a re-orientation zone, the
+//! The side panel: the thesis's parameters as sliders, one frequency a re-orientation zone, the
 //! advanced settings folded away, and the actions.
 
 use egui::{Slider, SliderClamping};
@@ -118,7 +118,7 @@ fn file_buttons_ui(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
 /// The process speed the Speed control starts at when the plan shown has none, mm/s.
 pub const DEFAULT_SPEED_MM_S: f64 = 100.0;
 
-/// Acc_pos, Acc_or, the process speed (in mm/s, or the seed's Velocity), the technological
+/// Acc_pos, Acc_or, the process speed (in mm/s, or the thesis's Velocity), the technological
 /// and per-zone frequencies, raw. `shown_speed_mm_s`: the process speed of the plan shown.
 fn planner_ui(
     ui: &mut egui::Ui,
@@ -162,7 +162,7 @@ fn planner_ui(
                 velocity,
                 VELOCITY_RANGE,
                 "Velocity",
-                "The seed's Velocity (3.28): the path resampled to n_samp / Velocity points. \
+                "The thesis's Velocity (3.28): the path resampled to n_samp / Velocity points. \
                  Its speed follows the closest pair of via-points; F tech moves it too",
             );
         }
@@ -205,7 +205,7 @@ fn planner_ui(
     );
 }
 
-/// The process speed in mm/s, or the seed's Velocity: a checkbox between the two, and the
+/// The process speed in mm/s, or the thesis's Velocity: a checkbox between the two, and the
 /// speed's slider (logarithmic, typed values within its range).
 fn speed_ui(ui: &mut egui::Ui, speed_mm_s: &mut Option<f64>, shown_mm_s: Option<f64>) {
     let mut asked = speed_mm_s.is_some();
@@ -213,7 +213,7 @@ fn speed_ui(ui: &mut egui::Ui, speed_mm_s: &mut Option<f64>, shown_mm_s: Option<
         .checkbox(&mut asked, "Process speed in mm/s")
         .on_hover_text(
             "Hold the tool at this speed on the technological path, whatever the via-points' \
-             spacing (off: the seed's unitless Velocity)",
+             spacing (off: the thesis's unitless Velocity)",
         )
         .changed();
     if toggled {
@@ -294,7 +294,7 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
         end_ramp_ui(ui, end_ramp_accel_m_s2, *max_tool_accel_m_s2);
         let (lo, hi) = ABSCISSA_SMOOTHING_RANGE_S;
         ui.add(Slider::new(abscissa_smoothing_s, lo..=hi).suffix(" s").text("abscissa low-pass"))
-            .on_hover_text("Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 filtfilt); 0 = off");
+            .on_hover_text("Optional zero-phase low-pass of the arc-length abscissa (the thesis's A.12 filtfilt); 0 = off");
         if ui.button("Defaults").clicked() {
             actions.push(Action::ResetParams);
         }

@@ -773,7 +773,7 @@ fn saved_settings(storage: Option<&dyn eframe::Storage>) -> (Settings, Vec<Strin
 
 /// Panels paint no background of their own: the frame is cleared to the panel colour
 /// instead ([`eframe::App::clear_color`], [`crate::headless`]). On a software rasteriser each
-/// full-window layer of fill costs about 30 ms at 1280x800; a clear costs next to nothing.
+/// full-window layer of fill costs a large share of a frame; a clear costs next to nothing.
 fn panel_frame(ui: &egui::Ui) -> egui::Frame {
     egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT)
 }

@@ -13,12 +13,10 @@ use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
 use crate::robot::{JointPath, Robot, joint_path};
 
 /// A plan (with its joint path) that took longer than this moves later plans off the UI
-/// thread. It is the window's budget for replanning within a frame: on the hood (3-8 ms
-/// with the joint path on this 2-core VM) a moving slider then costs the UI thread only the
-/// layout and taking the new plan in (1.3-1.6 ms a frame against 4.7-5.1 ms), and the real
-/// window's frame while `Acc_pos` moves fell from 18.3-20.0 ms to 15.4-17.5 ms under Xvfb
-/// (the plan shows a frame later). A part that plans within it is still planned in the
-/// frame that asked.
+/// thread. It is the window's budget for replanning within a frame: past it, a moving
+/// slider costs the UI thread only the layout and taking the new plan in, and the plan
+/// shows a frame later (`benches/window.rs` measures the frames). A part that plans within
+/// it is still planned in the frame that asked.
 pub const UI_BUDGET: Duration = Duration::from_millis(2);
 
 /// A finished plan or its error, with the request it answers and how long it took.

@@ -125,7 +125,7 @@ pub fn bounds(plan: &Plan) -> ([f32; 3], [f32; 3]) {
 /// [`MAX_PATH_SEGMENTS`] (a part of hundreds of thousands of samples), each segment spans at
 /// least `n / MAX_PATH_SEGMENTS`, whatever its colour. A straight or
 /// gently curved cruise is drawn with a few segments, a corner or a speed ramp with many:
-/// lavapipe pays about a microsecond a segment, and 4000 were a third of a frame's drawing.
+/// lavapipe pays for every segment, and thousands were a large share of a frame's drawing.
 fn path_segments(
     out: &mut Vec<Segment>,
     plan: &Plan,

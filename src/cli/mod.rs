@@ -57,7 +57,7 @@ pub struct PlanArgs {
     /// Via-point CSV (default: the embedded hood).
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
-    /// The seed's unitless Velocity, 1..5 (default 1.2): the cruise of equation (3.28),
+    /// The thesis's unitless Velocity, 1..5 (default 1.2): the cruise of equation (3.28),
     /// which follows the closest pair of via-points. Used when no --speed is given.
     #[arg(long, allow_negative_numbers = true, conflicts_with = "speed")]
     pub velocity: Option<f64>,
@@ -247,7 +247,7 @@ pub enum PlaceMode {
     Auto,
 }
 
-/// The export's options (seed listing 4.1 values by default; the frames the robot's).
+/// The export's options (thesis listing 4.1 values by default; the frames the robot's).
 #[derive(Args, Debug, Clone)]
 pub struct ExportArgs {
     /// $TOOL as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [tool] in the

@@ -20,7 +20,7 @@ pub const DEFAULT_PROGRAM: &str = "Test_2";
 /// Default safe joint pose of listing 4.1, degrees.
 pub const DEFAULT_SAFE_POSE: [f64; 6] = [0.0, 0.0, -90.0, 0.0, 90.0, 0.0];
 
-/// The export's options; defaults are the seed's listing 4.1.
+/// The export's options; defaults are the thesis's listing 4.1.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct ExportOptions {

@@ -1,4 +1,4 @@
-//! The PDL2 program that replays a moni log, after the seed's listing 4.1.
+//! The PDL2 program that replays a moni log, after the thesis's listing 4.1.
 
 use super::ExportOptions;
 use crate::frames::Pos;

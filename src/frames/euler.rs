@@ -1,4 +1,4 @@
-//! ZYZ Euler angles (seed (2.43)-(2.47)), Comau's POS convention R = Rz(phi) Ry(theta) Rz(psi):
+//! ZYZ Euler angles (thesis (2.43)-(2.47)), Comau's POS convention R = Rz(phi) Ry(theta) Rz(psi):
 //! phi = atan2(r23, r13), theta = atan2(sqrt(r13^2 + r23^2), r33), psi = atan2(r32, -r31).
 //! At theta = 0 (or pi) only phi + psi (or phi - psi) is defined: atan2(r21, r11).
 //!

@@ -1,4 +1,4 @@
-//! Comau POS values: x, y, z in mm and three ZYZ Euler angles in degrees (seed 4.2).
+//! Comau POS values: x, y, z in mm and three ZYZ Euler angles in degrees (thesis 4.2).
 
 use std::fmt;
 use std::str::FromStr;

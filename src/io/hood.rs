@@ -1,6 +1,6 @@
-//! The embedded hood: the seed's case of study (70 via-points on a car hood's sealing bead,
+//! The embedded hood: the thesis's case of study (70 via-points on a car hood's sealing bead,
 //! one re-orientation zone). Made by the generator in `tests/hood_asset.rs`, which also checks
-//! its properties against the seed.
+//! its properties against the thesis.
 
 use crate::io::points_csv::{self, LoadedPoints, PointsError};
 

@@ -1,4 +1,4 @@
-//! The C5G moni log replayed by `MOVE FROM p1 REPLAY` (seed 4.2).
+//! The C5G moni log replayed by `MOVE FROM p1 REPLAY` (thesis 4.2).
 //!
 //! No official description is public. The layout is the one of the thesis author's published
 //! MATLAB tooling, little-endian, packed:
@@ -26,7 +26,7 @@ pub const PREAMBLE_LEN: usize = 8;
 pub const HEADER_LEN: usize = 488;
 pub const RECORD_LEN: usize = 40;
 pub const NAME_LEN: usize = 260;
-/// Default robot file name (the NJ130 of the seed).
+/// Default robot file name (the NJ130 of the thesis).
 pub const DEFAULT_ROBOT_NAME: &str = "NJ1_06016";
 
 /// Unit of the Euler angles in the records.

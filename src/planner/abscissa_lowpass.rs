@@ -1,9 +1,9 @@
-//! Optional low-pass of the abscissa (seed 4.3, listing A.12): the seed spliced plans at two
+//! Optional low-pass of the abscissa (thesis 4.3, listing A.12): the thesis spliced plans at two
 //! frequencies and ran the arc-length abscissa through `filtfilt` to soften the joins. Here it
 //! is an option on any plan: the abscissa s_k (arc length at sample k) is smoothed by three
 //! centred moving averages spanning `span_s` in all (a zero-phase, cubic-B-spline kernel, as
 //! `filtfilt` is zero-phase), and every sample is moved to its new abscissa along the same
-//! polyline, so the geometry stays and only the timing changes. As the seed padded the abscissa
+//! polyline, so the geometry stays and only the timing changes. As the thesis padded the abscissa
 //! with 100 samples at rest at both ends before filtering, the series is padded with the kernel's
 //! reach at rest, so the smoothed motion starts and ends at rest exactly on the first and last
 //! points: the plan grows by up to the kernel's span. A centred average of a non-decreasing

@@ -1,4 +1,4 @@
-//! Arc length along a polyline (seed A.2) and the walk that finds a given arc on it: what
+//! Arc length along a polyline (thesis A.2) and the walk that finds a given arc on it: what
 //! the knots' grading, the redistribution, the rounding and the sampling share.
 
 use super::via_points::dist;

@@ -1,6 +1,6 @@
-//! Curvature (seed 3.3.3, (3.26), listing A.9): the circle through three consecutive points
+//! Curvature (thesis 3.3.3, (3.26), listing A.9): the circle through three consecutive points
 //! of the densely sampled curve, c_i = 1 / R_i, then for each via-point the largest
-//! curvature over its buffer of dense samples (the seed keeps the maximum per buffer of
+//! curvature over its buffer of dense samples (the thesis keeps the maximum per buffer of
 //! `multi` elements).
 
 use nalgebra::Vector3;

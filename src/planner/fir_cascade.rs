@@ -1,4 +1,4 @@
-//! FIR cascade (seed (3.16)-(3.18), listing A.6): p = 3 moving-average filters
+//! FIR cascade (thesis (3.16)-(3.18), listing A.6): p = 3 moving-average filters
 //! M(z) = (1/N) (1 - z^-N) / (1 - z^-1) in series after the sequencer. The zero-order-hold
 //! input through p such filters is a uniform B-spline of degree p (Biagiotti and Melchiorri).
 //!
@@ -10,7 +10,7 @@
 
 use super::halves::{Filling, Slots, on_threads};
 
-/// Degree of the B-spline, i.e. the number of moving-average filters (seed: p = 3).
+/// Degree of the B-spline, i.e. the number of moving-average filters (thesis: p = 3).
 pub const DEGREE: usize = 3;
 
 /// The cascade of [`DEGREE`] moving averages of length `n` (3.16) over the sequencer's held
@@ -191,7 +191,7 @@ fn phase_weights(n: usize) -> Vec<[f64; 4]> {
 mod tests {
     use super::*;
 
-    /// The sequencer (seed (3.17), listing A.5), the input of the reference below: each
+    /// The sequencer (thesis (3.17), listing A.5), the input of the reference below: each
     /// control point held `n` samples. The planner fuses it into [`held_cascade`].
     fn hold<const D: usize>(control: &[[f64; D]], n: usize) -> Vec<[f64; D]> {
         control
@@ -206,7 +206,7 @@ mod tests {
         assert_eq!(s, vec![[1.0], [1.0], [1.0], [2.0], [2.0], [2.0]]);
     }
 
-    /// The seed's running-sum form (listing A.6), the reference of [`held_cascade`]: each
+    /// The thesis's running-sum form (listing A.6), the reference of [`held_cascade`]: each
     /// filter a ring buffer of its last `n` inputs and a running sum.
     fn cascade<const D: usize>(held: Vec<[f64; D]>, n: usize) -> Vec<[f64; D]> {
         let Some(last) = held.last().copied() else {

@@ -13,9 +13,9 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Items from this many on are made in two halves, here and in the output samples'
-/// walk ([`super::sampling`]): on the 2-core VM the other core can take 0.1 ms to wake,
-/// and the half it wrote is then read back across cores by the stages after, so short
-/// vectors are faster on one thread (`docs/performance.md`).
+/// walk ([`super::sampling`]): the other core can be slow to wake, and the half it wrote is
+/// then read back across cores by the stages after, so short vectors are faster on one
+/// thread (`docs/performance.md`).
 pub const PARALLEL_MIN_ITEMS: usize = 1 << 16;
 
 /// Where a vector of `n` items is cut in two: its middle from [`PARALLEL_MIN_ITEMS`] on,

@@ -1,8 +1,8 @@
-//! Orientation pre-pass (seed 2.5.4): normalise each quaternion and keep consecutive ones on
+//! Orientation pre-pass (thesis 2.5.4): normalise each quaternion and keep consecutive ones on
 //! one hemisphere.
 //!
 //! q and -q are the same rotation; interpolating channel by channel between q_i and -q_{i+1}
-//! would swing the tool through a full turn. The seed forgets this. We flip the sign of
+//! would swing the tool through a full turn. The thesis forgets this. We flip the sign of
 //! q_{i+1} whenever q_i · q_{i+1} < 0, so every consecutive dot product is non-negative.
 
 /// Normalises `q` (`[w, x, y, z]`). The caller guarantees a non-zero norm.

@@ -1,4 +1,4 @@
-//! Graded knots for the geometric curve (before seed 3.3.2's NURBS).
+//! Graded knots for the geometric curve (before thesis 3.3.2's NURBS).
 //!
 //! The geometric curve is the uniform cubic B-spline whose control points interpolate the
 //! via-points (3.23), one knot a via-point. Its parameter is uniform, so where a span is

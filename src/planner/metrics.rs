@@ -1,6 +1,6 @@
-//! Metrics of the seed's tables 3.5 and 3.7, computed once from the samples.
+//! Metrics of the thesis's tables 3.5 and 3.7, computed once from the samples.
 //!
-//! Derivatives are finite differences at Ts: speed |y_k - y_{k-1}| / Ts (the seed's `diff`,
+//! Derivatives are finite differences at Ts: speed |y_k - y_{k-1}| / Ts (the thesis's `diff`,
 //! A.12), acceleration |y_{k+1} - 2 y_k + y_{k-1}| / Ts^2, jerk from the third difference.
 //! The path error of a via-point is its distance to the trajectory polyline, searched within
 //! a window of arc length after the previous via-point's match, so a path that passes near
@@ -29,7 +29,7 @@ pub struct Metrics {
     pub max_path_error_mm: f64,
     pub max_path_error_tech_mm: f64,
     /// The process speed asked on the technological path (at its start, where via-points
-    /// set their own): `--speed`, or the seed's cruise (3.28).
+    /// set their own): `--speed`, or the thesis's cruise (3.28).
     pub process_speed_m_s: f64,
     /// Median speed over technological samples.
     pub cruise_velocity_m_s: f64,
@@ -39,7 +39,7 @@ pub struct Metrics {
     pub max_acceleration_m_s2: f64,
     pub max_jerk_m_s3: f64,
     /// Largest | |q| - 1 | of the cascade's quaternion output before it is normalised
-    /// (the seed's figure 3.19); the samples themselves are unit quaternions.
+    /// (the thesis's figure 3.19); the samples themselves are unit quaternions.
     pub max_quat_norm_error: f64,
     pub max_angular_velocity_deg_s: f64,
     pub n_samp: usize,

@@ -1,4 +1,4 @@
-//! The planner of the seed's chapter 3, one stage a module, pure: no UI, GPU, files or
+//! The planner of the thesis's chapter 3, one stage a module, pure: no UI, GPU, files or
 //! clocks. One entry point, [`plan`]; the [`Plan`] it returns is queried by everyone else.
 
 // Channel loops `for c in 0..D` mirror the equations' indices; iterator forms obscure them.
@@ -38,7 +38,7 @@ use hemisphere::{normalised, same_hemisphere};
 /// Most samples a plan may have before per-region timing (memory: about 150 bytes each).
 pub const MAX_SAMPLES: usize = 3_000_000;
 
-/// The most samples a knot the base cascade is run at outside `raw` (the seed's 10 Hz at
+/// The most samples a knot the base cascade is run at outside `raw` (the thesis's 10 Hz at
 /// 2 ms). The cascade of a held sequence is
 /// the uniform cubic B-spline of the control points whatever N, so N only sets how densely
 /// the base samples that one geometry; a region slower than this is sampled between base
@@ -239,7 +239,7 @@ struct PreElaborated {
     via_arc_mm: Vec<f64>,
     /// Curvature at each via-point (1/mm) and the unit vector towards its centre.
     curvature: Vec<(f64, [f64; 3])>,
-    /// The spacing (3.28) gives the seed's cruise speed: the curve's length over
+    /// The spacing (3.28) gives the thesis's cruise speed: the curve's length over
     /// round(n_samp / Velocity) points, mm (the points themselves may be denser,
     /// [`MAX_RESAMPLED_SPACING_MM`]).
     cruise_spacing_mm: f64,
@@ -249,7 +249,7 @@ struct PreElaborated {
 /// [`DENSE_RESAMPLED_CAP`] points. round(n_samp / Velocity) points (3.28) follow the
 /// closest pair of via-points: on a part whose via-points are all far apart (a raster 60 mm
 /// apart) they are fewer than the via-points, and the solver's spline through them cuts
-/// the corners by centimetres. The seed's cruise speed keeps its own count (3.28).
+/// the corners by centimetres. The thesis's cruise speed keeps its own count (3.28).
 pub const MAX_RESAMPLED_SPACING_MM: f64 = 2.0;
 
 /// The most points [`MAX_RESAMPLED_SPACING_MM`] may ask for (a 200 m path at 2 mm).
@@ -586,7 +586,7 @@ fn law_parts(
 }
 
 /// The process speed along the base (of length `length_mm`): the speed asked
-/// ([`Params::speed_mm_s`]) or the seed's cruise, d / Ts of (3.28) with d the spacing of
+/// ([`Params::speed_mm_s`]) or the thesis's cruise, d / Ts of (3.28) with d the spacing of
 /// round(n_samp / Velocity) points over N_tech samples; then each via-point's own speed
 /// from its arc on (the curve's arc scaled to the base's, which the cascade shortens by a
 /// few parts in a thousand).

@@ -1,10 +1,10 @@
-//! Uniform cubic NURBS (seed (3.25)): C(u) = sum_i N_i(u) w_i P_i / sum_i N_i(u) w_i.
+//! Uniform cubic NURBS (thesis (3.25)): C(u) = sum_i N_i(u) w_i P_i / sum_i N_i(u) w_i.
 //!
 //! Choice: uniform knots, one per via-point, the same uniform cubic B-spline that the FIR
 //! cascade builds (3.20), so that the control points of the interpolation solver (3.23) make
 //! the unit-weight curve pass through every via-point: `Acc = 1` leaves the points where they
 //! are, and a weight below 1 pulls the curve away from its control point, towards its
-//! neighbours (the seed's "smoothing action", 3.3.3). The seed used the nurbs toolbox's
+//! neighbours (the thesis's "smoothing action", 3.3.3). The thesis used the nurbs toolbox's
 //! `nrbmak` on the points themselves, which does not interpolate them.
 //!
 //! Ends: phantom control points P_{-1} = 2 P_0 - P_1 and P_{l+1} = 2 P_l - P_{l-1} carrying the
@@ -20,7 +20,7 @@ pub struct Nurbs<'a, const D: usize> {
     w: &'a [f64],
 }
 
-/// Uniform cubic B-spline basis on one span, t in [0, 1] (seed table 3.1 with T = 1).
+/// Uniform cubic B-spline basis on one span, t in [0, 1] (thesis table 3.1 with T = 1).
 pub fn basis(t: f64) -> [f64; 4] {
     let t2 = t * t;
     let t3 = t2 * t;

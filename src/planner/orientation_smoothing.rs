@@ -1,4 +1,4 @@
-//! Orientation smoothing (seed 3.3.5, (3.29), listing A.11).
+//! Orientation smoothing (thesis 3.3.5, (3.29), listing A.11).
 //!
 //! Each quaternion channel q_j is seen as a curve (s_i, q_ij) over the polygonal arc length
 //! s in metres. At each via-point the angle between the segments to its neighbours is
@@ -7,9 +7,9 @@
 //!
 //! The orientation curve itself is the unit-weight cubic NURBS through the via quaternions
 //! (the solver's control points, [`super::nurbs`]), evaluated at the parameter u of every
-//! resampled point: the seed's `interp1` onto the new abscissa.
+//! resampled point: the thesis's `interp1` onto the new abscissa.
 //!
-//! Where the seed then lowers single NURBS weights (A.11, whose thresholds and variables are
+//! Where the thesis then lowers single NURBS weights (A.11, whose thresholds and variables are
 //! defective), we smooth in arc length. A rational weight moves the curve only within one or
 //! two knots, and the taught points crowd exactly where the tool turns (about 1 mm apart on
 //! the hood): on the hood it changed the orientation by a few degrees and *raised* the peak

@@ -4,15 +4,15 @@ use serde::{Deserialize, Serialize};
 
 use super::PlanError;
 
-/// Default `Velocity` (the seed's Test 1, table 3.4).
+/// Default `Velocity` (the thesis's Test 1, table 3.4).
 pub const DEFAULT_VELOCITY: f64 = 1.2;
-/// Default FIR frequency on the technological path, Hz (seed 3.4: F = 100 Hz).
+/// Default FIR frequency on the technological path, Hz (thesis 3.4: F = 100 Hz).
 pub const DEFAULT_FREQ_HZ: f64 = 100.0;
 /// Default controller sampling time, s (Comau C5G: 2 ms).
 pub const DEFAULT_TS_S: f64 = 0.002;
 /// Default oversampling of the NURBS for the curvature estimate (listing A.10: `multi = 10`).
 pub const DEFAULT_CURVATURE_OVERSAMPLING: usize = 10;
-/// Default path tolerance, mm (the seed's own 5 mm, section 3.4).
+/// Default path tolerance, mm (the thesis's own 5 mm, section 3.4).
 pub const DEFAULT_TOLERANCE_MM: f64 = 5.0;
 
 /// Valid range of `velocity`.
@@ -37,24 +37,24 @@ pub const TOLERANCE_RANGE_MM: (f64, f64) = (0.01, 100.0);
 /// painting strokes an industrial arm's tool runs (a few m/s).
 pub const SPEED_RANGE_MM_S: (f64, f64) = (0.1, 5000.0);
 
-/// Everything the user tunes. `Params::default()` is the seed's Test 1.
+/// Everything the user tunes. `Params::default()` is the thesis's Test 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Params {
-    /// The seed's `Velocity` (3.28): the path is resampled to `round(n_samp / velocity)`
+    /// The thesis's `Velocity` (3.28): the path is resampled to `round(n_samp / velocity)`
     /// points, so a higher value is faster. Range 1..5, default 1.2. Without a
     /// [`Params::speed_mm_s`] it sets the cruise speed, d / Ts of (3.28), which follows
     /// the closest pair of via-points; with one it only sets the resampling.
     pub velocity: f64,
     /// The process speed of the technological path, mm/s: the tool runs at it whatever the
-    /// via-points' spacing (None: the seed's (3.28) cruise from `velocity` and `freq_hz`).
+    /// via-points' spacing (None: the thesis's (3.28) cruise from `velocity` and `freq_hz`).
     /// A via-point's own speed ([`super::ViaPoints::speeds`]) overrides it from that
     /// via-point on. Range 0.1..5000.
     pub speed_mm_s: Option<f64>,
-    /// The seed's `Acc_pos` (3.3.3): 1 leaves the geometry as given; lower values lower the
+    /// The thesis's `Acc_pos` (3.3.3): 1 leaves the geometry as given; lower values lower the
     /// NURBS weights where the curvature is high, smoothing the path there. Range 0.1..1.
     pub acc_pos: f64,
-    /// The seed's `Acc_or` (3.3.5): 1 leaves the orientation as given; lower values smooth
+    /// The thesis's `Acc_or` (3.3.5): 1 leaves the orientation as given; lower values smooth
     /// the quaternions where their channels bend sharply. Range 0.1..1.
     pub acc_or: f64,
     /// FIR cascade frequency on the technological path, Hz (T = 1/F, N = round(T/Ts), 3.24).
@@ -78,7 +78,7 @@ pub struct Params {
     /// moving the path by at most half the tolerance, before slowing for what is left
     /// (default). Off: the geometry is kept and such bends are only slowed for.
     pub round_corners: bool,
-    /// Optional zero-phase low-pass of the arc-length abscissa (the seed's A.12 `filtfilt`),
+    /// Optional zero-phase low-pass of the arc-length abscissa (the thesis's A.12 `filtfilt`),
     /// as the span of its smoothing kernel, s. 0 turns it off (the default); range 0..2.
     pub abscissa_smoothing_s: f64,
     /// Tool acceleration limit along the path, m/s^2: the start and stop ramps and the

@@ -1,8 +1,8 @@
-//! Redistribution and oversampling (seed 3.3.4, (3.28), listings 3.7, A.2-A.3).
+//! Redistribution and oversampling (thesis 3.3.4, (3.28), listings 3.7, A.2-A.3).
 //!
 //! `n_samp = round(1 / min_i (Delta s_i / s_total))` from the polygonal arc length of the
 //! via-points (A.3); the reshaped curve is then resampled to `round(n_samp / Velocity)` points
-//! equally spaced in arc length. The seed used `interparc` (D'Errico) with splines; here the
+//! equally spaced in arc length. The thesis used `interparc` (D'Errico) with splines; here the
 //! NURBS is sampled densely (chords of at most [`DENSE_STEP_MM`]) and walked by arc length,
 //! which places the points equally along the curve within the chord's sagitta.
 

@@ -1,4 +1,4 @@
-//! Geometric reshaping (seed 3.3.2-3.3.3, listings 3.5, A.8-A.10): a cubic NURBS over the
+//! Geometric reshaping (thesis 3.3.2-3.3.3, listings 3.5, A.8-A.10): a cubic NURBS over the
 //! via-points whose weights fall where the curvature is high, scaled by `Acc_pos`.
 //!
 //! 0. Knots: the via-points, with long spans beside short ones cut on a centripetal
@@ -7,12 +7,12 @@
 //!    through every knot, hence every via-point (see [`super::nurbs`]).
 //! 2. Curvature at each via-point (3.26) from the unit-weight curve sampled `multi` times a
 //!    span, the largest in each point's buffer (A.9).
-//! 3. Weights by [`smoothing_weight`] with saliency c_i = kappa_i * R_ref: the seed's
+//! 3. Weights by [`smoothing_weight`] with saliency c_i = kappa_i * R_ref: the thesis's
 //!    "c = curvature / accuracy; w = 1/c where c >= 1" (listing 3.5) reshapes even at
 //!    accuracy 1, so we blend instead: w_i = Acc + (1 - Acc) / c_i where c_i > 1, else 1.
 //!    Acc = 1 gives w = 1 everywhere (no reshaping); lower Acc lowers the weights only where
 //!    the radius of curvature is below R_ref, down to Acc itself at the sharpest corners.
-//!    End weights stay 1 (A.9). The seed's rounding of weights to 0.1 is dropped so that the
+//!    End weights stay 1 (A.9). The thesis's rounding of weights to 0.1 is dropped so that the
 //!    sliders act continuously.
 
 use super::curvature;
@@ -20,7 +20,7 @@ use super::knots::{Graded, grade};
 use super::nurbs::Nurbs;
 use super::solver::control_points;
 
-/// Radii of curvature above this (mm) are left alone: the seed's "threshold of 1" on the
+/// Radii of curvature above this (mm) are left alone: the thesis's "threshold of 1" on the
 /// curvature radius in metres, tightened to the scale of a car part's corners.
 pub const CURVATURE_RADIUS_REF_MM: f64 = 250.0;
 

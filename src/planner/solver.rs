@@ -1,4 +1,4 @@
-//! Interpolation solver (seed 3.2.2, (3.22)-(3.23), listing A.4).
+//! Interpolation solver (thesis 3.2.2, (3.22)-(3.23), listing A.4).
 //!
 //! A uniform cubic B-spline with control points p_j passes, at its knots, through
 //! (1/6) p_{i-1} + (4/6) p_i + (1/6) p_{i+1}. Asking it to pass through the points

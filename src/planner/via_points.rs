@@ -1,4 +1,4 @@
-//! Input stage (seed 3.1.1): via-points with positions in mm, a tool quaternion and a region.
+//! Input stage (thesis 3.1.1): via-points with positions in mm, a tool quaternion and a region.
 
 use serde::{Deserialize, Serialize};
 

@@ -4,8 +4,9 @@
 //! egui-wgpu 0.37 chooses its texture filtering by a branch on a uniform, and software
 //! rasterisers (lavapipe, llvmpipe: a VM, a remote desktop, CI) execute both sides of every
 //! branch: each pixel of every panel paid for a four-tap filter with integer wrap arithmetic
-//! it did not use. One full-window rectangle at 1280x800 took 40 ms on lavapipe, 6 ms with
-//! the choices made constants of the pipeline. On a GPU both cost nothing to speak of.
+//! it did not use. With the choices made constants of the pipeline a full-window rectangle
+//! costs a fraction of that on lavapipe (`benches/frame.rs`; the runs are in
+//! `benches/HISTORY.md`). On a GPU both cost nothing to speak of.
 //!
 //! How: a [`egui::Plugin`] ([`MeshesAsCallbacks`]) takes each frame's shapes as egui hands
 //! them to the painter, tessellates them itself, and replaces every run of meshes by one

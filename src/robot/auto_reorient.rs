@@ -55,7 +55,7 @@ enum Step {
 }
 
 /// The slowest technological frequency suggested when the technological path itself breaks
-/// a limit, Hz (the seed's own re-orientation setting): below it the bead would be laid at
+/// a limit, Hz (the thesis's own re-orientation setting): below it the bead would be laid at
 /// a crawl, and a part must be re-taught instead.
 pub const TECH_FLOOR_HZ: f64 = 10.0;
 
@@ -90,7 +90,7 @@ pub struct AutoReorient {
     pub zones: Vec<ZoneChoice>,
     pub params: Params,
     pub total_time_s: f64,
-    /// Total time with every zone at [`TECH_FLOOR_HZ`] (the seed's re-orientation
+    /// Total time with every zone at [`TECH_FLOOR_HZ`] (the thesis's re-orientation
     /// setting; the technological frequency if that is lower), s, at the tool and the
     /// start and stop ramps' accelerations the search started from.
     pub seed_setting_total_time_s: f64,
@@ -947,7 +947,7 @@ mod tests {
             text.contains("cycle time 30.00 s, 10.00 s shorter than"),
             "{text}"
         );
-        // A zone at the floor frequency is slower than the seed's 10 Hz: "-x s shorter" was
+        // A zone at the floor frequency is slower than the thesis's 10 Hz: "-x s shorter" was
         // printed before.
         let text = result(92.5, 46.25).describe(&|i| i + 2);
         assert!(

@@ -6,10 +6,10 @@
 //! closed-form solve a sample, in turns (unit vectors of the
 //! angles, [`super::opw::Turn`]) with square roots only, each angle then the previous
 //! sample's plus the small angle between their turns (a short series, no arc tangent, no
-//! wrapping; a quarter faster than the five arc tangents, two arc cosines and two sines and
-//! cosines a sample it replaces). Samples are solved [`LANES`] at a time, lane by lane
+//! wrapping; cheaper than the five arc tangents, two arc cosines and two sines and cosines a
+//! sample it replaces: `benches/joints.rs`). Samples are solved [`LANES`] at a time, lane by lane
 //! ([`super::lanes`]), while they stay on the branch: the same operations as one at a time,
-//! so the same bits, a fifth to a quarter faster. Should that branch jump (more
+//! so the same bits, and faster (`benches/HISTORY.md`). Should that branch jump (more
 //! than [`BRANCH_JUMP_RAD`] on an axis, at a singularity) or fail, all eight solutions are
 //! tried and the closest kept. Every axis is unwrapped by 2 pi towards the previous sample, so
 //! axes 4 and 6 turn on rather than jump. Unreachable samples keep the previous joints and are
@@ -155,9 +155,9 @@ fn distance_sq(a: [f64; 6], b: [f64; 6]) -> f64 {
     (0..6).map(|i| (a[i] - b[i]).powi(2)).sum()
 }
 
-/// Plans with more samples than this solve their two halves on two threads (`rayon::join`:
-/// the pool keeps its threads, where starting one took 40-70 us on this 2-core VM, a tenth
-/// of the hood's joint path).
+/// Plans with more samples than this solve their two halves on two threads (`rayon::join`,
+/// whose pool keeps its threads: starting a thread costs about as much as a short part's
+/// joint path; `docs/performance.md`).
 pub const PARALLEL_MIN_SAMPLES: usize = 4000;
 
 /// What a walk along samples found besides the joints.
@@ -654,8 +654,7 @@ struct Columns {
 
 /// One pass writing every output at its index, so the samples are read once while in
 /// cache; the maxima are kept axis by axis and their samples found afterwards. The
-/// columns are filled in place, not zeroed first: zeroing them was a noticeable share of
-/// the joint path's instructions. No sample's figures depend on another's, so long paths
+/// columns are filled in place, not zeroed first (zeroing was measurable: the bench log). No sample's figures depend on another's, so long paths
 /// fill their two halves at once.
 fn columns(q: &[[f64; 6]], reachable: &[bool], scale: &Scale) -> Columns {
     let n = q.len();

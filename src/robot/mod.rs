@@ -1,4 +1,4 @@
-//! Joint space (seed chapter 4): a 6-axis arm with a spherical wrist in the OPW form, its
+//! Joint space (thesis chapter 4): a 6-axis arm with a spherical wrist in the OPW form, its
 //! inverse kinematics along a plan, joint speeds against their limits, and the search for the
 //! fastest safe re-orientation frequency.
 

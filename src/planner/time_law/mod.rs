@@ -1,18 +1,18 @@
-//! Time law: how fast the tool runs along the planned geometry (seed 3.4 and 4.3, extended).
+//! Time law: how fast the tool runs along the planned geometry (thesis 3.4 and 4.3, extended).
 //!
 //! The FIR cascade (3.16)-(3.18) gives the geometry, a uniform cubic B-spline of the control
 //! points (Biagiotti and Melchiorri), and, with it, a timing: N samples a knot, which starts
-//! and stops with the cascade's velocity step (13.7 m/s^2 on the hood) and, where the seed
+//! and stops with the cascade's velocity step (13.7 m/s^2 on the hood) and, where the thesis
 //! splices two frequencies (A.12), changes speed on the technological path itself. Here the
 //! geometry is kept and the timing is replaced by a speed profile v(s) along its arc length s,
 //! the lowest of a few envelopes ([`profile`]):
 //!
 //! - the process speed on the technological path, section by section ([`Section`]): the
-//!   speed asked in mm/s, or the seed's cruise, the B-spline's speed at N_tech samples a knot
+//!   speed asked in mm/s, or the thesis's cruise, the B-spline's speed at N_tech samples a knot
 //!   over equally spaced points (3.28): the resampled spacing over N_tech Ts;
 //! - where a section is slower than its neighbour, a dip: the slower speed over its whole
 //!   section, ramps up into the faster neighbour outside it ([`ramp::Dip`]);
-//! - in re-orientation zone r, the zone's speed v_r = v_c N_tech / N_r (the seed's slower
+//! - in re-orientation zone r, the zone's speed v_r = v_c N_tech / N_r (the thesis's slower
 //!   filter frequency, 4.3, v_c the process speed where the zone starts), reached by a ramp
 //!   that starts where the zone starts and left by a ramp that ends where the zone ends, so
 //!   that every change of speed happens inside the zone (a zone too short for both turns

@@ -1,4 +1,4 @@
-//! The seed's tables 3.5 (Test 1) and 3.7 (Test 2), reproduced by the command line on the
+//! The thesis's tables 3.5 (Test 1) and 3.7 (Test 2), reproduced by the command line on the
 //! embedded hood, and the behaviour of the accuracy parameters on it.
 
 mod common;
@@ -55,7 +55,7 @@ fn test_2_table_3_7_beats_the_seed() {
     let vmax = m["max_velocity_tech_m_s"].as_f64().unwrap();
     let err = m["max_path_error_mm"].as_f64().unwrap();
     assert!(vmax <= cruise * 1.01, "max {vmax} against cruise {cruise}");
-    // 1.163 mm here; the seed's 10.33 mm was with Acc_pos moving the via-points themselves.
+    // 1.163 mm here; the thesis's 10.33 mm was with Acc_pos moving the via-points themselves.
     assert!(err <= 1.3, "max error {err} mm (seed: 10.33)");
     approx::assert_abs_diff_eq!(
         m["total_time_s"].as_f64().unwrap() / 28.86,
