@@ -450,7 +450,7 @@ fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_b
     // At 35 deg/s the wrist breaks its limit on the technological path itself.
     assert!(auto.violations_outside_zones > 0, "{auto:?}");
     assert!(!auto.outside.is_empty());
-    let text = auto.describe(&|i| hood.lines[i]);
+    let text = pathtune::report::zones::zone_search(&auto, &|i| hood.lines[i]);
     assert!(text.contains("via-point lines"), "{text}");
     let outside_after = |p: &Params| {
         let plan = pathtune::planner::plan(&hood.via, p).unwrap();
@@ -478,15 +478,6 @@ fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_b
         text.contains(&format!("the technological frequency at {f:.1} Hz")),
         "{text}"
     );
-    let passing = Params {
-        freq_hz: f,
-        reorient_freq_hz: auto
-            .params
-            .reorient_freq_hz
-            .iter()
-            .map(|z| z.min(f))
-            .collect(),
-        ..auto.params.clone()
-    };
+    let passing = common::at_tech_freq(&auto.params, f);
     assert_eq!(outside_after(&passing), 0, "{f} Hz was said to pass");
 }

@@ -197,7 +197,16 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         };
         let auto = auto_reorient::search(&part.via, &Params::default(), &robot).unwrap();
         let p = plan(&part.via, &auto.params).unwrap();
-        let jp = joint_path::solve(&p, &robot);
+        let jp = joint_path::solve_bounded(&p, &robot);
+        // A plan that keeps the limits is no faster than the time-optimal bound (within
+        // the grids' difference: the bound reads the limits at its own points).
+        if auto.violations == 0 {
+            let r = jp.metrics.time_optimal_ratio.expect("a bound in reach");
+            assert!(r >= 0.995, "{ctx}: the plan takes {r} times the bound");
+            if std::env::var_os("PATHTUNE_BOUND_FIGURES").is_some() {
+                eprintln!("BOUND {part_seed} {} {r:.4}", part.zones);
+            }
+        }
         // Placement keeps the wrist 10 deg off on the first plan; the slowed zones' turns
         // may take it a little nearer.
         if let Some(why) = out_of_reach(&jp, &robot, 0.5 * placement::WRIST_MARGIN_DEG) {
@@ -206,7 +215,7 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
         let left = jp.violation.iter().filter(|v| **v).count();
         assert_eq!(left, auto.violations, "{ctx}: the search miscounted");
         fixed += usize::from(auto.violations_before > 0);
-        let text = auto.describe(&|i| i + 2);
+        let text = pathtune::report::zones::zone_search(&auto, &|i| i + 2);
         // A zone in reach is cleared, by its frequency or a gentler tool acceleration (none
         // of 594 placed seal parts was left otherwise).
         assert!(
@@ -256,16 +265,7 @@ fn placed_and_auto_reoriented_seal_parts_leave_no_sample_over_a_joint_limit() {
             assert_eq!(outside, 0, "{ctx}: Velocity {v} was said to pass");
         }
         if let Some(f) = auto.passing_freq_hz {
-            let slower = Params {
-                freq_hz: f,
-                reorient_freq_hz: auto
-                    .params
-                    .reorient_freq_hz
-                    .iter()
-                    .map(|z| z.min(f))
-                    .collect(),
-                ..auto.params.clone()
-            };
+            let slower = common::at_tech_freq(&auto.params, f);
             let q = plan(&part.via, &slower).unwrap();
             let jq = joint_path::solve(&q, &robot);
             let outside = *auto_reorient::violations_by_zone(&q, &jq).last().unwrap();

@@ -116,7 +116,7 @@ impl App {
 
     /// Records the state as a step once no button is held (a slider drag is one step), and
     /// re-tips a part given by normals when the lead or tilt changed.
-    pub(super) fn end_of_frame_edits(&mut self, ctx: &egui::Context) {
+    pub(super) fn settle_edits(&mut self, ctx: &egui::Context) {
         if self.part.normals.is_some() && self.settings.tip != self.part.tip {
             match self.part.tipped(self.settings.tip) {
                 Ok(part) => self.set_part(part),

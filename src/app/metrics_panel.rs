@@ -142,6 +142,12 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                     .color(warn(j.unreachable_samples > 0)),
             );
             ui.end_row();
+            if let (Some(b), Some(r)) = (j.time_optimal_bound_s, j.time_optimal_ratio) {
+                ui.label("Time-optimal bound")
+                    .on_hover_text("The least cycle time along this path within the joints' speed and acceleration limits, the process speed and the tool's acceleration (TOPP-RA); the plan's time over it");
+                ui.label(RichText::new(format!("{b:.2} s (plan {r:.3}x)")).monospace());
+                ui.end_row();
+            }
             ui.label("Wrist-singular samples");
             ui.label(
                 RichText::new(j.wrist_singular_samples.to_string())

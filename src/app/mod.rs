@@ -1,13 +1,21 @@
 //! The tuning window (eframe, wgpu renderer): sliders that replan, the 3-D view, the plots,
 //! the metrics. The same `App` runs in a window, headless (`pathtune render`) and in the
 //! snapshot tests.
+//!
+//! This module holds the window's state ([`App`]) and what changes it: loading files,
+//! the controls' actions, the replan. The panels are in `panels`, the background searches
+//! in `jobs`, eframe's glue in `native`.
 
 mod background;
 pub mod controls;
 mod editing;
 pub mod export_dialog;
 pub mod history;
+mod jobs;
 pub mod metrics_panel;
+mod native;
+pub use native::{native_options, run_window};
+mod panels;
 pub mod plots;
 pub mod replanner;
 pub mod scene;
@@ -19,22 +27,19 @@ pub mod view3d;
 use std::path::Path;
 use std::sync::Arc;
 
-use egui::{Color32, RichText};
-
 use crate::io::points_csv::{self, LoadedPoints};
-use crate::planner::{Params, Plan, PlanError, ViaPoints, ZoneInfo};
+use crate::planner::{Params, Plan, PlanError, ViaPoints};
 use crate::recorded::{Comparison, Recorded};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
-use crate::report;
 use crate::robot::auto_reorient::AutoReorient;
 use crate::robot::placement::Placement;
-use crate::robot::{self, JointPath, Robot};
+use crate::robot::{JointPath, Robot};
 use background::Background;
-use controls::{Action, PanelInfo};
+use controls::Action;
 use history::{EditState, History};
 use replanner::{Outcome, Replanner};
 use selection::Selection;
-use settings::{PathColour, Settings};
+use settings::Settings;
 use shown::Shown;
 
 /// A background plan is shown as under way (a spinner) once it has been waited for this long.
@@ -98,6 +103,9 @@ pub struct App {
     /// Where the 3-D view was drawn last frame (to find the via-points on screen).
     view_rect: Option<egui::Rect>,
     history: History,
+    /// What the controls asked for in the last frame, applied before the next frame's
+    /// panels are laid out.
+    actions: Vec<Action>,
 }
 
 /// What the scene was built from; a change rebuilds it.
@@ -128,7 +136,7 @@ impl App {
         let (mut settings, mut notes) = if start.ephemeral {
             (Settings::default(), Vec::new())
         } else {
-            saved_settings(cc.storage)
+            native::saved_settings(cc.storage)
         };
         // egui's own saved zoom: 0 (or NaN) would break every layout.
         let zoom = cc.egui_ctx.zoom_factor();
@@ -190,6 +198,7 @@ impl App {
                 regions: Vec::new(),
                 tip: Default::default(),
             }),
+            actions: Vec::new(),
         };
         app.history = History::new(app.edit_state());
         if !app.part.warnings.is_empty() {
@@ -357,89 +366,6 @@ impl App {
         }
     }
 
-    /// Starts the search for each zone's fastest frequency at which the robot keeps its
-    /// limits, on a worker thread ([`App::poll_background`] applies it).
-    pub fn auto_reorient(&mut self) {
-        let Some(robot) = self.robot.clone() else {
-            self.error = Some("no robot loaded: open a robot description first".into());
-            return;
-        };
-        let (via, params) = (self.via.clone(), self.settings.params.clone());
-        let started = self.auto_job.start("the re-orientation search", move || {
-            robot::auto_reorient::search(&via, &params, &robot)
-        });
-        if let Err(e) = started {
-            self.error = Some(e);
-        }
-    }
-
-    /// Whether the automatic re-orientation search is still running.
-    pub fn auto_reorient_pending(&self) -> bool {
-        self.auto_job.pending()
-    }
-
-    /// Starts the search for a placement of the part (its `[uframe]`) where the whole
-    /// current plan is reachable, on a worker thread ([`App::poll_background`] applies it
-    /// to the loaded robot and shows the block to paste into its file).
-    pub fn place_part(&mut self) {
-        let (Some(robot), Some(plan)) = (self.robot.clone(), self.plan.clone()) else {
-            self.error =
-                Some("placing needs a robot and a plan: open a robot description first".into());
-            return;
-        };
-        let started = self.place_job.start("the placement search", move || {
-            robot::placement::search(&plan, &robot)
-        });
-        if let Err(e) = started {
-            self.error = Some(e);
-        }
-    }
-
-    /// Whether any background work (a slow plan, a search) is still running.
-    pub fn busy(&self) -> bool {
-        self.planning() || self.auto_job.pending() || self.place_job.pending()
-    }
-
-    /// The last placement found, as a `[uframe]` block.
-    pub fn placement_toml(&self) -> Option<&str> {
-        self.placement_toml.as_deref()
-    }
-
-    /// Applies the searches' results once they are there.
-    fn poll_background(&mut self) {
-        match self.auto_job.poll() {
-            Some(Ok(Ok(a))) => {
-                let lines = &self.part.lines;
-                let text = a.describe(&|i| lines.get(i).copied().unwrap_or(0));
-                self.notice = Some(text.replace('\n', " ").replace("  ", " "));
-                self.settings.params = a.params;
-            }
-            Some(Ok(Err(e))) => self.error = Some(self.part.describe(&e)),
-            Some(Err(e)) => self.error = Some(format!("the re-orientation search: {e}")),
-            None => {}
-        }
-        match self.place_job.poll() {
-            Some(Ok(Some(placed))) => {
-                if let Some(r) = &self.robot {
-                    self.robot = Some(Arc::new(Robot {
-                        uframe: placed.uframe,
-                        ..(**r).clone()
-                    }));
-                    self.planned = None;
-                }
-                self.notice = Some(placed.describe());
-                self.placement_toml = Some(placed.toml());
-            }
-            Some(Ok(None)) => {
-                self.error = Some(
-                    "no placement within the robot's reach makes the whole path reachable".into(),
-                )
-            }
-            Some(Err(e)) => self.error = Some(format!("the placement search: {e}")),
-            None => {}
-        }
-    }
-
     /// The joint path of the current plan, if a robot is loaded.
     pub fn joints(&self) -> Option<&JointPath> {
         self.joints.as_deref()
@@ -534,285 +460,5 @@ impl App {
             self.scene_generation += 1;
             self.scene_key = Some(key);
         }
-    }
-
-    /// The whole window, inside `ui`.
-    pub fn window_ui(&mut self, ui: &mut egui::Ui) {
-        self.dropped_files(ui.ctx());
-        self.shortcuts(ui.ctx());
-        let zones = self
-            .plan
-            .as_ref()
-            .map(|p| p.zones().to_vec())
-            .unwrap_or_default();
-        egui::Panel::top("status")
-            .frame(panel_frame(ui))
-            .show(ui, |ui| self.status_bar_ui(ui, zones.len()));
-        let actions = egui::Panel::left("controls")
-            .frame(panel_frame(ui))
-            .resizable(false)
-            .exact_size(300.0)
-            .show(ui, |ui| self.controls_panel_ui(ui, &zones))
-            .inner;
-        egui::Panel::right("metrics")
-            .frame(panel_frame(ui))
-            .resizable(false)
-            .exact_size(330.0)
-            .show(ui, |ui| self.metrics_panel_ui(ui));
-        self.hover = self.plots_panel_ui(ui);
-        for a in actions {
-            self.apply(a);
-        }
-        self.end_of_frame_edits(ui.ctx());
-        self.replan_if_needed();
-        self.refresh_scene();
-        egui::CentralPanel::no_frame().show(ui, |ui| self.view_ui(ui));
-        self.export.show(
-            ui.ctx(),
-            &mut self.settings.export,
-            self.plan.as_deref(),
-            (self.robot.as_deref(), self.joints.as_deref()),
-        );
-        self.placement_window(ui.ctx());
-        if self.busy() {
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(16));
-        }
-    }
-
-    /// A via-point file dropped on the window is opened.
-    fn dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped = ctx.input(|i| i.raw.dropped_files.first().map(|f| f.path().to_path_buf()));
-        if let Some(path) = dropped {
-            self.load(&path);
-        }
-    }
-
-    /// The side panel's controls, scrolling; the actions they asked for.
-    fn controls_panel_ui(&mut self, ui: &mut egui::Ui, zones: &[ZoneInfo]) -> Vec<Action> {
-        egui::ScrollArea::vertical()
-            .show(ui, |ui| {
-                let info = PanelInfo {
-                    zones,
-                    process_speed_mm_s: self
-                        .plan
-                        .as_ref()
-                        .map(|p| p.metrics().process_speed_m_s * 1000.0),
-                    has_baseline: self.baseline.is_some(),
-                    robot: self.robot.as_ref().map(|r| r.name.as_str()),
-                    recorded: self.recorded.as_ref().map(|r| r.name.as_str()),
-                    part: self.part_info(),
-                };
-                controls::controls_ui(ui, &mut self.settings, &info)
-            })
-            .inner
-    }
-
-    /// The bottom panel's plots; the sample hovered in them.
-    fn plots_panel_ui(&mut self, ui: &mut egui::Ui) -> Option<usize> {
-        let plan = self.plan.clone()?;
-        egui::Panel::bottom("plots")
-            .frame(panel_frame(ui))
-            .resizable(true)
-            .default_size(290.0)
-            .min_size(160.0)
-            .show(ui, |ui| {
-                let shown = self.shown(plan);
-                plots::plots_ui(
-                    ui,
-                    &shown,
-                    &mut self.plot_lines,
-                    &mut self.settings.plot_tab,
-                    self.hover,
-                )
-            })
-            .inner
-    }
-
-    /// The part, what runs in the background, and the last error or notice.
-    fn status_bar_ui(&self, ui: &mut egui::Ui, zones: usize) {
-        ui.horizontal(|ui| {
-            ui.strong("pathtune");
-            ui.label(format!(
-                "{}  ({}, {})",
-                self.part.name,
-                crate::words::counted(self.part.via.len(), "via-point"),
-                crate::words::counted(zones, "re-orientation zone")
-            ));
-            // A background plan that comes back within a few frames (the hood's, while a
-            // slider moves) would only flash the spinner.
-            if self.replanner.waited().is_some_and(|w| w > SPINNER_AFTER) {
-                ui.spinner();
-                ui.label("planning...");
-            }
-            if self.auto_job.pending() {
-                ui.spinner();
-                ui.label("searching the zones' frequencies...");
-            }
-            if self.place_job.pending() {
-                ui.spinner();
-                ui.label("searching a placement...");
-            }
-            if let Some(e) = &self.error {
-                // Truncated to the window (the full text on hover), so a long message
-                // never widens the layout.
-                ui.add(
-                    egui::Label::new(
-                        RichText::new(format!("Error: {e}  (showing the last good plan)"))
-                            .color(Color32::from_rgb(255, 90, 90)),
-                    )
-                    .truncate(),
-                );
-            } else if let Some(n) = &self.notice {
-                ui.add(egui::Label::new(RichText::new(n).color(Color32::GRAY)).truncate());
-            }
-        });
-    }
-
-    /// The plan's metrics (against the pinned baseline) and the joint-space figures.
-    fn metrics_panel_ui(&self, ui: &mut egui::Ui) {
-        ui.heading("Metrics (tables 3.5, 3.7)");
-        match &self.plan {
-            Some(p) => {
-                metrics_panel::metrics_ui(
-                    ui,
-                    p.metrics(),
-                    self.baseline.as_ref().map(|b| b.metrics()),
-                    !self.ephemeral,
-                );
-                if self.baseline.is_some() {
-                    ui.label(
-                        RichText::new("third column: change against the pinned baseline").small(),
-                    );
-                }
-                let lines = &self.part.lines;
-                let corners = report::corner_rows(p, &|i| lines.get(i).copied().unwrap_or(0));
-                metrics_panel::corners_ui(ui, &corners);
-            }
-            None => {
-                ui.label("No plan yet.");
-            }
-        }
-        if let (Some(j), Some(p)) = (&self.joints, &self.plan) {
-            ui.separator();
-            ui.heading("Joint space");
-            metrics_panel::joints_ui(ui, &j.metrics, p.params().ts_s);
-        }
-        if let (Some(r), Some(c)) = (&self.recorded, &self.comparison) {
-            ui.separator();
-            ui.heading("Recorded log");
-            metrics_panel::recorded_ui(ui, r, c);
-        }
-    }
-
-    /// The 3-D view of the path, coloured by speed or joint use, with the hovered sample.
-    fn view_ui(&mut self, ui: &mut egui::Ui) {
-        let points = self.part.via.points();
-        let selected: Vec<[f64; 3]> = self.selection.iter().map(|i| points[i].pos_mm).collect();
-        let input = view3d::ViewInput {
-            segments: &self.segments,
-            generation: self.scene_generation,
-            gpu: self.gpu,
-            legend: match (&self.joints, &self.comparison, self.settings.path_colour) {
-                (Some(j), _, PathColour::JointUse) => {
-                    Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j)))
-                }
-                (_, Some(c), PathColour::Deviation) => {
-                    Some(("deviation [mm]", 0.0, scene::deviation_range(c)))
-                }
-                _ => self.plan.as_deref().map(|p| {
-                    let (a, b) = scene::speed_range(p);
-                    ("speed [m/s]", a, b)
-                }),
-            },
-            marker: self
-                .hover
-                .and_then(|k| self.plan.as_ref()?.samples().get(k))
-                .map(|s| (s.pos_mm, s.quat)),
-            selected: &selected,
-        };
-        let out = view3d::view_ui(ui, &mut self.camera, &mut self.box_from, &input);
-        self.view_rect = Some(out.rect);
-        if let Some(pick) = out.pick {
-            self.pick(pick, out.rect);
-        }
-    }
-
-    /// The placement found, as the block to paste into the robot file; already applied to
-    /// the loaded robot.
-    fn placement_window(&mut self, ctx: &egui::Context) {
-        let Some(toml) = self.placement_toml.clone() else {
-            return;
-        };
-        let mut open = true;
-        egui::Window::new("Placement")
-            .open(&mut open)
-            .collapsible(false)
-            // Over the 3-D view's lower left, clear of the controls and the metrics.
-            .default_pos([320.0, 330.0])
-            .show(ctx, |ui| {
-                ui.label("Applied to the loaded robot. To keep it, paste into its file:");
-                ui.code(toml.trim_end());
-                if ui.button("Copy").clicked() {
-                    ctx.copy_text(toml.clone());
-                }
-            });
-        if !open {
-            self.placement_toml = None;
-        }
-    }
-}
-
-/// The saved settings ([`Settings::from_saved`]), with what was replaced.
-fn saved_settings(storage: Option<&dyn eframe::Storage>) -> (Settings, Vec<String>) {
-    match storage.and_then(|s| s.get_string(eframe::APP_KEY)) {
-        Some(text) => Settings::from_saved(&text),
-        None => (Settings::default(), Vec::new()),
-    }
-}
-
-/// Panels paint no background of their own: the frame is cleared to the panel colour
-/// instead ([`eframe::App::clear_color`], [`crate::headless`]). On a software rasteriser each
-/// full-window layer of fill costs a large share of a frame; a clear costs next to nothing.
-fn panel_frame(ui: &egui::Ui) -> egui::Frame {
-    egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT)
-}
-
-impl eframe::App for App {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        self.window_ui(ui);
-    }
-
-    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        visuals.panel_fill.to_normalized_gamma_f32()
-    }
-
-    fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        if !self.ephemeral {
-            self.settings.camera = Some(self.camera);
-            eframe::set_value(storage, eframe::APP_KEY, &self.settings);
-        }
-    }
-}
-
-/// Opens the window on `start`.
-pub fn run_window(start: StartOptions) -> Result<(), eframe::Error> {
-    let options = native_options(&format!("pathtune - {}", start.part.name));
-    eframe::run_native(
-        "pathtune",
-        options,
-        Box::new(move |cc| Ok(Box::new(App::new(cc, start)))),
-    )
-}
-
-/// The window's options (the window bench opens the same window).
-pub fn native_options(title: &str) -> eframe::NativeOptions {
-    eframe::NativeOptions {
-        renderer: eframe::Renderer::Wgpu,
-        viewport: egui::ViewportBuilder::default()
-            .with_title(title)
-            .with_inner_size([1280.0, 800.0])
-            .with_drag_and_drop(true),
-        ..Default::default()
     }
 }

@@ -209,8 +209,11 @@ pub fn plots_ui(
     }
 }
 
-/// Fig. 3.16: the speed, the pinned speed and the process speed asked (a step at each
-/// via-point that sets its own).
+/// The time-optimal bound's speed on the speed plot.
+const BOUND_COLOUR: Color32 = Color32::from_rgb(120, 200, 120);
+
+/// Fig. 3.16: the speed, the pinned speed, the process speed asked (a step at each
+/// via-point that sets its own) and, with a robot, the fastest admissible speed.
 fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     t.pinned(p, "pinned speed", |b| {
@@ -223,6 +226,17 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
             envelope(c.speed.len(), |k| c.speed[k][0], |k| c.speed[k][1])
         });
         p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
+    }
+    if let Some(j) = t.joints.filter(|j| !j.bound_speed.is_empty()) {
+        // The fastest admissible speed where the plan is at each time: the time-optimal
+        // bound's, under the joints' and the tool's limits (`robot::bound`).
+        let pts = t.line("bound speed", || {
+            j.bound_speed
+                .iter()
+                .map(|(t, v)| [*t, v / 1000.0])
+                .collect()
+        });
+        p.line(Line::new("fastest admissible", pts).color(BOUND_COLOUR));
     }
     let asked = plan.process_speeds();
     let grey = Color32::from_rgb(120, 120, 120);

@@ -37,6 +37,10 @@ struct Job {
     robot: Option<Arc<Robot>>,
 }
 
+/// The window's planner: [`Replanner::request`] plans on the UI thread while plans are
+/// quick, and on a worker thread once one took longer than its budget ([`UI_BUDGET`]),
+/// where only the newest request is planned (older ones are dropped unplanned) and
+/// [`Replanner::poll`] hands back each result with the request it answers.
 pub struct Replanner {
     generation: u64,
     /// A plan slower than this moves later plans off the UI thread.
@@ -61,7 +65,7 @@ fn run(job: Job) -> Outcome {
         p.set_plan_ms(start.elapsed().as_secs_f64() * 1e3);
     }
     let joints = match (&result, &job.robot) {
-        (Ok(p), Some(r)) => Some(joint_path::solve(p, r)),
+        (Ok(p), Some(r)) => Some(joint_path::solve_bounded(p, r)),
         _ => None,
     };
     Outcome {

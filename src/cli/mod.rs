@@ -470,12 +470,14 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         let auto = robot::auto_reorient::search(&part.via, &params, &robot)
             .map_err(|e| Failure::Input(part.describe(&e)))?;
         params = auto.params.clone();
-        Some(auto.describe(&|i| part.lines.get(i).copied().unwrap_or(0)))
+        Some(report::zones::zone_search(&auto, &|i| {
+            part.lines.get(i).copied().unwrap_or(0)
+        }))
     } else {
         None
     };
     let plan = plan_part(&part, &params)?;
-    let joints = robot::joint_path::solve(&plan, &robot);
+    let joints = robot::joint_path::solve_bounded(&plan, &robot);
     let comparison = recorded
         .as_ref()
         .map(|r| {

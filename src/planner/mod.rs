@@ -358,30 +358,20 @@ fn base_and_law(
     input: &Input,
     params: &Params,
 ) -> Result<Lawful, PlanError> {
-    let zones = &input.zones;
-    let q7: Vec<[f64; 7]> = pre
-        .points
-        .iter()
-        .zip(&pre.quat)
-        .map(|(p, q)| [p[0], p[1], p[2], q[0], q[1], q[2], q[3]])
-        .collect();
-    let ctrl = solver::control_points(&q7);
-    let ts = params.ts_s;
-    let n_tech = samples_per_knot(params.freq_hz, ts);
-    let n_slowest = zones
-        .iter()
-        .map(|z| samples_per_knot(z.freq_hz, ts))
-        .fold(n_tech, usize::max);
-    let n_base = if params.raw {
-        n_slowest
-    } else {
-        n_slowest.min(BASE_SAMPLES_PER_KNOT)
-    };
+    let ctrl = solver::control_points(&with_orientation(pre));
+    let (n_base, n_tech) = base_samples_per_knot(&input.zones, params);
     let zone_knots: Vec<bool> = point_zone.iter().map(Option::is_some).collect();
     let at = |n_base: usize, dense: &[bool]| {
-        cascade(&ctrl, (n_base, n_tech), dense, point_zone, params.raw, ts)
+        cascade(
+            &ctrl,
+            (n_base, n_tech),
+            dense,
+            point_zone,
+            params.raw,
+            params.ts_s,
+        )
     };
-    let (mut base, mut base_zone, mut index) = at(n_base, &zone_knots)?;
+    let (base, base_zone, index) = at(n_base, &zone_knots)?;
     if params.raw {
         return Ok(Lawful {
             base,
@@ -391,27 +381,26 @@ fn base_and_law(
             timing: None,
         });
     }
-    let mut arc = arc_of_base(&base);
-    let mut curvature = sampling::segment_curvature(&base, &arc);
     let spacing = pre.arc_mm.get(1).copied().unwrap_or(0.0);
-    let mut n_base = n_base;
-    let bent = bends(
-        &curvature,
-        (n_base, n_tech),
-        (spacing, zone_knots.len()),
-        index.as_deref(),
-    );
-    if let Some((n_dense, bend_knots)) = bent {
-        let dense: Vec<bool> = zone_knots
-            .iter()
-            .zip(&bend_knots)
-            .map(|(z, b)| *z || *b)
-            .collect();
-        n_base = n_dense;
-        (base, base_zone, index) = at(n_base, &dense)?;
-        arc = arc_of_base(&base);
-        curvature = sampling::segment_curvature(&base, &arc);
-    }
+    let Based {
+        mut base,
+        mut base_zone,
+        index,
+        mut arc,
+        curvature,
+        n_base,
+    } = denser_where_bent(
+        Based::of((base, base_zone, index), n_base),
+        |n, bends| {
+            let dense: Vec<bool> = zone_knots
+                .iter()
+                .zip(bends)
+                .map(|(z, b)| *z || *b)
+                .collect();
+            at(n, &dense)
+        },
+        (n_tech, spacing, zone_knots.len()),
+    )?;
     widen_zones_to_the_turn(&base, &arc, &mut base_zone, TURN_TAIL_KNOTS * n_base);
     let timing = timing_along(
         (&mut base, &mut arc, curvature),
@@ -427,6 +416,77 @@ fn base_and_law(
         base_zone,
         timing: Some(timing),
     })
+}
+
+/// The pre-elaborated points with their quaternions, one 7-vector a point: what the
+/// interpolation solver (3.22)-(3.23) takes.
+fn with_orientation(pre: &PreElaborated) -> Vec<[f64; 7]> {
+    pre.points
+        .iter()
+        .zip(&pre.quat)
+        .map(|(p, q)| [p[0], p[1], p[2], q[0], q[1], q[2], q[3]])
+        .collect()
+}
+
+/// The base's samples a knot and the technological path's, N = 1 / (F Ts): the slowest
+/// zone's N, at most [`BASE_SAMPLES_PER_KNOT`] unless the plan is raw.
+fn base_samples_per_knot(zones: &[ZoneInfo], params: &Params) -> (usize, usize) {
+    let n_tech = samples_per_knot(params.freq_hz, params.ts_s);
+    let n_slowest = zones
+        .iter()
+        .map(|z| samples_per_knot(z.freq_hz, params.ts_s))
+        .fold(n_tech, usize::max);
+    let n_base = if params.raw {
+        n_slowest
+    } else {
+        n_slowest.min(BASE_SAMPLES_PER_KNOT)
+    };
+    (n_base, n_tech)
+}
+
+/// A base with its arc and curvature per segment, at `n_base` samples a knot.
+struct Based {
+    base: Vec<[f64; 7]>,
+    base_zone: Vec<Option<usize>>,
+    index: Option<Vec<f64>>,
+    arc: Vec<f64>,
+    curvature: Vec<f64>,
+    n_base: usize,
+}
+
+impl Based {
+    fn of((base, base_zone, index): Cascaded, n_base: usize) -> Self {
+        let arc = arc_of_base(&base);
+        let curvature = sampling::segment_curvature(&base, &arc);
+        Self {
+            base,
+            base_zone,
+            index,
+            arc,
+            curvature,
+            n_base,
+        }
+    }
+}
+
+/// `based`, or the base made again by `remake(n, bent_knots)` at `n` samples a knot, denser
+/// on the knots where it bends hard ([`bends`]); `(n_tech, spacing, knots)`: the
+/// technological path's samples a knot, the via-points' first spacing and the knots.
+fn denser_where_bent(
+    based: Based,
+    remake: impl Fn(usize, &[bool]) -> Result<Cascaded, PlanError>,
+    (n_tech, spacing, knots): (usize, f64, usize),
+) -> Result<Based, PlanError> {
+    let bent = bends(
+        &based.curvature,
+        (based.n_base, n_tech),
+        (spacing, knots),
+        based.index.as_deref(),
+    );
+    match bent {
+        Some((n_dense, bend_knots)) => Ok(Based::of(remake(n_dense, &bend_knots)?, n_dense)),
+        None => Ok(based),
+    }
 }
 
 /// The base of the control points `ctrl`: the cascade at `n.0` samples a knot (`n.1` on

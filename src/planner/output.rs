@@ -57,7 +57,14 @@ pub struct ZoneInfo {
     pub freq_hz: f64,
 }
 
-/// A finished plan.
+/// What [`super::plan`] makes of via-points and [`Params`]: the trajectory sampled every
+/// Ts ([`Plan::samples`]: time, position, unit quaternion, speed, region and zone of each),
+/// each via-point's nearest sample and error ([`Plan::via`]), the resampled points the
+/// geometry was built on, the re-orientation zones, where the tool leaves the process
+/// speed ([`Plan::departures`]: ramps, corners, speed changes) and the figures of tables
+/// 3.5 and 3.7 ([`Plan::metrics`]). Immutable once made: the window, the reports, the
+/// joint path and the exporters all read the same plan; queries by time or arc
+/// ([`Plan::sample_at_time`], [`Plan::sample_at_arc`]) find its samples.
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub(super) params: Params,

@@ -28,7 +28,6 @@
 use super::{Robot, joint_path};
 use crate::planner::params::{TOOL_ACCEL_RANGE_M_S2, VELOCITY_RANGE};
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
-use crate::words::counted;
 
 /// The slowest zone frequency considered, Hz: the bottom of the parameter's range. Below the
 /// technological frequency a zone runs slower than cruise by F_tech / F_zone, and its joint
@@ -93,7 +92,7 @@ pub struct AutoReorient {
     /// Total time with every zone at [`TECH_FLOOR_HZ`] (the thesis's re-orientation
     /// setting; the technological frequency if that is lower), s, at the tool and the
     /// start and stop ramps' accelerations the search started from.
-    pub seed_setting_total_time_s: f64,
+    pub thesis_setting_total_time_s: f64,
     /// Samples over a limit in the final plan, anywhere.
     pub violations: usize,
     /// Samples over a limit with every zone at the technological frequency (before).
@@ -136,123 +135,6 @@ pub struct AccelLowered {
 pub struct EndRampsLowered {
     pub from_m_s2: f64,
     pub violations: usize,
-}
-
-impl AutoReorient {
-    /// What the search chose, in words (the command line's table, the window's status);
-    /// `line_of` turns a via-point index into its line in the part's file.
-    pub fn describe(&self, line_of: &dyn Fn(usize) -> usize) -> String {
-        let a = self;
-        let mut out = String::from("Automatic re-orientation frequency:\n");
-        for z in &a.zones {
-            out += &format!(
-                "  zone {}: {:.1} Hz{}\n",
-                z.zone + 1,
-                z.freq_hz,
-                match (z.safe, z.out_of_reach) {
-                    (true, _) => "",
-                    (false, true) => {
-                        " (out of reach or outside a joint range: no frequency changes that; the part must move, --place auto)"
-                    }
-                    (false, false) => " (still over a limit: no frequency tried clears it)",
-                }
-            );
-        }
-        if let Some(l) = &a.tool_accel_lowered {
-            let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
-            let (noun, its) = if zones.len() == 1 {
-                ("zone", "its")
-            } else {
-                ("zones", "their")
-            };
-            out += &format!(
-                "  tool acceleration lowered to {:.2} m/s^2: at {:.2} no frequency cleared {noun} {} ({its} speed ramps)\n",
-                a.params.max_tool_accel_m_s2,
-                l.from_m_s2,
-                zones.join(", ")
-            );
-        }
-        if let Some(l) = &a.end_ramp_accel_lowered {
-            out += &format!(
-                "  start and stop ramps' acceleration lowered to {:.2} m/s^2: at {:.2} they left {} over a limit ({} now)\n",
-                a.params.end_ramp_accel(),
-                l.from_m_s2,
-                counted(l.violations, "sample"),
-                a.violations_on_end_ramps
-            );
-        }
-        let saved = a.seed_setting_total_time_s - a.total_time_s;
-        if a.zones.is_empty() {
-            // Nothing to compare with: the part has no zone to slow.
-            out += &format!(
-                "  no re-orientation zone: cycle time {:.2} s; {} tried\n",
-                a.total_time_s,
-                counted(a.plans_evaluated, "plan")
-            );
-        } else {
-            out += &format!(
-                "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} tried\n",
-                a.total_time_s,
-                saved.abs(),
-                if saved < 0.0 { "longer" } else { "shorter" },
-                TECH_FLOOR_HZ,
-                a.seed_setting_total_time_s,
-                counted(a.plans_evaluated, "plan")
-            );
-        }
-        out += &format!(
-            "  samples over a joint limit: {} before, {} after\n",
-            a.violations_before, a.violations
-        );
-        if a.violations_outside_zones > 0 {
-            let (remain, them) = if a.violations_outside_zones == 1 {
-                ("remains", "it")
-            } else {
-                ("remain", "them")
-            };
-            out += &format!(
-                "  {} over a joint limit {remain} on the technological path (no zone frequency changes {them}):\n",
-                counted(a.violations_outside_zones, "sample"),
-            );
-            for s in a.outside.iter().take(8) {
-                out += &format!(
-                    "    {:.3}-{:.3} s, via-point lines {}-{}: {}\n",
-                    s.from_s,
-                    s.to_s,
-                    line_of(s.first_via),
-                    line_of(s.last_via),
-                    s.limit
-                );
-            }
-            if a.outside.len() > 8 {
-                out += &format!(
-                    "    ... and {}\n",
-                    counted(a.outside.len() - 8, "more stretch")
-                );
-            }
-            if a.params.speed_mm_s.is_some() {
-                match a.passing_speed_mm_s {
-                    Some(v) => {
-                        out +=
-                            &format!("  what would pass: a process speed of {v:.1} mm/s or lower\n")
-                    }
-                    None => out += "  no process speed in range passes\n",
-                }
-                return out;
-            }
-            match a.passing_velocity {
-                Some(v) => out += &format!("  what would pass: Velocity {v:.2} or lower\n"),
-                None => out += "  no Velocity in range passes at this frequency\n",
-            }
-            match a.passing_freq_hz {
-                Some(f) => {
-                    out += &format!("  or: the technological frequency at {f:.1} Hz or lower\n")
-                }
-                None => out += "  no technological frequency down to the floor passes\n",
-            }
-        }
-        out
-    }
 }
 
 fn freq_of(n: usize, ts: f64) -> f64 {
@@ -603,7 +485,7 @@ pub const ACCEL_HALVINGS: usize = 3;
 pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReorient, PlanError> {
     let mut best = search_at(via, params, robot)?;
     let mut plans = best.plans_evaluated;
-    let before = (best.violations_before, best.seed_setting_total_time_s);
+    let before = (best.violations_before, best.thesis_setting_total_time_s);
     let first_stuck = stuck(&best);
     // The zones' ramps: the tool acceleration (a halving may not yet clear a zone: the
     // halvings go on).
@@ -655,7 +537,7 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         });
     }
     // What the user started from: the samples over a limit, and the reference cycle.
-    (best.violations_before, best.seed_setting_total_time_s) = before;
+    (best.violations_before, best.thesis_setting_total_time_s) = before;
     if best.violations_outside_zones > 0 {
         let n_tech_floor =
             planner::samples_per_knot(TECH_FLOOR_HZ.min(params.freq_hz), params.ts_s);
@@ -747,11 +629,11 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
     let Evaluation { plan, jp, by, .. } = s.tighten(&brackets, &safe, repaired)?;
     let p = s.p.clone();
     let n_tech_floor = planner::samples_per_knot(TECH_FLOOR_HZ.min(p.freq_hz), ts);
-    let seed_setting = Params {
+    let thesis_setting = Params {
         reorient_freq_hz: vec![freq_of(n_tech_floor, ts); zones],
         ..p.clone()
     };
-    let seed_setting_total_time_s = planner::duration_s(via, &seed_setting)?;
+    let thesis_setting_total_time_s = planner::duration_s(via, &thesis_setting)?;
     let plans = s.evaluated + 1;
     Ok(AutoReorient {
         zones: (0..zones)
@@ -765,7 +647,7 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         total_time_s: plan.metrics().total_time_s,
         outside: stretches(&plan, &jp, robot),
         params: p,
-        seed_setting_total_time_s,
+        thesis_setting_total_time_s,
         violations: by.iter().sum(),
         violations_before: fast.iter().sum(),
         violations_outside_zones: by[zones],
@@ -906,151 +788,4 @@ fn what_passes(
         None
     };
     Ok((velocity, freq, plans))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn result(total_time_s: f64, seed_setting_total_time_s: f64) -> AutoReorient {
-        AutoReorient {
-            zones: vec![ZoneChoice {
-                zone: 0,
-                freq_hz: 20.0,
-                safe: true,
-                out_of_reach: false,
-            }],
-            params: Params {
-                max_tool_accel_m_s2: 1.0,
-                ..Params::default()
-            },
-            total_time_s,
-            seed_setting_total_time_s,
-            violations: 0,
-            violations_before: 3,
-            violations_outside_zones: 0,
-            violations_on_end_ramps: 0,
-            outside: Vec::new(),
-            passing_velocity: None,
-            passing_freq_hz: None,
-            passing_speed_mm_s: None,
-            plans_evaluated: 4,
-            tool_accel_lowered: None,
-            end_ramp_accel_lowered: None,
-        }
-    }
-
-    #[test]
-    fn the_cycle_is_said_shorter_or_longer_than_the_seed_setting() {
-        let text = result(30.0, 40.0).describe(&|i| i + 2);
-        assert!(
-            text.contains("cycle time 30.00 s, 10.00 s shorter than"),
-            "{text}"
-        );
-        // A zone at the floor frequency is slower than the thesis's 10 Hz: "-x s shorter" was
-        // printed before.
-        let text = result(92.5, 46.25).describe(&|i| i + 2);
-        assert!(
-            text.contains("cycle time 92.50 s, 46.25 s longer than"),
-            "{text}"
-        );
-        assert!(!text.contains("tool acceleration"), "{text}");
-        // A part without zones has no zone frequency to compare with.
-        let mut none = result(12.0, 13.0);
-        none.zones.clear();
-        let text = none.describe(&|i| i + 2);
-        assert!(
-            text.contains("no re-orientation zone: cycle time 12.00 s") && !text.contains("Hz"),
-            "{text}"
-        );
-    }
-
-    #[test]
-    fn with_a_speed_asked_what_would_pass_is_a_speed() {
-        let mut a = result(30.0, 40.0);
-        a.violations_outside_zones = 3;
-        a.params.speed_mm_s = Some(150.0);
-        a.passing_speed_mm_s = Some(62.5);
-        a.passing_velocity = Some(2.0);
-        let text = a.describe(&|i| i + 2);
-        assert!(
-            text.contains("what would pass: a process speed of 62.5 mm/s or lower")
-                && !text.contains("Velocity")
-                && !text.contains("technological frequency"),
-            "{text}"
-        );
-        a.passing_speed_mm_s = None;
-        assert!(
-            a.describe(&|i| i + 2)
-                .contains("no process speed in range passes")
-        );
-    }
-
-    #[test]
-    fn a_lowered_tool_acceleration_names_its_zones() {
-        let mut a = result(30.0, 40.0);
-        a.tool_accel_lowered = Some(AccelLowered {
-            from_m_s2: 2.0,
-            zones: vec![0, 2],
-        });
-        let text = a.describe(&|i| i + 2);
-        let lowered = "tool acceleration lowered to 1.00 m/s^2: at 2.00 ";
-        assert!(
-            text.contains(&format!(
-                "{lowered}no frequency cleared zones 1, 3 (their speed ramps)\n"
-            )),
-            "{text}"
-        );
-        assert!(!text.contains("start and stop"), "{text}");
-    }
-
-    #[test]
-    fn one_of_a_kind_is_said_in_the_singular() {
-        let mut a = result(30.0, 40.0);
-        a.plans_evaluated = 1;
-        a.violations_outside_zones = 1;
-        let stretch = |k: usize| Stretch {
-            first_sample: k,
-            last_sample: k,
-            from_s: 0.002 * k as f64,
-            to_s: 0.002 * k as f64,
-            first_via: 3,
-            last_via: 4,
-            limit: "axis 6 speed".to_string(),
-        };
-        a.outside = (0..9).map(stretch).collect();
-        a.params.end_ramp_accel_m_s2 = Some(0.5);
-        a.end_ramp_accel_lowered = Some(EndRampsLowered {
-            from_m_s2: 1.0,
-            violations: 1,
-        });
-        let text = a.describe(&|i| i + 2);
-        for said in [
-            "; 1 plan tried\n",
-            "  1 sample over a joint limit remains on the technological path (no zone frequency \
-             changes it):\n",
-            "    ... and 1 more stretch\n",
-            "they left 1 sample over a limit (0 now)\n",
-        ] {
-            assert!(text.contains(said), "{said:?} not in\n{text}");
-        }
-        a.outside.push(stretch(9));
-        let text = a.describe(&|i| i + 2);
-        assert!(text.contains("    ... and 2 more stretches\n"), "{text}");
-    }
-
-    #[test]
-    fn lowered_end_ramps_say_what_they_left() {
-        let mut a = result(30.0, 40.0);
-        a.params.end_ramp_accel_m_s2 = Some(0.25);
-        a.end_ramp_accel_lowered = Some(EndRampsLowered {
-            from_m_s2: 2.0,
-            violations: 12,
-        });
-        let text = a.describe(&|i| i + 2);
-        let ramps = "start and stop ramps' acceleration lowered to 0.25 m/s^2: at 2.00 they \
-                     left 12 samples over a limit (0 now)\n";
-        assert!(text.contains(ramps), "{text}");
-        assert!(!text.contains("tool acceleration"), "{text}");
-    }
 }

@@ -56,6 +56,11 @@ pub struct JointMetrics {
     /// Each axis that leaves its range: how far, and over which samples. A range is a
     /// placement's matter, not the timing's: reported apart from speeds and accelerations.
     pub range_breaches: Vec<RangeBreach>,
+    /// The least cycle time along the plan's geometry within the robot's and the tool's
+    /// limits, s ([`super::bound`]), and the plan's time over it; None where not computed
+    /// (the zone search's plans) or where a sample is out of reach.
+    pub time_optimal_bound_s: Option<f64>,
+    pub time_optimal_ratio: Option<f64>,
 }
 
 /// An axis outside its range over some samples.
@@ -125,6 +130,9 @@ pub struct JointPath {
     /// Speed limits, rad/s.
     pub limits_rad_s: [f64; 6],
     pub metrics: JointMetrics,
+    /// The fastest admissible tool speed along the path ([`super::bound`]): at the plan's
+    /// time of each point, s, the speed, mm/s. Empty where not computed.
+    pub bound_speed: Vec<(f64, f64)>,
 }
 
 /// `q` shifted by whole turns to within half a turn of `prev`, axis by axis. Steps between
@@ -531,6 +539,18 @@ pub fn solve(plan: &Plan, robot: &Robot) -> JointPath {
     solve_samples(plan.samples(), plan.params().ts_s, robot)
 }
 
+/// [`solve`], with the plan's time-optimal bound ([`super::bound`]) in its metrics and the
+/// fastest admissible speed along the path: what the table, the JSON and the window show.
+pub fn solve_bounded(plan: &Plan, robot: &Robot) -> JointPath {
+    let mut jp = solve(plan, robot);
+    if let Some(b) = super::bound::time_optimal(plan, &jp, robot) {
+        jp.metrics.time_optimal_bound_s = Some(b.time_optimal_bound_s);
+        jp.metrics.time_optimal_ratio = Some(b.time_optimal_ratio);
+        jp.bound_speed = b.speed_at;
+    }
+    jp
+}
+
 /// The joint path of `samples`, `ts` s apart, on `robot`.
 pub fn solve_samples(samples: &[crate::planner::Sample], ts: f64, robot: &Robot) -> JointPath {
     let n = samples.len();
@@ -594,6 +614,7 @@ fn against_limits(
         reachable,
         limits_rad_s: std::array::from_fn(|a| limits[a].max_speed_deg_s.to_radians()),
         metrics,
+        bound_speed: Vec::new(),
     }
 }
 

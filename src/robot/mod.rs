@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod auto_reorient;
+pub mod bound;
 pub mod joint_path;
 pub mod lanes;
 pub mod opw;

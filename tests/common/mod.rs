@@ -34,6 +34,16 @@ pub fn max_speed_step(p: &Plan) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// `params` with the technological frequency at `f`, Hz, and no zone faster than it: what
+/// the zone search says would pass.
+pub fn at_tech_freq(params: &Params, f: f64) -> Params {
+    Params {
+        freq_hz: f,
+        reorient_freq_hz: params.reorient_freq_hz.iter().map(|z| z.min(f)).collect(),
+        ..params.clone()
+    }
+}
+
 /// Seed and case count of the seeded random tests, from `PATHTUNE_SEED` and `PATHTUNE_CASES`.
 pub fn seed_and_cases(default_cases: usize) -> (u64, usize) {
     let seed = std::env::var("PATHTUNE_SEED")

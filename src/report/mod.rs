@@ -5,6 +5,8 @@ use crate::recorded::{Comparison, Recorded};
 use crate::robot::JointMetrics;
 use crate::words::bounded;
 
+pub mod zones;
+
 /// Label of the wall-time row (the only figure that differs between two identical plans).
 pub const PLAN_TIME_ROW: &str = "Plan time [ms]";
 
@@ -242,6 +244,16 @@ pub fn joint_table(robot: &str, j: &JointMetrics, ts_s: f64) -> String {
             )
         }
         None => out += "  Unreachable samples                 0\n",
+    }
+    if let (Some(b), Some(r)) = (j.time_optimal_bound_s, j.time_optimal_ratio) {
+        let note = if r < 1.0 {
+            ": faster than the bound, so over a limit"
+        } else {
+            ""
+        };
+        out += &format!(
+            "  Time-optimal bound                  {b:.2} s (the plan takes {r:.3} times it{note})\n"
+        );
     }
     out
 }

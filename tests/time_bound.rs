@@ -1,0 +1,184 @@
+//! The time-optimal bound (`robot::bound`, TOPP-RA) against an independent calculation:
+//! a dynamic programme over quantised speeds on the same grid, with the limits written out
+//! again here; the bound below every plan that keeps the limits; and no faster time
+//! scaling of the bound's own profile keeping them.
+
+mod common;
+
+use pathtune::io::{hood, robot_file};
+use pathtune::planner::{Params, Plan, plan};
+use pathtune::robot::bound::{self, Grid};
+use pathtune::robot::{Robot, auto_reorient, joint_path};
+
+/// Whether speed `x` and acceleration `u` (of the path parameter) keep every limit at grid
+/// point `i`, within `slack` (a fraction of each limit), read straight from the limits.
+fn keeps(g: &Grid, i: usize, x: f64, u: f64, slack: f64) -> bool {
+    let s = 1.0 + slack;
+    let sqrt_x = x.max(0.0).sqrt();
+    let p1 = g.p1[i];
+    let tool_speed = (p1[0] * p1[0] + p1[1] * p1[1] + p1[2] * p1[2]).sqrt() * sqrt_x;
+    if tool_speed > g.speed_mm_s[i] * s {
+        return false;
+    }
+    let a: Vec<f64> = (0..3).map(|k| p1[k] * u + g.p2[i][k] * x).collect();
+    if (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() > g.accel_mm_s2 * s {
+        return false;
+    }
+    (0..6).all(|ax| {
+        (g.q1[i][ax] * sqrt_x).abs() <= g.omega[ax] * s
+            && (g.q1[i][ax] * u + g.q2[i][ax] * x).abs() <= g.alpha[ax] * s
+    })
+}
+
+/// The least time over `levels` quantised speeds at each grid point, from rest to rest:
+/// every pair of levels of neighbouring points tried, the limits checked at the first.
+fn dynamic_programme(g: &Grid, levels: usize) -> f64 {
+    let n = g.lambda.len();
+    // Each point's levels up to its speed limits (the tool's and the joints'), so that
+    // every point has `levels` of its own.
+    let top: Vec<f64> = (0..n)
+        .map(|i| {
+            let d = (g.p1[i][0].powi(2) + g.p1[i][1].powi(2) + g.p1[i][2].powi(2)).sqrt();
+            (0..6)
+                .map(|a| (g.omega[a] / g.q1[i][a].abs()).powi(2))
+                .fold((g.speed_mm_s[i] / d).powi(2), f64::min)
+        })
+        .collect();
+    let x_of = |i: usize, j: usize| top[i] * j as f64 / (levels - 1) as f64;
+    let mut best = vec![f64::INFINITY; levels];
+    best[0] = 0.0;
+    for i in 0..n - 1 {
+        let delta = g.lambda[i + 1] - g.lambda[i];
+        let mut next = vec![f64::INFINITY; levels];
+        for (a, t) in best.iter().enumerate() {
+            if !t.is_finite() {
+                continue;
+            }
+            let xa = x_of(i, a);
+            for (b, slot) in next.iter_mut().enumerate() {
+                let xb = x_of(i + 1, b);
+                let u = (xb - xa) / (2.0 * delta);
+                if (i + 1 == n - 1 && b != 0) || !keeps(g, i, xa, u, 1e-9) {
+                    continue;
+                }
+                let speed = xa.sqrt() + xb.sqrt();
+                if speed > 0.0 {
+                    *slot = slot.min(t + 2.0 * delta / speed);
+                }
+            }
+        }
+        best = next;
+    }
+    best[0]
+}
+
+fn bounded(
+    part: &pathtune::io::points_csv::LoadedPoints,
+    params: &Params,
+    robot: &Robot,
+) -> (Plan, joint_path::JointPath) {
+    let p = plan(&part.via, params).unwrap();
+    let j = joint_path::solve_bounded(&p, robot);
+    (p, j)
+}
+
+#[test]
+fn the_bound_agrees_with_a_dynamic_programme_within_one_per_cent() {
+    let robot = robot_file::nj130().unwrap();
+    let hood = hood::hood().unwrap();
+    for params in [
+        Params::default(),
+        Params {
+            velocity: 3.0,
+            ..Params::default()
+        },
+    ] {
+        let p = plan(&hood.via, &params).unwrap();
+        let j = joint_path::solve(&p, &robot);
+        let g = bound::grid_with(&p, &j, &robot, 400).unwrap();
+        let topp = bound::duration(&g.lambda, &bound::fastest(&g).unwrap());
+        let dp = dynamic_programme(&g, 160);
+        // The programme's speeds are a subset of the continuous ones: it cannot beat the
+        // optimum of the same grid, and with 160 levels it comes within a per cent.
+        assert!(
+            dp >= topp * (1.0 - 1e-6),
+            "Velocity {}: DP {dp} s under TOPP-RA {topp} s",
+            params.velocity
+        );
+        assert!(
+            dp <= topp * 1.01,
+            "Velocity {}: DP {dp} s, TOPP-RA {topp} s",
+            params.velocity
+        );
+        // The grid the bound is reported on (up to 2000 points) agrees with the coarse one.
+        let fine = j_bound(&p, &robot);
+        assert!(
+            (fine - topp).abs() / fine < 0.01,
+            "fine {fine} s, coarse {topp} s"
+        );
+    }
+}
+
+fn j_bound(p: &Plan, robot: &Robot) -> f64 {
+    joint_path::solve_bounded(p, robot)
+        .metrics
+        .time_optimal_bound_s
+        .expect("a bound")
+}
+
+#[test]
+fn no_plan_that_keeps_the_limits_is_faster_than_the_bound() {
+    let robot = robot_file::nj130().unwrap();
+    let hood = hood::hood().unwrap();
+    let (p, j) = bounded(&hood, &Params::default(), &robot);
+    let auto = auto_reorient::search(&hood.via, &Params::default(), &robot).unwrap();
+    let (fast, jf) = bounded(&hood, &auto.params, &robot);
+    for (p, j) in [(&p, &j), (&fast, &jf)] {
+        let b = j.metrics.time_optimal_bound_s.unwrap();
+        let r = j.metrics.time_optimal_ratio.unwrap();
+        assert!(b > 0.0 && r >= 1.0, "bound {b} s, ratio {r}");
+        assert!((r * b - p.metrics().total_time_s).abs() < 1e-9);
+        assert_eq!(
+            j.bound_speed.len(),
+            bound::grid(p, j, &robot).unwrap().lambda.len()
+        );
+    }
+    // The plan after the zone search keeps every limit: it is no faster than the bound.
+    assert_eq!(jf.metrics.joint_limit_violations, 0);
+}
+
+#[test]
+fn no_faster_scaling_of_the_bound_keeps_the_limits() {
+    let robot = robot_file::nj130().unwrap();
+    let hood = hood::hood().unwrap();
+    let p = plan(&hood.via, &Params::default()).unwrap();
+    let j = joint_path::solve(&p, &robot);
+    let g = bound::grid(&p, &j, &robot).unwrap();
+    let x = bound::fastest(&g).unwrap();
+    let kept = |c: f64| {
+        (0..x.len() - 1).all(|i| {
+            let delta = g.lambda[i + 1] - g.lambda[i];
+            let (xa, xb) = (c * c * x[i], c * c * x[i + 1]);
+            keeps(&g, i, xa, (xb - xa) / (2.0 * delta), 1e-6)
+        })
+    };
+    assert!(kept(1.0), "the bound's own profile keeps the limits");
+    assert!(
+        !kept(1.01),
+        "one per cent faster everywhere keeps every limit"
+    );
+}
+
+#[test]
+fn a_bound_is_given_only_with_every_sample_in_reach() {
+    let far = robot_file::NJ130_TOML.replace(
+        "xyz_mm = [715.5, 438.6, 558.0]",
+        "xyz_mm = [3400.0, 0.0, 300.0]",
+    );
+    let robot = robot_file::parse("far.toml", &far).unwrap();
+    let p = common::hood_plan(&Params::default());
+    let j = joint_path::solve_bounded(&p, &robot);
+    assert!(j.metrics.unreachable_samples > 0);
+    assert_eq!(j.metrics.time_optimal_bound_s, None);
+    assert!(j.bound_speed.is_empty());
+}
