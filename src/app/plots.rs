@@ -219,17 +219,10 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     t.pinned(p, "pinned speed", |b| {
         series(b, |k| b.samples()[k].speed_m_s)
     });
-    let speed = t.line("speed", || series(plan, |k| plan.samples()[k].speed_m_s));
-    p.line(Line::new("speed", speed).color(CHANNEL_COLOURS[0]));
-    if let Some(c) = t.recorded {
-        let pts = t.line("recorded speed", || {
-            envelope(c.speed.len(), |k| c.speed[k][0], |k| c.speed[k][1])
-        });
-        p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
-    }
     if let Some(j) = t.joints.filter(|j| !j.bound_speed.is_empty()) {
         // The fastest admissible speed where the plan is at each time: the time-optimal
-        // bound's, under the joints' and the tool's limits (`robot::bound`).
+        // bound's, under the joints' and the tool's limits (`robot::bound`); under the
+        // plan's speed, which it bounds.
         let pts = t.line("bound speed", || {
             j.bound_speed
                 .iter()
@@ -237,6 +230,14 @@ fn speed(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
                 .collect()
         });
         p.line(Line::new("fastest admissible", pts).color(BOUND_COLOUR));
+    }
+    let speed = t.line("speed", || series(plan, |k| plan.samples()[k].speed_m_s));
+    p.line(Line::new("speed", speed).color(CHANNEL_COLOURS[0]));
+    if let Some(c) = t.recorded {
+        let pts = t.line("recorded speed", || {
+            envelope(c.speed.len(), |k| c.speed[k][0], |k| c.speed[k][1])
+        });
+        p.line(Line::new("recorded", pts).color(RECORDED_COLOUR));
     }
     let asked = plan.process_speeds();
     let grey = Color32::from_rgb(120, 120, 120);
