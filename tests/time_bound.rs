@@ -182,3 +182,34 @@ fn a_bound_is_given_only_with_every_sample_in_reach() {
     assert_eq!(j.metrics.time_optimal_bound_s, None);
     assert!(j.bound_speed.is_empty());
 }
+
+#[test]
+fn a_zone_slowed_whole_shows_the_seconds_it_loses_against_the_bound() {
+    let robot = robot_file::nj130().unwrap();
+    let hood = hood::hood().unwrap();
+    let at = |hz: f64| {
+        let params = Params {
+            reorient_freq_hz: vec![hz],
+            ..Params::default()
+        };
+        bounded(&hood, &params, &robot).1.metrics
+    };
+    let (slow, fast) = (at(20.0), at(55.6));
+    assert_eq!(slow.zone_time_over_bound_s.len(), 1);
+    // At 20 Hz the zone runs at a fifth of cruise over its whole length; at 55.6 Hz (what
+    // the zone search chooses) it loses less, and no zone is faster than the bound.
+    let (s, f) = (
+        slow.zone_time_over_bound_s[0],
+        fast.zone_time_over_bound_s[0],
+    );
+    assert!(
+        s > 2.0 && f > 0.0 && f < s / 3.0,
+        "20 Hz: {s} s, 55.6 Hz: {f} s"
+    );
+    // The zone's loss is part of the plan's whole loss against the bound.
+    let whole = |m: &pathtune::robot::JointMetrics| {
+        let b = m.time_optimal_bound_s.unwrap();
+        b * m.time_optimal_ratio.unwrap() - b
+    };
+    assert!(s <= whole(&slow) + 1e-6 && f <= whole(&fast) + 1e-6);
+}

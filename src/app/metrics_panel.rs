@@ -147,6 +147,13 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                     .on_hover_text("The least cycle time along this path within the joints' speed and acceleration limits, the process speed and the tool's acceleration (TOPP-RA); the plan's time over it");
                 ui.label(RichText::new(format!("{b:.2} s (plan {r:.3}x)")).monospace());
                 ui.end_row();
+                for (z, over) in j.zone_time_over_bound_s.iter().enumerate() {
+                    ui.label(format!("  zone {}", z + 1))
+                        .on_hover_text("The plan's time across the zone over the bound's across it: what slowing the zone whole costs");
+                    let text = crate::report::zone_over_bound(*over).replace(" across it", "");
+                    ui.label(RichText::new(text).monospace());
+                    ui.end_row();
+                }
             }
             ui.label("Wrist-singular samples");
             ui.label(

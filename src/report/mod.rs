@@ -254,8 +254,24 @@ pub fn joint_table(robot: &str, j: &JointMetrics, ts_s: f64) -> String {
         out += &format!(
             "  Time-optimal bound                  {b:.2} s (the plan takes {r:.3} times it{note})\n"
         );
+        for (z, over) in j.zone_time_over_bound_s.iter().enumerate() {
+            out += &format!("    zone {}: {}\n", z + 1, zone_over_bound(*over));
+        }
     }
     out
+}
+
+/// A zone's time over the bound, in words: under it (by more than the grid's rounding)
+/// only where the plan breaks a limit there.
+pub fn zone_over_bound(over_s: f64) -> String {
+    if over_s < -0.005 {
+        format!(
+            "{:.2} s under the bound across it: over a limit there",
+            -over_s
+        )
+    } else {
+        format!("{:.2} s over the bound across it", over_s.max(0.0))
+    }
 }
 
 /// Each axis outside its range, one line each: how far, where (time and via-point lines)

@@ -65,6 +65,9 @@ pub struct Bound {
     pub time_optimal_bound_s: f64,
     /// The plan's cycle time over the bound.
     pub time_optimal_ratio: f64,
+    /// For each re-orientation zone, the plan's time across it over the bound's across the
+    /// same stretch, s: where the time goes.
+    pub zone_time_over_bound_s: Vec<f64>,
     /// The fastest admissible tool speed, mm/s, at the time the plan passes each grid
     /// point, s: `(plan time, speed)`.
     #[serde(skip)]
@@ -84,6 +87,7 @@ pub fn time_optimal(plan: &Plan, joints: &JointPath, robot: &Robot) -> Option<Bo
         return None;
     }
     let samples = plan.samples();
+    let zone_time_over_bound_s = zone_time_over(plan, &grid, &x);
     let speed_at = grid
         .sample
         .iter()
@@ -94,8 +98,35 @@ pub fn time_optimal(plan: &Plan, joints: &JointPath, robot: &Robot) -> Option<Bo
     Some(Bound {
         time_optimal_bound_s: time,
         time_optimal_ratio: plan.metrics().total_time_s / time,
+        zone_time_over_bound_s,
         speed_at,
     })
+}
+
+/// Each zone's time in the plan over the bound's time across the same grid points: from
+/// the grid point at or before the zone's first sample to the one at or after its last.
+fn zone_time_over(plan: &Plan, g: &Grid, x: &[f64]) -> Vec<f64> {
+    let samples = plan.samples();
+    let mut at = vec![0.0; x.len()];
+    for i in 1..x.len() {
+        at[i] = at[i - 1] + duration(&g.lambda[i - 1..=i], &x[i - 1..=i]);
+    }
+    (0..plan.zones().len())
+        .map(|z| {
+            let first = samples.iter().position(|s| s.zone == Some(z));
+            let last = samples.iter().rposition(|s| s.zone == Some(z));
+            let (Some(first), Some(last)) = (first, last) else {
+                return 0.0;
+            };
+            let j0 = g.sample.partition_point(|k| *k <= first).saturating_sub(1);
+            let j1 = g
+                .sample
+                .partition_point(|k| *k < last)
+                .min(g.sample.len() - 1);
+            let plan_s = samples[g.sample[j1]].t_s - samples[g.sample[j0]].t_s;
+            plan_s - (at[j1] - at[j0])
+        })
+        .collect()
 }
 
 /// The grid of a plan: its samples no closer than the path over [`MAX_GRID`] (nor than

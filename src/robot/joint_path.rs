@@ -61,6 +61,8 @@ pub struct JointMetrics {
     /// (the zone search's plans) or where a sample is out of reach.
     pub time_optimal_bound_s: Option<f64>,
     pub time_optimal_ratio: Option<f64>,
+    /// Each zone's time over the bound's across it, s (empty where not computed).
+    pub zone_time_over_bound_s: Vec<f64>,
 }
 
 /// An axis outside its range over some samples.
@@ -546,6 +548,7 @@ pub fn solve_bounded(plan: &Plan, robot: &Robot) -> JointPath {
     if let Some(b) = super::bound::time_optimal(plan, &jp, robot) {
         jp.metrics.time_optimal_bound_s = Some(b.time_optimal_bound_s);
         jp.metrics.time_optimal_ratio = Some(b.time_optimal_ratio);
+        jp.metrics.zone_time_over_bound_s = b.zone_time_over_bound_s;
         jp.bound_speed = b.speed_at;
     }
     jp
