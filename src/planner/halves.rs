@@ -113,12 +113,6 @@ impl<T> Slots<'_, T> {
     pub fn left(&self) -> usize {
         self.slots.len() - self.written
     }
-
-    /// The item written at the run's slot `k`, if written yet.
-    pub fn get(&self, k: usize) -> Option<&T> {
-        // SAFETY: slots below `written` were written by `push`.
-        (k < self.written).then(|| unsafe { self.slots[k].assume_init_ref() })
-    }
 }
 
 impl<T> Drop for Slots<'_, T> {

@@ -26,6 +26,8 @@
 
 use super::{JointPath, Robot};
 use crate::planner::Plan;
+use crate::planner::metrics::rotation_angle;
+use crate::planner::via_points::dist;
 
 /// Length given to a radian of the tool's turn in the path parameter, mm.
 pub const TURN_LENGTH_MM: f64 = 100.0;
@@ -59,7 +61,7 @@ pub struct Grid {
 }
 
 /// The bound of a plan.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bound {
     /// The least cycle time along the plan's geometry, s.
     pub time_optimal_bound_s: f64,
@@ -70,7 +72,6 @@ pub struct Bound {
     pub zone_time_over_bound_s: Vec<f64>,
     /// The fastest admissible tool speed, mm/s, at the time the plan passes each grid
     /// point, s: `(plan time, speed)`.
-    #[serde(skip)]
     pub speed_at: Vec<(f64, f64)>,
 }
 
@@ -148,8 +149,8 @@ pub fn grid_with(
     for (k, s) in samples.iter().enumerate() {
         if k > 0 {
             let prev = &samples[k - 1];
-            let ds = dist3(prev.pos_mm, s.pos_mm);
-            let turn = TURN_LENGTH_MM * turn_between(prev.quat, s.quat);
+            let ds = dist(prev.pos_mm, s.pos_mm);
+            let turn = TURN_LENGTH_MM * rotation_angle(prev.quat, s.quat);
             total += ds.hypot(turn);
         }
         lambda_all.push(total);
@@ -326,18 +327,6 @@ fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
 
 fn norm3(a: &[f64; 3]) -> f64 {
     dot3(*a, *a).sqrt()
-}
-
-fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    norm3(&[b[0] - a[0], b[1] - a[1], b[2] - a[2]])
-}
-
-/// The angle between two unit quaternions' rotations, rad.
-fn turn_between(a: [f64; 4], b: [f64; 4]) -> f64 {
-    let d = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
-        .abs()
-        .min(1.0);
-    2.0 * d.acos()
 }
 
 #[cfg(test)]
