@@ -18,6 +18,7 @@ pub mod nurbs;
 pub mod orientation_smoothing;
 mod output;
 pub mod params;
+pub mod path_limits;
 pub mod redistribution;
 pub mod reshaping;
 mod rounding;
@@ -30,6 +31,7 @@ pub mod via_points;
 pub use metrics::Metrics;
 pub use output::{Plan, PlannedVia, Resampled, Sample, ZoneInfo};
 pub use params::{Params, samples_per_knot};
+pub use path_limits::PathLimits;
 pub use time_law::{Departure, DepartureKind};
 pub use via_points::{Region, ViaPoint, ViaPoints, Zone};
 
@@ -83,7 +85,21 @@ pub enum PlanError {
 /// Runs every stage: pre-pass, reshaping, redistribution, orientation smoothing, solver,
 /// sequencer, cascade, time law, metrics. `--raw` skips the pre-elaboration and the time law.
 pub fn plan(via: &ViaPoints, params: &Params) -> Result<Plan, PlanError> {
-    let (input, pre, mut lawful) = up_to_the_law(via, params)?;
+    plan_limited(via, params, None)
+}
+
+/// [`plan`] with limits along the path that a model outside the planner sets (the robot's
+/// joints, [`path_limits`]): the time law holds them as it holds the bends, on the same
+/// geometry (the corners are rounded for the speed the path asks, not for the limits).
+pub fn plan_limited(
+    via: &ViaPoints,
+    params: &Params,
+    limits: Option<&PathLimits>,
+) -> Result<Plan, PlanError> {
+    if let Some(l) = limits {
+        l.validate()?;
+    }
+    let (input, pre, mut lawful) = up_to_the_law(via, params, limits)?;
     let (mut samples, max_quat_norm_error) = sampling::samples(
         &sampling::Base {
             values: &lawful.base,
@@ -162,7 +178,7 @@ pub fn duration_s(via: &ViaPoints, params: &Params) -> Result<f64, PlanError> {
     if params.raw || params.abscissa_smoothing_s > 0.0 {
         return Ok(plan(via, params)?.metrics.total_time_s);
     }
-    let (_, _, lawful) = up_to_the_law(via, params)?;
+    let (_, _, lawful) = up_to_the_law(via, params, None)?;
     let n = lawful.timing.map_or(lawful.base.len(), |t| t.s_mm.len());
     Ok(n.saturating_sub(1) as f64 * params.ts_s)
 }
@@ -173,13 +189,14 @@ pub fn duration_s(via: &ViaPoints, params: &Params) -> Result<f64, PlanError> {
 fn up_to_the_law(
     via: &ViaPoints,
     params: &Params,
+    limits: Option<&PathLimits>,
 ) -> Result<(Input, PreElaborated, Lawful), PlanError> {
     params.validate()?;
     let input = Input::of(via, params);
     bounds::check(&input.pos, (!params.raw).then_some(params.velocity))?;
     let pre = pre_elaborate(&input, params)?;
     let point_zone = zone_of_points(&pre.u, &input.zones);
-    let lawful = base_and_law(&pre, &point_zone, &input, params)?;
+    let lawful = base_and_law(&pre, &point_zone, &input, (params, limits))?;
     Ok((input, pre, lawful))
 }
 
@@ -356,7 +373,7 @@ fn base_and_law(
     pre: &PreElaborated,
     point_zone: &[Option<usize>],
     input: &Input,
-    params: &Params,
+    (params, limits): (&Params, Option<&PathLimits>),
 ) -> Result<Lawful, PlanError> {
     let ctrl = solver::control_points(&with_orientation(pre));
     let (n_base, n_tech) = base_samples_per_knot(&input.zones, params);
@@ -407,7 +424,7 @@ fn base_and_law(
         &base_zone,
         pre,
         input,
-        params,
+        (params, limits),
     )?;
     Ok(Lawful {
         base,
@@ -546,7 +563,7 @@ fn timing_along(
     base_zone: &[Option<usize>],
     pre: &PreElaborated,
     input: &Input,
-    params: &Params,
+    (params, limits): (&Params, Option<&PathLimits>),
 ) -> Result<time_law::Timing, PlanError> {
     let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
     let a_max = params.max_tool_accel_m_s2 * 1000.0;
@@ -576,12 +593,15 @@ fn timing_along(
         }
     }
     let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
-    time_law::solve(&law(params, arc, &sections, &zones, &curvature)).map_err(|samples| {
-        PlanError::TooLong {
-            samples,
-            max: MAX_SAMPLES,
-            ts_s: params.ts_s,
-        }
+    let on_segments = limits.map(|l| l.on_segments(arc));
+    let law = time_law::Law {
+        limits: on_segments.as_ref(),
+        ..law(params, arc, &sections, &zones, &curvature)
+    };
+    time_law::solve(&law).map_err(|samples| PlanError::TooLong {
+        samples,
+        max: MAX_SAMPLES,
+        ts_s: params.ts_s,
     })
 }
 
@@ -601,6 +621,7 @@ fn law<'a>(
         sections,
         zones,
         curvature_per_mm: curvature,
+        limits: None,
         max_accel_mm_s2: params.max_tool_accel_m_s2 * 1000.0,
         end_accel_mm_s2: params.end_ramp_accel() * 1000.0,
         min_end_ramp_s: (fir_cascade::DEGREE * n_tech) as f64 * ts,

@@ -6,7 +6,7 @@
 //! kappa is the curvature of the geometry the samples are read from (the base's cubic in
 //! arc length, [`crate::planner`]'s sampling), per base segment.
 
-use super::profile::{CENTRIPETAL_SHARE, Cursor, Piece, Profile};
+use super::profile::{CENTRIPETAL_SHARE, Cursor, DipCause, Piece, Profile};
 use super::ramp::{ACCEL_MARGIN, Dip};
 
 /// The lowest speed a corner is held at, mm/s: a cusp of the geometry (a bend of almost
@@ -38,43 +38,66 @@ pub fn bound(kappa: f64, a_max: f64) -> f64 {
 pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
     let law = profile.law;
     let (arc, kappa) = (law.arc_mm, law.curvature_per_mm);
-    if kappa.is_empty() {
-        return Vec::new();
-    }
-    let cap = |k: f64| bound(k, law.max_accel_mm_s2);
+    let outside = law.limits.map_or(&[][..], |l| &l.speed_mm_s[..]);
+    let segments = arc.len().saturating_sub(1);
+    // Each segment's bound and whether the outside limits set it.
+    let bound_at = |j: usize| -> (f64, DipCause) {
+        let bend = kappa
+            .get(j)
+            .map_or(f64::INFINITY, |k| bound(*k, law.max_accel_mm_s2));
+        match outside.get(j) {
+            Some(v) if *v < bend => (v.max(MIN_CORNER_SPEED_MM_S), DipCause::Joints),
+            _ => (bend, DipCause::Corner),
+        }
+    };
     let top = profile.top_speed();
     // No bend that the fastest speed asked cannot take: no corner (the common case).
-    if cap(profile.curvature.max(0, kappa.len())) >= top {
+    let tightest = bound(profile.curvature.max(0, kappa.len()), law.max_accel_mm_s2);
+    let lowest_outside = outside.iter().copied().fold(f64::INFINITY, f64::min);
+    if tightest.min(lowest_outside) >= top {
         return Vec::new();
     }
     let mut cur = Cursor::default();
     let level_at: Vec<f64> = arc.iter().map(|&s| profile.level(s, &mut cur)).collect();
     let mut out = Vec::new();
-    // The piece being gathered: its first segment and its lowest and highest bounds.
-    let mut piece: Option<(usize, f64, f64)> = None;
-    let segments = kappa.len().min(arc.len().saturating_sub(1));
+    // The piece being gathered: its first segment, its lowest bound and what set it, and
+    // its highest bound.
+    let mut piece: Option<(usize, (f64, DipCause), f64)> = None;
     for j in 0..=segments {
-        let bound = if j < segments && arc[j + 1] > arc[j] {
-            cap(kappa[j])
+        let (bound, cause) = if j < segments && arc[j + 1] > arc[j] {
+            bound_at(j)
         } else {
-            f64::INFINITY
+            (f64::INFINITY, DipCause::Corner)
         };
         let cornered = j < segments && bound < level_at[j].max(level_at[j + 1]);
-        let fits = |(_, low, high): (usize, f64, f64)| {
-            cornered && bound.max(high) <= PIECE_RATIO * bound.min(low)
+        let fits = |(_, (low, why), high): (usize, (f64, DipCause), f64)| {
+            let ratio = if why == DipCause::Joints || cause == DipCause::Joints {
+                JOINT_PIECE_RATIO
+            } else {
+                PIECE_RATIO
+            };
+            cornered && bound.max(high) <= ratio * bound.min(low)
+        };
+        let lower = |(low, was): (f64, DipCause)| {
+            if bound < low {
+                (bound, cause)
+            } else {
+                (low, was)
+            }
         };
         piece = match piece {
-            Some(p) if fits(p) => Some((p.0, p.1.min(bound), p.2.max(bound))),
-            Some((first, low, _)) => {
+            Some(p) if fits(p) => Some((p.0, lower(p.1), p.2.max(bound))),
+            Some((first, (low, why), _)) => {
                 out.push(Piece {
                     from_mm: arc[first],
                     to_mm: arc[j],
                     speed_mm_s: low,
                     up: top.max(low),
+                    cause: why,
                 });
-                cornered.then_some((j, bound, bound))
+                cornered.then_some((j, (bound, cause), bound))
             }
-            None => cornered.then_some((j, bound, bound)),
+            None => cornered.then_some((j, (bound, cause), bound)),
         };
     }
     out
@@ -83,20 +106,68 @@ pub(super) fn pieces(profile: &Profile<'_>) -> Vec<Piece> {
 /// The most a corner piece's curvature bound varies over it (highest over lowest).
 pub const PIECE_RATIO: f64 = 1.05;
 
+/// The same for a piece the outside limits set ([`super::Law::limits`]): a zone's joint
+/// limit varies along all of it, and each piece is held at its lowest.
+pub const JOINT_PIECE_RATIO: f64 = 1.02;
+
 /// The dip of each corner piece: held at its speed, with ramps outside it up to its
 /// piece's `up`.
-pub(super) fn dips(profile: &Profile<'_>) -> Vec<Dip> {
+pub(super) fn dips(profile: &Profile<'_>) -> Vec<(Dip, DipCause)> {
     let law = profile.law;
     let (a, t_min) = (law.max_accel_mm_s2, law.min_ramp_s);
-    profile
-        .pieces
-        .iter()
-        .map(|p| Dip {
+    let mut out = Vec::with_capacity(profile.pieces.len());
+    for p in &profile.pieces {
+        if p.cause == DipCause::Joints {
+            ladder(profile, p, &mut out);
+            continue;
+        }
+        let dip = Dip {
             from_mm: p.from_mm,
             to_mm: p.to_mm,
             speed_mm_s: p.speed_mm_s,
             before: Some(profile.ramp(p.speed_mm_s, p.up, a, t_min, (p.from_mm, -1.0))),
             after: Some(profile.ramp(p.speed_mm_s, p.up, a, t_min, (p.to_mm, 1.0))),
-        })
-        .collect()
+        };
+        out.push((dip, p.cause));
+    }
+    out
+}
+
+/// The most a rung of a joint piece's ladder raises the speed ([`ladder`]).
+pub const RUNG_RATIO: f64 = 1.25;
+
+/// A joint piece's ramps as a ladder of rungs: rung k holds v_k = v_0 RUNG_RATIO^k (the
+/// last `up`) over the piece and the rungs below it, and ramps from v_k to v_k+1 outside
+/// them. The lowest of them is each rung's ramp in turn, continuous where one ends at the
+/// next one's speed. A single ramp from the piece's speed to `up` would take, all along,
+/// the acceleration its hardest stretch leaves, and near a joint's limit the speed alone
+/// takes most of it (b a + c v^2 <= 1 with c v^2 close to 1): rungs let the slow part of
+/// the climb, where the joints have room, climb fast.
+fn ladder(profile: &Profile<'_>, p: &Piece, out: &mut Vec<(Dip, DipCause)>) {
+    let law = profile.law;
+    let (a, t_min) = (law.max_accel_mm_s2, law.min_ramp_s);
+    let (mut from, mut to, mut v) = (p.from_mm, p.to_mm, p.speed_mm_s);
+    while v < p.up {
+        let next = (v * RUNG_RATIO).min(p.up);
+        // The last rungs in one: a ramp of a few per cent is not worth its own.
+        let next = if next * 1.1 >= p.up { p.up } else { next };
+        let before = profile.ramp(v, next, a, t_min, (from, -1.0));
+        let after = profile.ramp(v, next, a, t_min, (to, 1.0));
+        out.push((
+            Dip {
+                from_mm: from,
+                to_mm: to,
+                speed_mm_s: v,
+                before: Some(before),
+                after: Some(after),
+            },
+            DipCause::Joints,
+        ));
+        from -= before.length();
+        to += after.length();
+        v = next;
+        if from <= 0.0 && to >= profile.length_mm {
+            break;
+        }
+    }
 }

@@ -54,6 +54,7 @@ pub use corners::{MIN_CORNER_SPEED_MM_S, bound as bend_bound};
 pub use profile::CENTRIPETAL_SHARE;
 pub use ramp::ACCEL_MARGIN;
 
+use super::path_limits::SegmentLimits;
 use profile::{Cursor, DipCause, Profile};
 use ramp::Dip;
 
@@ -89,6 +90,10 @@ pub struct Law<'a> {
     /// Curvature bound of the geometry over each base segment (sample j to j + 1), 1/mm;
     /// empty: no corner is slowed for.
     pub curvature_per_mm: &'a [f64],
+    /// Limits a model outside the planner sets per base segment (the robot's joints,
+    /// [`crate::planner::path_limits`]): a top speed held like a corner's bound, and
+    /// b |a| + c v^2 <= 1 on every ramp. None: no such limits.
+    pub limits: Option<&'a SegmentLimits<'a>>,
     /// Tool acceleration limit, mm/s^2: the zones' and corners' ramps, and every sample's
     /// tangential and centripetal acceleration together.
     pub max_accel_mm_s2: f64,
@@ -114,6 +119,9 @@ pub enum DepartureKind {
     Corner,
     /// A change of the process speed (a via-point's `speed_mm_s`), on the faster side.
     SpeedChange,
+    /// A stretch the path's outside limits (the robot's joints) hold below the speed the
+    /// path asks ([`Law::limits`]).
+    Joints,
 }
 
 /// A stretch where the speed leaves the process speed, with what it costs.
@@ -338,12 +346,14 @@ fn departures(profile: &Profile<'_>, nodes: &Nodes<'_>) -> Vec<Departure> {
                 .map(|(d, _)| d.speed_mm_s)
                 .fold(f64::INFINITY, f64::min)
         };
-        let (corner, change) = (inside(DipCause::Corner), inside(DipCause::SpeedChange));
-        let (kind, low) = if corner.is_finite() {
-            (DepartureKind::Corner, corner)
-        } else if change.is_finite() {
-            (DepartureKind::SpeedChange, change)
-        } else {
+        // A corner first, then the joints, then a speed change: what bounds it hardest
+        // among what the path itself asks.
+        let causes = [
+            (DepartureKind::Corner, inside(DipCause::Corner)),
+            (DepartureKind::Joints, inside(DipCause::Joints)),
+            (DepartureKind::SpeedChange, inside(DipCause::SpeedChange)),
+        ];
+        let Some((kind, low)) = causes.into_iter().find(|(_, v)| v.is_finite()) else {
             continue;
         };
         out.push(Departure {
@@ -534,7 +544,7 @@ fn profile<'a>(law: &'a Law<'a>) -> Profile<'a> {
         .into_iter()
         .map(|d| (d, DipCause::SpeedChange))
         .collect();
-    dips.extend(corners::dips(&p).into_iter().map(|d| (d, DipCause::Corner)));
+    dips.extend(corners::dips(&p));
     dips.sort_by(|a, b| a.0.reach().0.total_cmp(&b.0.reach().0));
     p.dips = dips;
     p
@@ -542,6 +552,7 @@ fn profile<'a>(law: &'a Law<'a>) -> Profile<'a> {
 
 #[cfg(test)]
 mod tests {
+    use super::corners::JOINT_PIECE_RATIO;
     use super::*;
 
     #[test]
@@ -588,6 +599,7 @@ mod tests {
             sections: &CRUISE,
             zones,
             curvature_per_mm: &[],
+            limits: None,
             max_accel_mm_s2: 2000.0,
             end_accel_mm_s2: 2000.0,
             min_end_ramp_s,
@@ -599,6 +611,62 @@ mod tests {
 
     fn speeds(t: &Timing, ts: f64) -> Vec<f64> {
         t.s_mm.windows(2).map(|w| (w[1] - w[0]) / ts).collect()
+    }
+
+    #[test]
+    fn outside_limits_hold_the_speed_and_keep_every_ramp_within_their_terms() {
+        use crate::planner::path_limits::PathLimits;
+        // 600 mm at 136.6 mm/s; from 250 to 350 mm a top speed falling to 40 mm/s and back
+        // (a wrist turn), and everywhere a term b a + c v^2 with b = 2e-3 s^2/mm (500
+        // mm/s^2 alone takes all of it) and c = 4e-5 s^2/mm^2 (the cruise alone 75 %).
+        let arc = uniform_arc(600.0, 12001);
+        let points = 601;
+        let at: Vec<f64> = (0..points).map(|i| i as f64).collect();
+        let top = |s: f64| {
+            if (250.0..=350.0).contains(&s) {
+                40.0 + (s - 300.0).abs()
+            } else {
+                f64::INFINITY
+            }
+        };
+        let limits = PathLimits {
+            speed_mm_s: at.iter().map(|s| top(*s)).collect(),
+            arc_mm: at,
+            terms_per_point: 1,
+            terms: vec![[2e-3, 4e-5]; points],
+        };
+        let on = limits.on_segments(&arc);
+        let t = solve(&Law {
+            limits: Some(&on),
+            ..law(&arc, &[], 0.03)
+        })
+        .unwrap();
+        let v = speeds(&t, 0.002);
+        let (mut held, mut inside) = (0, 0);
+        for (k, w) in v.windows(2).enumerate() {
+            let s = t.s_mm[k + 1];
+            inside += usize::from(top(s) < 136.6);
+            let a = (w[1] - w[0]) / 0.002;
+            // Within the top speed, with the pieces a few per cent under it.
+            assert!(w[0] <= top(s).min(136.6) * 1.001, "{} mm/s at {s} mm", w[0]);
+            if top(s) < 136.6 && w[0] >= 0.95 * top(s) / JOINT_PIECE_RATIO {
+                held += 1;
+            }
+            // Braking takes from c v^2: the term's sign counts.
+            let f = 2e-3 * a + 4e-5 * w[0] * w[0];
+            assert!(
+                f.abs() <= 1.0,
+                "b a + c v^2 = {f} at {s} mm ({} mm/s, {a} mm/s^2)",
+                w[0]
+            );
+        }
+        // Most of the stretch runs at its top speed (the rest is the ramps into it).
+        assert!(
+            held * 10 > inside * 9,
+            "{held} of {inside} samples at the top speed"
+        );
+        // The dips are the joints'.
+        assert!(t.departures.iter().any(|d| d.kind == DepartureKind::Joints));
     }
 
     #[test]

@@ -35,6 +35,8 @@ pub(super) struct Cursor {
 pub(super) enum DipCause {
     Corner,
     SpeedChange,
+    /// The law's outside limits ([`super::Law::limits`]).
+    Joints,
 }
 
 pub(super) struct Profile<'a> {
@@ -52,6 +54,9 @@ pub(super) struct Profile<'a> {
     pub pieces: Vec<Piece>,
     /// The law's curvature per base segment, for range maxima.
     pub curvature: MaxTree,
+    /// The outside limits' weights b and c per base segment, for range maxima (None: no
+    /// limits).
+    pub weights: Option<(MaxTree, MaxTree)>,
 }
 
 impl<'a> Profile<'a> {
@@ -70,6 +75,12 @@ impl<'a> Profile<'a> {
             dips: Vec::new(),
             pieces: Vec::new(),
             curvature: MaxTree::new(law.curvature_per_mm),
+            weights: law.limits.map(|l| {
+                (
+                    MaxTree::new(&l.accel_weight),
+                    MaxTree::new(&l.speed_sq_weight),
+                )
+            }),
         };
         // The zones' ramps first: the corners are found against the speed they ask.
         p.zone_ramps = law
@@ -94,9 +105,14 @@ impl<'a> Profile<'a> {
     /// gentler until it fits (a longer ramp may reach a sharper bend, so each try is
     /// checked where it lies), or set to the floor sqrt(1 - share^2) a_max that any bend
     /// leaves, v^2 kappa being at most [`CENTRIPETAL_SHARE`] a_max anywhere ([`corners`]).
+    ///
+    /// With outside limits, each try also keeps b |a_t| + c v^2 within 1 on every stretch
+    /// ([`Profile::fits`]); a joint turning fast along the arc can ask a ramp far gentler
+    /// than the tool's floor, so the tries go on down to a hundredth of `a_max`.
     pub fn ramp(&self, v1: f64, v2: f64, a_max: f64, t_min: f64, (at, dir): (f64, f64)) -> Ramp {
         let mut a = a_max;
-        for _ in 0..24 {
+        let tries = if self.weights.is_some() { 64 } else { 24 };
+        for _ in 0..tries {
             let r = Ramp::new(v1, v2, a, t_min);
             if self.fits(&r, (at, dir), a_max) {
                 return r;
@@ -115,7 +131,8 @@ impl<'a> Profile<'a> {
     /// the stretch is not the ramp's to check. Elsewhere, where the ramp is followed, its
     /// speed is within the bends' bound, so v^2 kappa is at most its share of `a_max`.
     fn fits(&self, r: &Ramp, (at, dir): (f64, f64), a_max: f64) -> bool {
-        if self.law.curvature_per_mm.is_empty() || r.t <= 0.0 {
+        let bent = !self.law.curvature_per_mm.is_empty();
+        if !(bent || self.weights.is_some()) || r.t <= 0.0 {
             return true;
         }
         let dv = (r.v2 - r.v1).abs();
@@ -141,7 +158,47 @@ impl<'a> Profile<'a> {
             // The curvature read by the samples' second differences, a little above the
             // bound of the base's cubic; the ramp's own peak already has its margin.
             let a_n = a_n / FIT_MARGIN;
-            a_t * a_t + a_n * a_n <= a_max * a_max
+            // The acceleration dv/dt: its sign is the ramp's rise along its direction.
+            let sign = dir * (r.v2 - r.v1).signum();
+            let a_low = tangential(t0).min(tangential(t1));
+            let accel = (sign * a_low, sign * a_t);
+            let joints = self.joints_fit((lo, hi), accel, (v0.min(v1), v));
+            joints && a_t * a_t + a_n * a_n <= a_max * a_max
+        })
+    }
+
+    /// Whether the law's outside limits hold over arcs `lo..=hi` for every acceleration
+    /// dv/dt between `accel.0` and `accel.1` and every speed between `speed.0` and
+    /// `speed.1`: first by the largest weights over the base segments there,
+    /// b_max |a| + c_max v^2 <= 1, and where that fails, term by term at the limits' points
+    /// there, |b a + c v^2| <= 1 at the four corners of the range (it is linear in a and in
+    /// v^2). A speed that alone takes more than [`CENTRIPETAL_SHARE`] of a term (where the
+    /// limits set no top speed, on the technological path) counts at that share, so that the
+    /// ramp keeps to the rest.
+    fn joints_fit(&self, (lo, hi): (f64, f64), accel: (f64, f64), speed: (f64, f64)) -> bool {
+        let (Some((b, c)), Some(limits)) = (&self.weights, self.law.limits) else {
+            return true;
+        };
+        let (first, last) = segments_over(self.law.arc_mm, lo, hi);
+        let a_top = accel.0.abs().max(accel.1.abs());
+        let share = CENTRIPETAL_SHARE;
+        let v2 = [speed.0 * speed.0, speed.1 * speed.1];
+        if b.max(first, last) * a_top + (c.max(first, last) * v2[1]).min(share) <= FIT_MARGIN {
+            return true;
+        }
+        let points = limits.points;
+        let Some((first, last)) = points.points_over(lo, hi) else {
+            return true;
+        };
+        (first..=last).all(|i| {
+            points.terms_at(i).iter().all(|[b, c]| {
+                [accel.0, accel.1].iter().all(|a| {
+                    v2.iter().all(|w| {
+                        let f = b * a + (c * w).clamp(-share, share);
+                        f.abs() <= FIT_MARGIN
+                    })
+                })
+            })
         })
     }
 
@@ -344,6 +401,9 @@ pub(super) struct Piece {
     pub to_mm: f64,
     pub speed_mm_s: f64,
     pub up: f64,
+    /// What sets its speed: the bend ([`DipCause::Corner`]) or the outside limits
+    /// ([`DipCause::Joints`]).
+    pub cause: DipCause,
 }
 
 /// The largest curvature of the segments of the base that meet arcs `lo..=hi`, 1/mm (0
@@ -353,9 +413,15 @@ pub(super) fn max_curvature(profile: &Profile<'_>, lo: f64, hi: f64) -> f64 {
     if profile.law.curvature_per_mm.is_empty() || arc.len() < 2 || hi < lo {
         return 0.0;
     }
+    let (first, last) = segments_over(arc, lo, hi);
+    profile.curvature.max(first, last).max(0.0)
+}
+
+/// The base segments (`first..last`) that meet arcs `lo..=hi`.
+fn segments_over(arc: &[f64], lo: f64, hi: f64) -> (usize, usize) {
     let first = arc.partition_point(|a| *a < lo).saturating_sub(1);
     let last = arc.partition_point(|a| *a <= hi);
-    profile.curvature.max(first.min(last), last).max(0.0)
+    (first.min(last), last)
 }
 
 /// Whether pieces cover all of arcs `lo..=hi`, each slower than `v`: there a ramp at
