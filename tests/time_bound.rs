@@ -213,3 +213,44 @@ fn a_zone_slowed_whole_shows_the_seconds_it_loses_against_the_bound() {
     };
     assert!(s <= whole(&slow) + 1e-6 && f <= whole(&fast) + 1e-6);
 }
+
+#[test]
+fn the_bound_agrees_with_a_dynamic_programme_on_seeded_parts() {
+    use common::seal::{seal_part, wrist_turn_part};
+    let mut robot = robot_file::nj130().unwrap();
+    robot.uframe = pathtune::frames::Pos::default();
+    let (seed, cases) = common::seed_and_cases(3);
+    let mut checked = 0;
+    for case in 0..cases as u64 {
+        let s = seed.wrapping_add(case);
+        for (family, part) in [("seal", seal_part(s)), ("wrist turn", wrist_turn_part(s))] {
+            let first = plan(&part.via, &Params::default()).unwrap();
+            let Some(placed) = pathtune::robot::placement::search(&first, &robot) else {
+                continue;
+            };
+            let robot = Robot {
+                uframe: placed.uframe,
+                ..robot.clone()
+            };
+            // The zones' frequencies as the search chose them: a plan with a slowed zone.
+            let auto = auto_reorient::search(&part.via, &Params::default(), &robot).unwrap();
+            let p = plan(&part.via, &auto.params).unwrap();
+            let j = joint_path::solve(&p, &robot);
+            let g = bound::grid_with(&p, &j, &robot, 400).unwrap();
+            let topp = bound::duration(&g.lambda, &bound::fastest(&g).unwrap());
+            let dp = dynamic_programme(&g, 160);
+            let ctx = format!("{family} PATHTUNE_SEED={s}");
+            // The two agree within a per cent either way. The programme may come under the
+            // greedy pass (0.12 % on one wrist-turn part, seed 20261219): where the tool's
+            // acceleration bounds it, the largest u at point i falls as x rises, so a
+            // slower x_i can reach a faster x_i+1 than the fastest x_i does.
+            assert!(dp >= topp * 0.99, "{ctx}: DP {dp} s under TOPP-RA {topp} s");
+            assert!(dp <= topp * 1.01, "{ctx}: DP {dp} s, TOPP-RA {topp} s");
+            if std::env::var_os("PATHTUNE_BOUND_FIGURES").is_some() {
+                eprintln!("DP {ctx} {:.5}", dp / topp);
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 3, "{checked} parts placed");
+}

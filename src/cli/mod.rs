@@ -227,8 +227,10 @@ pub struct PlanCmd {
     /// Replace existing --moni, --pdl, --csv and --joints files.
     #[arg(long)]
     pub force: bool,
-    /// Choose each re-orientation zone's frequency: the highest at which no joint exceeds
-    /// its speed or acceleration limit in the zone.
+    /// The fastest safe plan: each re-orientation zone's frequency, the highest at which no
+    /// joint exceeds its speed or acceleration limit in the zone; then the zones shaped by
+    /// the robot (at the technological frequency, their speed held under each joint's
+    /// limits along them), kept where no slower and no more samples over a limit.
     #[arg(long)]
     pub auto_reorient: bool,
     /// `auto`: search a placement of the part (its [uframe]) where the whole path is
@@ -449,6 +451,30 @@ fn write_outputs(
     Ok(stdout.pop().map(|(_, bytes)| bytes))
 }
 
+/// `--auto-reorient`: the zone search, then the zones shaped by the robot
+/// ([`robot::shaping`]) from the parameters it chose; the shaped plan is kept where it
+/// leaves no more samples over a limit and is no slower. The report in words, the
+/// search's parameters, and the shaped plan if kept (else those parameters are planned).
+fn auto_reorient(
+    part: &LoadedPoints,
+    params: &Params,
+    robot: &Robot,
+) -> Result<(String, Params, Option<robot::shaping::Shaped>), Failure> {
+    let start = Instant::now();
+    let describe = |e: planner::PlanError| Failure::Input(part.describe(&e));
+    let auto = robot::auto_reorient::search(&part.via, params, robot).map_err(describe)?;
+    let line = |i: usize| part.lines.get(i).copied().unwrap_or(0);
+    let mut text = report::zones::zone_search(&auto, &line);
+    let mut shaped = robot::shaping::shaped(&part.via, &auto.params, robot).map_err(describe)?;
+    let kept = report::zones::shaped_is_kept(&auto, &shaped);
+    text += &report::zones::shaped(&auto, &shaped, kept);
+    if !kept {
+        return Ok((text, auto.params, None));
+    }
+    shaped.plan.set_plan_ms(start.elapsed().as_secs_f64() * 1e3);
+    Ok((text, auto.params, Some(shaped)))
+}
+
 fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     check_outputs(cmd)?;
     let part = cmd.plan.load()?;
@@ -466,18 +492,24 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         Some(PlaceMode::Auto) => Some(place(&part, &params, &mut robot)?),
         None => None,
     };
-    let auto_note = if cmd.auto_reorient {
-        let auto = robot::auto_reorient::search(&part.via, &params, &robot)
-            .map_err(|e| Failure::Input(part.describe(&e)))?;
-        params = auto.params.clone();
-        Some(report::zones::zone_search(&auto, &|i| {
-            part.lines.get(i).copied().unwrap_or(0)
-        }))
+    let (auto_note, shaped) = if cmd.auto_reorient {
+        let (note, chosen, shaped) = auto_reorient(&part, &params, &robot)?;
+        params = chosen;
+        (Some(note), shaped)
     } else {
-        None
+        (None, None)
     };
-    let plan = plan_part(&part, &params)?;
-    let joints = robot::joint_path::solve_bounded(&plan, &robot);
+    let (plan, joints) = match shaped {
+        Some(s) => {
+            let joints = robot::joint_path::with_bound(&s.plan, s.joints, &robot);
+            (s.plan, joints)
+        }
+        None => {
+            let plan = plan_part(&part, &params)?;
+            let joints = robot::joint_path::solve_bounded(&plan, &robot);
+            (plan, joints)
+        }
+    };
     let comparison = recorded
         .as_ref()
         .map(|r| {

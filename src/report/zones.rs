@@ -1,7 +1,9 @@
 //! The zone search's result in words ([`crate::robot::auto_reorient`]): the command line's
 //! table and the window's status.
 
+use crate::planner::DepartureKind;
 use crate::robot::auto_reorient::{AutoReorient, TECH_FLOOR_HZ};
+use crate::robot::shaping::Shaped;
 use crate::words::counted;
 
 /// What the search chose, in words (the command line's table, the window's status);
@@ -112,6 +114,41 @@ pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String
             None => out += "  no technological frequency down to the floor passes\n",
         }
     }
+    out
+}
+
+/// Whether the zones shaped by the robot are kept over the search's frequencies: no more
+/// samples over a limit (any limit, the unreachable ones too), and no slower.
+pub fn shaped_is_kept(a: &AutoReorient, s: &Shaped) -> bool {
+    let over = s.joints.violation.iter().filter(|v| **v).count();
+    over <= a.violations && s.plan.metrics().total_time_s <= a.total_time_s + 1e-9
+}
+
+/// The zones shaped by the robot against the search's frequencies, in words.
+pub fn shaped(a: &AutoReorient, s: &Shaped, kept: bool) -> String {
+    let total = s.plan.metrics().total_time_s;
+    let over = s.joints.violation.iter().filter(|v| **v).count();
+    let held = s
+        .plan
+        .departures()
+        .iter()
+        .filter(|d| d.kind == DepartureKind::Joints);
+    let lost: f64 = held.clone().map(|d| d.lost_s).sum();
+    let mut out = format!(
+        "Zones shaped by the robot (the fastest safe plan): {total:.2} s against {:.2} s at the \
+         frequencies above; every zone at the technological frequency, its speed held under \
+         each joint's limits along it over {} ({lost:.2} s below the process speed), {} \
+         over a limit, {} made.\n",
+        a.total_time_s,
+        counted(held.count(), "stretch"),
+        counted(over, "sample"),
+        counted(s.plans, "plan")
+    );
+    out += if kept {
+        "  Kept: the table, the exports and the joint path are of the shaped plan.\n"
+    } else {
+        "  Not kept (slower, or more samples over a limit): the frequencies above are planned.\n"
+    };
     out
 }
 

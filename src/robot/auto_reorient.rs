@@ -167,7 +167,7 @@ fn out_of_reach_by_zone(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) 
 }
 
 /// Whether sample `k` is unreachable or outside a joint range: no speed changes that.
-fn out_of_reach(jp: &joint_path::JointPath, robot: &Robot, k: usize) -> bool {
+pub(super) fn out_of_reach(jp: &joint_path::JointPath, robot: &Robot, k: usize) -> bool {
     !jp.reachable[k]
         || jp.q[k].iter().zip(&robot.joints).any(|(a, l)| {
             let d = a.to_degrees();

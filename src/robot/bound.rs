@@ -198,7 +198,10 @@ pub fn grid_with(
 
 /// First and second derivatives of `f` over the non-uniform grid `lambda` (central
 /// differences inside, the neighbour's at the ends).
-fn derivatives<const D: usize>(lambda: &[f64], f: &[[f64; D]]) -> (Vec<[f64; D]>, Vec<[f64; D]>) {
+pub(super) fn derivatives<const D: usize>(
+    lambda: &[f64],
+    f: &[[f64; D]],
+) -> (Vec<[f64; D]>, Vec<[f64; D]>) {
     let n = f.len();
     let mut d1 = vec![[0.0; D]; n];
     let mut d2 = vec![[0.0; D]; n];

@@ -544,7 +544,12 @@ pub fn solve(plan: &Plan, robot: &Robot) -> JointPath {
 /// [`solve`], with the plan's time-optimal bound ([`super::bound`]) in its metrics and the
 /// fastest admissible speed along the path: what the table, the JSON and the window show.
 pub fn solve_bounded(plan: &Plan, robot: &Robot) -> JointPath {
-    let mut jp = solve(plan, robot);
+    with_bound(plan, solve(plan, robot), robot)
+}
+
+/// `jp`, the joint path of `plan`, with the plan's time-optimal bound as
+/// [`solve_bounded`] gives it.
+pub fn with_bound(plan: &Plan, mut jp: JointPath, robot: &Robot) -> JointPath {
     if let Some(b) = super::bound::time_optimal(plan, &jp, robot) {
         jp.metrics.time_optimal_bound_s = Some(b.time_optimal_bound_s);
         jp.metrics.time_optimal_ratio = Some(b.time_optimal_ratio);

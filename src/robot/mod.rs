@@ -11,6 +11,7 @@ pub mod joint_path;
 pub mod lanes;
 pub mod opw;
 pub mod placement;
+pub mod shaping;
 
 use serde::{Deserialize, Serialize};
 

@@ -28,6 +28,9 @@ struct Builder<'a> {
     /// Slope of the seam against the base's xy plane, rad.
     slope: f64,
     yaw: f64,
+    /// The range of a zone's whole turn of the tool about its axis, rad, when it is set
+    /// apart from the seam's corner (a wrist turn); None: the tool turns with the seam.
+    spin: Option<std::ops::Range<f64>>,
     points: Vec<ViaPoint>,
 }
 
@@ -93,6 +96,10 @@ impl Builder<'_> {
         let lead = self.rng.random_range(1.0..6.0);
         let total = lead + arc + lead;
         let yaw0 = self.yaw;
+        let spin = match self.spin.clone() {
+            Some(r) => turn.signum() * self.rng.random_range(r),
+            None => turn,
+        };
         let extra_tilt = self.rng.random_range(-0.5..0.5);
         let mut s = 0.0;
         while s < total - 1e-9 {
@@ -114,11 +121,11 @@ impl Builder<'_> {
             s += ds;
             let x = (s / total).clamp(0.0, 1.0);
             let smooth = x * x * (3.0 - 2.0 * x);
-            self.yaw = yaw0 + turn * smooth;
+            self.yaw = yaw0 + spin * smooth;
             let tilt = extra_tilt * (std::f64::consts::PI * x).sin();
             self.push(Region::Reorient, tilt);
         }
-        self.yaw = yaw0 + turn;
+        self.yaw = yaw0 + spin;
     }
 }
 
@@ -137,7 +144,18 @@ pub fn seal_part(seed: u64) -> Seal {
     let mut rng = StdRng::seed_from_u64(seed);
     let legs = rng.random_range(4..=8);
     let zones = rng.random_range(1..=3).min(legs - 1);
-    build(rng, legs, zones, 60.0..400.0)
+    build(rng, legs, zones, 60.0..400.0, None)
+}
+
+/// A seal part as [`seal_part`] whose zones turn the tool by 90-180 deg about its axis
+/// whatever their corner's own turn (a door seal's wrist turn).
+#[allow(dead_code)]
+pub fn wrist_turn_part(seed: u64) -> Seal {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let legs = rng.random_range(3..=6);
+    let zones = rng.random_range(1..=2).min(legs - 1);
+    let spin = 90f64.to_radians()..180f64.to_radians();
+    build(rng, legs, zones, 60.0..400.0, Some(spin))
 }
 
 /// A long seal from `seed` whose every corner is one of `zones` zones, on legs of 4-10 mm
@@ -145,10 +163,22 @@ pub fn seal_part(seed: u64) -> Seal {
 /// the seam zig-zags along a band and 100 zones stay within the robot's reach.
 #[allow(dead_code)]
 pub fn seal_chain(seed: u64, zones: usize) -> Seal {
-    build(StdRng::seed_from_u64(seed), zones + 1, zones, 4.0..10.0)
+    build(
+        StdRng::seed_from_u64(seed),
+        zones + 1,
+        zones,
+        4.0..10.0,
+        None,
+    )
 }
 
-fn build(mut rng: StdRng, legs: usize, zones: usize, leg_mm: std::ops::Range<f64>) -> Seal {
+fn build(
+    mut rng: StdRng,
+    legs: usize,
+    zones: usize,
+    leg_mm: std::ops::Range<f64>,
+    spin: Option<std::ops::Range<f64>>,
+) -> Seal {
     // A chain (every corner a zone) alternates its turns; a part turns either way at random.
     let chain = zones + 1 == legs && zones > 3;
     // Which corners (between legs) are zones.
@@ -174,6 +204,7 @@ fn build(mut rng: StdRng, legs: usize, zones: usize, leg_mm: std::ops::Range<f64
         heading,
         slope,
         yaw: heading,
+        spin,
         points: Vec::new(),
     };
     b.push(Region::Tech, 0.0);
