@@ -630,3 +630,45 @@ fn a_part_given_by_normals_is_tipped_by_the_lead_slider_and_undone() {
     assert_eq!(h.state().settings.tip.lead_deg, 0.0);
     approx::assert_abs_diff_eq!(z_of(&h)[2], -1.0, epsilon = 1e-6);
 }
+
+#[test]
+fn the_fastest_safe_plan_button_shapes_the_zones_by_the_robot() {
+    let rs = headless::render_state().unwrap();
+    let start = StartOptions {
+        robot: Some(pathtune::io::robot_file::nj130().unwrap()),
+        ..start(Params::default())
+    };
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    let before = h.state().plan().unwrap().metrics().total_time_s;
+    let over = |h: &egui_kittest::Harness<'_, pathtune::app::App>| {
+        let j = h.state().joints().unwrap();
+        j.violation.iter().filter(|v| **v).count()
+    };
+    // Test 1 on the NJ130: the zone at 100 Hz breaks the wrist's limits.
+    assert!(over(&h) > 0);
+    h.get_by_label("Fastest safe plan").click();
+    settle(&mut h);
+    assert!(h.state().settings.shape_zones);
+    h.get_by_label("Fastest safe plan: on");
+    let shaped = h.state().plan().unwrap().metrics().total_time_s;
+    let ratio = h
+        .state()
+        .joints()
+        .unwrap()
+        .metrics
+        .time_optimal_ratio
+        .unwrap();
+    assert_eq!(over(&h), 0);
+    assert!(ratio < 1.01, "{ratio} times the bound");
+    assert!(shaped > before, "{shaped} s against {before} s unsafe");
+    let image = headless::image(&mut h).unwrap();
+    image
+        .save(std::env::temp_dir().join("pathtune_fastest_safe.png"))
+        .unwrap();
+    // And back to the zone frequencies.
+    h.get_by_label("Fastest safe plan: on").click();
+    settle(&mut h);
+    assert!(!h.state().settings.shape_zones);
+    assert!(over(&h) > 0);
+}

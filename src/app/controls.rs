@@ -85,7 +85,7 @@ pub fn controls_ui(
     colour_ui(ui, settings, robot.is_some(), recorded.is_some());
     ui.separator();
     ui.heading("Robot");
-    robot_ui(ui, robot, &mut actions);
+    robot_ui(ui, robot, &mut settings.shape_zones, &mut actions);
     ui.separator();
     ui.heading("Recorded log");
     recorded_ui(ui, recorded, &mut actions);
@@ -364,7 +364,7 @@ fn view_ui(
 }
 
 /// The robot file and the two searches.
-fn robot_ui(ui: &mut egui::Ui, robot: Option<&str>, actions: &mut Vec<Action>) {
+fn robot_ui(ui: &mut egui::Ui, robot: Option<&str>, shape: &mut bool, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         ui.label(robot.unwrap_or("none"));
         if ui
@@ -373,6 +373,24 @@ fn robot_ui(ui: &mut egui::Ui, robot: Option<&str>, actions: &mut Vec<Action>) {
             .clicked()
         {
             actions.push(Action::OpenRobot);
+        }
+    });
+    ui.horizontal(|ui| {
+        let label = if *shape {
+            "Fastest safe plan: on"
+        } else {
+            "Fastest safe plan"
+        };
+        if ui
+            .add_enabled(robot.is_some(), egui::Button::selectable(*shape, label))
+            .on_hover_text(
+                "Every zone at the technological frequency, its speed held under each joint's \
+                 speed and acceleration limit along it (the zone frequencies are not used); \
+                 click again for the zone frequencies",
+            )
+            .clicked()
+        {
+            *shape = !*shape;
         }
     });
     if ui

@@ -72,7 +72,8 @@ pub struct App {
     plan: Option<Arc<Plan>>,
     joints: Option<Arc<JointPath>>,
     robot: Option<Arc<Robot>>,
-    planned: Option<Params>,
+    /// The parameters of the plan shown, and whether its zones were shaped by the robot.
+    planned: Option<(Params, bool)>,
     baseline: Option<Arc<Plan>>,
     error: Option<String>,
     notice: Option<String>,
@@ -265,7 +266,7 @@ impl App {
             }
             Err(e) => self.error = Some(self.part.describe(&e)),
         }
-        self.planned = Some(out.params);
+        self.planned = Some((out.params, out.shaped));
     }
 
     /// The recorded log against the current plan; a log that does not fit it is shown as
@@ -315,18 +316,28 @@ impl App {
         if let Some(out) = self.replanner.poll() {
             self.accept(out);
         }
-        if self.planned.as_ref() == Some(&self.settings.params) || self.replanner.pending() {
+        if self.planned_now() || self.replanner.pending() {
             return;
         }
-        if let Some(out) = self.replanner.request(
+        let shaped = self.settings.shape_zones && self.robot.is_some();
+        if let Some(out) = self.replanner.request_shaped(
             self.via.clone(),
             self.settings.params.clone(),
             self.robot.clone(),
+            shaped,
         ) {
             self.accept(out);
         } else {
-            self.planned = Some(self.settings.params.clone());
+            self.planned = Some((self.settings.params.clone(), shaped));
         }
+    }
+
+    /// Whether the plan shown (or under way) is of the parameters and the zone shaping set.
+    pub(super) fn planned_now(&self) -> bool {
+        let shaped = self.settings.shape_zones && self.robot.is_some();
+        self.planned
+            .as_ref()
+            .is_some_and(|(p, s)| *p == self.settings.params && *s == shaped)
     }
 
     /// Loads a via-point file; a bad one leaves the current part and shows why.

@@ -54,7 +54,7 @@ impl App {
         // What the panels changed (a slider, a button) is planned at the next frame, at
         // once, and shown there in every panel together.
         self.actions = actions;
-        let changed = self.planned.as_ref() != Some(&self.settings.params);
+        let changed = !self.planned_now();
         if !self.actions.is_empty() || (changed && !self.replanner.pending()) {
             ctx.request_repaint();
         }

@@ -10,7 +10,7 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::{Duration, Instant};
 
 use crate::planner::{self, Params, Plan, PlanError, ViaPoints};
-use crate::robot::{JointPath, Robot, joint_path};
+use crate::robot::{JointPath, Robot, joint_path, shaping};
 
 /// A plan (with its joint path) that took longer than this moves later plans off the UI
 /// thread. It is the window's budget for replanning within a frame: past it, a moving
@@ -23,6 +23,8 @@ pub const UI_BUDGET: Duration = Duration::from_millis(2);
 pub struct Outcome {
     pub generation: u64,
     pub params: Params,
+    /// Whether the zones were shaped by the robot ([`shaping`]).
+    pub shaped: bool,
     pub result: Result<Plan, PlanError>,
     /// The plan's joint path, when a robot was given.
     pub joints: Option<JointPath>,
@@ -34,6 +36,7 @@ struct Job {
     generation: u64,
     via: Arc<ViaPoints>,
     params: Params,
+    shaped: bool,
     robot: Option<Arc<Robot>>,
 }
 
@@ -60,17 +63,28 @@ impl Default for Replanner {
 
 fn run(job: Job) -> Outcome {
     let start = Instant::now();
-    let mut result = planner::plan(&job.via, &job.params);
+    let (mut result, joints) = match &job.robot {
+        Some(r) if job.shaped => match shaping::shaped(&job.via, &job.params, r) {
+            Ok(s) => {
+                let joints = joint_path::with_bound(&s.plan, s.joints, r);
+                (Ok(s.plan), Some(joints))
+            }
+            Err(e) => (Err(e), None),
+        },
+        _ => (planner::plan(&job.via, &job.params), None),
+    };
     if let Ok(p) = &mut result {
         p.set_plan_ms(start.elapsed().as_secs_f64() * 1e3);
     }
-    let joints = match (&result, &job.robot) {
-        (Ok(p), Some(r)) => Some(joint_path::solve_bounded(p, r)),
+    let joints = match (&result, &job.robot, joints) {
+        (_, _, Some(j)) => Some(j),
+        (Ok(p), Some(r), None) => Some(joint_path::solve_bounded(p, r)),
         _ => None,
     };
     Outcome {
         generation: job.generation,
         params: job.params,
+        shaped: job.shaped,
         result,
         joints,
         elapsed: start.elapsed(),
@@ -112,11 +126,24 @@ impl Replanner {
         params: Params,
         robot: Option<Arc<Robot>>,
     ) -> Option<Outcome> {
+        self.request_shaped(via, params, robot, false)
+    }
+
+    /// [`Replanner::request`], the zones shaped by the robot where `shaped` and a robot is
+    /// given (the fastest safe plan, [`shaping`]).
+    pub fn request_shaped(
+        &mut self,
+        via: Arc<ViaPoints>,
+        params: Params,
+        robot: Option<Arc<Robot>>,
+        shaped: bool,
+    ) -> Option<Outcome> {
         self.generation += 1;
         let job = Job {
             generation: self.generation,
             via,
             params,
+            shaped,
             robot,
         };
         if !self.slow {

@@ -63,6 +63,9 @@ pub enum PathColour {
 #[serde(default)]
 pub struct Settings {
     pub params: Params,
+    /// The fastest safe plan: the zones at the technological frequency, their speed held
+    /// under the robot's joint limits along them (`robot::shaping`; needs a robot).
+    pub shape_zones: bool,
     pub show_arrows: bool,
     pub show_frames: bool,
     pub show_baseline: bool,
@@ -128,6 +131,7 @@ impl Default for Settings {
     fn default() -> Self {
         Self {
             params: Params::default(),
+            shape_zones: false,
             show_arrows: true,
             show_frames: true,
             show_baseline: true,
