@@ -138,7 +138,8 @@ mod tests {
         assert_eq!(s.accel_weight, vec![1e-3, 1e-3, 2e-3, 2e-3]);
         assert_eq!(s.speed_sq_weight, vec![0.0, 1e-4, 3e-4, 3e-4]);
         assert_eq!(l.points_over(1.5, 2.5), Some((1, 3)));
-        assert_eq!(l.points_over(-1.0, 0.0), Some((0, 0)));
+        assert_eq!(l.points_over(-1.0, 0.0), Some((0, 1)));
+        assert_eq!(l.points_over(3.5, 4.0), Some((3, 3)));
     }
 
     #[test]
