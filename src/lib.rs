@@ -12,8 +12,9 @@
 //!
 //! - [`planner`] and [`frames`]: pure maths, no files, clocks, UI or GPU. [`planner::plan`]
 //!   turns via-points and [`planner::Params`] into a [`planner::Plan`].
-//! - [`robot`]: the arm (OPW kinematics), the joint path of a plan, the zone search and
-//!   the placement; pure too.
+//! - [`robot`]: the arm (OPW kinematics), the joint path of a plan, the zone search, the
+//!   zones shaped by the joints, the time-optimal bound and the placement; pure too.
+//! - [`sweep`]: many plans over a grid of parameters and their Pareto front; pure.
 //! - [`io`]: every file format and file access (via-point CSV, robot file, moni log,
 //!   trajectory and joint CSV, atomic writes), and the embedded hood.
 //! - [`export`] (the C5G moni log and PDL2 program), [`recorded`] (a controller's log
@@ -55,4 +56,5 @@ pub mod recorded;
 pub mod render;
 pub mod report;
 pub mod robot;
+pub mod sweep;
 pub mod words;

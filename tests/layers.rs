@@ -17,6 +17,7 @@ const LAYERS: &[&[&str]] = &[
     &["planner"],
     &["words"],
     &["robot"],
+    &["sweep"],
     &["io"],
     &["export", "recorded"],
     &["report"],

@@ -9,6 +9,7 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 
 #[cfg(feature = "gui")]
+mod sweep;
 mod window;
 
 use crate::export::{self, AngleUnit, ExportOptions};
@@ -44,6 +45,9 @@ pub enum Command {
     /// Render the window off-screen to a PNG (no display needed).
     #[cfg(feature = "gui")]
     Render(window::RenderCmd),
+    /// Plan the part over a grid of parameters (ranges LO..HI:N): every plan's figures as
+    /// CSV and JSON, and the Pareto front of cycle time, path error and the joints' use.
+    Sweep(sweep::SweepCmd),
     /// Decode and check a moni log; print its header and a summary of its records.
     MoniInfo {
         /// The moni log.
@@ -597,7 +601,9 @@ fn check_outputs(cmd: &PlanCmd) -> Result<(), Failure> {
     output_paths::check(&as_refs(&outputs), &as_refs(&inputs), &["--moni"]).map_err(Failure::Input)
 }
 
-fn as_refs<'a>(v: &'a [(&'static str, PathBuf)]) -> Vec<(&'static str, &'a std::path::Path)> {
+pub(super) fn as_refs<'a>(
+    v: &'a [(&'static str, PathBuf)],
+) -> Vec<(&'static str, &'a std::path::Path)> {
     v.iter().map(|(f, p)| (*f, p.as_path())).collect()
 }
 
@@ -664,6 +670,7 @@ pub fn main() -> ExitCode {
         #[cfg(feature = "gui")]
         Some(Command::Render(cmd)) => window::run_render(cmd),
         Some(Command::MoniInfo { file }) => run_moni_info(file),
+        Some(Command::Sweep(cmd)) => sweep::run_sweep(cmd),
         #[cfg(feature = "gui")]
         None => window::run_window(&cli.plan),
         #[cfg(not(feature = "gui"))]

@@ -1,0 +1,279 @@
+//! `pathtune sweep`: a grid of plans of one part ([`crate::sweep`]), its Pareto front on
+//! the terminal, every row in CSV and JSON; a progress bar on standard error, and Ctrl-C
+//! ending the sweep with what is done written.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use clap::Args;
+
+use super::{Failure, PlanArgs, as_refs, to_stdout};
+use crate::io::{atomic_write, output_paths};
+use crate::planner::Params;
+use crate::sweep::{self, Axis, Knob, Row};
+use crate::words::counted;
+
+/// The sweep's options. Each parameter takes a range, LO..HI:N (N values from LO to HI),
+/// or one value.
+#[derive(Args, Debug, Clone)]
+pub struct SweepCmd {
+    /// Via-point CSV (default: the embedded hood).
+    #[arg(long, value_name = "FILE")]
+    pub points: Option<PathBuf>,
+    /// Robot description (TOML) for the joints' figures (default: the NJ130-2.6).
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// The plans alone, without their joint paths.
+    #[arg(long, conflicts_with = "robot")]
+    pub no_robot: bool,
+    /// Acc_pos, 0.1..1.
+    #[arg(long, value_name = "RANGE", default_value = "1")]
+    pub acc_pos: String,
+    /// Acc_or, 0.1..1.
+    #[arg(long, value_name = "RANGE", default_value = "1")]
+    pub acc_or: String,
+    /// The thesis's Velocity, 1..5 (default 1.2; not with --speed).
+    #[arg(long, value_name = "RANGE", conflicts_with = "speed")]
+    pub velocity: Option<String>,
+    /// The process speed, mm/s, 0.1..5000.
+    #[arg(long, value_name = "RANGE")]
+    pub speed: Option<String>,
+    /// The technological frequency F tech, Hz, 1..250.
+    #[arg(long, value_name = "RANGE", default_value = "100")]
+    pub freq: String,
+    /// Every re-orientation zone's frequency, Hz, 1..250 (at most F tech; default F tech).
+    #[arg(long, value_name = "RANGE")]
+    pub zone_freq: Option<String>,
+    /// Every plan's parameters and figures, and whether it is on the Pareto front, as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// The same as JSON, with the axes swept.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Replace output files that exist.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl SweepCmd {
+    /// The axes, each value checked against its parameter's range.
+    fn axes(&self) -> Result<Vec<Axis>, Failure> {
+        let mut out = Vec::new();
+        let given = [
+            (Knob::AccPos, Some(&self.acc_pos), "--acc-pos"),
+            (Knob::AccOr, Some(&self.acc_or), "--acc-or"),
+            (Knob::Velocity, self.velocity.as_ref(), "--velocity"),
+            (Knob::Speed, self.speed.as_ref(), "--speed"),
+            (Knob::FreqTech, Some(&self.freq), "--freq"),
+            (Knob::FreqZone, self.zone_freq.as_ref(), "--zone-freq"),
+        ];
+        for (knob, text, flag) in given {
+            let Some(text) = text else { continue };
+            let values =
+                sweep::parse_range(text).map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
+            for v in &values {
+                let mut p = Params::default();
+                knob.set(&mut p, *v);
+                p.validate()
+                    .map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
+            }
+            out.push(Axis { knob, values });
+        }
+        Ok(out)
+    }
+}
+
+/// Runs the sweep: checks every option and output first, then plans on both cores.
+pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
+    let named: Vec<(&'static str, PathBuf)> = [("--csv", &cmd.csv), ("--json", &cmd.json)]
+        .into_iter()
+        .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
+        .collect();
+    let inputs: Vec<(&'static str, PathBuf)> = [("--points", &cmd.points), ("--robot", &cmd.robot)]
+        .into_iter()
+        .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
+        .collect();
+    output_paths::check(&as_refs(&named), &as_refs(&inputs), &[]).map_err(Failure::Input)?;
+    for (_, p) in &named {
+        if !output_paths::is_stdout(p) {
+            atomic_write::check(p, cmd.force)?;
+        }
+    }
+    let args = PlanArgs {
+        points: cmd.points.clone(),
+        robot: cmd.robot.clone(),
+        ..PlanArgs::default()
+    };
+    let part = args.load()?;
+    let robot = if cmd.no_robot {
+        None
+    } else {
+        Some(args.load_robot()?)
+    };
+    let axes = cmd.axes()?;
+    let grid = sweep::grid(&Params::default(), &axes).map_err(|e| Failure::Input(e.0))?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while the first is handled ends the process as usual.
+        let _ = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+    }
+    let bar = if cmd.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(grid.len() as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} plans, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let start = Instant::now();
+    let rows = sweep::run(&part.via, &grid, robot.as_ref(), &stop, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let stopped = rows.len() < grid.len();
+    let mut files = Vec::new();
+    if let Some(p) = &cmd.csv {
+        files.push((p.clone(), csv_bytes(&rows)?));
+    }
+    if let Some(p) = &cmd.json {
+        files.push((p.clone(), json_bytes(&axes, &rows, stopped)));
+    }
+    // One output may be "-" (the paths' check refuses two): it goes to standard output in
+    // place of the table.
+    let (stdout, files): (Vec<_>, Vec<_>) = files
+        .into_iter()
+        .partition(|(p, _)| output_paths::is_stdout(p));
+    atomic_write::write_all(&files, true)?;
+    if let Some((_, bytes)) = stdout.into_iter().next() {
+        return to_stdout(&bytes);
+    }
+    let mut text = format!(
+        "{}: {} in {seconds:.2} s ({:.1} ms a plan on {} threads){}\n",
+        part.name,
+        counted(rows.len(), "plan"),
+        1e3 * seconds / rows.len().max(1) as f64,
+        rayon::current_num_threads(),
+        if stopped {
+            format!(", stopped after {} of {} (Ctrl-C)", rows.len(), grid.len())
+        } else {
+            String::new()
+        }
+    );
+    text += &front_table(&axes, &rows);
+    to_stdout(text.as_bytes())
+}
+
+/// The front's plans, fastest first, with their swept values and figures.
+fn front_table(axes: &[Axis], rows: &[Row]) -> String {
+    let mut front: Vec<&Row> = rows.iter().filter(|r| r.pareto).collect();
+    front.sort_by(|a, b| a.total_time_s.total_cmp(&b.total_time_s));
+    let failed = rows.iter().filter(|r| r.error.is_some()).count();
+    let mut out = format!(
+        "Pareto front (cycle time, path error, joints' use): {}{}\n",
+        counted(front.len(), "plan"),
+        if failed > 0 {
+            format!("; {} failed (see the CSV)", counted(failed, "plan"))
+        } else {
+            String::new()
+        }
+    );
+    let mut head: Vec<String> = axes.iter().map(|a| a.knob.name().to_string()).collect();
+    head.extend(["time_s", "error_mm", "joint_use", "over_limit"].map(String::from));
+    out += &format!("  {}\n", head.join("  "));
+    for r in front {
+        let mut cells: Vec<String> = axes
+            .iter()
+            .map(|a| format!("{:.4}", value(r, a.knob)))
+            .collect();
+        let [t, e, u] = r.objectives();
+        cells.extend([
+            format!("{t:.3}"),
+            format!("{e:.4}"),
+            format!("{u:.3}"),
+            r.joint_limit_violations.to_string(),
+        ]);
+        out += &format!("  {}\n", cells.join("  "));
+    }
+    out
+}
+
+/// The value of `knob` in a row's parameters.
+fn value(r: &Row, knob: Knob) -> f64 {
+    let p = &r.params;
+    match knob {
+        Knob::AccPos => p.acc_pos,
+        Knob::AccOr => p.acc_or,
+        Knob::Velocity => p.velocity,
+        Knob::Speed => p.speed_mm_s.unwrap_or(f64::NAN),
+        Knob::FreqTech => p.freq_hz,
+        Knob::FreqZone => p.zone_freq_hz(0),
+    }
+}
+
+/// Every row as CSV: the parameters a sweep sets, the figures, the front, the error.
+fn csv_bytes(rows: &[Row]) -> Result<Vec<u8>, Failure> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let head = [
+        "index",
+        "acc_pos",
+        "acc_or",
+        "velocity",
+        "speed_mm_s",
+        "freq_hz",
+        "zone_freq_hz",
+        "total_time_s",
+        "max_path_error_mm",
+        "via_points_out_of_tolerance",
+        "corner_slowdowns",
+        "max_joint_speed_ratio",
+        "max_joint_accel_ratio",
+        "joint_limit_violations",
+        "pareto",
+        "error",
+    ];
+    let fail = |e: csv::Error| Failure::Other(format!("writing the CSV: {e}"));
+    w.write_record(head).map_err(fail)?;
+    for r in rows {
+        let p = &r.params;
+        w.write_record([
+            r.index.to_string(),
+            p.acc_pos.to_string(),
+            p.acc_or.to_string(),
+            p.velocity.to_string(),
+            p.speed_mm_s.map_or(String::new(), |v| v.to_string()),
+            p.freq_hz.to_string(),
+            p.zone_freq_hz(0).to_string(),
+            r.total_time_s.to_string(),
+            r.max_path_error_mm.to_string(),
+            r.via_points_out_of_tolerance.to_string(),
+            r.corner_slowdowns.to_string(),
+            r.max_joint_speed_ratio.to_string(),
+            r.max_joint_accel_ratio.to_string(),
+            r.joint_limit_violations.to_string(),
+            r.pareto.to_string(),
+            r.error.clone().unwrap_or_default(),
+        ])
+        .map_err(fail)?;
+    }
+    w.into_inner()
+        .map_err(|e| Failure::Other(format!("writing the CSV: {e}")))
+}
+
+/// The axes and every row as JSON.
+fn json_bytes(axes: &[Axis], rows: &[Row], stopped: bool) -> Vec<u8> {
+    let value = serde_json::json!({ "axes": axes, "stopped": stopped, "rows": rows });
+    let mut text =
+        serde_json::to_string_pretty(&value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    text.push('\n');
+    text.into_bytes()
+}

@@ -1,0 +1,321 @@
+//! The trade-off sweep: many plans of one part over a grid of parameters, each measured
+//! (cycle time, path error, the joints' use of their limits), and the Pareto-optimal set:
+//! the plans no other plan is at least as good as on every objective and better on one.
+//!
+//! Pure: no files, no clocks, no terminal. The plans run on rayon's pool; a caller's
+//! `stop` flag ends the sweep between plans with the rows done so far, and `done` is told
+//! each finished plan (a progress bar).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::planner::{self, Params, ViaPoints};
+use crate::robot::{Robot, joint_path};
+
+/// A swept parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Knob {
+    AccPos,
+    AccOr,
+    /// The thesis's Velocity (no process speed asked).
+    Velocity,
+    /// The process speed, mm/s.
+    Speed,
+    /// The technological frequency, Hz.
+    FreqTech,
+    /// Every zone's frequency, Hz (at most the technological one).
+    FreqZone,
+}
+
+impl Knob {
+    /// Its option on the command line and its column in the results.
+    pub fn name(self) -> &'static str {
+        match self {
+            Knob::AccPos => "acc_pos",
+            Knob::AccOr => "acc_or",
+            Knob::Velocity => "velocity",
+            Knob::Speed => "speed_mm_s",
+            Knob::FreqTech => "freq_hz",
+            Knob::FreqZone => "zone_freq_hz",
+        }
+    }
+
+    /// `p` with this parameter at `v`.
+    pub fn set(self, p: &mut Params, v: f64) {
+        match self {
+            Knob::AccPos => p.acc_pos = v,
+            Knob::AccOr => p.acc_or = v,
+            Knob::Velocity => p.velocity = v,
+            Knob::Speed => p.speed_mm_s = Some(v),
+            Knob::FreqTech => p.freq_hz = v,
+            Knob::FreqZone => p.reorient_freq_hz = vec![v],
+        }
+    }
+}
+
+/// One swept parameter and its values.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Axis {
+    pub knob: Knob,
+    pub values: Vec<f64>,
+}
+
+/// Why a range could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct RangeError(pub String);
+
+/// The most values one axis may have.
+pub const MAX_STEPS: usize = 1000;
+
+/// A range as the command line writes it: `LO..HI:N` (N values evenly from LO to HI, N at
+/// least 2), or one value.
+pub fn parse_range(text: &str) -> Result<Vec<f64>, RangeError> {
+    let bad = |why: &str| RangeError(format!("{text:?}: {why} (write LO..HI:N, or one value)"));
+    let number = |s: &str| -> Result<f64, RangeError> {
+        let v: f64 = s.trim().parse().map_err(|_| bad("not a number"))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(bad("not finite"))
+        }
+    };
+    let Some((span, steps)) = text.split_once(':') else {
+        return if text.contains("..") {
+            Err(bad("no :N"))
+        } else {
+            Ok(vec![number(text)?])
+        };
+    };
+    let (lo, hi) = span.split_once("..").ok_or_else(|| bad("no .."))?;
+    let (lo, hi) = (number(lo)?, number(hi)?);
+    let n: usize = steps.trim().parse().map_err(|_| bad("N is not a count"))?;
+    if !(2..=MAX_STEPS).contains(&n) {
+        return Err(bad(&format!("N must be 2..{MAX_STEPS}")));
+    }
+    if hi < lo {
+        return Err(bad("HI is below LO"));
+    }
+    Ok((0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect())
+}
+
+/// The most plans one sweep may make.
+pub const MAX_PLANS: usize = 100_000;
+
+/// Every combination of the axes' values, the first axis slowest, each as `base` with its
+/// values set; an error past [`MAX_PLANS`].
+pub fn grid(base: &Params, axes: &[Axis]) -> Result<Vec<Params>, RangeError> {
+    let count = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .filter(|n| *n <= MAX_PLANS)
+        .ok_or_else(|| RangeError(format!("the grid has more than {MAX_PLANS} plans")))?;
+    Ok((0..count)
+        .map(|mut k| {
+            let mut p = base.clone();
+            for a in axes.iter().rev() {
+                let n = a.values.len();
+                a.knob.set(&mut p, a.values[k % n]);
+                k /= n;
+            }
+            // A zone is never faster than the technological path.
+            if let Some(z) = p.reorient_freq_hz.first_mut() {
+                *z = z.min(p.freq_hz);
+            }
+            p
+        })
+        .collect())
+}
+
+/// What one plan of a sweep measured.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    /// Its place in the grid.
+    pub index: usize,
+    pub params: Params,
+    /// None: the plan failed, and why.
+    pub error: Option<String>,
+    pub total_time_s: f64,
+    pub max_path_error_mm: f64,
+    pub via_points_out_of_tolerance: usize,
+    pub corner_slowdowns: usize,
+    /// The largest joint speed and acceleration over their limits (0 without a robot).
+    pub max_joint_speed_ratio: f64,
+    pub max_joint_accel_ratio: f64,
+    /// Samples over a joint limit (0 without a robot).
+    pub joint_limit_violations: usize,
+    /// On the Pareto front ([`pareto`]).
+    pub pareto: bool,
+}
+
+impl Row {
+    /// The objectives, each the lower the better: cycle time, path error, and the joints'
+    /// use of their limits (the larger of speed and acceleration).
+    pub fn objectives(&self) -> [f64; 3] {
+        [
+            self.total_time_s,
+            self.max_path_error_mm,
+            self.max_joint_speed_ratio.max(self.max_joint_accel_ratio),
+        ]
+    }
+}
+
+/// Plans `via` at every parameter set of `grid` (with its joint path on `robot`, if
+/// given), on rayon's pool, and marks the Pareto front among the plans that succeeded.
+/// Once `stop` is set, no further plan starts and the rows done so far are returned in
+/// grid order. `done` is called once a plan.
+pub fn run(
+    via: &ViaPoints,
+    grid: &[Params],
+    robot: Option<&Robot>,
+    stop: &AtomicBool,
+    done: &(dyn Fn() + Sync),
+) -> Vec<Row> {
+    let mut rows: Vec<Row> = grid
+        .par_iter()
+        .enumerate()
+        .filter_map(|(index, p)| {
+            if stop.load(Ordering::Relaxed) {
+                return None;
+            }
+            let row = measure(via, p, robot, index);
+            done();
+            Some(row)
+        })
+        .collect();
+    let ok: Vec<usize> = (0..rows.len())
+        .filter(|&i| rows[i].error.is_none())
+        .collect();
+    let figures: Vec<[f64; 3]> = ok.iter().map(|&i| rows[i].objectives()).collect();
+    for (i, on) in ok.iter().zip(pareto(&figures)) {
+        rows[*i].pareto = on;
+    }
+    rows
+}
+
+/// One plan of the sweep, measured; a plan that fails is a row with its error.
+pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize) -> Row {
+    let mut row = Row {
+        index,
+        params: p.clone(),
+        error: None,
+        total_time_s: f64::NAN,
+        max_path_error_mm: f64::NAN,
+        via_points_out_of_tolerance: 0,
+        corner_slowdowns: 0,
+        max_joint_speed_ratio: 0.0,
+        max_joint_accel_ratio: 0.0,
+        joint_limit_violations: 0,
+        pareto: false,
+    };
+    let plan = match planner::plan(via, p) {
+        Ok(plan) => plan,
+        Err(e) => {
+            row.error = Some(e.to_string());
+            return row;
+        }
+    };
+    let m = plan.metrics();
+    row.total_time_s = m.total_time_s;
+    row.max_path_error_mm = m.max_path_error_mm;
+    row.via_points_out_of_tolerance = m.via_points_out_of_tolerance;
+    row.corner_slowdowns = m.corner_slowdown_count;
+    if let Some(r) = robot {
+        let j = joint_path::solve(&plan, r).metrics;
+        row.max_joint_speed_ratio = j.max_joint_speed_ratio;
+        row.max_joint_accel_ratio = j.max_joint_accel_ratio;
+        row.joint_limit_violations = j.joint_limit_violations;
+    }
+    row
+}
+
+/// Whether each figure set is Pareto-optimal: no other is at most it on every objective
+/// and below it on one (the lower the better). Equal sets are all on the front. NaN never
+/// dominates and is dominated by any number. By sorting on the first objective, each set
+/// is compared with those before it only: O(n^2) at worst, which a sweep's few thousand
+/// plans afford (written here: a dozen lines, no crate for it).
+pub fn pareto<const K: usize>(figures: &[[f64; K]]) -> Vec<bool> {
+    let key = |f: &[f64; K]| f.map(|x| if x.is_nan() { f64::INFINITY } else { x });
+    let keyed: Vec<[f64; K]> = figures.iter().map(key).collect();
+    let mut order: Vec<usize> = (0..keyed.len()).collect();
+    order.sort_by(|&a, &b| {
+        keyed[a]
+            .partial_cmp(&keyed[b])
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let dominates = |a: &[f64; K], b: &[f64; K]| {
+        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+    };
+    let mut on = vec![false; keyed.len()];
+    let mut front: Vec<usize> = Vec::new();
+    for &i in &order {
+        // Only a set sorted before i can dominate it (it is no larger lexicographically).
+        if !front.iter().any(|&f| dominates(&keyed[f], &keyed[i])) {
+            on[i] = true;
+            front.push(i);
+        }
+    }
+    on
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_read_or_refused_with_the_text() {
+        assert_eq!(
+            parse_range("0.2..1:5").unwrap(),
+            vec![0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
+        );
+        assert_eq!(parse_range("3").unwrap(), vec![3.0]);
+        for bad in [
+            "1..0:3",
+            "0..1",
+            "0..1:1",
+            "a..1:3",
+            "0..1:x",
+            "nan",
+            "0..1:5000",
+        ] {
+            let e = parse_range(bad).unwrap_err().0;
+            assert!(e.contains(bad), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_grid_runs_the_last_axis_fastest_and_caps_zones_at_tech() {
+        let axes = [
+            Axis {
+                knob: Knob::FreqTech,
+                values: vec![50.0, 100.0],
+            },
+            Axis {
+                knob: Knob::FreqZone,
+                values: vec![20.0, 80.0],
+            },
+        ];
+        let g = grid(&Params::default(), &axes).unwrap();
+        let pairs: Vec<(f64, f64)> = g
+            .iter()
+            .map(|p| (p.freq_hz, p.reorient_freq_hz[0]))
+            .collect();
+        assert_eq!(
+            pairs,
+            vec![(50.0, 20.0), (50.0, 50.0), (100.0, 20.0), (100.0, 80.0)]
+        );
+        let huge = vec![
+            Axis {
+                knob: Knob::AccPos,
+                values: vec![0.5; 1000]
+            };
+            2
+        ];
+        assert!(grid(&Params::default(), &huge).is_err());
+    }
+}

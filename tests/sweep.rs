@@ -1,0 +1,153 @@
+//! The trade-off sweep (`pathtune sweep`, `pathtune::sweep`): the Pareto set is exactly
+//! the non-dominated subset; each row is the single plan of its parameters; the command
+//! writes every row and prints the front; a stop ends it with the rows done.
+
+mod common;
+
+use std::sync::atomic::AtomicBool;
+
+use pathtune::planner::{Params, plan};
+use pathtune::robot::joint_path;
+use pathtune::sweep::{self, Axis, Knob, pareto};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+
+/// Whether `a` dominates `b`: at most it everywhere, below it somewhere.
+fn dominates(a: &[f64; 3], b: &[f64; 3]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+}
+
+#[test]
+fn the_pareto_set_is_exactly_the_non_dominated_subset() {
+    let (seed, cases) = common::seed_and_cases(300);
+    let mut rng = StdRng::seed_from_u64(seed);
+    for case in 0..cases {
+        let n = rng.random_range(0..60);
+        // Few levels, so that ties and equal sets are common.
+        let levels = rng.random_range(1..8) as f64;
+        let figures: Vec<[f64; 3]> = (0..n)
+            .map(|_| std::array::from_fn(|_| (rng.random_range(0.0..levels)).floor()))
+            .collect();
+        let on = pareto(&figures);
+        for (i, f) in figures.iter().enumerate() {
+            let dominated = figures.iter().any(|g| dominates(g, f));
+            assert_eq!(on[i], !dominated, "case {case}: {f:?} in {figures:?}");
+        }
+    }
+}
+
+#[test]
+fn every_row_is_the_single_plan_of_its_parameters() {
+    let hood = pathtune::io::hood::hood().unwrap();
+    let robot = pathtune::io::robot_file::nj130().unwrap();
+    let axes = [
+        Axis {
+            knob: Knob::AccPos,
+            values: sweep::parse_range("0.4..1:3").unwrap(),
+        },
+        Axis {
+            knob: Knob::FreqZone,
+            values: vec![20.0, 100.0],
+        },
+    ];
+    let grid = sweep::grid(&Params::default(), &axes).unwrap();
+    assert_eq!(grid.len(), 6);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let rows = sweep::run(
+        &hood.via,
+        &grid,
+        Some(&robot),
+        &AtomicBool::new(false),
+        &|| {
+            done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        },
+    );
+    assert_eq!(done.into_inner(), 6);
+    assert_eq!(rows.len(), 6);
+    for (r, p) in rows.iter().zip(&grid) {
+        assert_eq!(&r.params, p);
+        let single = plan(&hood.via, p).unwrap();
+        let j = joint_path::solve(&single, &robot).metrics;
+        assert_eq!(r.total_time_s, single.metrics().total_time_s);
+        assert_eq!(r.max_path_error_mm, single.metrics().max_path_error_mm);
+        assert_eq!(r.max_joint_speed_ratio, j.max_joint_speed_ratio);
+        assert_eq!(r.joint_limit_violations, j.joint_limit_violations);
+    }
+    // The zone at 20 Hz is slower and keeps the wrist; at 100 Hz it is faster and over:
+    // both ends of the trade-off are on the front.
+    assert!(
+        rows.iter()
+            .any(|r| r.pareto && r.params.zone_freq_hz(0) == 20.0)
+    );
+    assert!(
+        rows.iter()
+            .any(|r| r.pareto && r.params.zone_freq_hz(0) == 100.0)
+    );
+}
+
+#[test]
+fn a_stopped_sweep_returns_the_rows_done() {
+    let hood = pathtune::io::hood::hood().unwrap();
+    let grid = sweep::grid(
+        &Params::default(),
+        &[Axis {
+            knob: Knob::AccOr,
+            values: vec![0.5, 1.0],
+        }],
+    )
+    .unwrap();
+    let rows = sweep::run(&hood.via, &grid, None, &AtomicBool::new(true), &|| {});
+    assert!(rows.is_empty());
+}
+
+#[test]
+fn the_command_writes_every_row_and_prints_the_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, json) = (dir.path().join("s.csv"), dir.path().join("s.json"));
+    let out = common::pathtune(&[
+        "sweep",
+        "--acc-pos",
+        "0.4..1:3",
+        "--zone-freq",
+        "20..100:2",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("6 plans in"), "{stdout}");
+    assert!(stdout.contains("Pareto front"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 7, "{text}");
+    assert!(lines[0].starts_with("index,acc_pos,acc_or"));
+    assert!(lines[1..].iter().any(|l| l.contains(",true,")));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 6);
+    assert_eq!(v["axes"][0]["knob"], "acc_pos");
+    // What exists is not replaced without --force.
+    let again = common::pathtune(&["sweep", "--csv", csv.to_str().unwrap(), "--quiet"]);
+    assert_eq!(again.status.code(), Some(2));
+}
+
+#[test]
+fn a_bad_range_names_its_option_and_the_valid_range() {
+    for (args, want) in [
+        (vec!["sweep", "--acc-pos", "0..1:3"], "--acc-pos"),
+        (vec!["sweep", "--freq", "50..10:3"], "HI is below LO"),
+        (vec!["sweep", "--speed", "1..2"], "no :N"),
+    ] {
+        let out = common::pathtune(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}
