@@ -49,7 +49,15 @@ fn bench(c: &mut Criterion) {
         let grid = sweep::grid(&base, &axes()).unwrap();
         assert_eq!(grid.len(), 200);
         g.bench_function(name, |b| {
-            b.iter(|| sweep::run(&hood.via, &grid, Some(&robot), &AtomicBool::new(false), &|| {}))
+            b.iter(|| {
+                sweep::run(
+                    &hood.via,
+                    &grid,
+                    Some(&robot),
+                    &AtomicBool::new(false),
+                    &|| {},
+                )
+            })
         });
     }
     g.finish();

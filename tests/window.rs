@@ -672,3 +672,41 @@ fn the_fastest_safe_plan_button_shapes_the_zones_by_the_robot() {
     assert!(!h.state().settings.shape_zones);
     assert!(over(&h) > 0);
 }
+
+#[test]
+fn the_trade_offs_tab_sweeps_draws_the_front_and_applies_a_point() {
+    let rs = headless::render_state().unwrap();
+    let start = StartOptions {
+        robot: Some(pathtune::io::robot_file::nj130().unwrap()),
+        plot_tab: Some(pathtune::app::settings::PlotTab::TradeOffs),
+        ..start(Params::default())
+    };
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    h.get_by_label("No sweep yet.");
+    h.get_by_label("Run sweep").click();
+    settle(&mut h);
+    let rows = h.state().tradeoffs.rows.clone().expect("the sweep's rows");
+    // Acc_pos and Acc_or in four steps, the hood's one zone in six.
+    assert_eq!(rows.len(), 96);
+    let front: Vec<_> = rows.iter().filter(|r| r.pareto).collect();
+    assert!(!front.is_empty() && front.len() < rows.len());
+    h.get_by_label_contains("on the Pareto front");
+    let img = headless::image(&mut h).unwrap();
+    egui_kittest::image_snapshot_options(&img, "hood_tradeoffs", &options());
+    // The fastest plan on the front, applied as its point's click applies it; one undo
+    // step back, the baseline untouched.
+    let fastest = front
+        .iter()
+        .min_by(|a, b| a.total_time_s.total_cmp(&b.total_time_s))
+        .unwrap();
+    h.state_mut().apply_tradeoff(fastest.index);
+    h.run();
+    settle(&mut h);
+    assert_eq!(h.state().settings.params, fastest.params);
+    let t = h.state().plan().unwrap().metrics().total_time_s;
+    assert_eq!(t, fastest.total_time_s);
+    h.get_by_label("Undo").click();
+    settle(&mut h);
+    assert_eq!(h.state().settings.params, Params::default());
+}

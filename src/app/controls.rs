@@ -23,6 +23,11 @@ pub enum Action {
     OpenRobot,
     AutoReorient,
     PlacePart,
+    /// The Trade-offs tab's sweep, and its Cancel.
+    RunSweep,
+    CancelSweep,
+    /// Set the planner's parameters (a trade-off point clicked).
+    ApplyParams(Box<crate::planner::Params>),
     OpenRecorded,
     CloseRecorded,
     SavePart,

@@ -47,7 +47,10 @@ impl App {
 
     /// Whether any background work (a slow plan, a search) is still running.
     pub fn busy(&self) -> bool {
-        self.planning() || self.auto_job.pending() || self.place_job.pending()
+        self.planning()
+            || self.auto_job.pending()
+            || self.place_job.pending()
+            || self.tradeoffs.progress().is_some()
     }
 
     /// The last placement found, as a `[uframe]` block.
@@ -57,6 +60,7 @@ impl App {
 
     /// Applies the searches' results once they are there.
     pub(super) fn poll_background(&mut self) {
+        self.poll_sweep();
         match self.auto_job.poll() {
             Some(Ok(Ok(a))) => {
                 let lines = &self.part.lines;

@@ -22,6 +22,7 @@ pub mod scene;
 pub mod selection;
 pub mod settings;
 pub mod shown;
+pub mod tradeoffs;
 pub mod view3d;
 
 use std::path::Path;
@@ -93,6 +94,8 @@ pub struct App {
     auto_job: Background<Result<AutoReorient, PlanError>>,
     /// The placement search under way on its worker thread.
     place_job: Background<Option<Placement>>,
+    /// The Trade-offs tab's sweep.
+    pub tradeoffs: tradeoffs::Tradeoffs,
     /// The last placement found, as the `[uframe]` block to paste into the robot file.
     placement_toml: Option<String>,
     /// A log recorded on the controller, and its comparison with the current plan.
@@ -188,6 +191,7 @@ impl App {
             export: export_dialog::ExportDialog::default(),
             auto_job: Background::default(),
             place_job: Background::default(),
+            tradeoffs: tradeoffs::Tradeoffs::default(),
             placement_toml: None,
             recorded: start.recorded,
             comparison: None,
@@ -432,6 +436,9 @@ impl App {
             Action::Unpick => self.selection.clear(),
             Action::AutoReorient => self.auto_reorient(),
             Action::PlacePart => self.place_part(),
+            Action::RunSweep => self.run_sweep(),
+            Action::CancelSweep => self.cancel_sweep(),
+            Action::ApplyParams(p) => self.settings.params = *p,
         }
     }
 

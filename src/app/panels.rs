@@ -4,8 +4,8 @@
 use egui::{Color32, RichText};
 
 use super::controls::{self, Action, PanelInfo};
-use super::settings::PathColour;
-use super::{App, SPINNER_AFTER, metrics_panel, plots, scene, view3d};
+use super::settings::{PathColour, PlotTab};
+use super::{App, SPINNER_AFTER, metrics_panel, plots, scene, tradeoffs, view3d};
 use crate::planner::ZoneInfo;
 use crate::report;
 
@@ -52,8 +52,8 @@ impl App {
         );
         self.placement_window(&ctx);
         // What the panels changed (a slider, a button) is planned at the next frame, at
-        // once, and shown there in every panel together.
-        self.actions = actions;
+        // once, and shown there in every panel together (the Trade-offs tab pushed its own).
+        self.actions.extend(actions);
         let changed = !self.planned_now();
         if !self.actions.is_empty() || (changed && !self.replanner.pending()) {
             ctx.request_repaint();
@@ -101,16 +101,38 @@ impl App {
             .default_size(290.0)
             .min_size(160.0)
             .show(ui, |ui| {
-                let shown = self.shown(plan);
-                plots::plots_ui(
+                let shown = self.shown(plan.clone());
+                let hovered = plots::plots_ui(
                     ui,
                     &shown,
                     &mut self.plot_lines,
                     &mut self.settings.plot_tab,
                     self.hover,
-                )
+                );
+                if self.settings.plot_tab == PlotTab::TradeOffs {
+                    self.tradeoffs_tab_ui(ui, &plan);
+                }
+                hovered
             })
             .inner
+    }
+
+    /// The Trade-offs tab under the plots' tab bar.
+    fn tradeoffs_tab_ui(&mut self, ui: &mut egui::Ui, plan: &crate::planner::Plan) {
+        let m = plan.metrics();
+        let joint_use = self.joints.as_ref().map_or(0.0, |j| {
+            j.metrics
+                .max_joint_speed_ratio
+                .max(j.metrics.max_joint_accel_ratio)
+        });
+        let rows = self.tradeoffs.rows.clone();
+        let view = tradeoffs::View {
+            rows: rows.as_deref().map(|r| r.as_slice()),
+            progress: self.tradeoffs.progress(),
+            current: &self.settings.params,
+            current_figures: Some([m.total_time_s, m.max_path_error_mm, joint_use]),
+        };
+        tradeoffs::tradeoffs_ui(ui, &view, &mut self.actions);
     }
 
     /// The part, what runs in the background, and the last error or notice.

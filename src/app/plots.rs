@@ -191,6 +191,8 @@ pub fn plots_ui(
         PlotTab::Quaternions => plot("quaternions", "abscissa s / L [-]")
             .y_axis_label("quaternion [-]")
             .show(ui, |p| quaternions(p, &t)),
+        // Drawn by the caller (`tradeoffs`), under the same tab bar.
+        PlotTab::TradeOffs => return None,
         PlotTab::Deviation if recorded.is_none() => {
             ui.label("No recorded log: open one with Recorded log > Open recorded log...");
             // Keep the panel's height for when a log is opened.

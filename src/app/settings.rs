@@ -18,10 +18,12 @@ pub enum PlotTab {
     JointSpeed,
     /// The recorded log's distance from the plan, against arc length.
     Deviation,
+    /// A sweep around the current settings: cycle time against path error.
+    TradeOffs,
 }
 
 impl PlotTab {
-    pub const ALL: [PlotTab; 8] = [
+    pub const ALL: [PlotTab; 9] = [
         PlotTab::Speed,
         PlotTab::Error,
         PlotTab::Quaternions,
@@ -30,6 +32,7 @@ impl PlotTab {
         PlotTab::Acceleration,
         PlotTab::JointSpeed,
         PlotTab::Deviation,
+        PlotTab::TradeOffs,
     ];
 
     pub fn title(self) -> &'static str {
@@ -42,6 +45,7 @@ impl PlotTab {
             PlotTab::Acceleration => "Acceleration",
             PlotTab::JointSpeed => "Joint speeds",
             PlotTab::Deviation => "Deviation (recorded)",
+            PlotTab::TradeOffs => "Trade-offs",
         }
     }
 }

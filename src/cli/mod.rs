@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 
-#[cfg(feature = "gui")]
 mod sweep;
+#[cfg(feature = "gui")]
 mod window;
 
 use crate::export::{self, AngleUnit, ExportOptions};

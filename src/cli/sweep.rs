@@ -187,6 +187,8 @@ fn front_table(axes: &[Axis], rows: &[Row]) -> String {
             String::new()
         }
     );
+    // The parameters swept; those held at one value are in the CSV and JSON.
+    let axes: Vec<&Axis> = axes.iter().filter(|a| a.values.len() > 1).collect();
     let mut head: Vec<String> = axes.iter().map(|a| a.knob.name().to_string()).collect();
     head.extend(["time_s", "error_mm", "joint_use", "over_limit"].map(String::from));
     out += &format!("  {}\n", head.join("  "));

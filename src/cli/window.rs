@@ -53,6 +53,7 @@ impl clap::ValueEnum for PlotTab {
             PlotTab::Acceleration => "acceleration",
             PlotTab::JointSpeed => "joint-speed",
             PlotTab::Deviation => "deviation",
+            PlotTab::TradeOffs => "trade-offs",
         }))
     }
 }
