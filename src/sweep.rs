@@ -28,18 +28,34 @@ pub enum Knob {
     FreqTech,
     /// Every zone's frequency, Hz (at most the technological one).
     FreqZone,
+    /// One zone's frequency (0-based), Hz, the others as they are.
+    FreqOneZone(usize),
 }
 
 impl Knob {
     /// Its option on the command line and its column in the results.
-    pub fn name(self) -> &'static str {
+    pub fn name(self) -> String {
         match self {
-            Knob::AccPos => "acc_pos",
-            Knob::AccOr => "acc_or",
-            Knob::Velocity => "velocity",
-            Knob::Speed => "speed_mm_s",
-            Knob::FreqTech => "freq_hz",
-            Knob::FreqZone => "zone_freq_hz",
+            Knob::AccPos => "acc_pos".into(),
+            Knob::AccOr => "acc_or".into(),
+            Knob::Velocity => "velocity".into(),
+            Knob::Speed => "speed_mm_s".into(),
+            Knob::FreqTech => "freq_hz".into(),
+            Knob::FreqZone => "zone_freq_hz".into(),
+            Knob::FreqOneZone(z) => format!("zone{}_freq_hz", z + 1),
+        }
+    }
+
+    /// This parameter's value in `p`.
+    pub fn get(self, p: &Params) -> f64 {
+        match self {
+            Knob::AccPos => p.acc_pos,
+            Knob::AccOr => p.acc_or,
+            Knob::Velocity => p.velocity,
+            Knob::Speed => p.speed_mm_s.unwrap_or(f64::NAN),
+            Knob::FreqTech => p.freq_hz,
+            Knob::FreqZone => p.zone_freq_hz(0),
+            Knob::FreqOneZone(z) => p.zone_freq_hz(z),
         }
     }
 
@@ -52,6 +68,13 @@ impl Knob {
             Knob::Speed => p.speed_mm_s = Some(v),
             Knob::FreqTech => p.freq_hz = v,
             Knob::FreqZone => p.reorient_freq_hz = vec![v],
+            Knob::FreqOneZone(z) => {
+                let mut f: Vec<f64> = (0..=z.max(p.reorient_freq_hz.len().saturating_sub(1)))
+                    .map(|i| p.zone_freq_hz(i))
+                    .collect();
+                f[z] = v;
+                p.reorient_freq_hz = f;
+            }
         }
     }
 }
@@ -124,8 +147,9 @@ pub fn grid(base: &Params, axes: &[Axis]) -> Result<Vec<Params>, RangeError> {
                 k /= n;
             }
             // A zone is never faster than the technological path.
-            if let Some(z) = p.reorient_freq_hz.first_mut() {
-                *z = z.min(p.freq_hz);
+            let tech = p.freq_hz;
+            for z in &mut p.reorient_freq_hz {
+                *z = z.min(tech);
             }
             p
         })

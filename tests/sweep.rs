@@ -151,3 +151,71 @@ fn a_bad_range_names_its_option_and_the_valid_range() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn ctrl_c_stops_the_sweep_and_writes_what_is_done() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, json) = (dir.path().join("s.csv"), dir.path().join("s.json"));
+    // 3 000 plans, some 7 s on two cores: interrupted after the first second.
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args([
+            "sweep",
+            "--acc-pos",
+            "0.1..1:50",
+            "--acc-or",
+            "0.1..1:60",
+            "--quiet",
+        ])
+        .args(["--no-robot", "--csv", csv.to_str().unwrap()])
+        .args(["--json", json.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("stopped after"), "{stdout}");
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+    assert!(rows > 0 && rows < 3000, "{rows} rows");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["stopped"], true);
+    assert_eq!(v["rows"].as_array().unwrap().len(), rows);
+}
+
+#[test]
+fn one_zone_can_be_swept_alone() {
+    // The hood has one zone: zone 1 alone is the same as every zone, and zone 2 is refused.
+    let out = common::pathtune(&[
+        "sweep",
+        "--zone-freq",
+        "1=20..100:3",
+        "--no-robot",
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("3 plans in") && stdout.contains("zone1_freq_hz"),
+        "{stdout}"
+    );
+    let out = common::pathtune(&["sweep", "--zone-freq", "2=20..100:3"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("1 re-orientation zone"), "{err}");
+}

@@ -43,9 +43,10 @@ pub struct SweepCmd {
     /// The technological frequency F tech, Hz, 1..250.
     #[arg(long, value_name = "RANGE", default_value = "100")]
     pub freq: String,
-    /// Every re-orientation zone's frequency, Hz, 1..250 (at most F tech; default F tech).
-    #[arg(long, value_name = "RANGE")]
-    pub zone_freq: Option<String>,
+    /// The re-orientation zones' frequency, Hz, 1..250 (at most F tech; default F tech):
+    /// RANGE for every zone, or N=RANGE for zone N alone (1-based); repeat for more zones.
+    #[arg(long, value_name = "[N=]RANGE")]
+    pub zone_freq: Vec<String>,
     /// Every plan's parameters and figures, and whether it is on the Pareto front, as CSV.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -61,19 +62,23 @@ pub struct SweepCmd {
 }
 
 impl SweepCmd {
-    /// The axes, each value checked against its parameter's range.
-    fn axes(&self) -> Result<Vec<Axis>, Failure> {
+    /// The axes, each value checked against its parameter's range; `zones`: the part's.
+    fn axes(&self, zones: usize) -> Result<Vec<Axis>, Failure> {
         let mut out = Vec::new();
-        let given = [
-            (Knob::AccPos, Some(&self.acc_pos), "--acc-pos"),
-            (Knob::AccOr, Some(&self.acc_or), "--acc-or"),
-            (Knob::Velocity, self.velocity.as_ref(), "--velocity"),
-            (Knob::Speed, self.speed.as_ref(), "--speed"),
-            (Knob::FreqTech, Some(&self.freq), "--freq"),
-            (Knob::FreqZone, self.zone_freq.as_ref(), "--zone-freq"),
+        let mut given = vec![
+            (Knob::AccPos, Some(self.acc_pos.clone()), "--acc-pos"),
+            (Knob::AccOr, Some(self.acc_or.clone()), "--acc-or"),
+            (Knob::Velocity, self.velocity.clone(), "--velocity"),
+            (Knob::Speed, self.speed.clone(), "--speed"),
+            (Knob::FreqTech, Some(self.freq.clone()), "--freq"),
         ];
+        for text in &self.zone_freq {
+            let (knob, range) = zone_knob(text, zones)?;
+            given.push((knob, Some(range), "--zone-freq"));
+        }
         for (knob, text, flag) in given {
             let Some(text) = text else { continue };
+            let text = text.as_str();
             let values =
                 sweep::parse_range(text).map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
             for v in &values {
@@ -115,7 +120,8 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     } else {
         Some(args.load_robot()?)
     };
-    let axes = cmd.axes()?;
+    let zones = part.via.zones().len();
+    let axes = cmd.axes(zones)?;
     let grid = sweep::grid(&Params::default(), &axes).map_err(|e| Failure::Input(e.0))?;
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -143,7 +149,7 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     let stopped = rows.len() < grid.len();
     let mut files = Vec::new();
     if let Some(p) = &cmd.csv {
-        files.push((p.clone(), csv_bytes(&rows)?));
+        files.push((p.clone(), csv_bytes(&rows, zones)?));
     }
     if let Some(p) = &cmd.json {
         files.push((p.clone(), json_bytes(&axes, &rows, stopped)));
@@ -189,13 +195,13 @@ fn front_table(axes: &[Axis], rows: &[Row]) -> String {
     );
     // The parameters swept; those held at one value are in the CSV and JSON.
     let axes: Vec<&Axis> = axes.iter().filter(|a| a.values.len() > 1).collect();
-    let mut head: Vec<String> = axes.iter().map(|a| a.knob.name().to_string()).collect();
+    let mut head: Vec<String> = axes.iter().map(|a| a.knob.name()).collect();
     head.extend(["time_s", "error_mm", "joint_use", "over_limit"].map(String::from));
     out += &format!("  {}\n", head.join("  "));
     for r in front {
         let mut cells: Vec<String> = axes
             .iter()
-            .map(|a| format!("{:.4}", value(r, a.knob)))
+            .map(|a| format!("{:.4}", a.knob.get(&r.params)))
             .collect();
         let [t, e, u] = r.objectives();
         cells.extend([
@@ -209,21 +215,23 @@ fn front_table(axes: &[Axis], rows: &[Row]) -> String {
     out
 }
 
-/// The value of `knob` in a row's parameters.
-fn value(r: &Row, knob: Knob) -> f64 {
-    let p = &r.params;
-    match knob {
-        Knob::AccPos => p.acc_pos,
-        Knob::AccOr => p.acc_or,
-        Knob::Velocity => p.velocity,
-        Knob::Speed => p.speed_mm_s.unwrap_or(f64::NAN),
-        Knob::FreqTech => p.freq_hz,
-        Knob::FreqZone => p.zone_freq_hz(0),
+/// `--zone-freq`'s text: RANGE for every zone, N=RANGE for zone N of the part's `zones`.
+fn zone_knob(text: &str, zones: usize) -> Result<(Knob, String), Failure> {
+    let Some((n, range)) = text.split_once('=') else {
+        return Ok((Knob::FreqZone, text.to_string()));
+    };
+    match n.trim().parse::<usize>() {
+        Ok(n) if (1..=zones).contains(&n) => Ok((Knob::FreqOneZone(n - 1), range.to_string())),
+        _ => Err(Failure::Input(format!(
+            "--zone-freq {text:?}: zone {n:?} is not one of the part's {}",
+            counted(zones, "re-orientation zone")
+        ))),
     }
 }
 
-/// Every row as CSV: the parameters a sweep sets, the figures, the front, the error.
-fn csv_bytes(rows: &[Row]) -> Result<Vec<u8>, Failure> {
+/// Every row as CSV: the parameters a sweep sets, the figures, the front, the error; the
+/// zones' frequencies (of the part's `zones`) joined by ";".
+fn csv_bytes(rows: &[Row], zones: usize) -> Result<Vec<u8>, Failure> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let head = [
         "index",
@@ -254,7 +262,10 @@ fn csv_bytes(rows: &[Row]) -> Result<Vec<u8>, Failure> {
             p.velocity.to_string(),
             p.speed_mm_s.map_or(String::new(), |v| v.to_string()),
             p.freq_hz.to_string(),
-            p.zone_freq_hz(0).to_string(),
+            (0..zones.max(1))
+                .map(|z| p.zone_freq_hz(z).to_string())
+                .collect::<Vec<_>>()
+                .join(";"),
             r.total_time_s.to_string(),
             r.max_path_error_mm.to_string(),
             r.via_points_out_of_tolerance.to_string(),
