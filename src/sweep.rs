@@ -122,9 +122,14 @@ pub fn parse_range(text: &str) -> Result<Vec<f64>, RangeError> {
     if hi < lo {
         return Err(bad("HI is below LO"));
     }
-    Ok((0..n)
+    Ok(evenly(lo, hi, n))
+}
+
+/// `n` values (at least 2) evenly from `lo` to `hi`.
+pub fn evenly(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
         .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-        .collect())
+        .collect()
 }
 
 /// The most plans one sweep may make.

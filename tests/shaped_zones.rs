@@ -6,10 +6,9 @@
 
 mod common;
 
-use common::seal::{seal_part, wrist_turn_part};
-use pathtune::frames::Pos;
+use common::seal::{Seal, seal_part, wrist_turn_part};
 use pathtune::planner::{DepartureKind, Params, Plan, ViaPoints, plan};
-use pathtune::robot::{Robot, auto_reorient, joint_path, placement, shaping};
+use pathtune::robot::{Robot, auto_reorient, joint_path, shaping};
 
 /// The goal: the fastest safe plan within 5 % of the bound.
 const GOAL_RATIO: f64 = 1.05;
@@ -73,70 +72,35 @@ fn process_speed_holds(p: &Plan, ctx: &str) {
     }
 }
 
-/// `robot` with its `[uframe]` where the placement search puts the part, if anywhere.
-fn placed(via: &ViaPoints, robot: &Robot) -> Option<Robot> {
-    let first = plan(via, &Params::default()).unwrap();
-    let p = placement::search(&first, robot)?;
-    Some(Robot {
-        uframe: p.uframe,
-        ..robot.clone()
-    })
-}
-
-fn base_robot() -> Robot {
-    let mut robot = pathtune::io::robot_file::nj130().unwrap();
-    robot.uframe = Pos::default();
-    robot
+/// Each seeded part of `family` (and the `extra` seeds) that the placement search places,
+/// checked; the ratios to the bound.
+fn family(name: &str, make: fn(u64) -> Seal, extra: [u64; 2]) -> Vec<f64> {
+    let robot = common::base_frame_nj130();
+    let (seed, cases) = common::seed_and_cases(6);
+    let mut ratios = Vec::new();
+    for part_seed in (0..cases as u64).map(|c| seed.wrapping_add(c)).chain(extra) {
+        let part = make(part_seed);
+        let Some(robot) = common::placed(&part.via, &robot) else {
+            continue;
+        };
+        let ctx = format!("{name} PATHTUNE_SEED={part_seed}");
+        ratios.push(check(&part.via, &robot, &ctx));
+    }
+    assert!(ratios.len() >= 4, "{name}: {} parts placed", ratios.len());
+    if std::env::var_os("PATHTUNE_BOUND_FIGURES").is_some() {
+        eprintln!("SHAPED {name} {ratios:?}");
+    }
+    ratios
 }
 
 #[test]
 fn shaped_zones_are_safe_and_within_five_per_cent_of_the_bound_on_seal_parts() {
-    let robot = base_robot();
-    let (seed, cases) = common::seed_and_cases(6);
-    let mut ratios = Vec::new();
-    for part_seed in (0..cases as u64)
-        .map(|c| seed.wrapping_add(c))
-        .chain([1005, 1024])
-    {
-        let part = seal_part(part_seed);
-        let Some(robot) = placed(&part.via, &robot) else {
-            continue;
-        };
-        ratios.push(check(
-            &part.via,
-            &robot,
-            &format!("seal PATHTUNE_SEED={part_seed}"),
-        ));
-    }
-    assert!(ratios.len() >= 4, "{} parts placed", ratios.len());
-    if std::env::var_os("PATHTUNE_BOUND_FIGURES").is_some() {
-        eprintln!("SHAPED seal {ratios:?}");
-    }
+    family("seal", seal_part, [1005, 1024]);
 }
 
 #[test]
 fn shaped_zones_hold_wrist_turns_of_90_to_180_degrees() {
-    let robot = base_robot();
-    let (seed, cases) = common::seed_and_cases(6);
-    let mut ratios = Vec::new();
-    for part_seed in (0..cases as u64)
-        .map(|c| seed.wrapping_add(c))
-        .chain([5, 25])
-    {
-        let part = wrist_turn_part(part_seed);
-        let Some(robot) = placed(&part.via, &robot) else {
-            continue;
-        };
-        ratios.push(check(
-            &part.via,
-            &robot,
-            &format!("wrist PATHTUNE_SEED={part_seed}"),
-        ));
-    }
-    assert!(ratios.len() >= 4, "{} parts placed", ratios.len());
-    if std::env::var_os("PATHTUNE_BOUND_FIGURES").is_some() {
-        eprintln!("SHAPED wrist {ratios:?}");
-    }
+    family("wrist", wrist_turn_part, [5, 25]);
 }
 
 #[test]

@@ -217,20 +217,14 @@ fn a_zone_slowed_whole_shows_the_seconds_it_loses_against_the_bound() {
 #[test]
 fn the_bound_agrees_with_a_dynamic_programme_on_seeded_parts() {
     use common::seal::{seal_part, wrist_turn_part};
-    let mut robot = robot_file::nj130().unwrap();
-    robot.uframe = pathtune::frames::Pos::default();
+    let robot = common::base_frame_nj130();
     let (seed, cases) = common::seed_and_cases(3);
     let mut checked = 0;
     for case in 0..cases as u64 {
         let s = seed.wrapping_add(case);
         for (family, part) in [("seal", seal_part(s)), ("wrist turn", wrist_turn_part(s))] {
-            let first = plan(&part.via, &Params::default()).unwrap();
-            let Some(placed) = pathtune::robot::placement::search(&first, &robot) else {
+            let Some(robot) = common::placed(&part.via, &robot) else {
                 continue;
-            };
-            let robot = Robot {
-                uframe: placed.uframe,
-                ..robot.clone()
             };
             // The zones' frequencies as the search chose them: a plan with a slowed zone.
             let auto = auto_reorient::search(&part.via, &Params::default(), &robot).unwrap();

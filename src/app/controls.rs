@@ -26,8 +26,8 @@ pub enum Action {
     /// The Trade-offs tab's sweep, and its Cancel.
     RunSweep,
     CancelSweep,
-    /// Set the planner's parameters (a trade-off point clicked).
-    ApplyParams(Box<crate::planner::Params>),
+    /// Take the parameters of the sweep's row (a trade-off point clicked).
+    ApplyTradeoff(usize),
     OpenRecorded,
     CloseRecorded,
     SavePart,

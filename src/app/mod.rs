@@ -323,7 +323,7 @@ impl App {
         if self.planned_now() || self.replanner.pending() {
             return;
         }
-        let shaped = self.settings.shape_zones && self.robot.is_some();
+        let shaped = self.shaping();
         if let Some(out) = self.replanner.request_shaped(
             self.via.clone(),
             self.settings.params.clone(),
@@ -338,10 +338,15 @@ impl App {
 
     /// Whether the plan shown (or under way) is of the parameters and the zone shaping set.
     pub(super) fn planned_now(&self) -> bool {
-        let shaped = self.settings.shape_zones && self.robot.is_some();
+        let shaped = self.shaping();
         self.planned
             .as_ref()
             .is_some_and(|(p, s)| *p == self.settings.params && *s == shaped)
+    }
+
+    /// Whether plans shape their zones by the robot: asked for, and a robot loaded.
+    fn shaping(&self) -> bool {
+        self.settings.shape_zones && self.robot.is_some()
     }
 
     /// Loads a via-point file; a bad one leaves the current part and shows why.
@@ -438,7 +443,7 @@ impl App {
             Action::PlacePart => self.place_part(),
             Action::RunSweep => self.run_sweep(),
             Action::CancelSweep => self.cancel_sweep(),
-            Action::ApplyParams(p) => self.settings.params = *p,
+            Action::ApplyTradeoff(i) => self.take_tradeoff(i),
         }
     }
 

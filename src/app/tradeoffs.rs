@@ -39,11 +39,7 @@ impl Tradeoffs {
 /// zones, their frequency from 10 Hz to F tech in six (the rest as set): 96 plans with
 /// zones, 16 without.
 pub fn axes_around(p: &Params, zones: usize) -> Vec<Axis> {
-    let steps = |lo: f64, hi: f64, n: usize| -> Vec<f64> {
-        (0..n)
-            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-            .collect()
-    };
+    let steps = sweep::evenly;
     let mut axes = vec![
         Axis {
             knob: Knob::AccPos,
@@ -92,13 +88,19 @@ impl App {
         }
     }
 
-    /// Applies the parameters of the sweep's row `index` at the next frame, as a click on
-    /// its point does (one undo step).
+    /// Applies the parameters of the sweep's row of grid index `index` at the next frame: what a click on
+    /// its point asks for (one undo step).
     pub fn apply_tradeoff(&mut self, index: usize) {
-        let row = self.tradeoffs.rows.as_ref().and_then(|r| r.get(index));
+        self.actions.push(Action::ApplyTradeoff(index));
+    }
+
+    /// The parameters of the sweep's row of grid index `index`, now (nothing if there is no
+    /// such row: a cancelled sweep keeps only the plans it made).
+    pub(super) fn take_tradeoff(&mut self, index: usize) {
+        let rows = self.tradeoffs.rows.as_ref();
+        let row = rows.and_then(|r| r.iter().find(|r| r.index == index));
         if let Some(r) = row {
-            self.actions
-                .push(Action::ApplyParams(Box::new(r.params.clone())));
+            self.settings.params = r.params.clone();
         }
     }
 
@@ -268,7 +270,7 @@ pub fn tradeoffs_ui(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action
         .response
         .on_hover_text_at_pointer(describe(row, view.current));
     if clicked {
-        actions.push(Action::ApplyParams(Box::new(row.params.clone())));
+        actions.push(Action::ApplyTradeoff(row.index));
     }
 }
 

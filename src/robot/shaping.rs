@@ -10,7 +10,7 @@
 //! on a grid at least [`MIN_SPACING_MM`] apart). Within the limits omega_a and alpha_a:
 //!
 //!   v <= v_max = min over a of (omega_a / |q_a'|, sqrt(alpha_a / |q_a''|)),
-//!   b |a| + c v^2 <= 1,   b = max_a |q_a'| / alpha_a,   c = max_a |q_a''| / alpha_a,
+//!   |q_a' / alpha_a a + q_a'' / alpha_a v^2| <= 1 for each axis a,
 //!
 //! the planner's path limits ([`crate::planner::path_limits`]), each axis a term
 //! (q_a' / alpha_a, q_a'' / alpha_a) with its sign. The time law holds v_max (at
@@ -56,15 +56,11 @@ pub const ZONE_TAIL_MM: f64 = 20.0;
 pub struct Shaped {
     pub plan: Plan,
     pub joints: JointPath,
-    /// The limits the last plan was made with.
-    pub limits: PathLimits,
     /// Plans made.
     pub plans: usize,
     /// Samples over a speed or acceleration limit in the plan kept (not counting the
     /// unreachable or out-of-range ones, which no speed changes).
     pub over_limits: usize,
-    /// The same with every zone at the technological frequency and no limits.
-    pub over_limits_before: usize,
 }
 
 /// The parameters of `params` with every zone at the technological frequency.
@@ -81,23 +77,18 @@ pub fn shaped(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<Shaped,
     let p = at_tech(params);
     let first = planner::plan(via, &p)?;
     let jp = joint_path::solve(&first, robot);
-    let before = over_limits(&jp, robot);
+    let over_first = over_limits(&first, &jp, robot);
     let Some(grid) = Derivatives::of(&first, &jp) else {
         return Ok(Shaped {
+            over_limits: over_first.len(),
             plan: first,
             joints: jp,
-            limits: PathLimits::default(),
             plans: 1,
-            over_limits: before,
-            over_limits_before: before,
         });
     };
     let mut scale = vec![1.0; grid.arc_mm.len()];
     let mut capped = grid.in_zone.clone();
-    let over_first = (0..first.samples().len())
-        .filter(|&k| jp.violation[k] && !out_of_reach(&jp, robot, k))
-        .map(|k| first.samples()[k].arc_mm);
-    grid.mark(&mut capped, None, over_first);
+    grid.mark(&mut capped, None, over_first.into_iter());
     let mut best: Option<Shaped> = None;
     let mut plans = 1;
     for _ in 0..=ROUNDS {
@@ -105,18 +96,13 @@ pub fn shaped(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<Shaped,
         let plan = planner::plan_limited(via, &p, Some(&limits))?;
         plans += 1;
         let joints = joint_path::solve(&plan, robot);
-        let over: Vec<f64> = (0..plan.samples().len())
-            .filter(|&k| joints.violation[k] && !out_of_reach(&joints, robot, k))
-            .map(|k| plan.samples()[k].arc_mm)
-            .collect();
+        let over = over_limits(&plan, &joints, robot);
         if best.as_ref().is_none_or(|b| over.len() < b.over_limits) {
             best = Some(Shaped {
                 plan,
                 joints,
-                limits,
                 plans,
                 over_limits: over.len(),
-                over_limits_before: before,
             });
         }
         if over.is_empty() {
@@ -129,11 +115,13 @@ pub fn shaped(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<Shaped,
     Ok(out)
 }
 
-/// Samples over a speed or acceleration limit (not unreachable nor out of range).
-fn over_limits(jp: &JointPath, robot: &Robot) -> usize {
+/// The arcs of the samples of `plan` over a speed or acceleration limit (not unreachable
+/// nor out of range), from its joint path `jp`.
+fn over_limits(plan: &Plan, jp: &JointPath, robot: &Robot) -> Vec<f64> {
     (0..jp.q.len())
         .filter(|&k| jp.violation[k] && !out_of_reach(jp, robot, k))
-        .count()
+        .map(|k| plan.samples()[k].arc_mm)
+        .collect()
 }
 
 /// The joints' derivatives in arc on a grid of a plan's samples.

@@ -91,3 +91,24 @@ pub fn recorded_log(plan: &Plan, delay: usize, offset_mm: [f32; 3], lag_s2: f64)
     bytes[at] ^= 0x5a;
     bytes
 }
+
+/// The NJ130-2.6 with no `[uframe]`: for parts made in its base frame.
+pub fn base_frame_nj130() -> pathtune::robot::Robot {
+    let mut robot = pathtune::io::robot_file::nj130().expect("the embedded robot");
+    robot.uframe = pathtune::frames::Pos::default();
+    robot
+}
+
+/// `robot` with its `[uframe]` where the placement search puts the part planned with the
+/// defaults, if anywhere.
+pub fn placed(
+    via: &pathtune::planner::ViaPoints,
+    robot: &pathtune::robot::Robot,
+) -> Option<pathtune::robot::Robot> {
+    let first = plan(via, &Params::default()).expect("the part plans");
+    let p = pathtune::robot::placement::search(&first, robot)?;
+    Some(pathtune::robot::Robot {
+        uframe: p.uframe,
+        ..robot.clone()
+    })
+}
