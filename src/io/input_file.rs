@@ -14,6 +14,9 @@ pub const ROBOT_CAP: u64 = 1 << 20;
 /// planner makes is about 115 MiB). At 512 MiB, reading one held the bytes and their
 /// decoded records at once: 1.17 GB.
 pub const MONI_CAP: u64 = 256 << 20;
+/// A part's surface mesh (STL or OBJ): 512 MiB, an ASCII STL of about two million
+/// triangles (a binary STL of 200 000 triangles is 10 MB).
+pub const MESH_CAP: u64 = 512 << 20;
 
 /// The whole of text file `path`, or why not, in words (the caller adds the file name).
 /// It is read in chunks, so a NUL byte, which no text file has, refuses a binary file or a
@@ -57,6 +60,33 @@ pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
         }
         bytes.extend_from_slice(&chunk[..got]);
     }
+    if bytes.len() as u64 > cap {
+        return Err(too_big());
+    }
+    Ok(bytes)
+}
+
+/// The whole of file `path` as bytes, binary allowed (a binary STL), or why not, in words;
+/// a regular file over `cap` is refused by its length, a stream read up to the cap.
+pub fn read_binary_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let meta = file.metadata().map_err(|e| format!("cannot read: {e}"))?;
+    if meta.is_dir() {
+        return Err("is a folder, not a file".into());
+    }
+    let too_big = || {
+        format!(
+            "larger than the {} MiB this kind of file may have",
+            cap >> 20
+        )
+    };
+    if meta.is_file() && meta.len() > cap {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    file.take(cap + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read: {e}"))?;
     if bytes.len() as u64 > cap {
         return Err(too_big());
     }

@@ -1,6 +1,7 @@
 //! Files in and out, every format and every access: the via-point and normals CSV, the
-//! robot file, the moni log (reader and writer), the trajectory and joint CSV, capped
-//! reading, atomic writes and the checks on output paths, and the embedded hood.
+//! robot file, the moni log (reader and writer), the trajectory and joint CSV, the part's
+//! surface mesh (STL, OBJ), capped reading, atomic writes and the checks on output paths,
+//! and the embedded hood.
 //!
 //! The layer sits above the pure core (`planner`, `frames`, `robot`) and below what uses
 //! files (`export`, `recorded`, the command line and the window); `tests/layers.rs` holds it
@@ -10,6 +11,7 @@ pub mod atomic_write;
 pub mod hood;
 pub mod input_file;
 pub mod joint_csv;
+pub mod mesh;
 pub mod moni;
 pub mod output_paths;
 pub mod points_csv;

@@ -275,6 +275,40 @@ impl Opw {
         pose::pose(r, p)
     }
 
+    /// The arm's joints in the base frame (mm) for robot joint values `q` (rad), to draw
+    /// its links: the foot (0), axis 1 at the shoulder's height (1), the shoulder (2), the
+    /// elbow (3), the forearm's offset a2 (4), the wrist centre (5) and the flange (6); and
+    /// the flange's rotation (rows). The model of [`Opw::forward`]: shoulder
+    /// Rz(t1) [a1, b, c1], elbow the shoulder + Rz(t1) [c2 sin t2, 0, c2 cos t2], then
+    /// Rz(t1) Ry(t2 + t3) [a2, 0, 0] and [0, 0, c3] to the wrist centre, c4 along the
+    /// flange's z.
+    pub fn skeleton(&self, q: [f64; 6]) -> ([[f64; 3]; 7], [[f64; 3]; 3]) {
+        let t = self.model_of(q);
+        let (s1, c1) = t[0].sin_cos();
+        // Rz(t1) of a point in the arm's plane, lifted to the shoulder's height.
+        let turn = |x: f64, y: f64, z: f64| [x * c1 - y * s1, x * s1 + y * c1, z + self.c1];
+        let (s2, c2) = t[1].sin_cos();
+        let (s23, c23) = (t[1] + t[2]).sin_cos();
+        let (ex, ez) = (self.a1 + self.c2 * s2, self.c2 * c2);
+        let (ax, az) = (ex + self.a2 * c23, ez - self.a2 * s23);
+        let (wx, wz) = (ax + self.c3 * s23, az + self.c3 * c23);
+        let flange = self.forward(q);
+        let r = pose::rows(&flange);
+        let f = flange.translation.vector;
+        (
+            [
+                [0.0; 3],
+                turn(0.0, self.b, 0.0),
+                turn(self.a1, self.b, 0.0),
+                turn(ex, self.b, ez),
+                turn(ax, self.b, az),
+                turn(wx, self.b, wz),
+                [f.x, f.y, f.z],
+            ],
+            r,
+        )
+    }
+
     /// Arm angles (t1, t2, t3) of branch `arm` (0..4) for wrist centre `c` as turns, and
     /// whether `c` is within reach.
     #[inline(always)]
@@ -533,6 +567,34 @@ mod tests {
         for branch in singular {
             assert!(r.inverse_near(&pose, branch, &r.track(q)).is_none());
         }
+    }
+
+    #[test]
+    fn the_skeleton_joins_its_links_and_ends_at_the_flange() {
+        let r = robot();
+        let d =
+            |a: [f64; 3], b: [f64; 3]| (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f64>().sqrt();
+        for q in [
+            [0.0; 6],
+            [0.4, 0.3, -1.9, 1.0, 1.2, -0.5],
+            [-2.0, -0.6, -0.7, -3.0, -0.4, 2.0],
+        ] {
+            let (p, rows) = r.skeleton(q);
+            let f = r.forward(q);
+            let t = f.translation.vector;
+            approx::assert_abs_diff_eq!(d(p[6], [t.x, t.y, t.z]), 0.0, epsilon = 1e-9);
+            assert_eq!(rows, pose::rows(&f));
+            // Each link as long as the description says.
+            approx::assert_abs_diff_eq!(d(p[0], p[1]), r.c1, epsilon = 1e-9);
+            approx::assert_abs_diff_eq!(d(p[1], p[2]), r.a1.hypot(0.0), epsilon = 1e-9);
+            approx::assert_abs_diff_eq!(d(p[2], p[3]), r.c2, epsilon = 1e-9);
+            approx::assert_abs_diff_eq!(d(p[3], p[4]), r.a2.abs(), epsilon = 1e-9);
+            approx::assert_abs_diff_eq!(d(p[4], p[5]), r.c3, epsilon = 1e-9);
+            approx::assert_abs_diff_eq!(d(p[5], p[6]), r.c4, epsilon = 1e-9);
+        }
+        // The NJ130's forearm horizontal: the wrist centre at (1455.58, 0, 2240) mm.
+        let (p, _) = r.skeleton([0.0, 0.0, (-90.0f64).to_radians(), 0.0, 0.0, 0.0]);
+        approx::assert_abs_diff_eq!(d(p[5], [1455.58, 0.0, 2240.0]), 0.0, epsilon = 1e-6);
     }
 
     #[test]
