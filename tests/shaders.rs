@@ -11,6 +11,8 @@ fn the_compiled_in_shaders_validate_with_their_entry_points() {
     let shaders = [
         ("lines.wgsl", pathtune::render::lines::SHADER),
         ("ui_meshes.wgsl", pathtune::render::ui_meshes::SHADER),
+        ("solids.wgsl", pathtune::render::solids::SHADER),
+        ("composite.wgsl", pathtune::render::solids::COMPOSITE_SHADER),
     ];
     for (name, source) in shaders {
         let module = naga::front::wgsl::parse_str(source)

@@ -61,15 +61,20 @@ pub struct PipelineSpec<'a> {
     pub label: &'a str,
     pub source: &'a str,
     pub groups: &'a [&'a wgpu::BindGroupLayout],
-    pub vertices: wgpu::VertexBufferLayout<'a>,
+    /// None: the vertex shader makes its corners from their index (a full-view triangle).
+    pub vertices: Option<wgpu::VertexBufferLayout<'a>>,
     pub format: wgpu::TextureFormat,
     pub blend: wgpu::BlendState,
+    /// Depth test and write (the solids'); None: no depth attachment.
+    pub depth: Option<wgpu::DepthStencilState>,
+    /// Samples a pixel (1: no multisampling).
+    pub samples: u32,
     /// Values of the shader's pipeline-overridable constants (its fragment stage's).
     pub constants: &'a [(&'a str, f64)],
 }
 
 /// A pipeline of `vs_main` and `fs_main` from WGSL `source`: triangle lists without
-/// culling, no depth, one sample, one colour target.
+/// culling, one colour target, the depth and samples `spec` gives.
 pub fn pipeline(device: &wgpu::Device, spec: PipelineSpec<'_>) -> wgpu::RenderPipeline {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(spec.label),
@@ -89,7 +94,7 @@ pub fn pipeline(device: &wgpu::Device, spec: PipelineSpec<'_>) -> wgpu::RenderPi
             module: &module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[Some(spec.vertices)],
+            buffers: &[spec.vertices],
         },
         fragment: Some(wgpu::FragmentState {
             module: &module,
@@ -108,8 +113,11 @@ pub fn pipeline(device: &wgpu::Device, spec: PipelineSpec<'_>) -> wgpu::RenderPi
             cull_mode: None,
             ..Default::default()
         },
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
+        depth_stencil: spec.depth,
+        multisample: wgpu::MultisampleState {
+            count: spec.samples,
+            ..Default::default()
+        },
         multiview_mask: None,
         cache: None,
     })

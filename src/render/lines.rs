@@ -8,6 +8,7 @@ use egui_wgpu::wgpu;
 use wgpu::util::DeviceExt;
 
 use super::gpu;
+use super::solids::{SolidsFrame, SolidsRenderer};
 
 /// The WGSL source, compiled in.
 pub const SHADER: &str = include_str!("../../shaders/lines.wgsl");
@@ -76,14 +77,16 @@ impl LineRenderer {
                 label: "pathtune lines",
                 source: SHADER,
                 groups: &[&uniforms.layout],
-                vertices: wgpu::VertexBufferLayout {
+                vertices: Some(wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<Segment>() as u64,
                     step_mode: wgpu::VertexStepMode::Instance,
                     attributes: &attributes,
-                },
+                }),
                 format: target_format,
                 blend: wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING,
                 constants: &[],
+                depth: None,
+                samples: 1,
             },
         );
         let capacity = 1024;
@@ -108,14 +111,13 @@ impl LineRenderer {
         })
     }
 
-    /// Registers a renderer in an egui_wgpu render state, once.
+    /// Registers a renderer in an egui_wgpu render state, once, with the solids' beside it.
     pub fn install(render_state: &egui_wgpu::RenderState) {
         let renderer = LineRenderer::new(&render_state.device, render_state.target_format);
-        render_state
-            .renderer
-            .write()
-            .callback_resources
-            .insert(renderer);
+        let solids = SolidsRenderer::new(&render_state.device, render_state.target_format);
+        let mut r = render_state.renderer.write();
+        r.callback_resources.insert(renderer);
+        r.callback_resources.insert(solids);
     }
 
     fn upload(
@@ -147,10 +149,11 @@ impl LineRenderer {
     }
 }
 
-/// One frame of the 3-D view: the scene (with the generation that identifies it), the camera
-/// matrix and the viewport.
+/// One frame of the 3-D view: the scene (with the generation that identifies it), the
+/// solids under it, the camera matrix and the viewport.
 pub struct ViewCallback {
     pub segments: Arc<Vec<Segment>>,
+    pub solids: Option<SolidsFrame>,
     pub generation: u64,
     pub clip_from_world: nalgebra::Matrix4<f32>,
     /// Size of the view in physical pixels (its rect times pixels per point).
@@ -163,16 +166,27 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen: &egui_wgpu::ScreenDescriptor,
-        _encoder: &mut wgpu::CommandEncoder,
+        encoder: &mut wgpu::CommandEncoder,
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
+        let m = self.clip_from_world;
+        let columns = std::array::from_fn(|col| std::array::from_fn(|row| m[(row, col)]));
+        if let Some(s) = resources.get_mut::<SolidsRenderer>() {
+            s.prepare(
+                device,
+                queue,
+                encoder,
+                self.solids.as_ref(),
+                columns,
+                self.viewport_px,
+            );
+        }
         let Some(r) = resources.get_mut::<LineRenderer>() else {
             return Vec::new();
         };
         r.upload(device, queue, self.generation, &self.segments);
-        let m = self.clip_from_world;
         let u = Uniforms {
-            clip_from_world: std::array::from_fn(|col| std::array::from_fn(|row| m[(row, col)])),
+            clip_from_world: columns,
             viewport_px: self.viewport_px,
             pad: [0.0; 2],
         };
@@ -186,6 +200,9 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         pass: &mut wgpu::RenderPass<'static>,
         resources: &egui_wgpu::CallbackResources,
     ) {
+        if let Some(s) = resources.get::<SolidsRenderer>() {
+            s.paint(pass);
+        }
         let Some(r) = resources.get::<LineRenderer>() else {
             return;
         };

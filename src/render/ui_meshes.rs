@@ -310,16 +310,18 @@ impl UiMeshes {
                 label: "pathtune ui meshes",
                 source: SHADER,
                 groups: &[&screen.layout, &texture_layout],
-                vertices: wgpu::VertexBufferLayout {
+                vertices: Some(wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<Vertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
                     attributes: &wgpu::vertex_attr_array![
                         0 => Float32x2, 1 => Float32x2, 2 => Uint32
                     ],
-                },
+                }),
                 format,
                 blend: BLEND,
                 constants: &constants,
+                depth: None,
+                samples: 1,
             },
         );
         Self {
