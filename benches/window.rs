@@ -164,6 +164,8 @@ fn main() {
         show_frames: None,
         robot: None,
         recorded: None,
+        surface: None,
+        at_s: None,
     };
     let run = eframe::run_native(
         "pathtune window bench",

@@ -20,6 +20,8 @@ use pathtune::planner::arc::polygonal_arc;
 use pathtune::planner::redistribution::n_samp;
 use pathtune::planner::{Region, hemisphere};
 
+mod common;
+
 const TARGET_LENGTH_MM: f64 = 3955.0;
 const COUNT: usize = 70;
 const H_MM: f64 = 700.0;
@@ -93,9 +95,10 @@ fn surface(w: f64, x: f64, y: f64) -> (f64, Vector3<f64>) {
 }
 
 /// The hood's CSV text.
-pub fn generate() -> String {
-    // Width so the 3-D length is the target (the crown adds a little to the plan length).
-    let w = {
+/// The hood's width, mm: the 3-D length of the bead is the target (the crown adds a little
+/// to the plan length).
+fn width() -> f64 {
+    {
         let mut w = 1300.0;
         for _ in 0..4 {
             let plan = plan_length(w);
@@ -107,7 +110,12 @@ pub fn generate() -> String {
             w += (TARGET_LENGTH_MM - len3) / 4.0 * (plan / len3);
         }
         w
-    };
+    }
+}
+
+/// The hood's CSV text.
+pub fn generate() -> String {
+    let w = width();
     let plan = plan_length(w);
     let dense = dense_curve(w, plan);
     let mut arc = vec![0.0];
@@ -226,6 +234,112 @@ fn dense_curve(w: f64, plan: f64) -> Vec<(Vector3<f64>, Vector3<f64>)> {
             (Vector3::new(xy[0], xy[1], z), n)
         })
         .collect()
+}
+
+/// How far the panel reaches beyond the bead's rounded rectangle, mm.
+const PANEL_MARGIN_MM: f64 = 90.0;
+/// Points round the panel's edge, and rings from its edge to its centre.
+const PANEL_EDGE_POINTS: usize = 240;
+const PANEL_RINGS: usize = 12;
+
+/// The hood's panel as a binary STL (`assets/hood_panel.stl`), for `--part`: the surface the
+/// bead is laid on, out to 90 mm beyond it, as rings of the rounded outline scaled towards
+/// its centre, each point lifted to the surface.
+pub fn panel_stl() -> Vec<u8> {
+    let w = width();
+    let (ax, ay) = (w / 2.0 + PANEL_MARGIN_MM, H_MM / 2.0 + PANEL_MARGIN_MM);
+    let r = R_MM + PANEL_MARGIN_MM;
+    // The outline by equal steps of arc.
+    let (sx, sy) = (2.0 * (ax - r), 2.0 * (ay - r));
+    let quarter = std::f64::consts::FRAC_PI_2 * r;
+    let perimeter = 2.0 * (sx + sy) + 4.0 * quarter;
+    let outline: Vec<[f64; 2]> = (0..PANEL_EDGE_POINTS)
+        .map(|i| {
+            let mut s = perimeter * i as f64 / PANEL_EDGE_POINTS as f64;
+            // Sides and corners counter-clockwise from the front-right corner's start.
+            let corners = [
+                (ax - r, -(ay - r)),
+                (ax - r, ay - r),
+                (-(ax - r), ay - r),
+                (-(ax - r), -(ay - r)),
+            ];
+            let sides = [sy, sx, sy, sx];
+            for k in 0..4 {
+                let a0 = std::f64::consts::FRAC_PI_2 * (k as f64 - 1.0);
+                let (cx, cy) = corners[k];
+                if s <= quarter {
+                    let a = a0 + s / r;
+                    return [cx + r * a.cos(), cy + r * a.sin()];
+                }
+                s -= quarter;
+                let a = a0 + std::f64::consts::FRAC_PI_2;
+                let (ex, ey) = (cx + r * a.cos(), cy + r * a.sin());
+                if s <= sides[k] {
+                    let d = [-a.sin(), a.cos()];
+                    return [ex + d[0] * s, ey + d[1] * s];
+                }
+                s -= sides[k];
+            }
+            unreachable!()
+        })
+        .collect();
+    let at = |ring: usize, i: usize| {
+        let f = ring as f64 / PANEL_RINGS as f64;
+        let [x, y] = outline[i % PANEL_EDGE_POINTS].map(|v| v * f);
+        [x, y, surface(w, x, y).0]
+    };
+    let mut triangles = Vec::new();
+    for ring in 0..PANEL_RINGS {
+        for i in 0..PANEL_EDGE_POINTS {
+            let (a, b) = (at(ring + 1, i), at(ring + 1, i + 1));
+            if ring == 0 {
+                triangles.push([at(0, 0), a, b]);
+            } else {
+                let (c, d) = (at(ring, i), at(ring, i + 1));
+                triangles.push([c, a, b]);
+                triangles.push([c, b, d]);
+            }
+        }
+    }
+    common::mesh::binary_stl(
+        "pathtune's hood panel, made by tests/hood_asset.rs",
+        &triangles,
+    )
+}
+
+fn panel_path() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/hood_panel.stl")
+}
+
+#[test]
+fn the_panel_asset_is_what_the_generator_makes_and_lies_under_the_bead() {
+    let generated = panel_stl();
+    if std::env::var_os("UPDATE_HOOD").is_some() {
+        std::fs::write(panel_path(), &generated).unwrap();
+    }
+    let asset = pathtune::io::mesh::load(&panel_path()).unwrap();
+    let made = pathtune::io::mesh::parse_stl(&generated).unwrap();
+    assert_eq!(asset.triangles.len(), made.len());
+    for (a, b) in asset.triangles.iter().zip(&made) {
+        for c in 0..3 {
+            for k in 0..3 {
+                approx::assert_abs_diff_eq!(a[c][k], b[c][k], epsilon = 1e-3);
+            }
+        }
+    }
+    // Every via-point lies on the panel: above a triangle, within 0.5 mm of its plane.
+    let hood = pathtune::io::hood::hood().unwrap();
+    for p in hood.via.points() {
+        let [x, y, z] = p.pos_mm;
+        let under = asset.triangles.iter().find_map(|t| {
+            common::mesh::height_over(t, x as f32, y as f32).map(|h| (z - h as f64).abs())
+        });
+        let gap = under.expect("a triangle under every via-point");
+        assert!(
+            gap < 0.5,
+            "via-point at ({x}, {y}) is {gap} mm off the panel"
+        );
+    }
 }
 
 fn asset_path() -> std::path::PathBuf {

@@ -24,6 +24,8 @@ fn start(params: Params) -> StartOptions {
         show_frames: None,
         robot: None,
         recorded: None,
+        surface: None,
+        at_s: None,
     }
 }
 
@@ -357,6 +359,8 @@ fn hovering_a_plot_marks_the_instant_on_the_path() {
     let k = h.state().hovered_sample().expect("a hovered sample");
     let t = h.state().plan().unwrap().samples()[k].t_s;
     assert!((8.0..20.0).contains(&t), "hovered t = {t} s");
+    // The arm stands at the hovered instant, not the playback's.
+    assert_eq!(h.state().arm_pose().unwrap().sample, k);
     let after = headless::image(&mut h).unwrap();
     after
         .save(std::env::temp_dir().join("pathtune_hover.png"))

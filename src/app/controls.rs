@@ -30,6 +30,11 @@ pub enum Action {
     ApplyTradeoff(usize),
     OpenRecorded,
     CloseRecorded,
+    /// Open part surface...: a mesh to draw under the path.
+    OpenSurface,
+    /// Playback: play or pause, and go to a time (s).
+    PlayPause,
+    Seek(f64),
     SavePart,
     Undo,
     Redo,
@@ -351,6 +356,21 @@ fn view_ui(
             .text("frame every"),
     );
     ui.checkbox(&mut settings.show_baseline, "Pinned baseline path");
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut settings.show_robot, "Robot arm")
+            .on_hover_text("The arm posed by the plan's joint angles at the playback time");
+        ui.checkbox(&mut settings.show_surface, "Part surface");
+        if ui
+            .button("Surface...")
+            .on_hover_text(
+                "Open part surface: a triangle mesh (STL or OBJ) in the via-points' frame, mm \
+                 (or drop one on the window)",
+            )
+            .clicked()
+        {
+            actions.push(Action::OpenSurface);
+        }
+    });
     ui.horizontal(|ui| {
         if ui
             .button("Pin as baseline")

@@ -6,6 +6,7 @@
 //! the controls' actions, the replan. The panels are in `panels`, the background searches
 //! in `jobs`, eframe's glue in `native`.
 
+pub mod arm;
 mod background;
 pub mod controls;
 mod editing;
@@ -16,12 +17,14 @@ pub mod metrics_panel;
 mod native;
 pub use native::{native_options, run_window};
 mod panels;
+pub mod playback;
 pub mod plots;
 pub mod replanner;
 pub mod scene;
 pub mod selection;
 pub mod settings;
 pub mod shown;
+mod stage;
 pub mod tradeoffs;
 pub mod view3d;
 
@@ -43,6 +46,10 @@ use selection::Selection;
 use settings::Settings;
 use shown::Shown;
 
+/// The camera frames the part with the arm when that box is at most this many times the
+/// part's own (its diagonal), else the part alone.
+const ARM_FRAMING_RATIO: f32 = 3.0;
+
 /// A background plan is shown as under way (a spinner) once it has been waited for this long.
 const SPINNER_AFTER: std::time::Duration = std::time::Duration::from_millis(250);
 
@@ -63,6 +70,10 @@ pub struct StartOptions {
     pub robot: Option<Robot>,
     /// A log recorded on the controller, to compare with the plan.
     pub recorded: Option<Recorded>,
+    /// The part's surface mesh, drawn under the path.
+    pub surface: Option<crate::io::mesh::TriMesh>,
+    /// The playback's time to start at, s (`pathtune render --at`).
+    pub at_s: Option<f64>,
 }
 
 /// The window's state: what is persisted (`settings`) apart from what is derived.
@@ -107,6 +118,14 @@ pub struct App {
     /// Where the 3-D view was drawn last frame (to find the via-points on screen).
     view_rect: Option<egui::Rect>,
     history: History,
+    /// The time shown: the arm's pose, the plots' cursor, the joint table.
+    playback: playback::Playback,
+    /// The part's surface mesh and its triangles as drawn.
+    surface: Option<stage::Surface>,
+    /// The arm as drawn last: its pose, the robot it is of, its triangles.
+    arm: Option<stage::ArmSolids>,
+    /// Bumped for every new surface or arm pose (the solids re-upload).
+    solids_generation: u64,
     /// What the controls asked for in the last frame, applied before the next frame's
     /// panels are laid out.
     actions: Vec<Action>,
@@ -204,7 +223,17 @@ impl App {
                 tip: Default::default(),
             }),
             actions: Vec::new(),
+            playback: playback::Playback {
+                t_s: start.at_s.unwrap_or(0.0),
+                playing: false,
+            },
+            surface: None,
+            arm: None,
+            solids_generation: 0,
         };
+        if let Some(mesh) = start.surface {
+            app.set_surface(mesh);
+        }
         app.history = History::new(app.edit_state());
         if !app.part.warnings.is_empty() {
             app.notice = Some(app.part.warnings.join("; "));
@@ -250,10 +279,27 @@ impl App {
         &self.part
     }
 
+    /// A camera on the via-points, with the arm at the playback's pose when it is shown and
+    /// not much larger than the part.
     fn framing_camera(&self) -> OrbitCamera {
         match &self.plan {
             Some(p) => {
-                let (lo, hi) = scene::bounds(p);
+                let (part_lo, part_hi) = scene::bounds(p);
+                let (mut lo, mut hi) = (part_lo, part_hi);
+                for q in self.arm_outline() {
+                    for c in 0..3 {
+                        lo[c] = lo[c].min(q[c]);
+                        hi[c] = hi[c].max(q[c]);
+                    }
+                }
+                // A part much smaller than the arm (a weld circle, a small zig-zag) is
+                // framed alone: framed with the arm it would be a dot.
+                let size = |lo: [f32; 3], hi: [f32; 3]| {
+                    (0..3).map(|c| (hi[c] - lo[c]).powi(2)).sum::<f32>().sqrt()
+                };
+                if size(lo, hi) > ARM_FRAMING_RATIO * size(part_lo, part_hi) {
+                    (lo, hi) = (part_lo, part_hi);
+                }
                 OrbitCamera::framing(lo, hi)
             }
             None => OrbitCamera::default(),
@@ -444,6 +490,19 @@ impl App {
             Action::RunSweep => self.run_sweep(),
             Action::CancelSweep => self.cancel_sweep(),
             Action::ApplyTradeoff(i) => self.take_tradeoff(i),
+            Action::OpenSurface => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("part surface (STL, OBJ)", &["stl", "STL", "obj", "OBJ"])
+                    .pick_file()
+                {
+                    self.load_surface(&path);
+                }
+            }
+            Action::PlayPause => {
+                let end = self.plan_end_s();
+                self.playback.toggle(end);
+            }
+            Action::Seek(t) => self.seek(t),
         }
     }
 

@@ -4,8 +4,8 @@
 use egui::{Color32, RichText};
 
 use super::controls::{self, Action, PanelInfo};
-use super::settings::{PathColour, PlotTab};
-use super::{App, SPINNER_AFTER, metrics_panel, plots, scene, tradeoffs, view3d};
+use super::settings::PlotTab;
+use super::{App, SPINNER_AFTER, metrics_panel, plots, tradeoffs};
 use crate::planner::ZoneInfo;
 use crate::report;
 
@@ -15,6 +15,7 @@ impl App {
         let ctx = ui.ctx().clone();
         self.dropped_files(&ctx);
         self.shortcuts(&ctx);
+        self.playback_keys(&ctx);
         // Every change to the plan first (what the controls asked for last frame, the
         // edits, the replan), so that every panel below shows the same plan.
         for a in std::mem::take(&mut self.actions) {
@@ -62,13 +63,24 @@ impl App {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(16));
         }
+        if self.playback.playing {
+            ctx.request_repaint();
+        }
     }
 
-    /// A via-point file dropped on the window is opened.
+    /// A file dropped on the window is opened: a mesh (.stl, .obj) as the part's surface,
+    /// anything else as a via-point file.
     fn dropped_files(&mut self, ctx: &egui::Context) {
         let dropped = ctx.input(|i| i.raw.dropped_files.first().map(|f| f.path().to_path_buf()));
         if let Some(path) = dropped {
-            self.load(&path);
+            let ext = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            match ext.as_deref() {
+                Some("stl" | "obj") => self.load_surface(&path),
+                _ => self.load(&path),
+            }
         }
     }
 
@@ -102,12 +114,14 @@ impl App {
             .min_size(160.0)
             .show(ui, |ui| {
                 let shown = self.shown(plan.clone());
+                let playhead = self.playback_sample();
                 let hovered = plots::plots_ui(
                     ui,
                     &shown,
                     &mut self.plot_lines,
                     &mut self.settings.plot_tab,
                     self.hover,
+                    playhead,
                 );
                 if self.settings.plot_tab == PlotTab::TradeOffs {
                     self.tradeoffs_tab_ui(ui, &plan);
@@ -208,39 +222,6 @@ impl App {
             ui.separator();
             ui.heading("Recorded log");
             metrics_panel::recorded_ui(ui, r, c);
-        }
-    }
-
-    /// The 3-D view of the path, coloured by speed or joint use, with the hovered sample.
-    fn view_ui(&mut self, ui: &mut egui::Ui) {
-        let points = self.part.via.points();
-        let selected: Vec<[f64; 3]> = self.selection.iter().map(|i| points[i].pos_mm).collect();
-        let input = view3d::ViewInput {
-            segments: &self.segments,
-            generation: self.scene_generation,
-            gpu: self.gpu,
-            legend: match (&self.joints, &self.comparison, self.settings.path_colour) {
-                (Some(j), _, PathColour::JointUse) => {
-                    Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j)))
-                }
-                (_, Some(c), PathColour::Deviation) => {
-                    Some(("deviation [mm]", 0.0, scene::deviation_range(c)))
-                }
-                _ => self.plan.as_deref().map(|p| {
-                    let (a, b) = scene::speed_range(p);
-                    ("speed [m/s]", a, b)
-                }),
-            },
-            marker: self
-                .hover
-                .and_then(|k| self.plan.as_ref()?.samples().get(k))
-                .map(|s| (s.pos_mm, s.quat)),
-            selected: &selected,
-        };
-        let out = view3d::view_ui(ui, &mut self.camera, &mut self.box_from, &input);
-        self.view_rect = Some(out.rect);
-        if let Some(pick) = out.pick {
-            self.pick(pick, out.rect);
         }
     }
 

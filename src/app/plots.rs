@@ -80,6 +80,8 @@ struct Tab<'a> {
     /// The hovered sample, and its time.
     hover: Option<usize>,
     marker: Option<f64>,
+    /// The playback's sample (the arm's pose when no plot is hovered).
+    playhead: Option<usize>,
     lines: &'a RefCell<HashMap<&'static str, Vec<[f64; 2]>>>,
 }
 
@@ -110,6 +112,9 @@ impl Tab<'_> {
 
     /// The hovered instant marked, and the sample under the pointer, on a time axis.
     fn time_hover(&self, p: &mut PlotUi<'_>) -> Option<usize> {
+        if let Some(s) = self.playhead.and_then(|k| self.plan.samples().get(k)) {
+            p.vline(VLine::new("playback", s.t_s).color(PLAYHEAD_COLOUR));
+        }
         if let Some(t) = self.marker {
             p.vline(VLine::new("hover", t).color(Color32::YELLOW));
         }
@@ -121,6 +126,9 @@ impl Tab<'_> {
     /// length: the abscissa s / L).
     fn arc_hover(&self, p: &mut PlotUi<'_>, unit_mm: f64) -> Option<usize> {
         let plan = self.plan;
+        if let Some(s) = self.playhead.and_then(|k| plan.samples().get(k)) {
+            p.vline(VLine::new("playback", s.arc_mm / unit_mm).color(PLAYHEAD_COLOUR));
+        }
         if let Some(s) = self.hover.and_then(|k| plan.samples().get(k)) {
             p.vline(VLine::new("hover", s.arc_mm / unit_mm).color(Color32::YELLOW));
         }
@@ -136,6 +144,7 @@ pub fn plots_ui(
     cache: &mut LineCache,
     tab: &mut PlotTab,
     hover: Option<usize>,
+    playhead: Option<usize>,
 ) -> Option<usize> {
     if !cache.data.as_ref().is_some_and(|d| d.same(data)) {
         cache.lines.get_mut().clear();
@@ -155,6 +164,7 @@ pub fn plots_ui(
         recorded,
         hover,
         marker: hover.and_then(|k| plan.samples().get(k)).map(|s| s.t_s),
+        playhead,
         lines: &cache.lines,
     };
     // Every plot alike: a legend, no background fill (a full fill layer is expensive on a
@@ -210,6 +220,9 @@ pub fn plots_ui(
         None
     }
 }
+
+/// The playback's cursor on every plot (the hovered instant's is yellow).
+pub const PLAYHEAD_COLOUR: Color32 = Color32::from_rgb(230, 230, 230);
 
 /// The time-optimal bound's speed on the speed plot.
 const BOUND_COLOUR: Color32 = Color32::from_rgb(120, 200, 120);

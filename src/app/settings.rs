@@ -5,6 +5,9 @@ use serde::{Deserialize, Serialize};
 use crate::planner::Params;
 use crate::render::OrbitCamera;
 
+/// The playback speeds, times real time.
+pub const PLAYBACK_RATES: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
+
 /// The plot shown in the bottom panel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum PlotTab {
@@ -73,6 +76,12 @@ pub struct Settings {
     pub show_arrows: bool,
     pub show_frames: bool,
     pub show_baseline: bool,
+    /// The arm in the 3-D view, posed by the plan's joint angles (needs a robot).
+    pub show_robot: bool,
+    /// The part's surface mesh under the path (needs one opened).
+    pub show_surface: bool,
+    /// Playback speed, times real time ([`PLAYBACK_RATES`]).
+    pub playback_rate: f64,
     pub path_colour: PathColour,
     /// Seconds between two tool frames drawn along the path.
     pub frame_every_s: f64,
@@ -119,6 +128,10 @@ impl Settings {
                 self.camera = None;
             }
         }
+        if !PLAYBACK_RATES.contains(&self.playback_rate) {
+            notes.push(format!("playback rate {}", self.playback_rate));
+            self.playback_rate = d.playback_rate;
+        }
         if let Err(e) = self.export.validate() {
             notes.push(format!("export options ({e})"));
             self.export = d.export;
@@ -139,6 +152,9 @@ impl Default for Settings {
             show_arrows: true,
             show_frames: true,
             show_baseline: true,
+            show_robot: true,
+            show_surface: true,
+            playback_rate: 1.0,
             path_colour: PathColour::Speed,
             frame_every_s: 1.0,
             plot_tab: PlotTab::Speed,

@@ -7,13 +7,15 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2}
 
 use super::scene::{AXIS_COLOURS, speed_colour};
 use super::selection::Pick;
-use crate::render::{OrbitCamera, Segment, ViewCallback};
+use crate::render::{OrbitCamera, Segment, SolidsFrame, ViewCallback};
 
 /// What the view draws this frame.
 pub struct ViewInput<'a> {
     pub segments: &'a Arc<Vec<Segment>>,
     pub generation: u64,
     pub gpu: bool,
+    /// The arm and the part's surface, drawn under the lines.
+    pub solids: Option<SolidsFrame>,
     /// Title and range of the colour legend.
     pub legend: Option<(&'a str, f64, f64)>,
     /// The pose hovered in a plot (position mm, unit quaternion), marked over the view.
@@ -53,6 +55,7 @@ pub fn view_ui(
         let ppp = ui.ctx().pixels_per_point();
         let cb = ViewCallback {
             segments: input.segments.clone(),
+            solids: input.solids.clone(),
             generation: input.generation,
             clip_from_world: camera.clip_from_world(rect.width() / rect.height().max(1.0)),
             viewport_px: [rect.width() * ppp, rect.height() * ppp],
@@ -84,7 +87,7 @@ pub fn view_ui(
         rect.left_bottom() + Vec2::new(8.0, -8.0),
         Align2::LEFT_BOTTOM,
         "drag: orbit   shift/right drag: pan   scroll: zoom   click: pick   shift-click: add   \
-         ctrl-drag: box",
+         ctrl-drag: box   space: play",
         FontId::proportional(12.0),
         Color32::from_gray(170),
     );

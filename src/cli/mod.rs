@@ -34,6 +34,9 @@ pub struct Cli {
     /// Options of the window (no subcommand).
     #[command(flatten)]
     pub plan: PlanArgs,
+    #[cfg(feature = "gui")]
+    #[command(flatten)]
+    pub view: window::ViewArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -672,7 +675,7 @@ pub fn main() -> ExitCode {
         Some(Command::MoniInfo { file }) => run_moni_info(file),
         Some(Command::Sweep(cmd)) => sweep::run_sweep(cmd),
         #[cfg(feature = "gui")]
-        None => window::run_window(&cli.plan),
+        None => window::run_window(&cli.plan, &cli.view),
         #[cfg(not(feature = "gui"))]
         None => Err(Failure::Input(
             "this pathtune was built without its window (the `gui` feature): run `pathtune plan`, or build with the default features".into(),

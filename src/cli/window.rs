@@ -12,10 +12,32 @@ use crate::headless;
 use crate::io::{atomic_write, output_paths};
 use crate::planner::Params;
 
+/// What the window and its render show besides the plan.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ViewArgs {
+    /// The part's surface: a triangle mesh (STL, binary or ASCII, or OBJ) in the
+    /// via-points' frame and unit (mm), drawn under the path.
+    #[arg(long = "part", value_name = "FILE")]
+    pub surface: Option<PathBuf>,
+}
+
+impl ViewArgs {
+    fn load_surface(&self) -> Result<Option<crate::io::mesh::TriMesh>, Failure> {
+        let mesh = self.surface.as_deref().map(crate::io::mesh::load);
+        mesh.transpose().map_err(|e| Failure::Input(e.to_string()))
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct RenderCmd {
     #[command(flatten)]
     pub plan: PlanArgs,
+    #[command(flatten)]
+    pub view: ViewArgs,
+    /// The instant shown, s from the plan's start: the arm posed there, the plots' cursor
+    /// on it (default 0).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub at: Option<f64>,
     /// The PNG to write.
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
@@ -58,7 +80,11 @@ impl clap::ValueEnum for PlotTab {
     }
 }
 
-fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failure> {
+fn start_options(
+    args: &PlanArgs,
+    view: &ViewArgs,
+    ephemeral: bool,
+) -> Result<StartOptions, Failure> {
     let part = args.load()?;
     for w in &part.warnings {
         warn(w);
@@ -76,7 +102,28 @@ fn start_options(args: &PlanArgs, ephemeral: bool) -> Result<StartOptions, Failu
         show_frames: None,
         robot,
         recorded: args.load_recorded()?,
+        surface: view.load_surface()?,
+        at_s: None,
     })
+}
+
+/// Refuses an instant outside the plan of `start`: `--at` must lie within 0 and its end.
+fn check_at(at: f64, start: &StartOptions) -> Result<(), Failure> {
+    let bad = |why: String| Failure::Input(format!("--at {}: {why}", crate::words::bounded(at)));
+    if !(at.is_finite() && at >= 0.0) {
+        return Err(bad(
+            "the instant must be a time >= 0 s from the plan's start".into(),
+        ));
+    }
+    let params = start.params.clone().unwrap_or_default();
+    // A plan that fails is shown as the window shows it, with its error.
+    if let Ok(plan) = crate::planner::plan(&start.part.via, &params) {
+        let end = plan.samples().last().map_or(0.0, |s| s.t_s);
+        if at > end {
+            return Err(bad(format!("past the plan's end: valid 0..{end:.3} s")));
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
@@ -90,6 +137,7 @@ pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
         ("--points", &cmd.plan.points),
         ("--robot", &cmd.plan.robot),
         ("--recorded", &cmd.plan.recorded),
+        ("--part", &cmd.view.surface),
     ]
     .into_iter()
     .filter_map(|(f, p)| p.as_deref().map(|p| (f, p)))
@@ -102,14 +150,18 @@ pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
         plot_tab: Some(cmd.plot),
         show_arrows: Some(!cmd.no_arrows),
         show_frames: Some(!cmd.no_frames),
-        ..start_options(&cmd.plan, true)?
+        at_s: cmd.at,
+        ..start_options(&cmd.plan, &cmd.view, true)?
     };
+    if let Some(at) = cmd.at {
+        check_at(at, &start)?;
+    }
     headless::render_to_file(start, cmd.width, cmd.height, &cmd.out)
         .map_err(|e| Failure::Other(e.to_string()))?;
     to_stdout(format!("wrote {}\n", cmd.out.display()).as_bytes())
 }
 
-pub(super) fn run_window(args: &PlanArgs) -> Result<(), Failure> {
-    let start = start_options(args, false)?;
+pub(super) fn run_window(args: &PlanArgs, view: &ViewArgs) -> Result<(), Failure> {
+    let start = start_options(args, view, false)?;
     app::run_window(start).map_err(|e| Failure::Other(format!("cannot open the window: {e}")))
 }

@@ -56,6 +56,7 @@ pub fn seed_and_cases(default_cases: usize) -> (u64, usize) {
         .unwrap_or(default_cases);
     (seed, cases)
 }
+pub mod mesh;
 pub mod programs;
 pub mod seal;
 

@@ -1,0 +1,257 @@
+//! The 3-D view's panel: the path's view with the arm and the part's surface under it, the
+//! joint table and the base's frame over it, and the playback's timeline beneath.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use super::arm::{self, ArmPose};
+use super::settings::PathColour;
+use super::{App, playback, scene, view3d};
+use crate::io::mesh::TriMesh;
+use crate::render::solids::triangle;
+use crate::render::{SolidVertex, SolidsFrame};
+
+/// The part's surface colour: a steel grey, darker than the arm.
+pub const SURFACE_COLOUR: egui::Color32 = egui::Color32::from_rgb(118, 128, 142);
+
+/// A loaded part surface and its triangles as drawn.
+pub(super) struct Surface {
+    mesh: Arc<TriMesh>,
+    vertices: Arc<Vec<SolidVertex>>,
+    generation: u64,
+}
+
+/// The arm as drawn: the pose, the robot it is of (by address), its triangles.
+pub(super) struct ArmSolids {
+    pose: ArmPose,
+    robot: usize,
+    vertices: Arc<Vec<SolidVertex>>,
+    generation: u64,
+}
+
+impl App {
+    /// Shows `mesh` as the part's surface.
+    pub(super) fn set_surface(&mut self, mesh: TriMesh) {
+        let vertices: Vec<SolidVertex> = mesh
+            .triangles
+            .iter()
+            .flat_map(|t| triangle(*t, SURFACE_COLOUR))
+            .collect();
+        self.solids_generation += 1;
+        self.surface = Some(Surface {
+            mesh: Arc::new(mesh),
+            vertices: Arc::new(vertices),
+            generation: self.solids_generation,
+        });
+        self.settings.show_surface = true;
+    }
+
+    /// Loads a part's surface mesh; a bad file keeps the last one and shows why.
+    pub fn load_surface(&mut self, path: &Path) {
+        match crate::io::mesh::load(path) {
+            Ok(mesh) => {
+                self.notice = Some(format!(
+                    "part surface {} ({})",
+                    mesh.name,
+                    crate::words::counted(mesh.triangles.len(), "triangle")
+                ));
+                self.error = None;
+                self.set_surface(mesh);
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// The part's surface mesh, if one is loaded.
+    pub fn surface(&self) -> Option<&TriMesh> {
+        self.surface.as_ref().map(|s| &*s.mesh)
+    }
+
+    /// The playback: its time and whether it runs.
+    pub fn playback(&self) -> playback::Playback {
+        self.playback
+    }
+
+    /// Moves the playback to `t_s` (within the plan), as the timeline does.
+    pub fn seek(&mut self, t_s: f64) {
+        let end = self.plan_end_s();
+        self.playback.seek(t_s, end);
+    }
+
+    /// The plan's duration, s (0 without a plan).
+    pub(super) fn plan_end_s(&self) -> f64 {
+        self.plan
+            .as_ref()
+            .and_then(|p| p.samples().last())
+            .map_or(0.0, |s| s.t_s)
+    }
+
+    /// The playback's sample of the plan shown.
+    pub(super) fn playback_sample(&self) -> Option<usize> {
+        let plan = self.plan.as_ref()?;
+        Some(
+            self.playback
+                .sample(plan.params().ts_s, plan.samples().len()),
+        )
+    }
+
+    /// The sample the arm shows: the one hovered in a plot, else the playback's.
+    fn posed_sample(&self) -> Option<usize> {
+        self.hover.or_else(|| self.playback_sample())
+    }
+
+    /// The arm's pose drawn (None: no robot or joint path, the arm hidden, or no solution
+    /// at the sample).
+    pub fn arm_pose(&self) -> Option<&ArmPose> {
+        self.arm.as_ref().map(|a| &a.pose)
+    }
+
+    /// The arm's joints at the playback's pose, in the part's frame, mm (for framing the
+    /// camera); empty when the arm is not shown.
+    pub(super) fn arm_outline(&self) -> Vec<[f32; 3]> {
+        let (Some(robot), Some(joints), Some(k)) =
+            (&self.robot, &self.joints, self.playback_sample())
+        else {
+            return Vec::new();
+        };
+        if !self.settings.show_robot {
+            return Vec::new();
+        }
+        let Some(pose) = ArmPose::at(robot, joints, k) else {
+            return Vec::new();
+        };
+        let to_part = arm::part_from_base(robot);
+        let (points, _) = robot.kinematics.skeleton(pose.q_rad);
+        points
+            .iter()
+            .map(|p| {
+                let q = to_part * nalgebra::Point3::from(*p);
+                [q.x as f32, q.y as f32, q.z as f32]
+            })
+            .collect()
+    }
+
+    /// The arm at the sample shown, rebuilt when the pose or the robot changed.
+    fn refresh_arm(&mut self) {
+        let pose = match (&self.robot, &self.joints, self.posed_sample()) {
+            (Some(r), Some(j), Some(k)) if self.settings.show_robot => ArmPose::at(r, j, k),
+            _ => None,
+        };
+        let (Some(pose), Some(robot)) = (pose, &self.robot) else {
+            self.arm = None;
+            return;
+        };
+        let address = Arc::as_ptr(robot) as usize;
+        if self
+            .arm
+            .as_ref()
+            .is_some_and(|a| a.pose == pose && a.robot == address)
+        {
+            return;
+        }
+        self.solids_generation += 1;
+        self.arm = Some(ArmSolids {
+            vertices: Arc::new(arm::solids(robot, &pose)),
+            pose,
+            robot: address,
+            generation: self.solids_generation,
+        });
+    }
+
+    /// The playback keys, and the playback run on by the frame's time.
+    pub(super) fn playback_keys(&mut self, ctx: &egui::Context) {
+        let end = self.plan_end_s();
+        let actions = playback::keys(
+            ctx,
+            self.playback.t_s,
+            end,
+            &mut self.settings.playback_rate,
+        );
+        self.actions.extend(actions);
+        let dt = ctx.input(|i| i.stable_dt) as f64;
+        self.playback.advance(dt, self.settings.playback_rate, end);
+    }
+
+    /// The 3-D view of the path, coloured by speed or joint use, with the hovered sample,
+    /// the arm and the part's surface; the timeline beneath.
+    pub(super) fn view_ui(&mut self, ui: &mut egui::Ui) {
+        if self.plan.is_some() {
+            let end = self.plan_end_s();
+            egui::Panel::bottom("timeline").show(ui, |ui| {
+                playback::timeline_ui(
+                    ui,
+                    &self.playback,
+                    end,
+                    &mut self.settings.playback_rate,
+                    &mut self.actions,
+                );
+            });
+        }
+        self.refresh_arm();
+        let points = self.part.via.points();
+        let selected: Vec<[f64; 3]> = self.selection.iter().map(|i| points[i].pos_mm).collect();
+        let eye = self.camera.eye() - nalgebra::Point3::from(self.camera.target_mm);
+        let towards_eye = eye.try_normalize(1e-9).unwrap_or(nalgebra::Vector3::z());
+        let solids = SolidsFrame {
+            mesh: self
+                .surface
+                .as_ref()
+                .filter(|_| self.settings.show_surface)
+                .map(|s| (s.vertices.clone(), s.generation)),
+            arm: self
+                .arm
+                .as_ref()
+                .map(|a| (a.vertices.clone(), a.generation)),
+            towards_eye: towards_eye.into(),
+        };
+        let input = view3d::ViewInput {
+            segments: &self.segments,
+            generation: self.scene_generation,
+            gpu: self.gpu,
+            solids: Some(solids),
+            legend: match (&self.joints, &self.comparison, self.settings.path_colour) {
+                (Some(j), _, PathColour::JointUse) => {
+                    Some(("joint use [%]", 0.0, 100.0 * scene::joint_range(j)))
+                }
+                (_, Some(c), PathColour::Deviation) => {
+                    Some(("deviation [mm]", 0.0, scene::deviation_range(c)))
+                }
+                _ => self.plan.as_deref().map(|p| {
+                    let (a, b) = scene::speed_range(p);
+                    ("speed [m/s]", a, b)
+                }),
+            },
+            marker: self
+                .hover
+                .and_then(|k| self.plan.as_ref()?.samples().get(k))
+                .map(|s| (s.pos_mm, s.quat)),
+            selected: &selected,
+        };
+        let out = view3d::view_ui(ui, &mut self.camera, &mut self.box_from, &input);
+        self.view_rect = Some(out.rect);
+        self.robot_overlay(ui, out.rect);
+        if let Some(pick) = out.pick {
+            self.pick(pick, out.rect);
+        }
+    }
+
+    /// The base's frame and the joint table, over the view, when the arm is shown.
+    fn robot_overlay(&self, ui: &egui::Ui, rect: egui::Rect) {
+        let (Some(robot), Some(_), Some(k)) = (&self.robot, &self.joints, self.posed_sample())
+        else {
+            return;
+        };
+        if !self.settings.show_robot {
+            return;
+        }
+        let painter = ui.painter_at(rect);
+        let camera = self.camera;
+        arm::base_frame(&painter, &|p| view3d::project(&camera, rect, p), robot);
+        let t = self
+            .plan
+            .as_ref()
+            .and_then(|p| p.samples().get(k))
+            .map_or(0.0, |s| s.t_s);
+        arm::joint_table(&painter, rect, robot, self.arm_pose(), t);
+    }
+}

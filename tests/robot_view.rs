@@ -1,0 +1,276 @@
+//! The robot and the part in the 3-D view, headless: the arm posed by the plan's joint
+//! angles at two instants of the hood, a part given by normals on its surface mesh (STL and
+//! OBJ alike), the playback's keys and buttons, a bad mesh, and `render --at` and `--part`
+//! from the command line. `UPDATE_SNAPSHOTS=1` rewrites the snapshots.
+#![cfg(feature = "gui")]
+
+mod common;
+
+use egui_kittest::SnapshotOptions;
+use egui_kittest::kittest::Queryable;
+use pathtune::app::StartOptions;
+use pathtune::headless;
+use pathtune::io::mesh::TriMesh;
+
+const W: u32 = 1280;
+const H: u32 = 800;
+
+fn start(part: pathtune::io::points_csv::LoadedPoints) -> StartOptions {
+    StartOptions {
+        part,
+        params: Some(Default::default()),
+        ephemeral: true,
+        plot_tab: None,
+        show_arrows: None,
+        show_frames: Some(false),
+        robot: None,
+        recorded: None,
+        surface: None,
+        at_s: None,
+    }
+}
+
+fn hood() -> StartOptions {
+    start(pathtune::io::hood::hood().unwrap())
+}
+
+fn options() -> SnapshotOptions {
+    SnapshotOptions::new()
+        .threshold(1.5)
+        .max_failed_pixels(400)
+        .output_path("tests/snapshots")
+}
+
+type Harness = egui_kittest::Harness<'static, pathtune::app::App>;
+
+fn harness(start: StartOptions) -> Harness {
+    let rs = headless::render_state().expect("a software adapter (lavapipe or llvmpipe)");
+    let mut h = headless::harness(start, W, H, rs);
+    headless::settle(&mut h, std::time::Duration::from_secs(120)).unwrap();
+    h
+}
+
+/// Pixels that differ between two renders of the same size.
+fn changed(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
+}
+
+/// The sample at `t_s` of the harness's plan.
+fn sample_at(h: &Harness, t_s: f64) -> usize {
+    let plan = h.state().plan().unwrap();
+    (t_s / plan.params().ts_s).round() as usize
+}
+
+#[test]
+fn the_arm_follows_the_plan_at_two_instants_of_the_hood() {
+    let mut images = Vec::new();
+    for (name, t) in [("hood_arm_at_5s", 5.0), ("hood_arm_at_20s", 20.0)] {
+        let mut h = harness(StartOptions {
+            at_s: Some(t),
+            ..hood()
+        });
+        let pose = h.state().arm_pose().expect("the arm is drawn").clone();
+        assert_eq!(pose.sample, sample_at(&h, t));
+        // The exported joint angles of that sample, exactly.
+        assert_eq!(pose.q_rad, h.state().joints().unwrap().q[pose.sample]);
+        let img = headless::image(&mut h).unwrap();
+        egui_kittest::image_snapshot_options(&img, name, &options());
+        // Without the arm the view changes where it stood.
+        h.state_mut().settings.show_robot = false;
+        h.run();
+        assert!(h.state().arm_pose().is_none());
+        let bare = headless::image(&mut h).unwrap();
+        assert!(
+            changed(&img, &bare) > 5_000,
+            "{} pixels",
+            changed(&img, &bare)
+        );
+        images.push(img);
+    }
+    let moved = changed(&images[0], &images[1]);
+    assert!(
+        moved > 5_000,
+        "the arm moved {moved} pixels between 5 s and 20 s"
+    );
+}
+
+/// A curved panel (a cylinder of radius 500 mm about x), 600 x 500 mm, as triangles, and a
+/// wavy seam on it given by its normals.
+fn curved_panel() -> (Vec<[[f64; 3]; 3]>, String) {
+    let r = 500.0;
+    let z = |y: f64| (r * r - y * y).sqrt() - r;
+    let at = |i: usize, j: usize| {
+        let (x, y) = (-300.0 + 20.0 * i as f64, -250.0 + 20.0 * j as f64);
+        [x, y, z(y)]
+    };
+    let mut tris = Vec::new();
+    for i in 0..30 {
+        for j in 0..25 {
+            tris.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            tris.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    let mut csv = String::from("x,y,z,nx,ny,nz\n");
+    for k in 0..=50 {
+        let x = -250.0 + 10.0 * k as f64;
+        let y = 120.0 * (x / 100.0).sin();
+        let n = [0.0, y / r, (z(y) + r) / r];
+        csv += &format!("{x},{y},{},{},{},{}\n", z(y), n[0], n[1], n[2]);
+    }
+    (tris, csv)
+}
+
+#[test]
+fn a_part_given_by_normals_stands_on_its_surface_mesh_from_stl_and_obj_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    let (tris, csv) = curved_panel();
+    let seam = dir.path().join("seam.csv");
+    std::fs::write(&seam, csv).unwrap();
+    let stl = dir.path().join("panel.stl");
+    std::fs::write(&stl, common::mesh::binary_stl("panel", &tris)).unwrap();
+    let obj = dir.path().join("panel.obj");
+    std::fs::write(&obj, common::mesh::obj(&tris)).unwrap();
+    let mut part = pathtune::io::points_csv::load(&seam, Default::default()).unwrap();
+    // The status bar names the part: not its temporary folder, in a snapshot.
+    part.name = "seam.csv".into();
+    let meshes: Vec<TriMesh> = [&stl, &obj]
+        .iter()
+        .map(|p| pathtune::io::mesh::load(p).unwrap())
+        .collect();
+    assert_eq!(meshes[0].triangles.len(), 1500);
+    assert_eq!(meshes[0].triangles, meshes[1].triangles);
+    let mut images = Vec::new();
+    for mesh in meshes {
+        let mut h = harness(StartOptions {
+            surface: Some(mesh),
+            at_s: Some(1.5),
+            ..start(part.clone())
+        });
+        assert_eq!(h.state().surface().unwrap().triangles.len(), 1500);
+        assert!(h.state().arm_pose().is_some(), "the seam is in reach");
+        images.push(headless::image(&mut h).unwrap());
+        // Without the surface the view changes under the path.
+        h.state_mut().settings.show_surface = false;
+        h.run();
+        let bare = headless::image(&mut h).unwrap();
+        assert!(changed(&images[images.len() - 1], &bare) > 5_000);
+    }
+    assert_eq!(changed(&images[0], &images[1]), 0, "STL and OBJ draw alike");
+    egui_kittest::image_snapshot_options(&images[0], "seam_on_part_surface", &options());
+}
+
+#[test]
+fn playback_plays_pauses_steps_and_changes_speed_from_keys_and_buttons() {
+    let mut h = harness(hood());
+    assert_eq!(h.state().playback().t_s, 0.0);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(h.state().playback().playing);
+    // Each of kittest's frames is `stable_dt` of real time.
+    let dt = h.ctx.input(|i| i.stable_dt) as f64;
+    let t0 = h.state().playback().t_s;
+    h.run_steps(8);
+    let t1 = h.state().playback().t_s;
+    approx::assert_abs_diff_eq!(t1 - t0, 8.0 * dt, epsilon = 1e-6);
+    // The arm follows: its sample is the playback's.
+    assert_eq!(h.state().arm_pose().unwrap().sample, sample_at(&h, t1));
+    for _ in 0..2 {
+        h.key_press(egui::Key::ArrowUp);
+        h.run_steps(1);
+    }
+    assert_eq!(h.state().settings.playback_rate, 4.0);
+    let t2 = h.state().playback().t_s;
+    h.run_steps(4);
+    let t3 = h.state().playback().t_s;
+    approx::assert_abs_diff_eq!(t3 - t2, 4.0 * 4.0 * dt, epsilon = 1e-6);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(!h.state().playback().playing);
+    let paused = h.state().playback().t_s;
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(1);
+    approx::assert_abs_diff_eq!(h.state().playback().t_s, paused + 0.1, epsilon = 1e-9);
+    h.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::ArrowLeft);
+    h.run_steps(1);
+    approx::assert_abs_diff_eq!(h.state().playback().t_s, paused - 0.9, epsilon = 1e-9);
+    h.key_press(egui::Key::End);
+    h.run_steps(1);
+    let end = h.state().plan().unwrap().samples().last().unwrap().t_s;
+    assert_eq!(h.state().playback().t_s, end);
+    // Play at the end starts again from the beginning; the button does what space does.
+    h.get_by_label("Play").click();
+    h.run_steps(2);
+    assert!(h.state().playback().playing);
+    assert!(h.state().playback().t_s < 0.5);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert!(!h.state().playback().playing);
+    h.key_press(egui::Key::Home);
+    h.run_steps(1);
+    assert_eq!(h.state().arm_pose().unwrap().sample, 0);
+}
+
+#[test]
+fn a_bad_mesh_names_its_file_and_place_and_keeps_the_last_surface() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(hood());
+    let panel = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/hood_panel.stl");
+    h.state_mut().load_surface(&panel);
+    h.run();
+    let count = h.state().surface().unwrap().triangles.len();
+    assert!(h.state().error().is_none());
+    let bad = dir.path().join("broken.obj");
+    std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    h.state_mut().load_surface(&bad);
+    h.run();
+    let e = h.state().error().unwrap().to_string();
+    assert!(e.contains("broken.obj: line 4: face index 9"), "{e}");
+    assert_eq!(h.state().surface().unwrap().triangles.len(), count);
+    let cut = dir.path().join("cut.stl");
+    let bytes = std::fs::read(&panel).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() - 10]).unwrap();
+    h.state_mut().load_surface(&cut);
+    h.run();
+    let e = h.state().error().unwrap().to_string();
+    assert!(e.contains("cut.stl") && e.contains("bytes 80-83"), "{e}");
+    assert_eq!(h.state().surface().unwrap().triangles.len(), count);
+}
+
+#[test]
+fn render_at_an_instant_with_a_part_surface_and_its_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("at.png");
+    let o = out.to_str().unwrap();
+    let panel = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/hood_panel.stl");
+    let r = common::pathtune(&["render", "--out", o, "--at", "12", "--part", panel]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (W, H));
+    for (args, want) in [
+        (
+            vec!["--at", "99"],
+            "--at 99: past the plan's end: valid 0..28.9",
+        ),
+        (
+            vec!["--at", "-1"],
+            "--at -1: the instant must be a time >= 0 s",
+        ),
+        (
+            vec!["--part", "/nonexistent/p.stl"],
+            "/nonexistent/p.stl: cannot read",
+        ),
+        (
+            vec!["--part", "Cargo.toml"],
+            "Cargo.toml: not a mesh this reads",
+        ),
+    ] {
+        let out2 = dir.path().join("bad.png");
+        let mut a = vec!["render", "--out", out2.to_str().unwrap()];
+        a.extend(args);
+        let r = common::pathtune(&a);
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(want), "{stderr}");
+        assert!(!out2.exists());
+    }
+}
