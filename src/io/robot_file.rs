@@ -24,7 +24,25 @@ pub fn load(path: &Path) -> Result<Robot, RobotError> {
     let bytes = super::input_file::read_capped(path, super::input_file::ROBOT_CAP).map_err(err)?;
     let text =
         String::from_utf8(bytes).map_err(|_| err("not a text file (invalid UTF-8)".into()))?;
-    parse(&file, &text)
+    let mut robot = parse(&file, &text)?;
+    // The links' meshes, relative to the robot file, checked now so a bad one is named
+    // with the robot file.
+    let dir = path.parent().unwrap_or(Path::new("."));
+    robot.meshes = robot.meshes.map(|f| dir.join(f).display().to_string());
+    link_meshes(&robot).map_err(err)?;
+    Ok(robot)
+}
+
+/// The base's and the links' meshes the robot file names (`[meshes]`), each None where it
+/// names none; an error names the key and the mesh file's own error.
+pub fn link_meshes(robot: &Robot) -> Result<[Option<super::mesh::TriMesh>; 7], String> {
+    let mut out: [Option<super::mesh::TriMesh>; 7] = Default::default();
+    for (o, (key, file)) in out.iter_mut().zip(robot.meshes.files()) {
+        if let Some(f) = file {
+            *o = Some(super::mesh::load(Path::new(f)).map_err(|e| format!("meshes.{key}: {e}"))?);
+        }
+    }
+    Ok(out)
 }
 
 /// Parses and checks a robot description; errors name the file and the field.
@@ -97,6 +115,41 @@ pub struct RobotError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn link_meshes_are_found_beside_the_robot_file_and_a_bad_one_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("arm.obj"),
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )
+        .unwrap();
+        let text = format!("{NJ130_TOML}\n[meshes]\nlink2 = \"arm.obj\"\n");
+        let p = dir.path().join("r.toml");
+        std::fs::write(&p, &text).unwrap();
+        let r = load(&p).unwrap();
+        let meshes = link_meshes(&r).unwrap();
+        assert_eq!(meshes[2].as_ref().unwrap().triangles.len(), 1);
+        assert!(
+            meshes
+                .iter()
+                .enumerate()
+                .all(|(i, m)| i == 2 || m.is_none())
+        );
+        std::fs::write(dir.path().join("arm.obj"), "v 0 0 0\nf 1 2 3\n").unwrap();
+        let e = load(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("r.toml: meshes.link2:") && e.contains("arm.obj: line 2: face index 2"),
+            "{e}"
+        );
+        let bad = format!("{NJ130_TOML}\n[meshes]\nlink7 = \"arm.obj\"\n");
+        assert!(
+            parse("r.toml", &bad)
+                .unwrap_err()
+                .to_string()
+                .contains("link7")
+        );
+    }
 
     #[test]
     fn the_default_robot_parses() {

@@ -47,6 +47,60 @@ pub struct Robot {
     /// The robot's base in the world (Comau $BASE); none given: the world is the base.
     #[serde(default, skip_serializing_if = "Pos::is_zero")]
     pub base: Pos,
+    /// Meshes to draw the links with; none given: solids made from the kinematics.
+    #[serde(default, skip_serializing_if = "LinkMeshes::is_empty")]
+    pub meshes: LinkMeshes,
+}
+
+/// The `[meshes]` table of a robot file: a triangle mesh (STL or OBJ) for the base and for
+/// each link, drawn instead of the solids made from the kinematics. Each is in the base
+/// frame, mm, with the arm at its model's zero pose (every link straight up: the joint
+/// values `-offsets_deg`), so a CAD model exported in that pose needs no frames of its own;
+/// link i moves with axes 1..i ([`Opw::link_poses`]). Paths are relative to the robot file
+/// (the loader makes them absolute).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkMeshes {
+    pub base: Option<String>,
+    pub link1: Option<String>,
+    pub link2: Option<String>,
+    pub link3: Option<String>,
+    pub link4: Option<String>,
+    pub link5: Option<String>,
+    pub link6: Option<String>,
+}
+
+impl LinkMeshes {
+    /// The base's and the six links' files, with their keys.
+    pub fn files(&self) -> [(&'static str, Option<&str>); 7] {
+        [
+            ("base", self.base.as_deref()),
+            ("link1", self.link1.as_deref()),
+            ("link2", self.link2.as_deref()),
+            ("link3", self.link3.as_deref()),
+            ("link4", self.link4.as_deref()),
+            ("link5", self.link5.as_deref()),
+            ("link6", self.link6.as_deref()),
+        ]
+    }
+
+    /// The same with each file replaced by `f` of it.
+    pub fn map(&self, f: impl Fn(&str) -> String) -> Self {
+        let m = |v: &Option<String>| v.as_deref().map(&f);
+        Self {
+            base: m(&self.base),
+            link1: m(&self.link1),
+            link2: m(&self.link2),
+            link3: m(&self.link3),
+            link4: m(&self.link4),
+            link5: m(&self.link5),
+            link6: m(&self.link6),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.files().iter().all(|(_, f)| f.is_none())
+    }
 }
 
 /// The longest link an arm description may give, mm (100 m: no arm; beyond it a unit

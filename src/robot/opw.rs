@@ -275,6 +275,38 @@ impl Opw {
         pose::pose(r, p)
     }
 
+    /// How each link has moved from the model's zero pose (every link straight up) at
+    /// robot joint values `q` (rad): link i turned by axes 1..i, each about its axis at
+    /// the zero pose: z through the foot, y through the shoulder (a1, b, c1) and the elbow
+    /// (a1, b, c1 + c2), z along the forearm (x = a1 + a2, y = b), y through the wrist
+    /// centre (a1 + a2, b, c1 + c2 + c3), z along the flange. Their product is the model
+    /// of [`Opw::forward`]: the last link takes the zero pose's flange to the flange.
+    pub fn link_poses(&self, q: [f64; 6]) -> [Pose; 6] {
+        let t = self.model_of(q);
+        let (x, y) = (self.a1 + self.a2, self.b);
+        let about = |axis: nalgebra::Unit<nalgebra::Vector3<f64>>, at: [f64; 3], angle: f64| {
+            let r = nalgebra::Rotation3::from_axis_angle(&axis, angle);
+            let p = nalgebra::Vector3::from(at);
+            Pose::from_parts((p - r * p).into(), r)
+        };
+        let (z_axis, y_axis) = (nalgebra::Vector3::z_axis(), nalgebra::Vector3::y_axis());
+        let turns = [
+            about(z_axis, [0.0; 3], t[0]),
+            about(y_axis, [self.a1, self.b, self.c1], t[1]),
+            about(y_axis, [self.a1, self.b, self.c1 + self.c2], t[2]),
+            about(z_axis, [x, y, 0.0], t[3]),
+            about(y_axis, [x, y, self.c1 + self.c2 + self.c3], t[4]),
+            about(z_axis, [x, y, 0.0], t[5]),
+        ];
+        let mut out = [Pose::identity(); 6];
+        let mut acc = Pose::identity();
+        for (o, turn) in out.iter_mut().zip(turns) {
+            acc *= turn;
+            *o = acc;
+        }
+        out
+    }
+
     /// The arm's joints in the base frame (mm) for robot joint values `q` (rad), to draw
     /// its links: the foot (0), axis 1 at the shoulder's height (1), the shoulder (2), the
     /// elbow (3), the forearm's offset a2 (4), the wrist centre (5) and the flange (6); and
@@ -595,6 +627,38 @@ mod tests {
         // The NJ130's forearm horizontal: the wrist centre at (1455.58, 0, 2240) mm.
         let (p, _) = r.skeleton([0.0, 0.0, (-90.0f64).to_radians(), 0.0, 0.0, 0.0]);
         approx::assert_abs_diff_eq!(d(p[5], [1455.58, 0.0, 2240.0]), 0.0, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn the_links_moved_from_the_zero_pose_end_at_the_flange() {
+        let r = robot();
+        let zero = r.forward(std::array::from_fn(|i| -r.offsets_deg[i].to_radians()));
+        for q in [
+            [0.4, 0.3, -1.9, 1.0, 1.2, -0.5],
+            [-2.0, -0.6, -0.7, -3.0, -0.4, 2.0],
+        ] {
+            let links = r.link_poses(q);
+            let moved = links[5] * zero;
+            let f = r.forward(q);
+            approx::assert_abs_diff_eq!(
+                (moved.translation.vector - f.translation.vector).amax(),
+                0.0,
+                epsilon = 1e-9
+            );
+            approx::assert_abs_diff_eq!(
+                (moved.rotation.matrix() - f.rotation.matrix()).amax(),
+                0.0,
+                epsilon = 1e-12
+            );
+            // The elbow moves with link 2: the zero pose's elbow goes to the skeleton's.
+            let (p, _) = r.skeleton(q);
+            let elbow = links[1] * nalgebra::Point3::new(r.a1, r.b, r.c1 + r.c2);
+            approx::assert_abs_diff_eq!(
+                (elbow.coords - nalgebra::Vector3::from(p[3])).amax(),
+                0.0,
+                epsilon = 1e-9
+            );
+        }
     }
 
     #[test]
