@@ -1,6 +1,7 @@
 //! The real window's frame intervals: the app under eframe at 1280x800 on whatever display
 //! there is (`xvfb-run cargo bench --bench window` on a machine without one), its frames
-//! repainted back to back, idle and then with `Acc_pos` moved every frame. It prints (to
+//! repainted back to back, idle, then with `Acc_pos` moved every frame, then playing the
+//! plan (the arm posed anew every frame, at 20 ms of plan a frame). It prints (to
 //! standard error, as the other benches) the median interval and the 10th and 90th
 //! percentiles of each after a warm-up, the app's own time a frame, and, while moving, how
 //! many frames the shown plan trails the slider. Unlike the `frame` bench, nothing is read
@@ -36,6 +37,8 @@ fn acc_pos_of(frame: u32) -> f64 {
 struct Timed {
     app: App,
     moving: bool,
+    /// The third phase: the playback moves every frame, so the arm is drawn anew.
+    playing: bool,
     last: Option<Instant>,
     intervals: Vec<f64>,
     frame: u32,
@@ -56,6 +59,9 @@ impl eframe::App for Timed {
         if self.moving {
             self.app.settings.params.acc_pos = acc_pos_of(self.frame);
         }
+        if self.playing {
+            self.app.seek(0.02 * (self.frame % 1000) as f64);
+        }
         let started = Instant::now();
         eframe::App::ui(&mut self.app, ui, frame);
         self.ui_ms.push(started.elapsed().as_secs_f64() * 1e3);
@@ -68,17 +74,22 @@ impl eframe::App for Timed {
         }
         ui.ctx().request_repaint();
         if self.intervals.len() == WARM_UP + FRAMES {
-            report(&self.intervals[WARM_UP..], self.moving);
-            report_ui(&self.ui_ms[WARM_UP..], self.moving);
+            let what = match (self.moving, self.playing) {
+                (true, _) => "Acc_pos moving every frame",
+                (_, true) => "playing (the arm posed anew every frame)",
+                _ => "idle",
+            };
+            report(&self.intervals[WARM_UP..], what);
+            report_ui(&self.ui_ms[WARM_UP..], what);
             if self.moving {
                 report_lag(&self.lags[WARM_UP..]);
             }
             self.intervals.clear();
             self.ui_ms.clear();
-            if self.moving {
+            if self.playing {
                 ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            self.moving = true;
+            (self.playing, self.moving) = (self.moving, !self.moving && !self.playing);
         }
     }
 
@@ -87,15 +98,10 @@ impl eframe::App for Timed {
     }
 }
 
-fn report(intervals: &[f64], moving: bool) {
+fn report(intervals: &[f64], what: &str) {
     let mut t = intervals.to_vec();
     t.sort_by(f64::total_cmp);
     let at = |q: usize| t[(t.len() - 1) * q / 100];
-    let what = if moving {
-        "Acc_pos moving every frame"
-    } else {
-        "idle"
-    };
     eprintln!(
         "window 1280x800, {what}: median frame interval {:.1} ms (p10 {:.1}, p90 {:.1})",
         at(50),
@@ -107,16 +113,11 @@ fn report(intervals: &[f64], moving: bool) {
 /// The app's share of the frame on the UI thread: layout, and in the moving phase the
 /// plan made in the frame or taken from the worker (the rest is egui's tessellation, the
 /// render and the present).
-fn report_ui(ui_ms: &[f64], moving: bool) {
+fn report_ui(ui_ms: &[f64], what: &str) {
     let mut t = ui_ms.to_vec();
     t.sort_by(f64::total_cmp);
     eprintln!(
-        "window 1280x800, {}: the app's own time a frame {:.2} ms median (p90 {:.2})",
-        if moving {
-            "Acc_pos moving every frame"
-        } else {
-            "idle"
-        },
+        "window 1280x800, {what}: the app's own time a frame {:.2} ms median (p90 {:.2})",
         t[(t.len() - 1) / 2],
         t[(t.len() - 1) * 9 / 10]
     );
@@ -162,6 +163,7 @@ fn main() {
         plot_tab: None,
         show_arrows: None,
         show_frames: None,
+        show_robot: None,
         robot: None,
         recorded: None,
         surface: None,
@@ -174,6 +176,7 @@ fn main() {
             Ok(Box::new(Timed {
                 app: App::new(cc, start),
                 moving: false,
+                playing: false,
                 last: None,
                 intervals: Vec::new(),
                 frame: 0,

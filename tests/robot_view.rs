@@ -23,6 +23,7 @@ fn start(part: pathtune::io::points_csv::LoadedPoints) -> StartOptions {
         plot_tab: None,
         show_arrows: None,
         show_frames: Some(false),
+        show_robot: None,
         robot: None,
         recorded: None,
         surface: None,
@@ -208,6 +209,22 @@ fn playback_plays_pauses_steps_and_changes_speed_from_keys_and_buttons() {
     h.key_press(egui::Key::Home);
     h.run_steps(1);
     assert_eq!(h.state().arm_pose().unwrap().sample, 0);
+    // The plots draw the playback's cursor (named in their legend).
+    assert!(h.query_by_label("playback").is_some());
+}
+
+/// A file dropped on the window, as the windowing layer hands it over.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
 }
 
 #[test]
@@ -226,6 +243,21 @@ fn a_bad_mesh_names_its_file_and_place_and_keeps_the_last_surface() {
     let e = h.state().error().unwrap().to_string();
     assert!(e.contains("broken.obj: line 4: face index 9"), "{e}");
     assert_eq!(h.state().surface().unwrap().triangles.len(), count);
+    // A mesh dropped on the window is taken as the part's surface, not as via-points.
+    let obj = dir.path().join("square.obj");
+    std::fs::write(
+        &obj,
+        "v 0 0 0\nv 100 0 0\nv 100 100 0\nv 0 100 0\nf 1 2 3 4\n",
+    )
+    .unwrap();
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(obj.clone())));
+    h.run();
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    assert_eq!(h.state().surface().unwrap().triangles.len(), 2);
+    assert_eq!(h.state().part().via.len(), 70, "the hood stays loaded");
+    h.state_mut().load_surface(&panel);
     let cut = dir.path().join("cut.stl");
     let bytes = std::fs::read(&panel).unwrap();
     std::fs::write(&cut, &bytes[..bytes.len() - 10]).unwrap();
@@ -273,4 +305,113 @@ fn render_at_an_instant_with_a_part_surface_and_its_errors() {
         assert!(stderr.contains(want), "{stderr}");
         assert!(!out2.exists());
     }
+}
+
+#[test]
+fn an_axis_out_of_range_turns_its_link_red_and_its_breach_keeps_the_panels_in_place() {
+    use pathtune::app::arm::Standing;
+    let text = pathtune::io::robot_file::NJ130_TOML.replacen(
+        "min_deg = -180.0\nmax_deg = 180.0",
+        "min_deg = -10.0\nmax_deg = 10.0",
+        1,
+    );
+    let robot = pathtune::io::robot_file::parse("narrow.toml", &text).unwrap();
+    let mut h = harness(StartOptions {
+        robot: Some(robot),
+        at_s: Some(12.0),
+        ..hood()
+    });
+    let j = h.state().joints().unwrap();
+    assert!(!j.metrics.range_breaches.is_empty());
+    let pose = h.state().arm_pose().unwrap();
+    assert!(pose.q_rad[0].to_degrees() < -10.0, "{:?}", pose.q_rad);
+    assert_eq!(pose.standing[0], Standing::Over);
+    // The breach's rows fit the metrics panel: the view ends where that panel begins (a
+    // row too wide for it once pushed the view and the plots under it).
+    let view = h.state().view_rect().unwrap();
+    assert!(
+        view.right() <= (W - 330) as f32 + 1.0,
+        "the view reaches {}",
+        view.right()
+    );
+    let img = headless::image(&mut h).unwrap();
+    img.save(std::env::temp_dir().join("pathtune_out_of_range.png"))
+        .unwrap();
+}
+
+/// The arm stands on the path of real programs too: at the middle of each committed one
+/// (`tests/programs`: a laser-scanned weld seam, a WAAM zig-zag), its tool tip, in the
+/// part's frame, is the plan's position.
+#[test]
+fn on_real_programs_the_arm_s_tool_tip_is_on_the_path() {
+    use pathtune::app::arm::{part_from_base, tool_in_base};
+    let robot = pathtune::io::robot_file::nj130().unwrap();
+    for name in ["laser_scan_weld_seam.csv", "gcode_waam_zigzag.csv"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/programs")
+            .join(name);
+        let part = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
+        let mut h = harness(start(part));
+        let end = h.state().plan().unwrap().samples().last().unwrap().t_s;
+        for t in [0.25 * end, 0.5 * end, 0.75 * end] {
+            h.state_mut().seek(t);
+            h.run();
+            let pose = h.state().arm_pose().expect("the arm is drawn").clone();
+            assert_eq!(pose.sample, sample_at(&h, t), "{name}");
+            let tip = part_from_base(&robot) * tool_in_base(&robot, pose.q_rad);
+            let want =
+                nalgebra::Vector3::from(h.state().plan().unwrap().samples()[pose.sample].pos_mm);
+            let off = (tip.translation.vector - want).norm();
+            assert!(
+                off < 0.01,
+                "{name} at {t} s: the tool tip is {off} mm off the path"
+            );
+        }
+    }
+}
+
+/// A robot file's link meshes (in the base frame at the zero pose) are drawn for their links.
+#[test]
+fn a_robot_file_s_link_mesh_is_drawn_in_the_window() {
+    let dir = tempfile::tempdir().unwrap();
+    // A plinth under the robot, 1200 mm square and 300 mm high, as the base's mesh.
+    let (a, h) = (600.0, 300.0);
+    let c = |x: f64, y: f64, z: f64| [x, y, z];
+    let quad = |p: [[f64; 3]; 4]| [[p[0], p[1], p[2]], [p[0], p[2], p[3]]];
+    let mut tris = Vec::new();
+    for q in [
+        [c(-a, -a, h), c(a, -a, h), c(a, a, h), c(-a, a, h)],
+        [c(-a, -a, 0.0), c(a, -a, 0.0), c(a, -a, h), c(-a, -a, h)],
+        [c(a, -a, 0.0), c(a, a, 0.0), c(a, a, h), c(a, -a, h)],
+        [c(a, a, 0.0), c(-a, a, 0.0), c(-a, a, h), c(a, a, h)],
+        [c(-a, a, 0.0), c(-a, -a, 0.0), c(-a, -a, h), c(-a, a, h)],
+    ] {
+        tris.extend(quad(q));
+    }
+    std::fs::write(
+        dir.path().join("plinth.stl"),
+        common::mesh::binary_stl("plinth", &tris),
+    )
+    .unwrap();
+    let file = dir.path().join("nj130_plinth.toml");
+    let text = format!(
+        "{}\n[meshes]\nbase = \"plinth.stl\"\n",
+        pathtune::io::robot_file::NJ130_TOML
+    );
+    std::fs::write(&file, text).unwrap();
+    let mut h = harness(hood());
+    let before = headless::image(&mut h).unwrap();
+    h.state_mut().load_robot(&file);
+    headless::settle(&mut h, std::time::Duration::from_secs(120)).unwrap();
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    assert!(h.state().arm_pose().is_some());
+    let after = headless::image(&mut h).unwrap();
+    assert!(
+        changed(&before, &after) > 2_000,
+        "{} pixels",
+        changed(&before, &after)
+    );
+    after
+        .save(std::env::temp_dir().join("pathtune_plinth.png"))
+        .unwrap();
 }

@@ -22,6 +22,7 @@ fn start(params: Params) -> StartOptions {
         plot_tab: None,
         show_arrows: None,
         show_frames: None,
+        show_robot: None,
         robot: None,
         recorded: None,
         surface: None,

@@ -179,13 +179,19 @@ fn across(dir: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (u, dir.cross(&u))
 }
 
+/// The base's and the links' meshes from the robot file, None where it names none.
+pub type LinkMeshes = [Option<crate::io::mesh::TriMesh>; 7];
+
 /// The arm at `pose` as triangles in the part's frame: the base and axis 1's column, the
 /// shoulder and elbow housings about axis 2, the upper arm, the forearm (axis 3's part to
 /// the offset a2, axis 4's beyond), the wrist about axis 5, the flange and the tool as a
-/// cone along its z to the tool centre point. Each link takes its axis's tint.
-pub fn solids(robot: &Robot, pose: &ArmPose) -> Vec<SolidVertex> {
+/// cone along its z to the tool centre point. Each link takes its axis's tint. A link the
+/// robot file gives a mesh for is drawn with it instead, moved from the zero pose by
+/// [`crate::robot::Opw::link_poses`].
+pub fn solids(robot: &Robot, pose: &ArmPose, meshes: &LinkMeshes) -> Vec<SolidVertex> {
     let k = &robot.kinematics;
     let (p, _) = k.skeleton(pose.q_rad);
+    let links = k.link_poses(pose.q_rad);
     let v = |i: usize| Vector3::from(p[i]);
     let size = k.c2;
     let link = |a: usize| tint(pose.standing[a], LINK_COLOUR);
@@ -193,6 +199,23 @@ pub fn solids(robot: &Robot, pose: &ArmPose) -> Vec<SolidVertex> {
     let mut s = Solids {
         to_part: part_from_base(robot),
         out: Vec::with_capacity(40_000),
+    };
+    // Link i's mesh, if given, drawn where axes 1..i have moved it (the base: fixed).
+    let mesh = |s: &mut Solids, i: usize| -> bool {
+        let Some(m) = &meshes[i] else {
+            return false;
+        };
+        let moved = if i == 0 {
+            Pose::identity()
+        } else {
+            links[i - 1]
+        };
+        let colour = if i == 0 { HOUSING_COLOUR } else { link(i - 1) };
+        for t in &m.triangles {
+            let [a, b, c] = t.map(|c| moved * Point3::new(c[0] as f64, c[1] as f64, c[2] as f64));
+            s.tri(a.coords, b.coords, c.coords, colour);
+        }
+        true
     };
     // Axis 2's direction: across the arm's plane (from the foot's column to the shoulder's
     // offset, turned by axis 1); axis 5's: across the forearm and the flange.
@@ -212,28 +235,43 @@ pub fn solids(robot: &Robot, pose: &ArmPose) -> Vec<SolidVertex> {
         .unwrap_or_else(|| across(forearm).0);
     // The base, fixed: no axis tints it.
     let base_top = Vector3::new(0.0, 0.0, 0.3 * k.c1);
-    s.cylinder(
-        Vector3::zeros(),
-        base_top,
-        0.3 * size,
-        0.3 * size,
-        HOUSING_COLOUR,
-    );
+    if !mesh(&mut s, 0) {
+        s.cylinder(
+            Vector3::zeros(),
+            base_top,
+            0.3 * size,
+            0.3 * size,
+            HOUSING_COLOUR,
+        );
+    }
     // Axis 1: the column up to the shoulder's height, and out to the shoulder.
-    s.cylinder(base_top, column_top, 0.2 * size, 0.2 * size, link(0));
-    s.capsule(column_top, v(2), 0.12 * size, link(0));
-    s.housing(v(2), axis2, 0.15 * size, 0.42 * size, housing(1));
-    // Axis 2: the upper arm; axis 3: the elbow and the forearm to its offset.
-    s.capsule(v(2), v(3), 0.085 * size, link(1));
-    s.housing(v(3), axis2, 0.11 * size, 0.32 * size, housing(2));
-    s.capsule(v(3), v(4), 0.08 * size, link(2));
+    if !mesh(&mut s, 1) {
+        s.cylinder(base_top, column_top, 0.2 * size, 0.2 * size, link(0));
+        s.capsule(column_top, v(2), 0.12 * size, link(0));
+    }
+    // Axis 2: the shoulder's housing and the upper arm.
+    if !mesh(&mut s, 2) {
+        s.housing(v(2), axis2, 0.15 * size, 0.42 * size, housing(1));
+        s.capsule(v(2), v(3), 0.085 * size, link(1));
+    }
+    // Axis 3: the elbow and the forearm to its offset.
     let split = v(4) + (v(5) - v(4)) * 0.3;
-    s.capsule(v(4), split, 0.075 * size, link(2));
-    // Axis 4: the forearm on to the wrist; axis 5: the wrist's housing.
-    s.capsule(split, v(5), 0.055 * size, link(3));
-    s.housing(v(5), axis5, 0.06 * size, 0.17 * size, housing(4));
-    // Axis 6: the flange; then the tool, a cone to the tool centre point along its z.
-    s.cylinder(v(5), v(6), 0.04 * size, 0.04 * size, link(5));
+    if !mesh(&mut s, 3) {
+        s.housing(v(3), axis2, 0.11 * size, 0.32 * size, housing(2));
+        s.capsule(v(3), v(4), 0.08 * size, link(2));
+        s.capsule(v(4), split, 0.075 * size, link(2));
+    }
+    // Axis 4: the forearm on to the wrist; axis 5: the wrist's housing; axis 6: the flange.
+    if !mesh(&mut s, 4) {
+        s.capsule(split, v(5), 0.055 * size, link(3));
+    }
+    if !mesh(&mut s, 5) {
+        s.housing(v(5), axis5, 0.06 * size, 0.17 * size, housing(4));
+    }
+    if !mesh(&mut s, 6) {
+        s.cylinder(v(5), v(6), 0.04 * size, 0.04 * size, link(5));
+    }
+    // The tool, a cone to the tool centre point along its z.
     let tcp = tool_in_base(robot, pose.q_rad);
     let tip = tcp.translation.vector;
     let tool_z = tcp.rotation * Vector3::z();
@@ -362,7 +400,7 @@ mod tests {
             let tip = to_part * tool_in_base(&robot, pose.q_rad);
             let want = Vector3::from(plan.samples()[k].pos_mm);
             assert!((tip.translation.vector - want).norm() < 0.01, "sample {k}");
-            let solids = solids(&robot, &pose);
+            let solids = solids(&robot, &pose, &Default::default());
             let apex = solids
                 .iter()
                 .filter(|v| v.color == TOOL_COLOUR.to_array())
@@ -373,6 +411,46 @@ mod tests {
                 "sample {k}: the cone's apex is {nearest} mm off"
             );
         }
+    }
+
+    /// A link's mesh, given at the zero pose, is drawn where the link has moved: a triangle
+    /// at the zero pose's flange lands on the flange, in the part's frame.
+    #[test]
+    fn a_link_s_mesh_moves_with_its_link() {
+        let robot = crate::io::robot_file::nj130().unwrap();
+        let k = &robot.kinematics;
+        let f0 = [
+            (k.a1 + k.a2) as f32,
+            k.b as f32,
+            (k.c1 + k.c2 + k.c3 + k.c4) as f32,
+        ];
+        let tri = [
+            f0,
+            [f0[0] + 10.0, f0[1], f0[2]],
+            [f0[0], f0[1] + 10.0, f0[2]],
+        ];
+        let mut meshes: LinkMeshes = Default::default();
+        meshes[6] = Some(crate::io::mesh::TriMesh {
+            name: "flange".into(),
+            triangles: vec![tri],
+        });
+        let q = [0.3, 0.2, -1.7, 0.8, 1.1, -0.4];
+        let pose = ArmPose {
+            sample: 0,
+            q_rad: q,
+            speed_ratio: [0.0; 6],
+            standing: [Standing::Fine; 6],
+        };
+        let plain = solids(&robot, &pose, &Default::default());
+        let with = solids(&robot, &pose, &meshes);
+        // The flange's cylinder (20 sides of 2 triangles, and 2 caps) gives way to one triangle.
+        assert_eq!(plain.len() - with.len(), 3 * (4 * 20 - 1));
+        let flange = part_from_base(&robot) * k.forward(q);
+        let at = flange.translation.vector;
+        let hit = with
+            .iter()
+            .any(|v| (Vector3::new(v.pos[0], v.pos[1], v.pos[2]).cast::<f64>() - at).norm() < 0.01);
+        assert!(hit, "no corner at the flange {at:?}");
     }
 
     #[test]

@@ -162,14 +162,25 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                     .color(warn(j.wrist_singular_samples > 0)),
             );
             ui.end_row();
+            // Two short rows a breach: one long row widened the panel past the window,
+            // and the panels laid out after it with it.
             for b in &j.range_breaches {
-                ui.label(format!("Axis {} outside its range", b.axis));
+                ui.label(format!("Axis {} out of range", b.axis));
                 ui.label(
                     RichText::new(format!(
-                        "{:.1} deg ({}..{}), {:.2}-{:.2} s",
+                        "{:.1}° ({}..{})",
                         b.worst_deg,
                         crate::words::bounded(b.min_deg),
                         crate::words::bounded(b.max_deg),
+                    ))
+                    .monospace()
+                    .color(warn(true)),
+                );
+                ui.end_row();
+                ui.label("");
+                ui.label(
+                    RichText::new(format!(
+                        "{:.2}-{:.2} s",
                         b.first_sample as f64 * ts_s,
                         b.last_sample as f64 * ts_s
                     ))

@@ -66,6 +66,8 @@ pub struct StartOptions {
     /// Show the curvature arrows and the tool frames, instead of the remembered choice.
     pub show_arrows: Option<bool>,
     pub show_frames: Option<bool>,
+    /// Show the arm, instead of the remembered choice.
+    pub show_robot: Option<bool>,
     /// The robot for the joint-space figures (None: the embedded NJ130-2.6).
     pub robot: Option<Robot>,
     /// A log recorded on the controller, to compare with the plan.
@@ -124,6 +126,8 @@ pub struct App {
     surface: Option<stage::Surface>,
     /// The arm as drawn last: its pose, the robot it is of, its triangles.
     arm: Option<stage::ArmSolids>,
+    /// The robot file's link meshes, of the robot loaded.
+    link_meshes: Option<stage::LoadedLinks>,
     /// Bumped for every new surface or arm pose (the solids re-upload).
     solids_generation: u64,
     /// What the controls asked for in the last frame, applied before the next frame's
@@ -179,6 +183,9 @@ impl App {
         if let Some(f) = start.show_frames {
             settings.show_frames = f;
         }
+        if let Some(r) = start.show_robot {
+            settings.show_robot = r;
+        }
         // A part given by normals arrives tipped as the command line asked.
         if start.part.normals.is_some() {
             settings.tip = start.part.tip;
@@ -229,6 +236,7 @@ impl App {
             },
             surface: None,
             arm: None,
+            link_meshes: None,
             solids_generation: 0,
         };
         if let Some(mesh) = start.surface {

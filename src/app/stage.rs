@@ -21,6 +21,9 @@ pub(super) struct Surface {
     generation: u64,
 }
 
+/// The robot's link meshes, loaded once a robot (by address).
+pub(super) type LoadedLinks = (usize, Arc<arm::LinkMeshes>);
+
 /// The arm as drawn: the pose, the robot it is of (by address), its triangles.
 pub(super) struct ArmSolids {
     pose: ArmPose,
@@ -60,6 +63,11 @@ impl App {
             }
             Err(e) => self.error = Some(e.to_string()),
         }
+    }
+
+    /// Where the 3-D view was drawn last frame.
+    pub fn view_rect(&self) -> Option<egui::Rect> {
+        self.view_rect
     }
 
     /// The part's surface mesh, if one is loaded.
@@ -137,11 +145,11 @@ impl App {
             (Some(r), Some(j), Some(k)) if self.settings.show_robot => ArmPose::at(r, j, k),
             _ => None,
         };
-        let (Some(pose), Some(robot)) = (pose, &self.robot) else {
+        let (Some(pose), Some(robot)) = (pose, self.robot.clone()) else {
             self.arm = None;
             return;
         };
-        let address = Arc::as_ptr(robot) as usize;
+        let address = Arc::as_ptr(&robot) as usize;
         if self
             .arm
             .as_ref()
@@ -149,9 +157,23 @@ impl App {
         {
             return;
         }
+        if self.link_meshes.as_ref().is_none_or(|(a, _)| *a != address) {
+            // Checked when the robot file was read; one gone since is said, and the arm
+            // drawn from the kinematics.
+            let meshes = crate::io::robot_file::link_meshes(&robot).unwrap_or_else(|e| {
+                self.error = Some(format!("{}: {e}", robot.name));
+                Default::default()
+            });
+            self.link_meshes = Some((address, Arc::new(meshes)));
+        }
+        let meshes = self
+            .link_meshes
+            .as_ref()
+            .map(|(_, m)| m.clone())
+            .unwrap_or_default();
         self.solids_generation += 1;
         self.arm = Some(ArmSolids {
-            vertices: Arc::new(arm::solids(robot, &pose)),
+            vertices: Arc::new(arm::solids(&robot, &pose, &meshes)),
             pose,
             robot: address,
             generation: self.solids_generation,

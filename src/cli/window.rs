@@ -56,6 +56,9 @@ pub struct RenderCmd {
     /// Leave out the tool frames along the path.
     #[arg(long)]
     pub no_frames: bool,
+    /// Leave out the arm.
+    #[arg(long)]
+    pub no_robot: bool,
 }
 
 // clap stays in the command line: the window's enums get their command-line spellings here
@@ -100,6 +103,7 @@ fn start_options(
         plot_tab: None,
         show_arrows: None,
         show_frames: None,
+        show_robot: None,
         robot,
         recorded: args.load_recorded()?,
         surface: view.load_surface()?,
@@ -150,6 +154,7 @@ pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
         plot_tab: Some(cmd.plot),
         show_arrows: Some(!cmd.no_arrows),
         show_frames: Some(!cmd.no_frames),
+        show_robot: Some(!cmd.no_robot),
         at_s: cmd.at,
         ..start_options(&cmd.plan, &cmd.view, true)?
     };
