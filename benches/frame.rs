@@ -124,7 +124,7 @@ fn big_mesh(n: usize) -> pathtune::io::mesh::TriMesh {
 }
 
 /// The robot and the part in the view: a playback frame (the arm posed anew, so the solids
-/// are drawn again) with and without the arm, with the hood's panel (5 760 triangles) and
+/// are drawn again) with and without the arm, with the hood's panel (5 520 triangles) and
 /// with a 200 000-triangle mesh; and an idle frame over that mesh (drawn once, laid in).
 fn robot_view(c: &mut Criterion) {
     pathtune::process::no_transparent_huge_pages();
@@ -136,7 +136,7 @@ fn robot_view(c: &mut Criterion) {
     let cases = [
         ("no arm, no mesh", false, None),
         ("arm, no mesh", true, None),
-        ("arm, hood panel (5 760 triangles)", true, Some(panel)),
+        ("arm, hood panel (5 520 triangles)", true, Some(panel)),
         ("arm, 200 000-triangle mesh", true, Some(big_mesh(317))),
     ];
     for (name, arm, mesh) in cases {

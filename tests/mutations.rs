@@ -1,5 +1,6 @@
-//! Every reader against mutated input: the via-point CSV, the robot TOML, the moni log and
-//! the window's saved settings, each seeded and mutated 10 000 times (byte flips,
+//! Every reader against mutated input: the via-point CSV, the robot TOML, the moni log, the
+//! part's surface mesh (binary and ASCII STL, OBJ) and the window's saved settings, each
+//! seeded and mutated 10 000 times (byte flips,
 //! truncations, insertions of bytes and of absurd tokens, huge numbers, repeated chunks).
 //! No reader may panic or hang; parts that still parse are planned (one in 50); a sample of
 //! the mutated files goes through the command line, which must exit 0 or 2.
@@ -332,5 +333,89 @@ fn robot_arrays_of_another_length_are_refused_with_their_field() {
             msg.contains(name) || msg.contains("invalid length") || msg.contains("invalid type"),
             "case {case}: {name} with {n} values: {msg}"
         );
+    }
+}
+
+/// A small panel, 4 x 4 squares, 100 mm each, as triangles.
+fn small_panel() -> Vec<[[f64; 3]; 3]> {
+    let at = |i: usize, j: usize| [100.0 * i as f64 - 200.0, 100.0 * j as f64 - 200.0, 0.0];
+    let mut tris = Vec::new();
+    for i in 0..4 {
+        for j in 0..4 {
+            tris.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            tris.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    tris
+}
+
+#[test]
+fn mesh_files_survive_mutation() {
+    let tris = small_panel();
+    let mut ascii = String::from("solid panel\n");
+    for t in &tris {
+        ascii += " facet normal 0 0 1\n  outer loop\n";
+        for p in t {
+            ascii += &format!("   vertex {} {} {}\n", p[0], p[1], p[2]);
+        }
+        ascii += "  endloop\n endfacet\n";
+    }
+    ascii += "endsolid panel\n";
+    let binary = common::mesh::binary_stl("panel", &tris);
+    let obj = common::mesh::obj(&tris);
+    type Parse = fn(&[u8]) -> Result<Vec<pathtune::io::mesh::Triangle>, String>;
+    let seeds: [(&str, &[u8], Parse); 3] = [
+        ("stl-binary", &binary, pathtune::io::mesh::parse_stl),
+        ("stl-ascii", ascii.as_bytes(), pathtune::io::mesh::parse_stl),
+        ("obj", obj.as_bytes(), pathtune::io::mesh::parse_obj),
+    ];
+    for (name, seed, parse) in seeds {
+        let (mut read, mut refused) = (0, 0);
+        // Mutated meshes that still read, for the renderer below.
+        let mut readable: Vec<Vec<u8>> = Vec::new();
+        let kept = fuzz(name, seed, &mut |b, case| match parse(b) {
+            Ok(t) => {
+                assert!(
+                    t.iter().flatten().flatten().all(|v| v.is_finite()),
+                    "{name}"
+                );
+                read += 1;
+                if readable.len() < 4 && case % 7 == 0 {
+                    readable.push(b.to_vec());
+                }
+            }
+            Err(e) => {
+                assert!(!e.is_empty(), "{name}: an empty error");
+                refused += 1;
+            }
+        });
+        // Both paths are exercised.
+        assert!(
+            read > 100 && refused > 100,
+            "{name}: {read} read, {refused} refused"
+        );
+        // The window, headless, draws what reads and refuses the rest: exit 0 or 2.
+        #[cfg(feature = "gui")]
+        {
+            assert!(!readable.is_empty(), "{name}: no mutated mesh to draw");
+            let ext = if name == "obj" { "obj" } else { "stl" };
+            let out = tempfile::tempdir().unwrap();
+            let png = out.path().join("m.png").display().to_string();
+            let inputs: Vec<Vec<u8>> = readable
+                .into_iter()
+                .chain(kept.into_iter().take(3))
+                .collect();
+            through_the_command_line(&inputs, &format!("m.{ext}"), &|p| {
+                vec![
+                    "render".into(),
+                    "--part".into(),
+                    p.into(),
+                    "--out".into(),
+                    png.clone(),
+                ]
+            });
+        }
+        #[cfg(not(feature = "gui"))]
+        let _ = (kept, readable);
     }
 }

@@ -257,6 +257,17 @@ fn a_bad_mesh_names_its_file_and_place_and_keeps_the_last_surface() {
     assert!(h.state().error().is_none(), "{:?}", h.state().error());
     assert_eq!(h.state().surface().unwrap().triangles.len(), 2);
     assert_eq!(h.state().part().via.len(), 70, "the hood stays loaded");
+    // A mesh in metres is drawn, and said to be the wrong size.
+    let metres = dir.path().join("metres.obj");
+    std::fs::write(&metres, "v 0 0 0\nv 1.5 0 0\nv 1.5 0.9 0\nf 1 2 3\n").unwrap();
+    h.state_mut().load_surface(&metres);
+    h.run();
+    assert_eq!(h.state().surface().unwrap().triangles.len(), 1);
+    let note = h.state().notice().unwrap_or_default().to_string();
+    assert!(
+        note.contains("times the via-points' size: is it in mm"),
+        "{note}"
+    );
     h.state_mut().load_surface(&panel);
     let cut = dir.path().join("cut.stl");
     let bytes = std::fs::read(&panel).unwrap();

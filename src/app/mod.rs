@@ -267,6 +267,11 @@ impl App {
         self.error.as_deref()
     }
 
+    /// The last notice shown in the status bar (a file loaded, a search's outcome), if any.
+    pub fn notice(&self) -> Option<&str> {
+        self.notice.as_deref()
+    }
+
     /// The sample under the pointer in a plot, marked on the 3-D path.
     pub fn hovered_sample(&self) -> Option<usize> {
         self.hover

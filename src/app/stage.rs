@@ -49,20 +49,44 @@ impl App {
         self.settings.show_surface = true;
     }
 
-    /// Loads a part's surface mesh; a bad file keeps the last one and shows why.
+    /// Loads a part's surface mesh; a bad file keeps the last one and shows why. A mesh
+    /// whose size is far from the via-points' is said to be so (a CAD export in metres or
+    /// inches), and drawn as it is.
     pub fn load_surface(&mut self, path: &Path) {
         match crate::io::mesh::load(path) {
             Ok(mesh) => {
-                self.notice = Some(format!(
+                let mut notice = format!(
                     "part surface {} ({})",
                     mesh.name,
                     crate::words::counted(mesh.triangles.len(), "triangle")
-                ));
+                );
+                if let Some(ratio) = self.surface_size_ratio(&mesh) {
+                    notice += &format!(
+                        "; it is {} times the via-points' size: is it in mm, in their frame?",
+                        crate::words::bounded(ratio)
+                    );
+                }
+                self.notice = Some(notice);
                 self.error = None;
                 self.set_surface(mesh);
             }
             Err(e) => self.error = Some(e.to_string()),
         }
+    }
+
+    /// The mesh's size over the via-points' (the diagonals of their boxes), where it is
+    /// under a twentieth or over twenty.
+    fn surface_size_ratio(&self, mesh: &TriMesh) -> Option<f64> {
+        let (lo, hi) = mesh.bounds()?;
+        let (a, b) = scene::bounds(self.plan.as_ref()?);
+        let diag = |lo: [f32; 3], hi: [f32; 3]| {
+            (0..3)
+                .map(|c| f64::from(hi[c] - lo[c]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let ratio = diag(lo, hi) / diag(a, b).max(1e-9);
+        (!(0.05..=20.0).contains(&ratio)).then_some(ratio)
     }
 
     /// Where the 3-D view was drawn last frame.

@@ -104,9 +104,16 @@ pub fn parse_stl(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
     if solid && (std::str::from_utf8(bytes).is_ok() || count.is_none()) {
         return parse_stl_ascii(bytes);
     }
+    // Begins with "solid" but is not text: where it stops being text, for either reading.
     let not_ascii = match solid {
-        true => "not an ASCII STL (it is not text)",
-        false => "not an ASCII STL (it does not begin with \"solid\")",
+        true => {
+            let at = std::str::from_utf8(bytes)
+                .err()
+                .map_or(0, |e| e.valid_up_to());
+            let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+            format!("not an ASCII STL (line {line}: not text at byte {at})")
+        }
+        false => "not an ASCII STL (it does not begin with \"solid\")".to_string(),
     };
     Err(match (count, binary_len) {
         (Some(n), Some(len)) => format!(
