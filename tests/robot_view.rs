@@ -211,6 +211,14 @@ fn playback_plays_pauses_steps_and_changes_speed_from_keys_and_buttons() {
     assert_eq!(h.state().arm_pose().unwrap().sample, 0);
     // The plots draw the playback's cursor (named in their legend).
     assert!(h.query_by_label("playback").is_some());
+    // A new part starts at its beginning, paused.
+    h.key_press(egui::Key::Space);
+    h.run_steps(3);
+    assert!(h.state().playback().playing && h.state().playback().t_s > 0.0);
+    let zigzag = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/programs/gcode_waam_zigzag.csv");
+    h.state_mut().load(&zigzag);
+    assert_eq!(h.state().playback(), Default::default());
 }
 
 /// A file dropped on the window, as the windowing layer hands it over.
@@ -337,6 +345,15 @@ fn an_axis_out_of_range_turns_its_link_red_and_its_breach_keeps_the_panels_in_pl
     let pose = h.state().arm_pose().unwrap();
     assert!(pose.q_rad[0].to_degrees() < -10.0, "{:?}", pose.q_rad);
     assert_eq!(pose.standing[0], Standing::Over);
+    // Its link is drawn red, the others not.
+    let red = pathtune::app::arm::OVER_COLOUR.to_array();
+    let vertices = h.state().arm_vertices().unwrap();
+    let reds = vertices.iter().filter(|v| v.color == red).count();
+    assert!(
+        reds > 100 && reds < vertices.len() / 2,
+        "{reds} of {} red",
+        vertices.len()
+    );
     // The breach's rows fit the metrics panel: the view ends where that panel begins (a
     // row too wide for it once pushed the view and the plots under it).
     let view = h.state().view_rect().unwrap();
@@ -386,16 +403,16 @@ fn on_real_programs_the_arm_s_tool_tip_is_on_the_path() {
 fn a_robot_file_s_link_mesh_is_drawn_in_the_window() {
     let dir = tempfile::tempdir().unwrap();
     // A plinth under the robot, 1200 mm square and 300 mm high, as the base's mesh.
-    let (a, h) = (600.0, 300.0);
+    let (a, top) = (600.0, 300.0);
     let c = |x: f64, y: f64, z: f64| [x, y, z];
     let quad = |p: [[f64; 3]; 4]| [[p[0], p[1], p[2]], [p[0], p[2], p[3]]];
     let mut tris = Vec::new();
     for q in [
-        [c(-a, -a, h), c(a, -a, h), c(a, a, h), c(-a, a, h)],
-        [c(-a, -a, 0.0), c(a, -a, 0.0), c(a, -a, h), c(-a, -a, h)],
-        [c(a, -a, 0.0), c(a, a, 0.0), c(a, a, h), c(a, -a, h)],
-        [c(a, a, 0.0), c(-a, a, 0.0), c(-a, a, h), c(a, a, h)],
-        [c(-a, a, 0.0), c(-a, -a, 0.0), c(-a, -a, h), c(-a, a, h)],
+        [c(-a, -a, top), c(a, -a, top), c(a, a, top), c(-a, a, top)],
+        [c(-a, -a, 0.0), c(a, -a, 0.0), c(a, -a, top), c(-a, -a, top)],
+        [c(a, -a, 0.0), c(a, a, 0.0), c(a, a, top), c(a, -a, top)],
+        [c(a, a, 0.0), c(-a, a, 0.0), c(-a, a, top), c(a, a, top)],
+        [c(-a, a, 0.0), c(-a, -a, 0.0), c(-a, -a, top), c(-a, a, top)],
     ] {
         tris.extend(quad(q));
     }
@@ -415,14 +432,23 @@ fn a_robot_file_s_link_mesh_is_drawn_in_the_window() {
     h.state_mut().load_robot(&file);
     headless::settle(&mut h, std::time::Duration::from_secs(120)).unwrap();
     assert!(h.state().error().is_none(), "{:?}", h.state().error());
-    assert!(h.state().arm_pose().is_some());
-    let after = headless::image(&mut h).unwrap();
+    // The plinth's top corner, in the part's frame, is among the arm's corners.
+    let robot = pathtune::io::robot_file::load(&file).unwrap();
+    let corner = pathtune::app::arm::part_from_base(&robot) * nalgebra::Point3::new(a, a, top);
+    let near = |v: &pathtune::render::SolidVertex| {
+        (nalgebra::Point3::new(v.pos[0], v.pos[1], v.pos[2]).cast::<f64>() - corner).norm() < 0.01
+    };
     assert!(
-        changed(&before, &after) > 2_000,
-        "{} pixels",
-        changed(&before, &after)
+        h.state().arm_vertices().unwrap().iter().any(near),
+        "no plinth corner drawn"
     );
-    after
-        .save(std::env::temp_dir().join("pathtune_plinth.png"))
-        .unwrap();
+    // And the view shows it: pixels change inside the view, not only in the status bar.
+    let after = headless::image(&mut h).unwrap();
+    let view = h.state().view_rect().unwrap();
+    let inside = before
+        .enumerate_pixels()
+        .zip(after.pixels())
+        .filter(|((x, y, p), q)| view.contains(egui::pos2(*x as f32, *y as f32)) && p != q)
+        .count();
+    assert!(inside > 2_000, "{inside} pixels of the view changed");
 }

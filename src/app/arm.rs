@@ -217,22 +217,10 @@ pub fn solids(robot: &Robot, pose: &ArmPose, meshes: &LinkMeshes) -> Vec<SolidVe
         }
         true
     };
-    // Axis 2's direction: across the arm's plane (from the foot's column to the shoulder's
-    // offset, turned by axis 1); axis 5's: across the forearm and the flange.
+    // Axis 2's direction (y turned by axis 1) and axis 5's (y turned by axes 1-4).
     let column_top = v(1);
-    let radial = (v(2) - column_top).try_normalize(1e-9).unwrap_or_else(|| {
-        let e = v(3) - v(2);
-        Vector3::new(e.x, e.y, 0.0)
-            .try_normalize(1e-9)
-            .unwrap_or(Vector3::x())
-    });
-    let axis2 = Vector3::z().cross(&radial);
-    let forearm = (v(5) - v(4)).try_normalize(1e-9).unwrap_or(Vector3::z());
-    let flange_z = (v(6) - v(5)).try_normalize(1e-9).unwrap_or(forearm);
-    let axis5 = forearm
-        .cross(&flange_z)
-        .try_normalize(1e-6)
-        .unwrap_or_else(|| across(forearm).0);
+    let axis2 = links[0].rotation * Vector3::y();
+    let axis5 = links[3].rotation * Vector3::y();
     // The base, fixed: no axis tints it.
     let base_top = Vector3::new(0.0, 0.0, 0.3 * k.c1);
     if !mesh(&mut s, 0) {
@@ -271,12 +259,17 @@ pub fn solids(robot: &Robot, pose: &ArmPose, meshes: &LinkMeshes) -> Vec<SolidVe
     if !mesh(&mut s, 6) {
         s.cylinder(v(5), v(6), 0.04 * size, 0.04 * size, link(5));
     }
-    // The tool, a cone to the tool centre point along its z.
+    // The tool: a cone along its z to the tool centre point, as long as the tool reaches
+    // along z; a rod from the flange to the cone where the tool is bent (a torch's neck).
     let tcp = tool_in_base(robot, pose.q_rad);
     let tip = tcp.translation.vector;
     let tool_z = tcp.rotation * Vector3::z();
-    let length = (tip - v(6)).norm();
-    s.cylinder(tip - tool_z * length, tip, 0.03 * size, 0.0, TOOL_COLOUR);
+    let along = (tip - v(6)).dot(&tool_z).max(0.1 * size);
+    let cone_base = tip - tool_z * along;
+    if (cone_base - v(6)).norm() > 1.0 {
+        s.capsule(v(6), cone_base, 0.015 * size, TOOL_COLOUR);
+    }
+    s.cylinder(cone_base, tip, 0.03 * size, 0.0, TOOL_COLOUR);
     s.out
 }
 
@@ -445,12 +438,30 @@ mod tests {
         let with = solids(&robot, &pose, &meshes);
         // The flange's cylinder (20 sides of 2 triangles, and 2 caps) gives way to one triangle.
         assert_eq!(plain.len() - with.len(), 3 * (4 * 20 - 1));
+        // Each of the mesh's corners where link 6 has taken it, in the part's frame; the
+        // first is then the flange itself.
+        let moved = part_from_base(&robot) * k.link_poses(q)[5];
+        let has = |v: &[SolidVertex], p: Point3<f64>| {
+            v.iter().any(|v| {
+                (Point3::new(v.pos[0], v.pos[1], v.pos[2]).cast::<f64>() - p).norm() < 0.01
+            })
+        };
+        for c in tri {
+            let p = moved * Point3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+            assert!(has(&with, p), "no corner at {p:?}");
+        }
+        let corner = moved * Point3::new(tri[1][0] as f64, tri[1][1] as f64, tri[1][2] as f64);
+        assert!(
+            !has(&plain, corner),
+            "the solids alone have the mesh's corner"
+        );
         let flange = part_from_base(&robot) * k.forward(q);
-        let at = flange.translation.vector;
-        let hit = with
-            .iter()
-            .any(|v| (Vector3::new(v.pos[0], v.pos[1], v.pos[2]).cast::<f64>() - at).norm() < 0.01);
-        assert!(hit, "no corner at the flange {at:?}");
+        let f = moved * Point3::new(f0[0] as f64, f0[1] as f64, f0[2] as f64);
+        approx::assert_abs_diff_eq!(
+            (f.coords - flange.translation.vector).norm(),
+            0.0,
+            epsilon = 1e-3
+        );
     }
 
     #[test]

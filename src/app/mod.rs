@@ -424,6 +424,8 @@ impl App {
                     [] => format!("loaded {}", self.part.name),
                     w => format!("loaded with warnings: {}", w.join("; ")),
                 });
+                // A new part's playback starts at its beginning, paused.
+                self.playback = playback::Playback::default();
                 self.replan_if_needed();
                 self.camera = self.framing_camera();
             }

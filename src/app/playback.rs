@@ -60,11 +60,11 @@ pub fn next_rate(rate: f64, up: bool) -> f64 {
     }
 }
 
-/// The playback keys, taken from the input so no focused widget sees them, as actions
-/// (and the rate changed) for a plan of `end_s` seconds; none while a text field has the
-/// keyboard.
+/// The playback keys, taken from the input so no focused widget sees them (a button
+/// focused by its click would take the space too), as actions (and the rate changed) for
+/// a plan of `end_s` seconds; none while a text field has the keyboard.
 pub fn keys(ctx: &egui::Context, now_s: f64, end_s: f64, rate: &mut f64) -> Vec<Action> {
-    if ctx.egui_wants_keyboard_input() {
+    if ctx.text_edit_focused() {
         return Vec::new();
     }
     let mut actions = Vec::new();

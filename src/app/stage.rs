@@ -21,13 +21,14 @@ pub(super) struct Surface {
     generation: u64,
 }
 
-/// The robot's link meshes, loaded once a robot (by address).
-pub(super) type LoadedLinks = (usize, Arc<arm::LinkMeshes>);
+/// The robot's link meshes, loaded once for the files its robot file names (a placement
+/// found makes a new robot with the same files: they are not read again).
+pub(super) type LoadedLinks = (crate::robot::LinkMeshes, Arc<arm::LinkMeshes>);
 
-/// The arm as drawn: the pose, the robot it is of (by address), its triangles.
+/// The arm as drawn: the pose, the robot it is of, its triangles.
 pub(super) struct ArmSolids {
     pose: ArmPose,
-    robot: usize,
+    robot: Arc<crate::robot::Robot>,
     vertices: Arc<Vec<SolidVertex>>,
     generation: u64,
 }
@@ -163,7 +164,9 @@ impl App {
             .collect()
     }
 
-    /// The arm at the sample shown, rebuilt when the pose or the robot changed.
+    /// The arm at the sample shown, rebuilt when the pose or the robot changed. Not drawn
+    /// where the joint path is not this robot's yet (a robot just loaded or placed, its
+    /// plan under way): its tool would stand off the path.
     fn refresh_arm(&mut self) {
         let pose = match (&self.robot, &self.joints, self.posed_sample()) {
             (Some(r), Some(j), Some(k)) if self.settings.show_robot => ArmPose::at(r, j, k),
@@ -173,22 +176,29 @@ impl App {
             self.arm = None;
             return;
         };
-        let address = Arc::as_ptr(&robot) as usize;
         if self
             .arm
             .as_ref()
-            .is_some_and(|a| a.pose == pose && a.robot == address)
+            .is_some_and(|a| a.pose == pose && Arc::ptr_eq(&a.robot, &robot))
         {
             return;
         }
-        if self.link_meshes.as_ref().is_none_or(|(a, _)| *a != address) {
+        if !self.on_the_path(&robot, &pose) {
+            self.arm = None;
+            return;
+        }
+        if self
+            .link_meshes
+            .as_ref()
+            .is_none_or(|(files, _)| *files != robot.meshes)
+        {
             // Checked when the robot file was read; one gone since is said, and the arm
             // drawn from the kinematics.
             let meshes = crate::io::robot_file::link_meshes(&robot).unwrap_or_else(|e| {
                 self.error = Some(format!("{}: {e}", robot.name));
                 Default::default()
             });
-            self.link_meshes = Some((address, Arc::new(meshes)));
+            self.link_meshes = Some((robot.meshes.clone(), Arc::new(meshes)));
         }
         let meshes = self
             .link_meshes
@@ -199,13 +209,35 @@ impl App {
         self.arm = Some(ArmSolids {
             vertices: Arc::new(arm::solids(&robot, &pose, &meshes)),
             pose,
-            robot: address,
+            robot,
             generation: self.solids_generation,
         });
     }
 
+    /// Whether the arm at `pose` puts its tool on the plan's sample (within 1 mm): the joint
+    /// path is of `robot` and of this plan.
+    fn on_the_path(&self, robot: &crate::robot::Robot, pose: &ArmPose) -> bool {
+        let Some(s) = self
+            .plan
+            .as_ref()
+            .and_then(|p| p.samples().get(pose.sample))
+        else {
+            return false;
+        };
+        let tip = arm::part_from_base(robot) * arm::tool_in_base(robot, pose.q_rad);
+        (tip.translation.vector - nalgebra::Vector3::from(s.pos_mm)).norm() < 1.0
+    }
+
+    /// The arm's triangles as drawn, in the part's frame (None: no arm shown).
+    pub fn arm_vertices(&self) -> Option<&[SolidVertex]> {
+        self.arm.as_ref().map(|a| a.vertices.as_slice())
+    }
+
     /// The playback keys, and the playback run on by the frame's time.
     pub(super) fn playback_keys(&mut self, ctx: &egui::Context) {
+        if self.plan.is_none() {
+            return;
+        }
         let end = self.plan_end_s();
         let actions = playback::keys(
             ctx,

@@ -198,6 +198,11 @@ fn parse_stl_ascii(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
                 if !in_facet {
                     return Err(at("\"vertex\" outside a facet".into()));
                 }
+                if corners.len() == 3 {
+                    return Err(at(
+                        "a facet of more than 3 vertices; STL facets are triangles".into(),
+                    ));
+                }
                 corners.push(three(&mut words, "vertex").map_err(at)?);
             }
             "endfacet" => {
@@ -208,6 +213,7 @@ fn parse_stl_ascii(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
                     )));
                 }
                 triangles.push([corners[0], corners[1], corners[2]]);
+                too_many(triangles.len()).map_err(at)?;
                 in_facet = false;
             }
             other => {
@@ -230,6 +236,17 @@ fn clip(w: &str) -> String {
     match w.char_indices().nth(40) {
         Some((i, _)) => format!("{}...", &w[..i]),
         None => w.to_string(),
+    }
+}
+
+/// Refuses a text mesh as soon as it has read more than [`MAX_TRIANGLES`], so a file of
+/// tiny faces (`f 1 1 1`, 8 bytes a triangle) never holds gigabytes first.
+fn too_many(count: usize) -> Result<(), String> {
+    match count > MAX_TRIANGLES {
+        true => Err(format!(
+            "more than the {MAX_TRIANGLES} triangles the view draws: decimate the mesh"
+        )),
+        false => Ok(()),
     }
 }
 
@@ -268,7 +285,16 @@ pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
         let at = |m: String| format!("line {}: {m}", i + 1);
         let mut words = line.split_ascii_whitespace();
         match words.next() {
-            Some("v") => vertices.push(three(&mut words, "v").map_err(at)?),
+            Some("v") => {
+                vertices.push(three(&mut words, "v").map_err(at)?);
+                if vertices.len() > 3 * MAX_TRIANGLES {
+                    return Err(at(format!(
+                        "more than {} vertices, more than {MAX_TRIANGLES} triangles need: \
+                         decimate the mesh",
+                        3 * MAX_TRIANGLES
+                    )));
+                }
+            }
             Some("f") => {
                 let corners = words
                     .map(|w| obj_index(w, vertices.len()))
@@ -284,6 +310,7 @@ pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
                     let c = [corners[0], corners[k], corners[k + 1]];
                     triangles.push(c.map(|j| vertices[j]));
                 }
+                too_many(triangles.len()).map_err(at)?;
             }
             _ => {}
         }

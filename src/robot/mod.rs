@@ -57,7 +57,7 @@ pub struct Robot {
 /// frame, mm, with the arm at its model's zero pose (every link straight up: the joint
 /// values `-offsets_deg`), so a CAD model exported in that pose needs no frames of its own;
 /// link i moves with axes 1..i ([`Opw::link_poses`]). Paths are relative to the robot file
-/// (the loader makes them absolute).
+/// (the loader joins them to its folder).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinkMeshes {

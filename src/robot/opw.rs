@@ -308,7 +308,8 @@ impl Opw {
     }
 
     /// The arm's joints in the base frame (mm) for robot joint values `q` (rad), to draw
-    /// its links: the foot (0), axis 1 at the shoulder's height (1), the shoulder (2), the
+    /// its links: the foot (0), axis 1 at the shoulder's height (1, on axis 1; the link
+    /// from it to the shoulder carries the offsets a1 and b), the shoulder (2), the
     /// elbow (3), the forearm's offset a2 (4), the wrist centre (5) and the flange (6); and
     /// the flange's rotation (rows). The model of [`Opw::forward`]: shoulder
     /// Rz(t1) [a1, b, c1], elbow the shoulder + Rz(t1) [c2 sin t2, 0, c2 cos t2], then
@@ -330,7 +331,7 @@ impl Opw {
         (
             [
                 [0.0; 3],
-                turn(0.0, self.b, 0.0),
+                turn(0.0, 0.0, 0.0),
                 turn(self.a1, self.b, 0.0),
                 turn(ex, self.b, ez),
                 turn(ax, self.b, az),
@@ -601,9 +602,32 @@ mod tests {
         }
     }
 
+    /// The NJ130 has no lateral offset and no joint offsets: an arm with both, and signs
+    /// turned, for the drawing's tests.
+    fn offset_robot() -> Opw {
+        Opw {
+            b: 120.0,
+            offsets_deg: [10.0, -20.0, 30.0, 5.0, -15.0, 40.0],
+            signs: [1, -1, 1, 1, -1, 1],
+            forearm_absolute: false,
+            ..robot()
+        }
+    }
+
     #[test]
     fn the_skeleton_joins_its_links_and_ends_at_the_flange() {
+        for r in [robot(), offset_robot()] {
+            skeleton_of(&r);
+        }
         let r = robot();
+        let d =
+            |a: [f64; 3], b: [f64; 3]| (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f64>().sqrt();
+        // The NJ130's forearm horizontal: the wrist centre at (1455.58, 0, 2240) mm.
+        let (p, _) = r.skeleton([0.0, 0.0, (-90.0f64).to_radians(), 0.0, 0.0, 0.0]);
+        approx::assert_abs_diff_eq!(d(p[5], [1455.58, 0.0, 2240.0]), 0.0, epsilon = 1e-6);
+    }
+
+    fn skeleton_of(r: &Opw) {
         let d =
             |a: [f64; 3], b: [f64; 3]| (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f64>().sqrt();
         for q in [
@@ -618,20 +642,24 @@ mod tests {
             assert_eq!(rows, pose::rows(&f));
             // Each link as long as the description says.
             approx::assert_abs_diff_eq!(d(p[0], p[1]), r.c1, epsilon = 1e-9);
-            approx::assert_abs_diff_eq!(d(p[1], p[2]), r.a1.hypot(0.0), epsilon = 1e-9);
+            approx::assert_abs_diff_eq!(d(p[1], p[2]), r.a1.hypot(r.b), epsilon = 1e-9);
             approx::assert_abs_diff_eq!(d(p[2], p[3]), r.c2, epsilon = 1e-9);
             approx::assert_abs_diff_eq!(d(p[3], p[4]), r.a2.abs(), epsilon = 1e-9);
             approx::assert_abs_diff_eq!(d(p[4], p[5]), r.c3, epsilon = 1e-9);
             approx::assert_abs_diff_eq!(d(p[5], p[6]), r.c4, epsilon = 1e-9);
+            // Point 1 is on axis 1.
+            approx::assert_abs_diff_eq!(p[1][0].hypot(p[1][1]), 0.0, epsilon = 1e-9);
         }
-        // The NJ130's forearm horizontal: the wrist centre at (1455.58, 0, 2240) mm.
-        let (p, _) = r.skeleton([0.0, 0.0, (-90.0f64).to_radians(), 0.0, 0.0, 0.0]);
-        approx::assert_abs_diff_eq!(d(p[5], [1455.58, 0.0, 2240.0]), 0.0, epsilon = 1e-6);
     }
 
     #[test]
     fn the_links_moved_from_the_zero_pose_end_at_the_flange() {
-        let r = robot();
+        for r in [robot(), offset_robot()] {
+            links_of(&r);
+        }
+    }
+
+    fn links_of(r: &Opw) {
         let zero = r.forward(std::array::from_fn(|i| -r.offsets_deg[i].to_radians()));
         for q in [
             [0.4, 0.3, -1.9, 1.0, 1.2, -0.5],
