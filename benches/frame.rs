@@ -29,17 +29,8 @@ fn bench(c: &mut Criterion) {
         info.name, info.backend, info.driver_info
     );
     let start = StartOptions {
-        part: pathtune::io::hood::hood().expect("hood"),
         params: Some(Params::default()),
-        ephemeral: true,
-        plot_tab: None,
-        show_arrows: None,
-        show_frames: None,
-        show_robot: None,
-        robot: None,
-        recorded: None,
-        surface: None,
-        at_s: None,
+        ..StartOptions::ephemeral(pathtune::io::hood::hood().expect("hood"))
     };
     let mut h = pathtune::headless::harness(start, 1280, 800, rs);
     h.run();
@@ -142,17 +133,9 @@ fn robot_view(c: &mut Criterion) {
     for (name, arm, mesh) in cases {
         let big = mesh.as_ref().is_some_and(|m| m.triangles.len() > 100_000);
         let start = StartOptions {
-            part: pathtune::io::hood::hood().expect("hood"),
             params: Some(Params::default()),
-            ephemeral: true,
-            plot_tab: None,
-            show_arrows: None,
-            show_frames: None,
-            show_robot: None,
-            robot: None,
-            recorded: None,
             surface: mesh,
-            at_s: None,
+            ..StartOptions::ephemeral(pathtune::io::hood::hood().expect("hood"))
         };
         // A harness takes a render state never used before.
         let Ok(rs) = pathtune::headless::render_state_with(egui_wgpu::RendererOptions::default())

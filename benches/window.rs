@@ -156,19 +156,7 @@ fn main() {
     // As the binary runs (src/process.rs), in the window it opens.
     pathtune::process::no_transparent_huge_pages();
     let options = pathtune::app::native_options("pathtune window bench");
-    let start = StartOptions {
-        part: pathtune::io::hood::hood().expect("hood"),
-        params: None,
-        ephemeral: true,
-        plot_tab: None,
-        show_arrows: None,
-        show_frames: None,
-        show_robot: None,
-        robot: None,
-        recorded: None,
-        surface: None,
-        at_s: None,
-    };
+    let start = StartOptions::ephemeral(pathtune::io::hood::hood().expect("hood"));
     let run = eframe::run_native(
         "pathtune window bench",
         options,

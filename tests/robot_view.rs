@@ -17,17 +17,9 @@ const H: u32 = 800;
 
 fn start(part: pathtune::io::points_csv::LoadedPoints) -> StartOptions {
     StartOptions {
-        part,
         params: Some(Default::default()),
-        ephemeral: true,
-        plot_tab: None,
-        show_arrows: None,
         show_frames: Some(false),
-        show_robot: None,
-        robot: None,
-        recorded: None,
-        surface: None,
-        at_s: None,
+        ..StartOptions::ephemeral(part)
     }
 }
 

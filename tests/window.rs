@@ -16,17 +16,8 @@ const H: u32 = 800;
 
 fn start(params: Params) -> StartOptions {
     StartOptions {
-        part: pathtune::io::hood::hood().unwrap(),
         params: Some(params),
-        ephemeral: true,
-        plot_tab: None,
-        show_arrows: None,
-        show_frames: None,
-        show_robot: None,
-        robot: None,
-        recorded: None,
-        surface: None,
-        at_s: None,
+        ..StartOptions::ephemeral(pathtune::io::hood::hood().unwrap())
     }
 }
 

@@ -78,6 +78,26 @@ pub struct StartOptions {
     pub at_s: Option<f64>,
 }
 
+impl StartOptions {
+    /// The window on `part` with nothing remembered read or written and every choice left
+    /// to its default (renders, tests, benches): fill in what differs with `..`.
+    pub fn ephemeral(part: LoadedPoints) -> Self {
+        Self {
+            part,
+            params: None,
+            ephemeral: true,
+            plot_tab: None,
+            show_arrows: None,
+            show_frames: None,
+            show_robot: None,
+            robot: None,
+            recorded: None,
+            surface: None,
+            at_s: None,
+        }
+    }
+}
+
 /// The window's state: what is persisted (`settings`) apart from what is derived.
 pub struct App {
     pub settings: Settings,

@@ -22,20 +22,7 @@ pub const MESH_CAP: u64 = 512 << 20;
 /// It is read in chunks, so a NUL byte, which no text file has, refuses a binary file or a
 /// device such as `/dev/zero` at the chunk it is in rather than at the cap.
 pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
-    let meta = file.metadata().map_err(|e| format!("cannot read: {e}"))?;
-    if meta.is_dir() {
-        return Err("is a folder, not a file".into());
-    }
-    let too_big = || {
-        format!(
-            "larger than the {} MiB this kind of file may have",
-            cap >> 20
-        )
-    };
-    if meta.is_file() && meta.len() > cap {
-        return Err(too_big());
-    }
+    let file = open_capped(path, cap)?;
     let mut reader = file.take(cap + 1);
     let mut bytes = Vec::new();
     let mut chunk = vec![0u8; CHUNK];
@@ -61,34 +48,43 @@ pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
         bytes.extend_from_slice(&chunk[..got]);
     }
     if bytes.len() as u64 > cap {
-        return Err(too_big());
+        return Err(too_big(cap));
     }
     Ok(bytes)
 }
 
-/// The whole of file `path` as bytes, binary allowed (a binary STL), or why not, in words;
-/// a regular file over `cap` is refused by its length, a stream read up to the cap.
-pub fn read_binary_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
+/// Why a file over `cap` bytes is refused.
+fn too_big(cap: u64) -> String {
+    format!(
+        "larger than the {} MiB this kind of file may have",
+        cap >> 20
+    )
+}
+
+/// `path` opened for reading: not a folder, and a regular file not over `cap` by its
+/// length (a stream's length is not known: its reader stops at the cap).
+fn open_capped(path: &Path, cap: u64) -> Result<std::fs::File, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     let meta = file.metadata().map_err(|e| format!("cannot read: {e}"))?;
     if meta.is_dir() {
         return Err("is a folder, not a file".into());
     }
-    let too_big = || {
-        format!(
-            "larger than the {} MiB this kind of file may have",
-            cap >> 20
-        )
-    };
     if meta.is_file() && meta.len() > cap {
-        return Err(too_big());
+        return Err(too_big(cap));
     }
+    Ok(file)
+}
+
+/// The whole of file `path` as bytes, binary allowed (a binary STL), or why not, in words;
+/// a regular file over `cap` is refused by its length, a stream read up to the cap.
+pub fn read_binary_capped(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
     let mut bytes = Vec::new();
-    file.take(cap + 1)
+    open_capped(path, cap)?
+        .take(cap + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| format!("cannot read: {e}"))?;
     if bytes.len() as u64 > cap {
-        return Err(too_big());
+        return Err(too_big(cap));
     }
     Ok(bytes)
 }

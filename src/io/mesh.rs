@@ -101,19 +101,16 @@ pub fn parse_stl(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
     let text_start = bytes.iter().position(|b| !b.is_ascii_whitespace());
     let solid = text_start.is_some_and(|i| bytes[i..].starts_with(b"solid"));
     // A binary file cut short may begin with "solid" too: text decides.
-    if solid && (std::str::from_utf8(bytes).is_ok() || count.is_none()) {
+    let not_text = text(bytes).err();
+    if solid && (not_text.is_none() || count.is_none()) {
         return parse_stl_ascii(bytes);
     }
     // Begins with "solid" but is not text: where it stops being text, for either reading.
-    let not_ascii = match solid {
-        true => {
-            let at = std::str::from_utf8(bytes)
-                .err()
-                .map_or(0, |e| e.valid_up_to());
-            let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+    let not_ascii = match (solid, not_text) {
+        (true, Some((line, at))) => {
             format!("not an ASCII STL (line {line}: not text at byte {at})")
         }
-        false => "not an ASCII STL (it does not begin with \"solid\")".to_string(),
+        _ => "not an ASCII STL (it does not begin with \"solid\")".to_string(),
     };
     Err(match (count, binary_len) {
         (Some(n), Some(len)) => format!(
@@ -166,16 +163,19 @@ fn three(words: &mut std::str::SplitAsciiWhitespace<'_>, what: &str) -> Result<[
     Ok(out)
 }
 
+/// `bytes` as text, or where it stops being text: its line and byte.
+fn text(bytes: &[u8]) -> Result<&str, (usize, usize)> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        (1 + bytes[..at].iter().filter(|&&b| b == b'\n').count(), at)
+    })
+}
+
 fn parse_stl_ascii(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = 1 + bytes[..e.valid_up_to()]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count();
+    let text = text(bytes).map_err(|(line, at)| {
         format!(
-            "line {line}: not text (invalid UTF-8 at byte {}); an ASCII STL is text, a binary \
-             one's length is 84 + 50 bytes a triangle",
-            e.valid_up_to()
+            "line {line}: not text (invalid UTF-8 at byte {at}); an ASCII STL is text, a \
+             binary one's length is 84 + 50 bytes a triangle"
         )
     })?;
     let mut triangles = Vec::new();
@@ -269,15 +269,8 @@ fn nonempty(triangles: Vec<[[f32; 3]; 3]>) -> Result<Vec<[[f32; 3]; 3]>, String>
 /// read for `v`). Other statements (normals, texture coordinates, groups, materials, lines)
 /// are passed over.
 pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = 1 + bytes[..e.valid_up_to()]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count();
-        format!(
-            "line {line}: not text (invalid UTF-8 at byte {}): an OBJ file is text",
-            e.valid_up_to()
-        )
+    let text = text(bytes).map_err(|(line, at)| {
+        format!("line {line}: not text (invalid UTF-8 at byte {at}): an OBJ file is text")
     })?;
     let mut vertices: Vec<[f32; 3]> = Vec::new();
     let mut triangles = Vec::new();
