@@ -13,7 +13,7 @@ mod sweep;
 mod window;
 
 use crate::export::{self, AngleUnit, ExportOptions};
-use crate::frames::{JointPose, Pos};
+use crate::frames::{JointPose, Pos, normal};
 use crate::io::points_csv::{self, LoadedPoints};
 use crate::io::{atomic_write, hood, output_paths};
 use crate::planner::{self, Params, Plan};
@@ -142,6 +142,28 @@ pub struct PlanArgs {
         default_value_t = 0.0
     )]
     pub tilt_deg: f64,
+    /// How the tool spins about its z axis where the part fixes only that axis (normals, or
+    /// --free-spin): steady (a round torch or nozzle: x turns as little as z allows) or
+    /// tangent (x along the path: a fan nozzle, a knife).
+    #[arg(long, value_enum, value_name = "SPIN", default_value_t = normal::Spin::Steady)]
+    pub spin: normal::Spin,
+    /// A quaternion part's spin is free too: each given z axis kept, the spin chosen by
+    /// --spin.
+    #[arg(long)]
+    pub free_spin: bool,
+    /// How a part without a move column is reached: S, the spline through the points (the
+    /// default), or L, straight lines from point to point.
+    #[arg(long, value_enum, value_name = "S|L")]
+    pub moves: Option<MovesArg>,
+    /// How far the path may round a fine corner (blend_mm 0), mm (0..100; default 0:
+    /// through the point, slowing for it).
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
+    pub blend_fine: f64,
     /// A moni log recorded on the controller while it replayed this plan: compared with the
     /// plan after the best time alignment (lag, deviation, speed error).
     #[arg(long, value_name = "FILE.log")]
@@ -173,6 +195,7 @@ impl PlanArgs {
             end_ramp_accel_m_s2: self.end_ramp_accel,
             tolerance_mm: self.tolerance,
             round_corners: !self.keep_corners,
+            blend_fine_mm: self.blend_fine,
             ..Params::default()
         }
     }
@@ -188,6 +211,7 @@ impl PlanArgs {
         points_csv::ToolTip {
             lead_deg: self.lead_deg,
             tilt_deg: self.tilt_deg,
+            spin: self.spin,
         }
     }
 
@@ -201,14 +225,53 @@ impl PlanArgs {
             None => hood::hood()
                 .map_err(|e| Failure::Other(format!("the embedded hood is broken: {e}")))?,
         };
-        if part.normals.is_none() && tip != points_csv::ToolTip::default() {
+        if part.normals.is_none() && (tip.lead_deg, tip.tilt_deg) != (0.0, 0.0) {
             return Err(Failure::Input(format!(
                 "{}: --lead-deg and --tilt-deg tip a tool set from surface normals, and this \
                  part gives quaternions (header x,y,z,nx,ny,nz for normals)",
                 part.name
             )));
         }
-        Ok(part)
+        let part = self.with_moves(part)?;
+        Ok(if self.free_spin && part.normals.is_none() {
+            part.free_spin(self.spin)
+        } else {
+            part
+        })
+    }
+
+    /// The part with `--moves` for every via-point, where it gives no `move` column.
+    fn with_moves(&self, part: LoadedPoints) -> Result<LoadedPoints, Failure> {
+        let Some(m) = self.moves else {
+            return Ok(part);
+        };
+        if !part.via.moves().is_empty() {
+            return Err(Failure::Input(format!(
+                "{}: --moves sets the move of a part without a move column, and this one has \
+                 one: leave --moves out, or the column",
+                part.name
+            )));
+        }
+        part.with_moves(vec![m.into(); part.via.len()])
+            .map_err(|e| Failure::Input(e.to_string()))
+    }
+}
+
+/// `--moves`: how a whole part without a `move` column is reached.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MovesArg {
+    /// The spline through the points (the thesis's path).
+    S,
+    /// Straight lines from point to point.
+    L,
+}
+
+impl From<MovesArg> for planner::Move {
+    fn from(m: MovesArg) -> Self {
+        match m {
+            MovesArg::S => planner::Move::Smooth,
+            MovesArg::L => planner::Move::Line,
+        }
     }
 }
 
@@ -331,6 +394,21 @@ impl clap::ValueEnum for AngleUnit {
             AngleUnit::Rad => clap::builder::PossibleValue::new("rad")
                 .help("Radians: the published tooling's reading"),
             AngleUnit::Deg => clap::builder::PossibleValue::new("deg"),
+        })
+    }
+}
+
+impl clap::ValueEnum for normal::Spin {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[normal::Spin::Steady, normal::Spin::Tangent]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(match self {
+            normal::Spin::Steady => clap::builder::PossibleValue::new("steady")
+                .help("x kept as still as the z axes allow: a round torch or nozzle"),
+            normal::Spin::Tangent => clap::builder::PossibleValue::new("tangent")
+                .help("x along the path: a fan nozzle, a knife, a laser line"),
         })
     }
 }
@@ -547,6 +625,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     }
     let mut text = report::table(&part.name, plan.params(), plan.metrics());
     text += &report::corner_lines(&corners, 8);
+    text += &report::off_program_lines(&plan, &line, 8);
     text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);
     text += &report::range_lines(&joints.metrics, &plan, &line);
     if let (Some(r), Some(c)) = (&recorded, &comparison) {
@@ -642,12 +721,37 @@ fn unreachable_note(part: &LoadedPoints, plan: &Plan, joints: &robot::JointPath)
 /// The plan options' checks every entry point makes before any work: the parameters'
 /// ranges and the zone frequencies' count against the part.
 pub(crate) fn check_plan_args(args: &PlanArgs, part: &LoadedPoints) -> Result<Params, Failure> {
-    let params = args.params();
+    let mut params = args.params();
+    if let Some(note) = default_speed(args, part, &mut params) {
+        warn(&note);
+    }
     params
         .validate()
         .map_err(|e| Failure::Input(e.to_string()))?;
     check_zone_count(&args.reorient_freq, part)?;
     Ok(params)
+}
+
+/// A part read from a file that gives no speed (no `--speed`, no `--velocity`, no
+/// `speed_mm_s` column) runs at [`planner::params::DEFAULT_PROCESS_SPEED_MM_S`]: the thesis's
+/// cruise follows the closest pair of via-points, which a program's spacing does not mean.
+/// The embedded hood keeps the thesis's Test 1. Returns the notice that says so.
+pub(crate) fn default_speed(
+    args: &PlanArgs,
+    part: &LoadedPoints,
+    params: &mut Params,
+) -> Option<String> {
+    let given = args.speed.is_some() || args.velocity.is_some() || !part.via.speeds().is_empty();
+    if given || args.points.is_none() || args.raw {
+        return None;
+    }
+    let v = planner::params::DEFAULT_PROCESS_SPEED_MM_S;
+    params.speed_mm_s = Some(v);
+    Some(format!(
+        "{}: the part gives no speed: it runs at the default process speed of {v} mm/s \
+         (--speed MM_S to set one, --velocity for the thesis's cruise of (3.28))",
+        part.name
+    ))
 }
 
 fn run_moni_info(file: &std::path::Path) -> Result<(), Failure> {

@@ -84,9 +84,120 @@ pub fn tool_quaternion(
     Ok([q.w, q.i, q.j, q.k])
 }
 
+/// The z axis of the tool quaternion `q` (`[w, x, y, z]`, any length).
+pub fn z_axis(q: [f64; 4]) -> [f64; 3] {
+    let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+    (q * Vector3::z()).into()
+}
+
+/// How the tool's spin about its own z axis is chosen where the part fixes only that axis
+/// (a surface normal, or `--free-spin`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Spin {
+    /// The x axis along the path's tangent: a fan nozzle, a knife, a laser line.
+    Tangent,
+    /// The x axis kept as still as the z axes allow (a minimal-rotation frame): a round
+    /// torch or nozzle, which neither turns at corners nor follows a scan's noise.
+    #[default]
+    Steady,
+}
+
+impl Spin {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Spin::Tangent => "tangent",
+            Spin::Steady => "steady",
+        }
+    }
+}
+
+/// The same tools spun about their own z axes so that x turns as little as the z axes
+/// allow: x_0 is kept, and each x_i is x_(i-1) made orthogonal to z_i (the rotation that
+/// takes z_(i-1) to z_i by the shortest way, applied to the frame: a discrete
+/// rotation-minimising frame, Wang, Juettler, Zheng and Liu, "Computation of rotation
+/// minimizing frames", ACM TOG 2008). Where x_(i-1) lies along z_i (a 90 degree turn of z
+/// in one step) the given x_i is kept.
+pub fn steady(quats: &[[f64; 4]]) -> Vec<[f64; 4]> {
+    let frame = |q: &[f64; 4]| {
+        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]))
+            .to_rotation_matrix()
+    };
+    let mut out = Vec::with_capacity(quats.len());
+    let mut x_before: Option<Vector3<f64>> = None;
+    for q in quats {
+        let r = frame(q);
+        let z: Vector3<f64> = r.matrix().column(2).into();
+        let x = match x_before {
+            Some(xb) => {
+                let across = xb - z * xb.dot(&z);
+                if across.norm() > 1e-6 {
+                    across.normalize()
+                } else {
+                    r.matrix().column(0).into()
+                }
+            }
+            None => r.matrix().column(0).into(),
+        };
+        let y = z.cross(&x);
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+            Matrix3::from_columns(&[x, y, z]),
+        ));
+        out.push([q.w, q.i, q.j, q.k]);
+        x_before = Some(x);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_steady_tool_keeps_its_z_axes_and_does_not_turn_about_a_fixed_one() {
+        // A vertical torch along a zig-zag: the tangent turns, the tool must not.
+        let pos: Vec<[f64; 3]> = [
+            [0.0, 0.0],
+            [100.0, 0.0],
+            [100.0, 5.0],
+            [0.0, 5.0],
+            [0.0, 10.0],
+        ]
+        .iter()
+        .map(|p| [p[0], p[1], 0.0])
+        .collect();
+        let t = tangents(&pos);
+        let q: Vec<[f64; 4]> = t
+            .iter()
+            .map(|t| tool_quaternion(*t, [0.0, 0.0, 1.0], 0.0, 0.0).unwrap())
+            .collect();
+        let s = steady(&q);
+        for (a, b) in q.iter().zip(&s) {
+            assert!(close(
+                rotate(*a, [0.0, 0.0, 1.0]),
+                rotate(*b, [0.0, 0.0, 1.0])
+            ));
+            assert!(close(
+                rotate(s[0], [1.0, 0.0, 0.0]),
+                rotate(*b, [1.0, 0.0, 0.0])
+            ));
+        }
+        // A z axis that tips: x stays orthogonal to it and turns by no more than z does.
+        let tipped: Vec<[f64; 4]> = (0..20)
+            .map(|i| {
+                let a = i as f64 * 0.05;
+                tool_quaternion([1.0, 0.0, 0.0], [a.sin(), 0.3 * a.sin(), a.cos()], 0.0, 0.0)
+                    .unwrap()
+            })
+            .collect();
+        let s = steady(&tipped);
+        for w in s.windows(2) {
+            let z = |q| Vector3::from(rotate(q, [0.0, 0.0, 1.0]));
+            let x = |q| Vector3::from(rotate(q, [1.0, 0.0, 0.0]));
+            assert!(x(w[1]).dot(&z(w[1])).abs() < 1e-12);
+            assert!(x(w[0]).angle(&x(w[1])) <= z(w[0]).angle(&z(w[1])) + 1e-9);
+        }
+    }
 
     fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
         let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));

@@ -14,7 +14,8 @@
 use std::path::Path;
 
 use crate::frames::normal;
-use crate::planner::{PlanError, Region, ViaPoint, ViaPoints};
+use crate::planner::via_points::BLEND_RANGE_MM;
+use crate::planner::{Move, PlanError, Region, ViaPoint, ViaPoints};
 
 /// The columns of the quaternion form, in order; the last is optional.
 pub const COLUMNS: [&str; 8] = ["x", "y", "z", "qw", "qx", "qy", "qz", "region"];
@@ -23,6 +24,15 @@ pub const NORMAL_COLUMNS: [&str; 7] = ["x", "y", "z", "nx", "ny", "nz", "region"
 /// The optional column of a process speed from a via-point on, mm/s (empty: the speed
 /// before goes on); after the form's columns, before or after `region`.
 pub const SPEED_COLUMN: &str = "speed_mm_s";
+/// The optional column of how the path reaches a via-point: `S` (the spline, the default),
+/// `L` (a line from the point before), `C` on two rows in a row (an arc from the point
+/// before through the first to the second); empty: `S`.
+pub const MOVE_COLUMN: &str = "move";
+/// The optional column of how far the path may pass from a via-point's corner, mm (`0`:
+/// through it, `fine`); empty: the planner's rounding within half the tolerance.
+pub const BLEND_COLUMN: &str = "blend_mm";
+/// The columns that may follow a form's, in any order, each optional.
+pub const OPTIONAL_COLUMNS: [&str; 4] = ["region", SPEED_COLUMN, MOVE_COLUMN, BLEND_COLUMN];
 
 /// A part whose positions span less than this, mm, is taken for one given in metres.
 pub const SMALL_PART_MM: f64 = 10.0;
@@ -49,6 +59,9 @@ pub const TIP_LIMIT_DEG: f64 = 80.0;
 pub struct ToolTip {
     pub lead_deg: f64,
     pub tilt_deg: f64,
+    /// The tool's spin about its z axis ([`normal::Spin`]; steady by default).
+    #[serde(default)]
+    pub spin: normal::Spin,
 }
 
 impl ToolTip {
@@ -112,9 +125,60 @@ impl LoadedPoints {
             .zip(regions)
             .map(|(p, r)| ViaPoint { region: *r, ..*p })
             .collect();
-        let via = ViaPoints::new(points)
-            .and_then(|v| v.with_speeds(self.via.speeds().to_vec()))
+        let via = self
+            .via
+            .with_points(points)
             .expect("only the regions changed");
+        LoadedPoints {
+            via,
+            ..self.clone()
+        }
+    }
+
+    /// The same part reached by `moves`, one a via-point; an error names the via-point's
+    /// line (a lone `C`, an arc through three points on a line).
+    pub fn with_moves(&self, moves: Vec<Move>) -> Result<LoadedPoints, PointsError> {
+        let via = self
+            .via
+            .clone()
+            .with_moves(moves)
+            .map_err(|e| error_at(&self.name, &self.lines, e))?;
+        Ok(LoadedPoints {
+            via,
+            ..self.clone()
+        })
+    }
+
+    /// The same part with each tool's spin about its own z axis chosen by `spin` (its z
+    /// axes kept): `--free-spin` for a part given by quaternions.
+    pub fn free_spin(&self, spin: normal::Spin) -> LoadedPoints {
+        let quats: Vec<[f64; 4]> = self.via.points().iter().map(|p| p.quat).collect();
+        let spun: Vec<[f64; 4]> = match spin {
+            normal::Spin::Steady => normal::steady(&quats),
+            // x along the path: the tool of a surface whose outward normal is -z.
+            normal::Spin::Tangent => {
+                let pos: Vec<[f64; 3]> = self.via.points().iter().map(|p| p.pos_mm).collect();
+                normal::tangents(&pos)
+                    .iter()
+                    .zip(&quats)
+                    .map(|(t, q)| {
+                        let z = normal::z_axis(*q);
+                        normal::tool_quaternion(*t, [-z[0], -z[1], -z[2]], 0.0, 0.0).unwrap_or(*q)
+                    })
+                    .collect()
+            }
+        };
+        let points = self
+            .via
+            .points()
+            .iter()
+            .zip(spun)
+            .map(|(p, quat)| ViaPoint { quat, ..*p })
+            .collect();
+        let via = self
+            .via
+            .with_points(points)
+            .expect("only the spins changed");
         LoadedPoints {
             via,
             ..self.clone()
@@ -141,8 +205,9 @@ impl LoadedPoints {
             .zip(quats)
             .map(|(p, quat)| ViaPoint { quat, ..*p })
             .collect();
-        let via = ViaPoints::new(points)
-            .and_then(|v| v.with_speeds(self.via.speeds().to_vec()))
+        let via = self
+            .via
+            .with_points(points)
             .map_err(|e| error_at(&self.name, &self.lines, e))?;
         Ok(LoadedPoints {
             via,
@@ -161,8 +226,15 @@ impl LoadedPoints {
             Some(_) => NORMAL_COLUMNS.join(","),
             None => COLUMNS.join(","),
         };
-        if !speeds.is_empty() {
-            out += &format!(",{SPEED_COLUMN}");
+        let (moves, blends) = (self.via.moves(), self.via.blends());
+        for (given, name) in [
+            (!speeds.is_empty(), SPEED_COLUMN),
+            (!moves.is_empty(), MOVE_COLUMN),
+            (!blends.is_empty(), BLEND_COLUMN),
+        ] {
+            if given {
+                out += &format!(",{name}");
+            }
         }
         out.push('\n');
         for (i, p) in points.iter().enumerate() {
@@ -181,6 +253,12 @@ impl LoadedPoints {
             if let Some(speed) = speeds.get(i) {
                 out += &speed.map_or(",".to_string(), |v| format!(",{v}"));
             }
+            if let Some(m) = moves.get(i) {
+                out += &format!(",{}", m.letter());
+            }
+            if let Some(blend) = blends.get(i) {
+                out += &blend.map_or(",".to_string(), |v| format!(",{v}"));
+            }
             out.push('\n');
         }
         out
@@ -194,7 +272,7 @@ fn tool_from_normals(
     tip: ToolTip,
 ) -> Result<Vec<[f64; 4]>, (usize, String)> {
     let (lead, tilt) = (tip.lead_deg.to_radians(), tip.tilt_deg.to_radians());
-    normal::tangents(pos)
+    let along: Vec<[f64; 4]> = normal::tangents(pos)
         .iter()
         .zip(normals)
         .enumerate()
@@ -202,7 +280,11 @@ fn tool_from_normals(
             normal::tool_quaternion(*t, *n, lead, tilt)
                 .map_err(|e| (i, format!("columns nx,ny,nz: {e}")))
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    Ok(match tip.spin {
+        normal::Spin::Tangent => along,
+        normal::Spin::Steady => normal::steady(&along),
+    })
 }
 
 /// `field` cut to about 80 characters for a message (a 10 MB field must not reach stderr).
@@ -233,6 +315,8 @@ struct Layout {
     ncols: usize,
     region: Option<usize>,
     speed: Option<usize>,
+    moves: Option<usize>,
+    blend: Option<usize>,
 }
 
 impl Layout {
@@ -257,10 +341,10 @@ impl Layout {
             })
             .ok_or_else(|| {
                 format!(
-                    "expected the header `{}` or `{}` (region and {SPEED_COLUMN} optional), \
-                     found `{}`",
+                    "expected the header `{}` or `{}` ({} optional), found `{}`",
                     COLUMNS.join(","),
                     NORMAL_COLUMNS.join(","),
+                    OPTIONAL_COLUMNS.join(", "),
                     clip(&names.join(","))
                 )
             })?;
@@ -269,16 +353,21 @@ impl Layout {
             ncols: names.len(),
             region: None,
             speed: None,
+            moves: None,
+            blend: None,
         };
         for (i, name) in names.iter().enumerate().skip(form.len() - 1) {
             let slot = match name.as_str() {
                 "region" => &mut layout.region,
                 SPEED_COLUMN => &mut layout.speed,
+                MOVE_COLUMN => &mut layout.moves,
+                BLEND_COLUMN => &mut layout.blend,
                 other => {
                     return Err(format!(
                         "header: unknown column `{}` (after the positions and orientations \
-                         only `region` and `{SPEED_COLUMN}` may follow)",
-                        clip(other)
+                         only {} may follow)",
+                        clip(other),
+                        OPTIONAL_COLUMNS.map(|c| format!("`{c}`")).join(", ")
                     ));
                 }
             };
@@ -295,6 +384,8 @@ struct Row {
     values: Vec<f64>,
     region: Region,
     speed_mm_s: Option<f64>,
+    moves: Move,
+    blend_mm: Option<f64>,
 }
 
 /// `bytes` as text, or the line of the first byte that is not.
@@ -378,6 +469,28 @@ fn row(layout: Layout, record: &[&str]) -> Result<Row, String> {
             Some(v)
         }
     };
+    let moves = match layout.moves.map(|i| record[i]) {
+        None | Some("") => Move::Smooth,
+        Some(field) => Move::of_letter(field).ok_or_else(|| {
+            format!(
+                "column {MOVE_COLUMN}: `{}` is not S (spline), L (line) or C (arc)",
+                clip(field)
+            )
+        })?,
+    };
+    let blend_mm = match layout.blend.map(|i| record[i]) {
+        None | Some("") => None,
+        Some(field) => {
+            let v = number(field, BLEND_COLUMN)?;
+            let (lo, hi) = BLEND_RANGE_MM;
+            if !(lo..=hi).contains(&v) {
+                return Err(format!(
+                    "column {BLEND_COLUMN}: {v} mm is outside its valid range {lo}..{hi} mm"
+                ));
+            }
+            Some(v)
+        }
+    };
     if !layout.normal() && values[3..].iter().all(|q| *q == 0.0) {
         return Err("columns qw,qx,qy,qz: the quaternion is zero".into());
     }
@@ -385,6 +498,8 @@ fn row(layout: Layout, record: &[&str]) -> Result<Row, String> {
         values,
         region,
         speed_mm_s,
+        moves,
+        blend_mm,
     })
 }
 
@@ -470,6 +585,8 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
     let mut warnings = drop_repeats(file, &mut rows, &mut lines);
     warnings.extend(size_warning(file, &rows));
     let speeds: Vec<Option<f64>> = rows.iter().map(|r| r.speed_mm_s).collect();
+    let moves: Vec<Move> = rows.iter().map(|r| r.moves).collect();
+    let blends: Vec<Option<f64>> = rows.iter().map(|r| r.blend_mm).collect();
     let point = |r: &Row, quat: [f64; 4]| ViaPoint {
         pos_mm: [r.values[0], r.values[1], r.values[2]],
         quat,
@@ -492,6 +609,8 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
     let points = rows.iter().zip(quats).map(|(r, q)| point(r, q)).collect();
     let via = ViaPoints::new(points)
         .and_then(|v| v.with_speeds(speeds))
+        .and_then(|v| v.with_moves(moves))
+        .and_then(|v| v.with_blends(blends))
         .map_err(|e| error_at(file, &lines, e))?;
     let part = LoadedPoints {
         warnings,

@@ -16,6 +16,7 @@
 //! or self-intersection within a span. Every via-point stays a knot, so Acc = 1 still
 //! interpolates each of them, and evenly spaced parts are left as they were.
 
+use super::program::Geometry;
 use super::via_points::dist;
 
 /// Largest ratio of neighbouring piece lengths the grading aims at.
@@ -81,8 +82,18 @@ pub fn pieces(spans: &[f64]) -> Vec<usize> {
 
 /// Graded knots through `via` (at least two points, none coincident).
 pub fn grade(via: &[[f64; 3]]) -> Graded {
+    grade_on(via, &Geometry::smooth(via.len().saturating_sub(1)))
+}
+
+/// Graded knots through `via` on the program's `geometry`: a line's or an arc's span is
+/// its own length, cut at equal arc on the line or the arc itself.
+pub fn grade_on(via: &[[f64; 3]], geometry: &Geometry) -> Graded {
     let n = via.len();
-    let spans: Vec<f64> = via.windows(2).map(|w| dist(w[0], w[1])).collect();
+    let spans: Vec<f64> = via
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| geometry.piece(i).length_mm().unwrap_or(dist(w[0], w[1])))
+        .collect();
     let pieces = pieces(&spans);
     let mut points = Vec::with_capacity(n);
     let mut via_knot = Vec::with_capacity(n);
@@ -93,7 +104,10 @@ pub fn grade(via: &[[f64; 3]]) -> Graded {
             break;
         }
         let pieces = pieces[i];
-        if pieces > 1 {
+        let piece = geometry.piece(i);
+        if pieces > 1 && piece.at(0.0).is_some() {
+            points.extend((1..pieces).filter_map(|k| piece.at(k as f64 / pieces as f64)));
+        } else if pieces > 1 {
             let p0 = if i > 0 {
                 via[i - 1]
             } else {

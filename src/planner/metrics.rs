@@ -46,6 +46,12 @@ pub struct Metrics {
     pub resampled_points: usize,
     /// Via-points farther than the tolerance from the trajectory.
     pub via_points_out_of_tolerance: usize,
+    /// The largest distance of any sample from the program's own geometry (its lines, arcs
+    /// and spline through the points, [`super::program`]), mm.
+    pub max_program_deviation_mm: f64,
+    /// Samples farther from the program than its tolerance, or than the blend a via-point
+    /// allows near it where that is larger.
+    pub samples_off_program: usize,
     /// Corners slowed for within the tool's acceleration, and the time they cost, s.
     pub corner_slowdown_count: usize,
     pub corner_time_lost_s: f64,
@@ -424,6 +430,8 @@ pub fn compute(samples: &[Sample], derived: &Derived, ctx: &Context<'_>) -> Metr
             .iter()
             .filter(|e| **e > ctx.tolerance_mm)
             .count(),
+        max_program_deviation_mm: 0.0,
+        samples_off_program: 0,
         corner_slowdown_count: 0,
         corner_time_lost_s: 0.0,
         plan_ms: 0.0,

@@ -19,6 +19,7 @@ pub mod orientation_smoothing;
 mod output;
 pub mod params;
 pub mod path_limits;
+pub mod program;
 pub mod redistribution;
 pub mod reshaping;
 mod rounding;
@@ -32,6 +33,7 @@ pub use metrics::Metrics;
 pub use output::{Plan, PlannedVia, Resampled, Sample, ZoneInfo};
 pub use params::{Params, samples_per_knot};
 pub use path_limits::PathLimits;
+pub use program::{Geometry, Move};
 pub use time_law::{Departure, DepartureKind};
 pub use via_points::{Region, ViaPoint, ViaPoints, Zone};
 
@@ -135,6 +137,11 @@ pub fn plan_limited(
             resampled_points: pre.points.len(),
         },
     );
+    let (program_deviation_mm, off_program) = against_program(&samples, &pre, &input, params);
+    metrics.max_program_deviation_mm = program_deviation_mm
+        .iter()
+        .fold(0.0_f64, |m, d| m.max(f64::from(*d)));
+    metrics.samples_off_program = off_program.iter().map(|o| o.last + 1 - o.first).sum();
     metrics.process_speed_m_s = sections.first().map_or(0.0, |(_, v)| v / 1000.0);
     let corners = departures
         .iter()
@@ -168,7 +175,37 @@ pub fn plan_limited(
         departures,
         sections,
         metrics,
+        program_deviation_mm,
+        off_program,
     })
+}
+
+/// Each sample's distance from the program ([`program::deviations`], as `f32`: 4 bytes a
+/// sample) and the stretches beyond what the program allows ([`program::off_program`]).
+fn against_program(
+    samples: &[Sample],
+    pre: &PreElaborated,
+    input: &Input,
+    params: &Params,
+) -> (Vec<f32>, Vec<program::OffProgram>) {
+    let line_arc = arc::polygonal_arc(&pre.program);
+    let points = samples.iter().map(|s| &s.pos_mm);
+    let dev: Vec<f32> = program::deviations(points, &pre.program, &line_arc)
+        .map(|d| d as f32)
+        .collect();
+    // The via-points' arcs on the samples' scale (the cascade shortens the curve a little).
+    let curve = pre.via_arc_mm.last().copied().unwrap_or(0.0);
+    let length = samples.last().map_or(0.0, |s| s.arc_mm);
+    let scale = if curve > 0.0 { length / curve } else { 0.0 };
+    let via_arc: Vec<f64> = pre.via_arc_mm.iter().map(|a| a * scale).collect();
+    let allow = program::allowance(
+        samples.iter().map(|s| s.arc_mm),
+        &via_arc,
+        &input.blends,
+        params.tolerance_mm,
+    );
+    let off = program::off_program(&dev, allow);
+    (dev, off)
 }
 
 /// The plan's total time, s, as `plan(via, params)?.metrics.total_time_s`, from the time
@@ -211,6 +248,10 @@ struct Input {
     zones: Vec<ZoneInfo>,
     poly_arc: Vec<f64>,
     n_samp: usize,
+    /// The program's lines and arcs between the via-points ([`program`]).
+    geometry: Geometry,
+    /// The blend at each via-point, mm (empty: none given).
+    blends: Vec<Option<f64>>,
 }
 
 impl Input {
@@ -240,6 +281,8 @@ impl Input {
             pos,
             speeds: via.speeds().to_vec(),
             zones,
+            geometry: via.geometry(),
+            blends: via.blends().to_vec(),
         }
     }
 }
@@ -260,6 +303,9 @@ struct PreElaborated {
     /// round(n_samp / Velocity) points, mm (the points themselves may be denser,
     /// [`MAX_RESAMPLED_SPACING_MM`]).
     cruise_spacing_mm: f64,
+    /// The program's geometry as a dense polyline ([`redistribution::dense_polyline`] of
+    /// its lines, arcs and unit-weight spline): what the deviation is measured against.
+    program: Vec<[f64; 3]>,
 }
 
 /// The widest spacing of the resampled points, mm, unless that would need more than
@@ -299,17 +345,33 @@ fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanEr
                 })
                 .collect(),
             cruise_spacing_mm: 0.0,
+            program: pos.clone(),
         });
     }
-    let shaped = reshaping::reshape(pos, params.acc_pos, params.curvature_oversampling);
+    let shaped = reshaping::reshape_on(
+        pos,
+        &input.geometry,
+        params.acc_pos,
+        params.curvature_oversampling,
+    );
     let count = (*n_samp as f64 / params.velocity).round() as usize;
     let length = poly_arc[poly_arc.len() - 1];
     let dense = ((length / MAX_RESAMPLED_SPACING_MM).ceil() as usize + 1).min(DENSE_RESAMPLED_CAP);
-    let r = redistribution::resample(&shaped.curve(), &shaped.knots, count.max(dense))?;
-    let m = r.points.len();
-    let arc_mm: Vec<f64> = (0..m)
-        .map(|k| r.length_mm * k as f64 / (m - 1) as f64)
-        .collect();
+    let r = redistribution::resample(
+        &shaped.curve(),
+        &shaped.knots,
+        &input.geometry,
+        count.max(dense),
+    )?;
+    let weights = shaped.unit_weights();
+    let program_curve = nurbs::Nurbs::new(&shaped.ctrl, &weights);
+    let program: Vec<[f64; 3]> =
+        redistribution::dense_polyline(&program_curve, &shaped.knots, &input.geometry)
+            .0
+            .into_iter()
+            .map(|(p, _)| p)
+            .collect();
+    let arc_mm = r.arc_mm;
     let knot_quats = shaped.knots.quaternions(quats);
     let orient = orientation_smoothing::smooth(
         quats,
@@ -334,6 +396,7 @@ fn pre_elaborate(input: &Input, params: &Params) -> Result<PreElaborated, PlanEr
             .zip(shaped.curvature_dir.iter().copied())
             .collect(),
         cruise_spacing_mm: r.length_mm / (count.max(2) - 1) as f64,
+        program,
     })
 }
 
@@ -580,18 +643,19 @@ fn timing_along(
         let bends: Vec<bool> = (0..allowed.len())
             .map(|j| j + 1 < asked.len() && allowed[j] < asked[j].max(asked[j + 1]))
             .collect();
-        let shift = rounding::ROUNDING_SHARE_OF_TOLERANCE * params.tolerance_mm;
+        let shift = round_shifts(base, arc, (pre, input), params);
         let judge = rounding::Judge {
             accel: 0.5 * a_max,
             curvature: &sampling::segment_curvature,
             allowed: &|k| time_law::bend_bound(k, a_max),
             asked: &asked,
         };
-        if rounding::round(base, arc, &bends, shift, &judge) {
+        if rounding::round(base, arc, &bends, &shift, &judge) {
             *arc = arc_of_base(base);
             curvature = sampling::segment_curvature(base, arc);
         }
     }
+    stop_at_folds(&mut curvature, &folds(base), a_max, params.ts_s);
     let (sections, zones) = law_parts(arc, base_zone, pre, input, params);
     let on_segments = limits.map(|l| l.on_segments(arc));
     let law = time_law::Law {
@@ -603,6 +667,96 @@ fn timing_along(
         max: MAX_SAMPLES,
         ts_s: params.ts_s,
     })
+}
+
+/// How far the rounding may move each base segment (sample j to j + 1), mm: the blend of
+/// the via-point nearest it in arc ([`ViaPoints::blends`]; `fine`, 0, by
+/// [`Params::blend_fine_mm`]), else [`rounding::ROUNDING_SHARE_OF_TOLERANCE`] of the
+/// tolerance; nothing within that shift of a reversal ([`folds`]), which is a stop.
+fn round_shifts(
+    base: &[[f64; 7]],
+    arc: &[f64],
+    (pre, input): (&PreElaborated, &Input),
+    params: &Params,
+) -> Vec<f64> {
+    let default = rounding::ROUNDING_SHARE_OF_TOLERANCE * params.tolerance_mm;
+    let mid: Vec<f64> = arc.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    let mut shifts = vec![default; mid.len()];
+    if !input.blends.is_empty() {
+        let curve = pre.via_arc_mm.last().copied().unwrap_or(0.0);
+        let scale = if curve > 0.0 {
+            arc[arc.len() - 1] / curve
+        } else {
+            0.0
+        };
+        let via_arc: Vec<f64> = pre.via_arc_mm.iter().map(|a| a * scale).collect();
+        let mut i = 0;
+        for (j, s) in mid.iter().enumerate() {
+            while i + 1 < via_arc.len() && via_arc[i + 1] <= *s {
+                i += 1;
+            }
+            let near = if i + 1 < via_arc.len() && via_arc[i + 1] - s < s - via_arc[i] {
+                i + 1
+            } else {
+                i
+            };
+            shifts[j] = match input.blends.get(near).copied().flatten() {
+                None => default,
+                Some(b) if b > 0.0 => b,
+                Some(_) => params.blend_fine_mm,
+            };
+        }
+    }
+    for f in folds(base) {
+        let reach = 2.0 * shifts[f];
+        let from = arc.partition_point(|a| *a < arc[f] - reach);
+        let to = arc.partition_point(|a| *a <= arc[f + 1] + reach);
+        for s in &mut shifts[from.min(mid.len())..to.min(mid.len())] {
+            *s = 0.0;
+        }
+    }
+    shifts
+}
+
+/// A base segment that turns from the one before it by more than this (its cosine) turns
+/// back on itself: a reversal, an out-and-back seam's end, which the circle through three
+/// samples sees as straight (they lie on one line).
+pub const FOLD_COS: f64 = -0.5;
+
+/// The base segments (sample j to j + 1) where the path turns back on itself ([`FOLD_COS`]
+/// against the last segment of non-zero length before it).
+fn folds(base: &[[f64; 7]]) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut before: Option<[f64; 3]> = None;
+    for (j, w) in base.windows(2).enumerate() {
+        let d: [f64; 3] = std::array::from_fn(|c| w[1][c] - w[0][c]);
+        let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if len <= 1e-12 {
+            continue;
+        }
+        if let Some(b) = before
+            && (b[0] * d[0] + b[1] * d[1] + b[2] * d[2]) < FOLD_COS * len
+        {
+            out.push(j);
+        }
+        before = Some(d.map(|x| x / len));
+    }
+    out
+}
+
+/// A reversal is a stop: the segments of `folds` and the one before each take a curvature
+/// whose bend speed ([`time_law::bend_bound`]) is below a_max Ts / 4, so the tool turns
+/// back within the tool's acceleration `a_max` (mm/s^2) over a sample of `ts` s.
+fn stop_at_folds(curvature: &mut [f64], folds: &[usize], a_max: f64, ts: f64) {
+    let v = 0.25 * a_max * ts;
+    let kappa = a_max / (v * v);
+    for &j in folds {
+        for k in j.saturating_sub(1)..=j {
+            if let Some(c) = curvature.get_mut(k) {
+                *c = c.max(kappa);
+            }
+        }
+    }
 }
 
 /// The law of `params` along `arc`, with its sections, zones and curvature.

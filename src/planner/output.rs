@@ -77,6 +77,9 @@ pub struct Plan {
     /// When each process speed starts, s, and the speed, mm/s.
     pub(super) sections: Vec<(f64, f64)>,
     pub(super) metrics: Metrics,
+    /// Each sample's distance from the program's geometry, mm ([`super::program`]).
+    pub(super) program_deviation_mm: Vec<f32>,
+    pub(super) off_program: Vec<super::program::OffProgram>,
 }
 
 impl Plan {
@@ -107,6 +110,17 @@ impl Plan {
     /// Duration of the start ramp, and of the stop ramp, s (0 with `raw`).
     pub fn end_ramp_s(&self) -> f64 {
         self.end_ramp_s
+    }
+
+    /// Each sample's distance from the program's lines, arcs and spline, mm.
+    pub fn program_deviation_mm(&self) -> &[f32] {
+        &self.program_deviation_mm
+    }
+
+    /// The stretches where the samples pass farther from the program than its tolerance
+    /// (or a via-point's larger blend) allows.
+    pub fn off_program(&self) -> &[super::program::OffProgram] {
+        &self.off_program
     }
 
     pub fn metrics(&self) -> &Metrics {

@@ -6,6 +6,9 @@ use super::PlanError;
 
 /// Default `Velocity` (the thesis's Test 1, table 3.4).
 pub const DEFAULT_VELOCITY: f64 = 1.2;
+/// The process speed of a part that gives none, mm/s (a program read from a file; the
+/// thesis's hood keeps its Test 1 cruise).
+pub const DEFAULT_PROCESS_SPEED_MM_S: f64 = 100.0;
 /// Default FIR frequency on the technological path, Hz (thesis 3.4: F = 100 Hz).
 pub const DEFAULT_FREQ_HZ: f64 = 100.0;
 /// Default controller sampling time, s (Comau C5G: 2 ms).
@@ -31,6 +34,8 @@ pub const ABSCISSA_SMOOTHING_RANGE_S: (f64, f64) = (0.0, 2.0);
 pub const DEFAULT_MAX_TOOL_ACCEL_M_S2: f64 = 2.0;
 /// Valid range of the tool acceleration limit, m/s^2.
 pub const TOOL_ACCEL_RANGE_M_S2: (f64, f64) = (0.05, 50.0);
+/// Valid range of `blend_fine_mm`, mm.
+pub const BLEND_FINE_RANGE_MM: (f64, f64) = (0.0, 100.0);
 /// Valid range of the tolerance, mm.
 pub const TOLERANCE_RANGE_MM: (f64, f64) = (0.01, 100.0);
 /// Valid range of the process speed, mm/s: from a slow weld (a few mm/s) to the fastest
@@ -90,6 +95,9 @@ pub struct Params {
     /// zones'. Near a singular pose the ramp from rest alone can break an axis's limit
     /// where the zones' ramps do not. Range 0.05..50.
     pub end_ramp_accel_m_s2: Option<f64>,
+    /// How far the path may round a `fine` corner (a via-point's `blend_mm` of 0), mm: 0
+    /// (the default) passes through the point, slowing for it. Range 0..100.
+    pub blend_fine_mm: f64,
 }
 
 impl Default for Params {
@@ -109,6 +117,7 @@ impl Default for Params {
             abscissa_smoothing_s: 0.0,
             max_tool_accel_m_s2: DEFAULT_MAX_TOOL_ACCEL_M_S2,
             end_ramp_accel_m_s2: None,
+            blend_fine_mm: 0.0,
         }
     }
 }
@@ -156,7 +165,9 @@ impl Params {
             abscissa_smoothing_s,
             max_tool_accel_m_s2,
             end_ramp_accel_m_s2,
+            blend_fine_mm,
         } = self;
+        check_range("blend_fine_mm", *blend_fine_mm, BLEND_FINE_RANGE_MM)?;
         check_range("velocity", *velocity, VELOCITY_RANGE)?;
         if let Some(v) = speed_mm_s {
             check_range("speed_mm_s", *v, SPEED_RANGE_MM_S)?;

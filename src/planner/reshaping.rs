@@ -16,8 +16,9 @@
 //!    sliders act continuously.
 
 use super::curvature;
-use super::knots::{Graded, grade};
+use super::knots::{Graded, grade_on};
 use super::nurbs::Nurbs;
+use super::program::Geometry;
 use super::solver::control_points;
 
 /// Radii of curvature above this (mm) are left alone: the thesis's "threshold of 1" on the
@@ -49,11 +50,27 @@ impl Reshaped {
     pub fn curve(&self) -> Nurbs<'_, 3> {
         Nurbs::new(&self.ctrl, &self.weights)
     }
+
+    /// The unit weights of the spline through every knot (Acc_pos = 1): the program's own
+    /// smooth path, against which the reshaped one's deviation is measured.
+    pub fn unit_weights(&self) -> Vec<f64> {
+        vec![1.0; self.ctrl.len()]
+    }
 }
 
 /// Reshapes the curve through `points` at accuracy `acc_pos`, curvature oversampling `multi`.
 pub fn reshape(points: &[[f64; 3]], acc_pos: f64, multi: usize) -> Reshaped {
-    let knots = grade(points);
+    reshape_on(points, &Geometry::smooth(points.len() - 1), acc_pos, multi)
+}
+
+/// [`reshape`] with the knots of lines and arcs on them ([`super::knots::grade_on`]).
+pub fn reshape_on(
+    points: &[[f64; 3]],
+    geometry: &Geometry,
+    acc_pos: f64,
+    multi: usize,
+) -> Reshaped {
+    let knots = grade_on(points, geometry);
     let ctrl = control_points(&knots.points);
     let ones = vec![1.0; ctrl.len()];
     let dense = Nurbs::new(&ctrl, &ones).sample(multi);

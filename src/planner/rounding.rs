@@ -77,31 +77,51 @@ impl Judge<'_> {
 }
 
 /// Rounds the positions of `base` (arc `arc`, mm) over the segments `bends` marks (one a
-/// segment, sample j to j + 1), moving none by more than `max_shift_mm`: bend after bend
-/// (bends closer than the widest window as one), each with the widest window that keeps
-/// its shift and saves time, or left as it is. Returns whether it changed the base.
+/// segment, sample j to j + 1), moving none by more than `max_shift_mm` of its segment (a
+/// via-point's blend: 0 keeps the corner): bend after bend (bends closer than the widest
+/// window as one, each run within the least shift of its segments), each with the widest
+/// window that keeps its shift and saves time, or left as it is. Returns whether it
+/// changed the base.
 pub(super) fn round(
     base: &mut [[f64; 7]],
     arc: &[f64],
     bends: &[bool],
-    max_shift_mm: f64,
+    max_shift_mm: &[f64],
     judge: &Judge<'_>,
 ) -> bool {
     let n = base.len();
-    if n < 3 || max_shift_mm <= 0.0 || !bends.iter().any(|b| *b) {
+    let bends: Vec<bool> = bends
+        .iter()
+        .zip(max_shift_mm)
+        .map(|(b, s)| *b && *s > 0.0)
+        .collect();
+    if n < 3 || !bends.iter().any(|b| *b) {
         return false;
     }
-    let widest = WIDEST_WINDOW_IN_SHIFTS * max_shift_mm;
+    let most = bends
+        .iter()
+        .zip(max_shift_mm)
+        .filter(|(b, _)| **b)
+        .fold(0.0_f64, |m, (_, s)| m.max(*s));
+    let widest = WIDEST_WINDOW_IN_SHIFTS * most;
     let original: Vec<[f64; 3]> = base.iter().map(|v| [v[0], v[1], v[2]]).collect();
     let mut changed = false;
-    let mut todo: Vec<((usize, usize), usize)> = runs(arc, bends, widest)
+    let mut todo: Vec<((usize, usize), usize)> = runs(arc, &bends, widest)
         .into_iter()
         .map(|r| (r, 0))
         .collect();
     todo.reverse();
     while let Some(((first, last), depth)) = todo.pop() {
-        let outcome = round_run(base, arc, (first, last), max_shift_mm, judge, &original);
-        let long = arc[last + 1] - arc[first] > max_shift_mm;
+        let shift = max_shift_mm[first..=last]
+            .iter()
+            .zip(&bends[first..=last])
+            .filter(|(_, b)| **b)
+            .fold(f64::INFINITY, |m, (s, _)| m.min(*s));
+        if !shift.is_finite() {
+            continue;
+        }
+        let outcome = round_run(base, arc, (first, last), shift, judge, &original);
+        let long = arc[last + 1] - arc[first] > shift;
         if outcome == Outcome::Rounded {
             changed = true;
         } else if outcome == Outcome::TooFar && depth < MAX_SPLITS && last > first && long {
@@ -348,7 +368,13 @@ mod tests {
             .map(|j| (198..202).contains(&j))
             .collect();
         let asked = vec![150.0; base.len()];
-        assert!(round(&mut base, &arc, &bends, 1.0, &judge(&asked)));
+        assert!(round(
+            &mut base,
+            &arc,
+            &bends,
+            &vec![1.0; bends.len()],
+            &judge(&asked)
+        ));
         let shift = |j: usize| {
             super::super::via_points::dist(
                 [base[j][0], base[j][1], base[j][2]],
@@ -388,7 +414,13 @@ mod tests {
         let bends = vec![true; base.len() - 1];
         let mut rounded = base.clone();
         let asked = vec![500.0; base.len()];
-        assert!(!round(&mut rounded, &arc, &bends, 1.0, &judge(&asked)));
+        assert!(!round(
+            &mut rounded,
+            &arc,
+            &bends,
+            &vec![1.0; bends.len()],
+            &judge(&asked)
+        ));
         assert_eq!(rounded, base);
     }
 

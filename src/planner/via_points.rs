@@ -3,6 +3,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::PlanError;
+use super::program::{Geometry, Move};
+
+/// Valid range of a via-point's blend, mm (`0`: `fine`, through the point).
+pub const BLEND_RANGE_MM: (f64, f64) = (0.0, 1000.0);
 
 /// The fewest via-points the planner needs: three, so that every stage has a curvature
 /// (3.26) and an angle between two segments (3.29) to work on.
@@ -52,6 +56,12 @@ pub struct ViaPoints {
     /// A process speed from a via-point on, mm/s, where the part gives one
     /// ([`ViaPoints::with_speeds`]); empty where it gives none.
     speeds: Vec<Option<f64>>,
+    /// How the path reaches each via-point ([`ViaPoints::with_moves`]); empty: smooth.
+    moves: Vec<Move>,
+    /// How far the path may pass from each via-point's corner, mm
+    /// ([`ViaPoints::with_blends`]); empty, or `None` at a via-point: the planner's own
+    /// rounding within half the tolerance.
+    blends: Vec<Option<f64>>,
 }
 
 /// A maximal run of re-orientation via-points, by index (inclusive).
@@ -120,7 +130,88 @@ impl ViaPoints {
         Ok(Self {
             points,
             speeds: Vec::new(),
+            moves: Vec::new(),
+            blends: Vec::new(),
         })
+    }
+
+    /// `points` (checked as [`ViaPoints::new`] does) with this part's speeds, moves and
+    /// blends: the same part with its positions, orientations or regions changed.
+    pub fn with_points(&self, points: Vec<ViaPoint>) -> Result<Self, PlanError> {
+        ViaPoints::new(points)?
+            .with_speeds(self.speeds.clone())?
+            .with_moves(self.moves.clone())?
+            .with_blends(self.blends.clone())
+    }
+
+    /// The same points reached by `moves`, one a via-point (an empty list: all smooth);
+    /// the lines and arcs are checked ([`Geometry::of`]: a `C` pairs with the next, an
+    /// arc's points are not on one line).
+    pub fn with_moves(self, moves: Vec<Move>) -> Result<Self, PlanError> {
+        if !moves.is_empty() && moves.len() != self.points.len() {
+            return Err(PlanError::Param {
+                field: "move",
+                message: format!("{} moves for {} via-points", moves.len(), self.points.len()),
+            });
+        }
+        let moves = if moves.iter().all(|m| *m == Move::Smooth) {
+            Vec::new()
+        } else {
+            moves
+        };
+        let pos: Vec<[f64; 3]> = self.points.iter().map(|p| p.pos_mm).collect();
+        Geometry::of(&pos, &moves)?;
+        Ok(Self { moves, ..self })
+    }
+
+    /// The same points with a blend at some of them, mm (`None`: the planner's rounding),
+    /// one entry a via-point; each within [`BLEND_RANGE_MM`].
+    pub fn with_blends(self, blends: Vec<Option<f64>>) -> Result<Self, PlanError> {
+        if !blends.is_empty() && blends.len() != self.points.len() {
+            return Err(PlanError::Param {
+                field: "blend_mm",
+                message: format!(
+                    "{} blends for {} via-points",
+                    blends.len(),
+                    self.points.len()
+                ),
+            });
+        }
+        let (lo, hi) = BLEND_RANGE_MM;
+        if let Some(index) = blends
+            .iter()
+            .position(|v| v.is_some_and(|v| !(v.is_finite() && (lo..=hi).contains(&v))))
+        {
+            return Err(PlanError::ViaPoint {
+                index,
+                message: format!(
+                    "blend_mm {} is outside its valid range {lo}..{hi} mm",
+                    blends[index].unwrap_or_default()
+                ),
+            });
+        }
+        let blends = if blends.iter().all(Option::is_none) {
+            Vec::new()
+        } else {
+            blends
+        };
+        Ok(Self { blends, ..self })
+    }
+
+    /// How the path reaches each via-point; empty when every move is smooth.
+    pub fn moves(&self) -> &[Move] {
+        &self.moves
+    }
+
+    /// The blend at each via-point, mm; empty when the part gives none.
+    pub fn blends(&self) -> &[Option<f64>] {
+        &self.blends
+    }
+
+    /// The program's geometry between the via-points ([`Geometry`]).
+    pub fn geometry(&self) -> Geometry {
+        let pos: Vec<[f64; 3]> = self.points.iter().map(|p| p.pos_mm).collect();
+        Geometry::of(&pos, &self.moves).unwrap_or_else(|_| Geometry::smooth(pos.len() - 1))
     }
 
     /// The same points with a process speed (mm/s) set from some of them on, one entry a

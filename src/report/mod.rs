@@ -43,6 +43,11 @@ pub fn rows(m: &Metrics) -> Vec<Row> {
             m.max_path_error_tech_mm,
             Some(4),
         ),
+        r(
+            "Max deviation from the program [mm]",
+            m.max_program_deviation_mm,
+            Some(4),
+        ),
         r("Process speed [m/s]", m.process_speed_m_s, Some(4)),
         r(
             "Cruise velocity (median) [m/s]",
@@ -163,6 +168,36 @@ pub fn corner_lines(rows: &[CornerRow], shown: usize) -> String {
     }
     if rows.len() > shown {
         out += &format!("  ... and {} more\n", rows.len() - shown);
+    }
+    out
+}
+
+/// The stretches where the path passes farther from the program than its tolerance (or a
+/// via-point's larger blend) allows, at most `shown` of them, with their via-point lines.
+pub fn off_program_lines(plan: &Plan, line: &dyn Fn(usize) -> usize, shown: usize) -> String {
+    let off = plan.off_program();
+    if off.is_empty() {
+        return String::new();
+    }
+    let tol = plan.params().tolerance_mm;
+    let mut out = format!(
+        "Off the program's lines, arcs and spline by more than the tolerance ({tol} mm): {}\n",
+        crate::words::counted(off.len(), "stretch")
+    );
+    let t = |k: usize| plan.samples()[k].t_s;
+    for o in off.iter().take(shown) {
+        out += &format!(
+            "  via-point lines {}-{}: {:.3} mm at t = {:.3} s ({:.3}-{:.3} s)\n",
+            line(o.via),
+            line(o.via + 1),
+            o.max_mm,
+            t(o.at),
+            t(o.first),
+            t(o.last)
+        );
+    }
+    if off.len() > shown {
+        out += &format!("  ... and {} more\n", off.len() - shown);
     }
     out
 }
