@@ -314,6 +314,7 @@ fn no_slider_combination_makes_the_window_panic() {
             abscissa_smoothing_s: r(0.0, 2.0, (0.0, 3.0)),
             max_tool_accel_m_s2: r(0.05, 50.0, (-1.0, 80.0)),
             end_ramp_accel_m_s2: (case % 3 == 0).then(|| r(0.05, 50.0, (-1.0, 80.0))),
+            blend_fine_mm: r(0.0, 100.0, (-5.0, 150.0)),
         };
         h.state_mut().settings.params = p.clone();
         // A slow plan runs on the worker (the window shows a spinner meanwhile): wait for it.

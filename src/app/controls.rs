@@ -4,6 +4,7 @@
 use egui::{Slider, SliderClamping};
 
 use super::settings::{PathColour, Settings};
+use crate::frames::normal::Spin;
 use crate::io::points_csv::TIP_LIMIT_DEG;
 use crate::planner::params::{
     ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, FREQ_RANGE_HZ, OVERSAMPLING_RANGE,
@@ -539,5 +540,15 @@ fn part_ui(ui: &mut egui::Ui, settings: &mut Settings, part: &PartInfo, actions:
                 .text("Tilt"),
         )
         .on_hover_text("The tool tipped about its x axis");
+        ui.horizontal(|ui| {
+            ui.label("Spin");
+            ui.radio_value(&mut tip.spin, Spin::Steady, "steady")
+                .on_hover_text(
+                    "x kept as still as the normals allow: a round torch or nozzle does not \
+                 turn at corners or with a scan's noise",
+                );
+            ui.radio_value(&mut tip.spin, Spin::Tangent, "tangent")
+                .on_hover_text("x along the path: a fan nozzle, a knife, a laser line");
+        });
     }
 }

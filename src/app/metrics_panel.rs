@@ -85,6 +85,48 @@ pub fn corners_ui(ui: &mut egui::Ui, corners: &[report::CornerRow]) {
         });
 }
 
+/// The stretches farther from the program than it allows (drawn on the path as a red
+/// band): their via-point lines, largest deviation and time; `line` gives a via-point's
+/// line in the part's file.
+pub fn off_program_ui(
+    ui: &mut egui::Ui,
+    plan: &crate::planner::Plan,
+    line: &dyn Fn(usize) -> usize,
+) {
+    let off = plan.off_program();
+    if off.is_empty() {
+        return;
+    }
+    let title = format!(
+        "Off the program: {}",
+        crate::words::counted(off.len(), "stretch")
+    );
+    let t = |k: usize| plan.samples()[k].t_s;
+    egui::CollapsingHeader::new(RichText::new(title).color(super::scene::VIOLATION_COLOUR))
+        .default_open(off.len() <= 6)
+        .show(ui, |ui| {
+            egui::Grid::new("off program")
+                .num_columns(3)
+                .striped(true)
+                .spacing([8.0, 2.0])
+                .show(ui, |ui| {
+                    ui.label(RichText::new("lines").small());
+                    ui.label(RichText::new("deviation").small());
+                    ui.label(RichText::new("at").small());
+                    ui.end_row();
+                    for o in off.iter().take(MAX_CORNER_ROWS) {
+                        ui.label(format!("{}-{}", line(o.via), line(o.via + 1)));
+                        ui.label(RichText::new(format!("{:.3} mm", o.max_mm)).monospace());
+                        ui.label(RichText::new(format!("{:.2} s", t(o.at))).monospace());
+                        ui.end_row();
+                    }
+                });
+            if off.len() > MAX_CORNER_ROWS {
+                ui.label(format!("... and {} more", off.len() - MAX_CORNER_ROWS));
+            }
+        });
+}
+
 /// The most corner slow-downs listed in the panel.
 pub const MAX_CORNER_ROWS: usize = 40;
 

@@ -440,9 +440,17 @@ impl App {
                 self.history = History::new(self.edit_state());
                 self.baseline = None;
                 self.error = None;
-                self.notice = Some(match self.part.warnings.as_slice() {
+                let mut notes = self.part.warnings.clone();
+                // A part that gives no speed runs at the named default, not the thesis's
+                // cruise, which follows its closest pair of via-points.
+                if self.part.via.speeds().is_empty() && self.settings.params.speed_mm_s.is_none() {
+                    let v = crate::planner::params::DEFAULT_PROCESS_SPEED_MM_S;
+                    self.settings.params.speed_mm_s = Some(v);
+                    notes.push(format!("the part gives no speed: it runs at {v} mm/s"));
+                }
+                self.notice = Some(match notes.as_slice() {
                     [] => format!("loaded {}", self.part.name),
-                    w => format!("loaded with warnings: {}", w.join("; ")),
+                    w => format!("loaded with notes: {}", w.join("; ")),
                 });
                 // A new part's playback starts at its beginning, paused.
                 self.playback = playback::Playback::default();

@@ -208,6 +208,7 @@ impl App {
                 let lines = &self.part.lines;
                 let corners = report::corner_rows(p, &|i| lines.get(i).copied().unwrap_or(0));
                 metrics_panel::corners_ui(ui, &corners);
+                metrics_panel::off_program_ui(ui, p, &|i| lines.get(i).copied().unwrap_or(0));
             }
             None => {
                 ui.label("No plan yet.");

@@ -369,7 +369,7 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
 }
 
 /// Fig. 3.17: each via-point's distance from the path, against arc length, and the
-/// tolerance.
+/// tolerance; with every sample's distance from the program.
 fn error(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     let plan = t.plan;
     let pts = |pl: &Plan| -> Vec<[f64; 2]> {
@@ -381,6 +381,18 @@ fn error(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
     t.pinned(p, "pinned error", pts);
     let errors = t.line("error", || pts(plan));
     p.line(Line::new("error at via-points", errors).color(CHANNEL_COLOURS[1]));
+    // Every sample's distance from the program's lines, arcs and spline: what the error at
+    // the via-points alone can hide between them.
+    let dev = |pl: &Plan| {
+        let d = pl.program_deviation_mm();
+        envelope(
+            d.len(),
+            |k| pl.samples()[k].arc_mm / 1000.0,
+            |k| f64::from(d[k]),
+        )
+    };
+    let deviation = t.line("program deviation", || dev(plan));
+    p.line(Line::new("deviation from the program", deviation).color(CHANNEL_COLOURS[2]));
     p.hline(
         HLine::new("tolerance", plan.params().tolerance_mm).color(Color32::from_rgb(255, 60, 60)),
     );

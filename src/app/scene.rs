@@ -31,6 +31,9 @@ pub const FRAME_SHARE: f64 = 0.025;
 /// The band under the path where it slows for a corner (a magenta, darkened: the path's
 /// colours are viridis, the zones' band orange, violations red).
 pub const CORNER_BAND_COLOUR: Color32 = Color32::from_rgb(150, 40, 130);
+/// The band under the path where it passes farther from the program than it allows: the
+/// violations' red, darkened.
+pub const OFF_PROGRAM_BAND_COLOUR: Color32 = Color32::from_rgb(170, 20, 20);
 /// Colours of a tool frame's x, y and z axes.
 pub const AXIS_COLOURS: [Color32; 3] = [
     Color32::from_rgb(235, 60, 60),
@@ -267,9 +270,13 @@ pub fn build(
         .corner_slowdowns()
         .map(|d| (d.from_s, d.to_s))
         .collect();
+    let off = plan.off_program();
     path_segments(&mut out, plan, 12.0, |k| {
         let s = &plan.samples()[k];
-        if s.region == Region::Reorient {
+        let i = off.partition_point(|o| o.first <= k);
+        if i > 0 && off[i - 1].last >= k {
+            OFF_PROGRAM_BAND_COLOUR
+        } else if s.region == Region::Reorient {
             ZONE_BAND_COLOUR
         } else if corners.iter().any(|(a, b)| s.t_s >= *a && s.t_s <= *b) {
             CORNER_BAND_COLOUR

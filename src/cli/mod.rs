@@ -153,7 +153,7 @@ pub struct PlanArgs {
     pub free_spin: bool,
     /// How a part without a move column is reached: S, the spline through the points (the
     /// default), or L, straight lines from point to point.
-    #[arg(long, value_enum, value_name = "S|L")]
+    #[arg(long, value_enum, value_name = "S|L", ignore_case = true)]
     pub moves: Option<MovesArg>,
     /// How far the path may round a fine corner (blend_mm 0), mm (0..100; default 0:
     /// through the point, slowing for it).
@@ -261,8 +261,10 @@ impl PlanArgs {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum MovesArg {
     /// The spline through the points (the thesis's path).
+    #[value(name = "S")]
     S,
     /// Straight lines from point to point.
+    #[value(name = "L")]
     L,
 }
 
@@ -733,7 +735,7 @@ pub(crate) fn check_plan_args(args: &PlanArgs, part: &LoadedPoints) -> Result<Pa
 }
 
 /// A part read from a file that gives no speed (no `--speed`, no `--velocity`, no
-/// `speed_mm_s` column) runs at [`planner::params::DEFAULT_PROCESS_SPEED_MM_S`]: the thesis's
+/// `speed_mm_s` column, or one whose first cell is empty, up to its first speed) runs at [`planner::params::DEFAULT_PROCESS_SPEED_MM_S`]: the thesis's
 /// cruise follows the closest pair of via-points, which a program's spacing does not mean.
 /// The embedded hood keeps the thesis's Test 1. Returns the notice that says so.
 pub(crate) fn default_speed(
@@ -741,15 +743,23 @@ pub(crate) fn default_speed(
     part: &LoadedPoints,
     params: &mut Params,
 ) -> Option<String> {
-    let given = args.speed.is_some() || args.velocity.is_some() || !part.via.speeds().is_empty();
+    // A speed column whose first cells are empty leaves the stretch before its first speed
+    // to the default as well.
+    let first = part.via.speeds().first().is_some_and(Option::is_some);
+    let given = args.speed.is_some() || args.velocity.is_some() || first;
     if given || args.points.is_none() || args.raw {
         return None;
     }
     let v = planner::params::DEFAULT_PROCESS_SPEED_MM_S;
     params.speed_mm_s = Some(v);
+    let what = if part.via.speeds().is_empty() {
+        "the part gives no speed: it runs"
+    } else {
+        "the part's speed_mm_s column is empty at its start: it runs there"
+    };
     Some(format!(
-        "{}: the part gives no speed: it runs at the default process speed of {v} mm/s \
-         (--speed MM_S to set one, --velocity for the thesis's cruise of (3.28))",
+        "{}: {what} at the default process speed of {v} mm/s (--speed MM_S to set one, \
+         --velocity for the thesis's cruise of (3.28))",
         part.name
     ))
 }

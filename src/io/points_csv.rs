@@ -272,19 +272,42 @@ fn tool_from_normals(
     tip: ToolTip,
 ) -> Result<Vec<[f64; 4]>, (usize, String)> {
     let (lead, tilt) = (tip.lead_deg.to_radians(), tip.tilt_deg.to_radians());
-    let along: Vec<[f64; 4]> = normal::tangents(pos)
-        .iter()
-        .zip(normals)
-        .enumerate()
-        .map(|(i, (t, n))| {
-            normal::tool_quaternion(*t, *n, lead, tilt)
-                .map_err(|e| (i, format!("columns nx,ny,nz: {e}")))
-        })
-        .collect::<Result<_, _>>()?;
-    Ok(match tip.spin {
-        normal::Spin::Tangent => along,
-        normal::Spin::Steady => normal::steady(&along),
-    })
+    let tangents = normal::tangents(pos);
+    let along = |i: usize, t: [f64; 3]| {
+        normal::tool_quaternion(t, normals[i], lead, tilt)
+            .map_err(|e| (i, format!("columns nx,ny,nz: {e}")))
+    };
+    match tip.spin {
+        normal::Spin::Tangent => (0..pos.len()).map(|i| along(i, tangents[i])).collect(),
+        // Only the first x is read from a tangent: where the path runs along the normal (a
+        // plunge, a lift), the last tangent across its normal serves (the first one, before
+        // it; an axis across the normal, on a path that never leaves it).
+        normal::Spin::Steady => {
+            let across = |i: usize| along(i, tangents[i]).is_ok();
+            let mut last = (0..pos.len()).find(|&i| across(i));
+            let quats = (0..pos.len())
+                .map(|i| {
+                    if across(i) {
+                        last = Some(i);
+                    }
+                    match last {
+                        Some(j) => along(i, tangents[j]),
+                        None => Err((i, String::new())),
+                    }
+                    .or_else(|_| along(i, least_aligned(normals[i])))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(normal::steady(&quats))
+        }
+    }
+}
+
+/// The coordinate axis least aligned with `n`: one across it, whatever it is.
+fn least_aligned(n: [f64; 3]) -> [f64; 3] {
+    let c = (0..3)
+        .min_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs()))
+        .unwrap_or(0);
+    std::array::from_fn(|k| f64::from(u8::from(k == c)))
 }
 
 /// `field` cut to about 80 characters for a message (a 10 MB field must not reach stderr).
@@ -740,7 +763,7 @@ mod tests {
         }
         let tip = ToolTip {
             lead_deg: 20.0,
-            tilt_deg: 0.0,
+            ..ToolTip::default()
         };
         let lead = parse("f.csv", t.as_bytes(), tip).unwrap();
         let z = z_axis(lead.via.points()[1].quat);
@@ -807,7 +830,7 @@ mod tests {
         let tipped = p
             .tipped(ToolTip {
                 lead_deg: 10.0,
-                tilt_deg: 0.0,
+                ..ToolTip::default()
             })
             .unwrap();
         assert_eq!(tipped.via.speeds(), p.via.speeds());
@@ -864,5 +887,44 @@ mod tests {
         );
         let hood = crate::io::hood::hood().unwrap();
         assert!(hood.warnings.is_empty(), "{:?}", hood.warnings);
+    }
+
+    #[test]
+    fn move_and_blend_columns_read_check_and_save_back() {
+        let t = "x,y,z,qw,qx,qy,qz,move,blend_mm\n\
+                 0,0,0,1,0,0,0,,\n\
+                 10,0,0,1,0,0,0,L,0\n\
+                 20,10,0,1,0,0,0,c,\n\
+                 30,0,0,1,0,0,0,C,5\n";
+        let p = parse("f.csv", t.as_bytes(), ToolTip::default()).unwrap();
+        use crate::planner::Move::*;
+        assert_eq!(p.via.moves(), &[Smooth, Line, Circular, Circular]);
+        assert_eq!(p.via.blends(), &[None, Some(0.0), None, Some(5.0)]);
+        let again = parse("f.csv", p.to_csv().as_bytes(), ToolTip::default()).unwrap();
+        assert_eq!(again.via, p.via);
+        let e = |text: &str| {
+            parse("f.csv", text.as_bytes(), ToolTip::default())
+                .unwrap_err()
+                .to_string()
+        };
+        assert_eq!(
+            e("x,y,z,qw,qx,qy,qz,move\n0,0,0,1,0,0,0,\n1,0,0,1,0,0,0,X\n2,1,0,1,0,0,0,L\n"),
+            "f.csv:3: column move: `X` is not S (spline), L (line) or C (arc)"
+        );
+        assert_eq!(
+            e("x,y,z,qw,qx,qy,qz,blend_mm\n0,0,0,1,0,0,0,\n1,0,0,1,0,0,0,-1\n2,1,0,1,0,0,0,\n"),
+            "f.csv:3: column blend_mm: -1 mm is outside its valid range 0..1000 mm"
+        );
+        // A lone C and an arc through three points on a line name their via-point's line.
+        let lone = e("x,y,z,qw,qx,qy,qz,move\n0,0,0,1,0,0,0,\n1,1,0,1,0,0,0,C\n2,0,0,1,0,0,0,L\n");
+        assert!(
+            lone.starts_with("f.csv:3: a circular move (C) takes two rows"),
+            "{lone}"
+        );
+        let flat = e("x,y,z,qw,qx,qy,qz,move\n0,0,0,1,0,0,0,\n1,0,0,1,0,0,0,C\n2,0,0,1,0,0,0,C\n");
+        assert!(
+            flat.starts_with("f.csv:3: the arc's three points"),
+            "{flat}"
+        );
     }
 }

@@ -744,17 +744,29 @@ fn folds(base: &[[f64; 7]]) -> Vec<usize> {
     out
 }
 
-/// A reversal is a stop: the segments of `folds` and the one before each take a curvature
-/// whose bend speed ([`time_law::bend_bound`]) is below a_max Ts / 4, so the tool turns
-/// back within the tool's acceleration `a_max` (mm/s^2) over a sample of `ts` s.
+/// A reversal is a stop: the segments of `folds`, the one before each, and the cusp around
+/// them take one curvature, kappa_stop = a_max / v_stop^2 with v_stop = a_max Ts / 4, whose
+/// bend speed ([`time_law::bend_bound`]) is below v_stop. The cusp is the run of segments
+/// on either side whose own curvature passes kappa_stop (a spline turning back bends
+/// without bound over a fraction of a millimetre): it is held at kappa_stop, not above, so
+/// the tool crawls through it at v_stop instead of the 0.1 mm/s floor, and turns back
+/// within the tool's acceleration `a_max` (mm/s^2): at v_stop it moves a_max Ts^2 / 4 a
+/// sample of `ts` s, so reversing within one sample changes its velocity by a_max Ts / 2.
 fn stop_at_folds(curvature: &mut [f64], folds: &[usize], a_max: f64, ts: f64) {
     let v = 0.25 * a_max * ts;
     let kappa = a_max / (v * v);
+    let n = curvature.len();
     for &j in folds {
-        for k in j.saturating_sub(1)..=j {
-            if let Some(c) = curvature.get_mut(k) {
-                *c = c.max(kappa);
-            }
+        let mut lo = j.saturating_sub(1);
+        while lo > 0 && curvature[lo - 1] > kappa {
+            lo -= 1;
+        }
+        let mut hi = j.min(n.saturating_sub(1));
+        while hi + 1 < n && curvature[hi + 1] > kappa {
+            hi += 1;
+        }
+        for c in &mut curvature[lo..=hi.min(n - 1)] {
+            *c = kappa;
         }
     }
 }
