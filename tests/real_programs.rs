@@ -75,8 +75,7 @@ fn real_programs_of_lines_and_arcs_stay_on_them() {
         assert!(
             part.via
                 .moves()
-                .iter()
-                .any(|m| *m == pathtune::planner::Move::Circular),
+                .contains(&pathtune::planner::Move::Circular),
             "{name} has its arcs"
         );
         let params = Params {

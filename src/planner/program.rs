@@ -75,7 +75,7 @@ impl Circle {
         let (u, v) = (b - a, c - a);
         let n = u.cross(&v);
         let spread = u.norm() * v.norm();
-        if !(n.norm() > COLLINEAR_SINE * spread) {
+        if n.norm().partial_cmp(&(COLLINEAR_SINE * spread)) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
         // Centre: a + (|u|^2 (v x n) + |v|^2 (n x u)) / (2 |n|^2).
