@@ -783,13 +783,23 @@ mod tests {
             e("0,0,0,0,0,1\n10,0,0,0,0,0\n20,0,0,0,0,1\n"),
             "f.csv:3: columns nx,ny,nz: the normal is zero"
         );
+        // With the tool's x along the path, a normal along it leaves no x; steady, x comes
+        // from the point before (a plunge along a vertical tool).
+        let along = "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n10,0,0,1,0,0.01\n20,0,0,0,0,1\n";
+        let tangent = ToolTip {
+            spin: normal::Spin::Tangent,
+            ..ToolTip::default()
+        };
+        let e_tangent = parse("f.csv", along.as_bytes(), tangent)
+            .unwrap_err()
+            .to_string();
         assert!(
-            e("0,0,0,0,0,1\n10,0,0,1,0,0.01\n20,0,0,0,0,1\n").starts_with(
+            e_tangent.starts_with(
                 "f.csv:3: columns nx,ny,nz: the normal is 0.6 deg from the path's tangent"
             ),
-            "{}",
-            e("0,0,0,0,0,1\n10,0,0,1,0,0.01\n20,0,0,0,0,1\n")
+            "{e_tangent}"
         );
+        assert!(parse("f.csv", along.as_bytes(), ToolTip::default()).is_ok());
         assert_eq!(
             e("0,0,0,0,0,1\n10,0,0,0,nan,1\n20,0,0,0,0,1\n"),
             "f.csv:3: column ny: `nan` is not a finite number"
