@@ -290,13 +290,17 @@ fn a_part_given_by_surface_normals_plans_and_takes_lead_and_tilt() {
     let bad: Vec<String> = seam.lines().enumerate().map(along_the_path).collect();
     let bad = bad.join("\n");
     let part = write(dir.path(), "bad.csv", bad.as_bytes());
-    let o = pathtune(&["plan", "--points", &part]);
+    let o = pathtune(&["plan", "--points", &part, "--spin", "tangent"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("bad.csv:13: columns nx,ny,nz: the normal is"),
         "{}",
         stderr(&o)
     );
+    // With the steady spin (the default) the tool's x comes from the point before: a
+    // normal along the path (a plunge) plans.
+    let o = pathtune(&["plan", "--points", &part]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
 #[test]

@@ -34,7 +34,15 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
     }
     let seam = dir.path().join("gap.csv");
     std::fs::write(&seam, text).unwrap();
-    let o = common::pathtune(&["plan", "--points", seam.to_str().unwrap(), "--json", "-"]);
+    let o = common::pathtune(&[
+        "plan",
+        "--points",
+        seam.to_str().unwrap(),
+        "--velocity",
+        "1.2",
+        "--json",
+        "-",
+    ]);
     assert_eq!(
         o.status.code(),
         Some(0),

@@ -183,3 +183,37 @@ fn real_programs_placed_and_auto_reoriented_keep_every_joint_and_the_torch_still
         assert!(turn < 1.0, "{name}: the tool turns at {turn} deg/s");
     }
 }
+
+/// `--spin robot`: on the zig-zag where the NJ130 stands by default (no placement), the
+/// one spin about the torch's axis that the search keeps uses the joints less than the
+/// steady frame's own, keeps every sample in reach and within the limits, and moves no
+/// tool centre point.
+#[test]
+fn the_robot_s_spin_keeps_the_joints_further_within_their_limits() {
+    let part = program("gcode_waam_zigzag.csv");
+    let robot = pathtune::io::robot_file::nj130().unwrap();
+    let params = Params {
+        speed_mm_s: Some(150.0),
+        ..Params::default()
+    };
+    let (best, steady) = pathtune::robot::spin::choose(&part.via, &params, &robot).unwrap();
+    assert!(
+        best.largest_use <= steady.largest_use,
+        "{best:?} against {steady:?}"
+    );
+    assert_eq!((best.unreachable, best.over_limit), (0, 0), "{best:?}");
+    let spun = pathtune::robot::spin::spun(&part.via, best.spin_deg).unwrap();
+    let (a, b) = (
+        plan(&part.via, &params).unwrap(),
+        plan(&spun, &params).unwrap(),
+    );
+    assert_eq!(a.samples().len(), b.samples().len());
+    for (s, t) in a.samples().iter().zip(b.samples()) {
+        let d: f64 = (0..3).map(|c| (s.pos_mm[c] - t.pos_mm[c]).powi(2)).sum();
+        assert!(d.sqrt() < 1e-9);
+    }
+    eprintln!(
+        "robot spin {:+.0} deg: joints' use {:.2} (steady {:.2}), margin {:.2} (steady {:.2})",
+        best.spin_deg, best.largest_use, steady.largest_use, best.least_margin, steady.least_margin
+    );
+}

@@ -7,8 +7,9 @@ use super::settings::{PathColour, Settings};
 use crate::frames::normal::Spin;
 use crate::io::points_csv::TIP_LIMIT_DEG;
 use crate::planner::params::{
-    ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, FREQ_RANGE_HZ, OVERSAMPLING_RANGE,
-    SPEED_RANGE_MM_S, TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S, VELOCITY_RANGE,
+    ABSCISSA_SMOOTHING_RANGE_S, ACCURACY_RANGE, BLEND_FINE_RANGE_MM, FREQ_RANGE_HZ,
+    OVERSAMPLING_RANGE, SPEED_RANGE_MM_S, TOLERANCE_RANGE_MM, TOOL_ACCEL_RANGE_M_S2, TS_RANGE_S,
+    VELOCITY_RANGE,
 };
 use crate::planner::{Params, Region, ZoneInfo};
 
@@ -253,7 +254,7 @@ fn speed_ui(ui: &mut egui::Ui, speed_mm_s: &mut Option<f64>, shown_mm_s: Option<
     }
 }
 
-/// Ts, curvature oversampling, tolerance, tool acceleration, gentler start and stop,
+/// Ts, curvature oversampling, tolerance, tool acceleration, gentler start and stop, fine corners,
 /// abscissa low-pass, defaults.
 fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>) {
     let Params {
@@ -264,6 +265,7 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
         abscissa_smoothing_s,
         max_tool_accel_m_s2,
         end_ramp_accel_m_s2,
+        blend_fine_mm,
         ..
     } = params;
     ui.collapsing("Advanced", |ui| {
@@ -303,6 +305,12 @@ fn advanced_ui(ui: &mut egui::Ui, params: &mut Params, actions: &mut Vec<Action>
              ramps, the zones' speed changes and the corners",
         );
         end_ramp_ui(ui, end_ramp_accel_m_s2, *max_tool_accel_m_s2);
+        let (lo, hi) = BLEND_FINE_RANGE_MM;
+        ui.add(Slider::new(blend_fine_mm, lo..=hi).suffix(" mm").text("round fine corners by"))
+            .on_hover_text(
+                "How far the path may pass from a fine corner (blend_mm 0): 0 goes through \
+                 the point, slowing for it; more saves time at the corner",
+            );
         let (lo, hi) = ABSCISSA_SMOOTHING_RANGE_S;
         ui.add(Slider::new(abscissa_smoothing_s, lo..=hi).suffix(" s").text("abscissa low-pass"))
             .on_hover_text("Optional zero-phase low-pass of the arc-length abscissa (the thesis's A.12 filtfilt); 0 = off");

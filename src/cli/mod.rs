@@ -402,7 +402,11 @@ impl clap::ValueEnum for AngleUnit {
 
 impl clap::ValueEnum for normal::Spin {
     fn value_variants<'a>() -> &'a [Self] {
-        &[normal::Spin::Steady, normal::Spin::Tangent]
+        &[
+            normal::Spin::Steady,
+            normal::Spin::Tangent,
+            normal::Spin::Robot,
+        ]
     }
 
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
@@ -411,6 +415,10 @@ impl clap::ValueEnum for normal::Spin {
                 .help("x kept as still as the z axes allow: a round torch or nozzle"),
             normal::Spin::Tangent => clap::builder::PossibleValue::new("tangent")
                 .help("x along the path: a fan nozzle, a knife, a laser line"),
+            normal::Spin::Robot => clap::builder::PossibleValue::new("robot").help(
+                "steady, turned about z by the one angle that keeps the joints furthest \
+                 within their limits (after --place)",
+            ),
         })
     }
 }
@@ -579,6 +587,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         Some(PlaceMode::Auto) => Some(place(&part, &params, &mut robot)?),
         None => None,
     };
+    let (part, spin_note) = robot_spin(part, &cmd.plan, &params, &robot)?;
     let (auto_note, shaped) = if cmd.auto_reorient {
         let (note, chosen, shaped) = auto_reorient(&part, &params, &robot)?;
         params = chosen;
@@ -633,13 +642,34 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     if let (Some(r), Some(c)) = (&recorded, &comparison) {
         text += &report::recorded_table(r, c);
     }
-    for note in [auto_note, place_note].into_iter().flatten() {
+    for note in [spin_note, auto_note, place_note].into_iter().flatten() {
         text += &note;
     }
     if joints.metrics.unreachable_samples > 0 {
         text += &unreachable_note(&part, &plan, &joints);
     }
     to_stdout(text.as_bytes())
+}
+
+/// `--spin robot` on a part whose spin is free (normals, or `--free-spin`): its steady
+/// frame turned by the angle [`robot::spin::choose`] finds for `robot` as placed; the part
+/// as it is otherwise.
+fn robot_spin(
+    part: LoadedPoints,
+    args: &PlanArgs,
+    params: &Params,
+    robot: &Robot,
+) -> Result<(LoadedPoints, Option<String>), Failure> {
+    let free = part.normals.is_some() || args.free_spin;
+    if args.spin != normal::Spin::Robot || !free {
+        return Ok((part, None));
+    }
+    let (best, steady) = robot::spin::choose(&part.via, params, robot)
+        .map_err(|e| Failure::Input(part.describe(&e)))?;
+    let via = robot::spin::spun(&part.via, best.spin_deg)
+        .map_err(|e| Failure::Input(part.describe(&e)))?;
+    let note = best.describe(&steady);
+    Ok((LoadedPoints { via, ..part }, Some(note)))
 }
 
 /// `--reorient-freq`: one value for every zone, or one a zone; anything else would be

@@ -101,6 +101,9 @@ pub enum Spin {
     /// torch or nozzle, which neither turns at corners nor follows a scan's noise.
     #[default]
     Steady,
+    /// Steady, then turned about z by the one angle that keeps the robot's joints furthest
+    /// within their limits (`crate::robot::spin`, where a robot is given).
+    Robot,
 }
 
 impl Spin {
@@ -108,6 +111,7 @@ impl Spin {
         match self {
             Spin::Tangent => "tangent",
             Spin::Steady => "steady",
+            Spin::Robot => "robot",
         }
     }
 }

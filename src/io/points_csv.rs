@@ -154,7 +154,7 @@ impl LoadedPoints {
     pub fn free_spin(&self, spin: normal::Spin) -> LoadedPoints {
         let quats: Vec<[f64; 4]> = self.via.points().iter().map(|p| p.quat).collect();
         let spun: Vec<[f64; 4]> = match spin {
-            normal::Spin::Steady => normal::steady(&quats),
+            normal::Spin::Steady | normal::Spin::Robot => normal::steady(&quats),
             // x along the path: the tool of a surface whose outward normal is -z.
             normal::Spin::Tangent => {
                 let pos: Vec<[f64; 3]> = self.via.points().iter().map(|p| p.pos_mm).collect();
@@ -282,7 +282,8 @@ fn tool_from_normals(
         // Only the first x is read from a tangent: where the path runs along the normal (a
         // plunge, a lift), the last tangent across its normal serves (the first one, before
         // it; an axis across the normal, on a path that never leaves it).
-        normal::Spin::Steady => {
+        // The robot's spin turns the steady frame (`crate::robot::spin`, with a robot).
+        normal::Spin::Steady | normal::Spin::Robot => {
             let across = |i: usize| along(i, tangents[i]).is_ok();
             let mut last = (0..pos.len()).find(|&i| across(i));
             let quats = (0..pos.len())

@@ -148,7 +148,7 @@ impl Piece {
     pub fn length_mm(&self) -> Option<f64> {
         match self {
             Piece::Smooth => None,
-            Piece::Line { from, to } => Some(super::via_points::dist(*from, *to)),
+            Piece::Line { from, to } => Some(dist(*from, *to)),
             Piece::Arc {
                 circle,
                 from_rad,
@@ -286,10 +286,7 @@ pub const DEVIATION_WINDOW_MM: f64 = 30.0;
 fn nearest(p: [f64; 3], line: &[[f64; 3]], arc: &[f64], cursor: usize) -> (f64, usize) {
     let m = line.len();
     if m < 2 {
-        return (
-            line.first().map_or(0.0, |q| super::via_points::dist(p, *q)),
-            0,
-        );
+        return (line.first().map_or(0.0, |q| dist(p, *q)), 0);
     }
     let cursor = cursor.min(m - 2);
     let best = (to_segment(p, line[cursor], line[cursor + 1]), cursor);
@@ -315,7 +312,7 @@ fn nearest_from(
         if d < best.0 {
             best = (d, j);
         }
-        let gap = super::via_points::dist(p, line[j + 1]) - best.0;
+        let gap = dist(p, line[j + 1]) - best.0;
         j = if gap > 0.0 {
             let target = arc[j + 1] + gap;
             (j + 1).max(arc.partition_point(|a| *a < target).saturating_sub(1))
@@ -343,7 +340,7 @@ fn nearest_back(
         if d < best.0 {
             best = (d, k);
         }
-        let gap = super::via_points::dist(p, line[k]) - best.0;
+        let gap = dist(p, line[k]) - best.0;
         j = if gap > 0.0 {
             let target = arc[k] - gap;
             k.min(arc.partition_point(|a| *a <= target))
@@ -425,6 +422,11 @@ pub fn off_program(dev: &[f32], allow: impl Iterator<Item = (f64, usize)>) -> Ve
     out
 }
 
+/// Euclidean distance, mm.
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (Vector3::from(a) - Vector3::from(b)).norm()
+}
+
 /// Distance from `p` to the segment a-b, mm.
 pub fn to_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
     let (p, a, b) = (Vector3::from(p), Vector3::from(a), Vector3::from(b));
@@ -448,7 +450,7 @@ mod tests {
         let (a, b, c) = ([10.0, 0.0, 5.0], [0.0, 10.0, 5.0], [-10.0, 0.0, 5.0]);
         let k = Circle::through(a, b, c).unwrap();
         assert!((k.radius_mm - 10.0).abs() < 1e-12);
-        let close = |p: [f64; 3], q: [f64; 3]| crate::planner::via_points::dist(p, q) < 1e-9;
+        let close = |p: [f64; 3], q: [f64; 3]| dist(p, q) < 1e-9;
         assert!(close(k.at(0.0), a));
         assert!(close(k.at(k.via_rad), b));
         assert!(close(k.at(k.end_rad), c));
@@ -477,9 +479,9 @@ mod tests {
         assert!(matches!(g.piece(1), Piece::Arc { .. }));
         assert!(matches!(g.piece(2), Piece::Arc { .. }));
         let mid = g.piece(1).at(1.0).unwrap();
-        assert!(crate::planner::via_points::dist(mid, pos[2]) < 1e-9);
+        assert!(dist(mid, pos[2]) < 1e-9);
         let end = g.piece(2).at(1.0).unwrap();
-        assert!(crate::planner::via_points::dist(end, pos[3]) < 1e-9);
+        assert!(dist(end, pos[3]) < 1e-9);
         let lone = Geometry::of(&pos, &[Smooth, Line, Circular, Line, Line]);
         assert!(matches!(lone, Err(PlanError::ViaPoint { index: 2, .. })));
         let flat = [[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];

@@ -44,7 +44,7 @@ pub fn rows(m: &Metrics) -> Vec<Row> {
             Some(4),
         ),
         r(
-            "Max deviation from the program [mm]",
+            "Deviation from program [mm]",
             m.max_program_deviation_mm,
             Some(4),
         ),

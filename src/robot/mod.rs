@@ -12,6 +12,7 @@ pub mod lanes;
 pub mod opw;
 pub mod placement;
 pub mod shaping;
+pub mod spin;
 
 use serde::{Deserialize, Serialize};
 
