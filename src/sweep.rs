@@ -68,8 +68,10 @@ impl Knob {
             Knob::Speed => p.speed_mm_s = Some(v),
             Knob::FreqTech => p.freq_hz = v,
             Knob::FreqZone => p.reorient_freq_hz = vec![v],
+            // Zones past the end of the list take its last entry: the zone after this one
+            // gets its own entry, so that it and those after it keep their frequency.
             Knob::FreqOneZone(z) => {
-                let mut f: Vec<f64> = (0..=z.max(p.reorient_freq_hz.len().saturating_sub(1)))
+                let mut f: Vec<f64> = (0..=(z + 1).max(p.reorient_freq_hz.len().saturating_sub(1)))
                     .map(|i| p.zone_freq_hz(i))
                     .collect();
                 f[z] = v;
@@ -125,10 +127,20 @@ pub fn parse_range(text: &str) -> Result<Vec<f64>, RangeError> {
     Ok(evenly(lo, hi, n))
 }
 
-/// `n` values (at least 2) evenly from `lo` to `hi`.
+/// `n` values (at least 2) evenly from `lo` to `hi`: both ends exactly, each value between
+/// rounded to 12 significant digits, so that 0.1..1:10 gives 0.3 and not
+/// 0.30000000000000004, and the last is 1 and not 1.0000000000000002 (which a range check
+/// refuses).
 pub fn evenly(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .map(|i| match i {
+            0 => lo,
+            i if i + 1 == n => hi,
+            i => {
+                let v = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+                format!("{v:.11e}").parse().unwrap_or(v)
+            }
+        })
         .collect()
 }
 
@@ -150,11 +162,6 @@ pub fn grid(base: &Params, axes: &[Axis]) -> Result<Vec<Params>, RangeError> {
                 let n = a.values.len();
                 a.knob.set(&mut p, a.values[k % n]);
                 k /= n;
-            }
-            // A zone is never faster than the technological path.
-            let tech = p.freq_hz;
-            for z in &mut p.reorient_freq_hz {
-                *z = z.min(tech);
             }
             p
         })
@@ -300,7 +307,7 @@ mod tests {
     fn ranges_are_read_or_refused_with_the_text() {
         assert_eq!(
             parse_range("0.2..1:5").unwrap(),
-            vec![0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
+            vec![0.2, 0.4, 0.6, 0.8, 1.0]
         );
         assert_eq!(parse_range("3").unwrap(), vec![3.0]);
         for bad in [
@@ -318,7 +325,34 @@ mod tests {
     }
 
     #[test]
-    fn the_grid_runs_the_last_axis_fastest_and_caps_zones_at_tech() {
+    fn one_zone_swept_sets_that_zone_alone() {
+        // Three zones at the defaults (F tech), then two given: each later zone keeps its own.
+        for start in [vec![], vec![40.0], vec![40.0, 60.0, 70.0]] {
+            let mut p = Params {
+                reorient_freq_hz: start.clone(),
+                ..Params::default()
+            };
+            let before: Vec<f64> = (0..3).map(|z| p.zone_freq_hz(z)).collect();
+            Knob::FreqOneZone(1).set(&mut p, 10.0);
+            let after: Vec<f64> = (0..3).map(|z| p.zone_freq_hz(z)).collect();
+            assert_eq!(after, vec![before[0], 10.0, before[2]], "from {start:?}");
+        }
+    }
+
+    #[test]
+    fn evenly_spaced_values_end_exactly_and_print_short() {
+        for n in 2..=MAX_STEPS {
+            let v = evenly(0.1, 1.0, n);
+            assert_eq!((v[0], v[n - 1]), (0.1, 1.0), "{n}");
+            assert!(v.iter().all(|x| (0.1..=1.0).contains(x)), "{n}");
+            assert!(v.windows(2).all(|w| w[1] > w[0]), "{n}");
+        }
+        assert_eq!(evenly(0.1, 1.0, 10)[2].to_string(), "0.3");
+        assert_eq!(parse_range("0.1..1:4").unwrap(), vec![0.1, 0.4, 0.7, 1.0]);
+    }
+
+    #[test]
+    fn the_grid_runs_the_last_axis_fastest_and_keeps_zones_as_plan_takes_them() {
         let axes = [
             Axis {
                 knob: Knob::FreqTech,
@@ -336,7 +370,7 @@ mod tests {
             .collect();
         assert_eq!(
             pairs,
-            vec![(50.0, 20.0), (50.0, 50.0), (100.0, 20.0), (100.0, 80.0)]
+            vec![(50.0, 20.0), (50.0, 80.0), (100.0, 20.0), (100.0, 80.0)]
         );
         let huge = vec![
             Axis {

@@ -378,3 +378,63 @@ fn render_can_leave_out_the_arrows_and_the_frames() {
         std::fs::read(&without).unwrap()
     );
 }
+
+#[test]
+fn the_command_line_wins_over_the_speed_column_and_raw_refuses_what_it_cannot_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from("x,y,z,qw,qx,qy,qz,speed_mm_s\n");
+    for i in 0..=40 {
+        let speed = if i == 0 { "100" } else { "" };
+        text += &format!("{},0,0,0,1,0,0,{speed}\n", i * 10);
+    }
+    let part = write(dir.path(), "s.csv", text.as_bytes());
+    let json = dir.path().join("m.json");
+    let o = pathtune(&[
+        "plan",
+        "--points",
+        &part,
+        "--speed",
+        "300",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--speed 300 replaces the part's speed_mm_s column"),
+        "{}",
+        stderr(&o)
+    );
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let cruise = m["cruise_velocity_m_s"].as_f64().unwrap();
+    assert!((cruise - 0.3).abs() < 0.003, "{cruise}");
+    // Without --speed the column runs.
+    let o = pathtune(&[
+        "plan",
+        "--points",
+        &part,
+        "--json",
+        json.to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert!((m["cruise_velocity_m_s"].as_f64().unwrap() - 0.1).abs() < 0.001);
+    // The raw core has no process speed nor tool limits: asking for them is refused.
+    for flag in [
+        ["--speed", "100"],
+        ["--max-tool-accel", "1"],
+        ["--end-ramp-accel", "1"],
+    ] {
+        let o = pathtune(&["plan", "--raw", flag[0], flag[1]]);
+        assert_eq!(o.status.code(), Some(2), "{flag:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+    }
+    // A zone frequency for a part without zones says so.
+    let o = pathtune(&["plan", "--points", &part, "--reorient-freq", "100"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("has no re-orientation zone"),
+        "{}",
+        stderr(&o)
+    );
+}

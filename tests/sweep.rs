@@ -180,11 +180,10 @@ fn ctrl_c_stops_the_sweep_and_writes_what_is_done() {
     assert!(kill.success());
     let out = child.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // Cut short is not done: exit 130 (as a shell says for SIGINT), and stderr says so.
+    assert_eq!(out.status.code(), Some(130), "{stdout}{stderr}");
+    assert!(stderr.contains("stopped after"), "{stderr}");
     assert!(stdout.contains("stopped after"), "{stdout}");
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
     assert!(rows > 0 && rows < 3000, "{rows} rows");
@@ -218,4 +217,120 @@ fn one_zone_can_be_swept_alone() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
     assert!(err.contains("1 re-orientation zone"), "{err}");
+}
+
+/// A part with three re-orientation zones, each of three via-points, in a 200 mm line.
+fn three_zones(dir: &std::path::Path) -> String {
+    let mut text = String::from("x,y,z,qw,qx,qy,qz,region\n");
+    for i in 0..40 {
+        let region = if matches!(i % 13, 5..=7) {
+            "reorient"
+        } else {
+            "tech"
+        };
+        let x = 5.0 * i as f64;
+        text += &format!("{x},{},0,0,1,0,0,{region}\n", 20.0 * (x / 40.0).sin());
+    }
+    let path = dir.join("zones.csv");
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn one_zone_of_three_swept_moves_that_zone_alone_and_rows_reproduce_with_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = three_zones(dir.path());
+    let csv = dir.path().join("s.csv");
+    let out = common::pathtune(&[
+        "sweep",
+        "--points",
+        &part,
+        "--zone-freq",
+        "2=10..100:2",
+        "--speed",
+        "50",
+        "--no-robot",
+        "--quiet",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let zones = head.iter().position(|h| *h == "zone_freq_hz").unwrap();
+    let time = head.iter().position(|h| *h == "total_time_s").unwrap();
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows[0][zones], "100;10;100", "{text}");
+    assert_eq!(rows[1][zones], "100;100;100", "{text}");
+    // The row is the plan of its parameters.
+    let json = dir.path().join("m.json");
+    let o = common::pathtune(&[
+        "plan",
+        "--points",
+        &part,
+        "--speed",
+        "50",
+        "--reorient-freq",
+        "100,10,100",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let t: f64 = rows[0][time].parse().unwrap();
+    assert_eq!(t, m["total_time_s"].as_f64().unwrap());
+    // A zone above F tech is planned as plan plans it, not clamped.
+    let o = common::pathtune(&[
+        "sweep",
+        "--points",
+        &part,
+        "--freq",
+        "50",
+        "--zone-freq",
+        "80",
+        "--speed",
+        "50",
+        "--no-robot",
+        "--quiet",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.lines().nth(1).unwrap().contains("80;80;80"), "{text}");
+}
+
+#[test]
+fn a_zone_swept_twice_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = three_zones(dir.path());
+    for twice in [
+        ["1=10..20:2", "1=30..40:2"],
+        ["10..20:2", "2=30..40:2"],
+        ["2=10..20:2", "10..20:2"],
+    ] {
+        let out = common::pathtune(&[
+            "sweep",
+            "--points",
+            &part,
+            "--zone-freq",
+            twice[0],
+            "--zone-freq",
+            twice[1],
+            "--no-robot",
+            "--quiet",
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{twice:?}: {err}");
+        assert!(err.contains("swept already"), "{twice:?}: {err}");
+    }
 }

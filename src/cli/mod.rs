@@ -95,8 +95,10 @@ pub struct PlanArgs {
     #[arg(long, value_name = "S", allow_negative_numbers = true,
           default_value_t = planner::params::DEFAULT_TS_S)]
     pub ts: f64,
-    /// The core alone: via-points straight into the solver and the FIR cascade.
-    #[arg(long)]
+    /// The core alone: via-points straight into the solver and the FIR cascade (no
+    /// process speed and no tool limits: the cascade's own timing, so --speed,
+    /// --max-tool-accel and --end-ramp-accel are refused with it).
+    #[arg(long, conflicts_with_all = ["speed", "max_tool_accel", "end_ramp_accel"])]
     pub raw: bool,
     /// Optional zero-phase low-pass of the arc-length abscissa, span in s (0..2, 0 = off).
     #[arg(
@@ -232,12 +234,37 @@ impl PlanArgs {
                 part.name
             )));
         }
-        let part = self.with_moves(part)?;
+        let part = self.over_the_column(self.with_moves(part)?);
         Ok(if self.free_spin && part.normals.is_none() {
             part.free_spin(self.spin)
         } else {
             part
         })
+    }
+
+    /// The command line wins over the part's `speed_mm_s` column, as it does over a
+    /// file's other settings: `--speed` (or `--velocity`, the thesis's law) replaces it,
+    /// with a warning that says so.
+    fn over_the_column(&self, mut part: LoadedPoints) -> LoadedPoints {
+        let flag = match (self.speed, self.velocity) {
+            (Some(v), _) => format!("--speed {v}"),
+            (None, Some(v)) => format!("--velocity {v}"),
+            (None, None) => return part,
+        };
+        if part.via.speeds().is_empty() {
+            return part;
+        }
+        part.via = part
+            .via
+            .clone()
+            .with_speeds(Vec::new())
+            .expect("no speeds are valid");
+        part.warnings.push(format!(
+            "{}: {flag} replaces the part's {} column (leave it out to run the column's speeds)",
+            part.name,
+            points_csv::SPEED_COLUMN
+        ));
+        part
     }
 
     /// The part with `--moves` for every via-point, where it gives no `move` column.
@@ -430,12 +457,14 @@ pub enum Failure {
     Other(String),
     /// Standard output was closed (`pathtune plan | head`): end without a word.
     ClosedStdout,
+    /// Stopped by Ctrl-C with what was done written (exit 130, as a shell reports SIGINT).
+    Interrupted(String),
 }
 
 impl Failure {
     fn exit(&self) -> ExitCode {
         match self {
-            Failure::Input(m) | Failure::Other(m) => {
+            Failure::Input(m) | Failure::Other(m) | Failure::Interrupted(m) => {
                 // A closed stderr leaves nothing to tell.
                 let _ = writeln!(std::io::stderr(), "pathtune: {m}");
             }
@@ -445,6 +474,7 @@ impl Failure {
             Failure::Input(_) => 2,
             Failure::Other(_) => 1,
             Failure::ClosedStdout => 0,
+            Failure::Interrupted(_) => 130,
         })
     }
 }
@@ -679,6 +709,13 @@ fn check_zone_count(freqs: &[f64], part: &LoadedPoints) -> Result<(), Failure> {
     let ok = freqs.is_empty() || (zones > 0 && (freqs.len() == 1 || freqs.len() == zones));
     if ok {
         return Ok(());
+    }
+    if zones == 0 {
+        return Err(Failure::Input(format!(
+            "--reorient-freq: {} has no re-orientation zone, so there is nothing to set \
+             (a zone is a run of via-points whose region column says reorient)",
+            part.name
+        )));
     }
     Err(Failure::Input(format!(
         "--reorient-freq: {} values, but {} has {}: give one value for all of them{}",

@@ -43,8 +43,8 @@ pub struct SweepCmd {
     /// The technological frequency F tech, Hz, 1..250.
     #[arg(long, value_name = "RANGE", default_value = "100")]
     pub freq: String,
-    /// The re-orientation zones' frequency, Hz, 1..250 (at most F tech; default F tech):
-    /// RANGE for every zone, or N=RANGE for zone N alone (1-based); repeat for more zones.
+    /// The re-orientation zones' frequency, Hz, 1..250 (default F tech): RANGE for every
+    /// zone, or N=RANGE for zone N alone (1-based); repeat for more zones, each once.
     #[arg(long, value_name = "[N=]RANGE")]
     pub zone_freq: Vec<String>,
     /// Every plan's parameters and figures, and whether it is on the Pareto front, as CSV.
@@ -74,6 +74,19 @@ impl SweepCmd {
         ];
         for text in &self.zone_freq {
             let (knob, range) = zone_knob(text, zones)?;
+            // A zone swept twice would multiply the grid by a range never planned.
+            let twice = given.iter().any(|(k, _, _)| match (k, knob) {
+                (Knob::FreqZone, Knob::FreqZone | Knob::FreqOneZone(_)) => true,
+                (Knob::FreqOneZone(_), Knob::FreqZone) => true,
+                (Knob::FreqOneZone(a), Knob::FreqOneZone(b)) => *a == b,
+                _ => false,
+            });
+            if twice {
+                return Err(Failure::Input(format!(
+                    "--zone-freq {text:?}: that zone is swept already (give each zone once, \
+                     and a RANGE for every zone or N=RANGE for some of them, not both)"
+                )));
+            }
             given.push((knob, Some(range), "--zone-freq"));
         }
         for (knob, text, flag) in given {
@@ -161,7 +174,16 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
         .partition(|(p, _)| output_paths::is_stdout(p));
     atomic_write::write_all(&files, true)?;
     if let Some((_, bytes)) = stdout.into_iter().next() {
-        return to_stdout(&bytes);
+        to_stdout(&bytes)?;
+        if stopped {
+            return Err(Failure::Interrupted(format!(
+                "the sweep was stopped after {} of {} plans (Ctrl-C): the rows done are \
+                 written",
+                rows.len(),
+                grid.len()
+            )));
+        }
+        return Ok(());
     }
     let mut text = format!(
         "{}: {} in {seconds:.2} s ({:.1} ms a plan on {} threads){}\n",
@@ -175,12 +197,21 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
             String::new()
         }
     );
-    text += &front_table(&axes, &rows);
-    to_stdout(text.as_bytes())
+    text += &front_table(&axes, &rows, cmd.csv.is_some());
+    to_stdout(text.as_bytes())?;
+    if stopped {
+        // Cut short: what was written says so (the JSON's "stopped"), and so does the exit.
+        return Err(Failure::Interrupted(format!(
+            "the sweep was stopped after {} of {} plans (Ctrl-C): what was done is written",
+            rows.len(),
+            grid.len()
+        )));
+    }
+    Ok(())
 }
 
 /// The front's plans, fastest first, with their swept values and figures.
-fn front_table(axes: &[Axis], rows: &[Row]) -> String {
+fn front_table(axes: &[Axis], rows: &[Row], csv: bool) -> String {
     let mut front: Vec<&Row> = rows.iter().filter(|r| r.pareto).collect();
     front.sort_by(|a, b| a.total_time_s.total_cmp(&b.total_time_s));
     let failed = rows.iter().filter(|r| r.error.is_some()).count();
@@ -188,7 +219,12 @@ fn front_table(axes: &[Axis], rows: &[Row]) -> String {
         "Pareto front (cycle time, path error, joints' use): {}{}\n",
         counted(front.len(), "plan"),
         if failed > 0 {
-            format!("; {} failed (see the CSV)", counted(failed, "plan"))
+            let see = if csv {
+                "see the CSV"
+            } else {
+                "--csv FILE gives each one's error"
+            };
+            format!("; {} failed ({see})", counted(failed, "plan"))
         } else {
             String::new()
         }
@@ -289,4 +325,32 @@ fn json_bytes(axes: &[Axis], rows: &[Row], stopped: bool) -> Vec<u8> {
         serde_json::to_string_pretty(&value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     text.push('\n');
     text.into_bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_plans_point_to_the_csv_only_when_there_is_one() {
+        let row = |error: Option<&str>| Row {
+            index: 0,
+            params: Params::default(),
+            error: error.map(String::from),
+            total_time_s: 1.0,
+            max_path_error_mm: 0.1,
+            via_points_out_of_tolerance: 0,
+            corner_slowdowns: 0,
+            max_joint_speed_ratio: 0.0,
+            max_joint_accel_ratio: 0.0,
+            joint_limit_violations: 0,
+            pareto: error.is_none(),
+        };
+        let rows = [row(None), row(Some("too long"))];
+        let with = front_table(&[], &rows, true);
+        let without = front_table(&[], &rows, false);
+        assert!(with.contains("1 plan failed (see the CSV)"), "{with}");
+        assert!(!without.contains("see the CSV"), "{without}");
+        assert!(without.contains("1 plan failed (--csv FILE"), "{without}");
+    }
 }

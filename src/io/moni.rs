@@ -351,6 +351,12 @@ fn replayable(log: &MoniLog) -> Result<(), MoniError> {
             log.period_ms
         ));
     }
+    if log.decimation <= 0 {
+        return bad(format!(
+            "decimation {} (a record every 1..32767 samples; 0 or less steps nowhere)",
+            log.decimation
+        ));
+    }
     let [day, month, year, _] = log.date;
     if !(1..=31).contains(&day) || !(1..=12).contains(&month) || year > 99 {
         return bad(format!(
@@ -413,5 +419,20 @@ mod tests {
         assert_eq!(Stamp::from_unix(0.0).date, [1, 1, 0]);
         assert_eq!(Stamp::from_unix(951_782_400.0).date, [29, 2, 0]); // 2000-02-29
         assert_eq!(Stamp::from_unix(3661.5).time, [1, 1, 1, 50]);
+    }
+
+    #[test]
+    fn a_decimation_of_zero_or_less_is_refused() {
+        let hood = crate::io::hood::hood().unwrap();
+        let plan = crate::planner::plan(&hood.via, &Default::default()).unwrap();
+        let stamp = Stamp::from_unix(1_797_221_975.0);
+        let mut log = crate::export::moni_log(&plan, &Default::default(), stamp);
+        for d in [0, -1, i16::MIN] {
+            log.decimation = d;
+            let e = decode(&encode(&log)).unwrap_err().to_string();
+            assert!(e.contains(&format!("decimation {d}")), "{e}");
+        }
+        log.decimation = 1;
+        assert!(decode(&encode(&log)).is_ok());
     }
 }
