@@ -219,7 +219,7 @@ fn cli_exports_and_moni_info_decodes() {
     let out = String::from_utf8_lossy(&o.stdout);
     for needle in [
         "records: 14463",
-        "duration 28.926 s",
+        "duration 28.924 s",
         "matches pathtune's checksum",
         "TOOL     x 0.000 y 0.000 z 210.000",
         "first pose",

@@ -715,3 +715,93 @@ fn huge_and_tiny_normals_are_normals_in_a_file_too() {
     let o = pathtune(&["plan", "--points", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", err(&o));
 }
+
+/// A robot file's meshes are inputs: no output may replace them, with --force or without,
+/// from plan, render and sweep alike.
+#[test]
+fn an_output_may_not_replace_a_robot_file_s_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let tris = vec![[[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 100.0, 0.0]]];
+    let mesh = dir.path().join("base.stl");
+    let bytes = common::mesh::binary_stl("base", &tris);
+    std::fs::write(&mesh, &bytes).unwrap();
+    let robot = dir.path().join("r.toml");
+    std::fs::write(
+        &robot,
+        format!(
+            "{}\n[meshes]\nbase = \"base.stl\"\n",
+            pathtune::io::robot_file::NJ130_TOML
+        ),
+    )
+    .unwrap();
+    let (m, r) = (mesh.to_str().unwrap(), robot.to_str().unwrap());
+    for args in [
+        vec!["plan", "--robot", r, "--csv", m, "--force"],
+        vec!["plan", "--robot", r, "--json", m],
+        vec!["render", "--robot", r, "--out", m],
+        vec!["sweep", "--robot", r, "--json", m, "--force", "--quiet"],
+    ] {
+        let o = common::pathtune(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("would overwrite the input --robot's [meshes] base"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(
+            std::fs::read(&mesh).unwrap(),
+            bytes,
+            "{args:?} replaced the mesh"
+        );
+    }
+}
+
+/// A binary STL of `n` triangles, every record zero (sparse on disk): its header alone
+/// tells its count.
+fn sparse_stl(path: &std::path::Path, n: u64) {
+    let f = std::fs::File::create(path).unwrap();
+    f.set_len(84 + 50 * n).unwrap();
+    use std::io::{Seek, SeekFrom, Write};
+    let mut f = f;
+    f.seek(SeekFrom::Start(80)).unwrap();
+    f.write_all(&(n as u32).to_le_bytes()).unwrap();
+}
+
+/// The caps on meshes hold: a robot's meshes at most 1 000 000 triangles in all (a base of
+/// 1 000 001 is refused, and so are two links that pass it together), a part's surface at
+/// most 3 000 000, each binary STL refused by its header before it is read.
+#[test]
+fn the_meshes_caps_hold_for_a_robot_and_a_part() {
+    let dir = tempfile::tempdir().unwrap();
+    sparse_stl(&dir.path().join("big.stl"), 1_000_001);
+    sparse_stl(&dir.path().join("half.stl"), 600_000);
+    for (meshes, key) in [
+        ("base = \"big.stl\"", "meshes.base"),
+        ("link1 = \"half.stl\"\nlink2 = \"half.stl\"", "meshes.link2"),
+    ] {
+        let robot = dir.path().join("r.toml");
+        std::fs::write(
+            &robot,
+            format!(
+                "{}\n[meshes]\n{meshes}\n",
+                pathtune::io::robot_file::NJ130_TOML
+            ),
+        )
+        .unwrap();
+        let o = common::pathtune(&["plan", "--robot", robot.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{meshes}: {err}");
+        assert!(
+            err.contains(key) && err.contains("more than the 1000000"),
+            "{err}"
+        );
+    }
+    let part = dir.path().join("part.stl");
+    sparse_stl(&part, 3_000_001);
+    let e = pathtune::io::mesh::load(&part).unwrap_err().to_string();
+    assert!(
+        e.contains("gives 3000001 triangles, more than the 3000000"),
+        "{e}"
+    );
+    assert_eq!(pathtune::io::mesh::binary_stl_count(&part), Some(3_000_001));
+}

@@ -434,6 +434,15 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
     let o = run(&["plan", "--robot", f, "--place", "auto"]);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("[uframe]\nxyz_mm = ["), "{out}");
+    // Printed at the export's 0.001 mm and deg: pasted back, the frame exported.
+    for key in ["xyz_mm = [", "zyz_deg = ["] {
+        let at = out.find(key).unwrap() + key.len();
+        let list = &out[at..at + out[at..].find(']').unwrap()];
+        for v in list.split(", ") {
+            let decimals = v.split('.').nth(1).map_or(0, str::len);
+            assert_eq!(decimals, 3, "{key}{list}]");
+        }
+    }
 }
 
 #[test]

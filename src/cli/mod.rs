@@ -744,12 +744,36 @@ fn check_outputs(cmd: &PlanCmd) -> Result<(), Failure> {
         ("--moni", &cmd.moni),
         ("--pdl", &cmd.pdl),
     ]);
-    let inputs = named(vec![
+    let mut inputs = named(vec![
         ("--points", &cmd.plan.points),
         ("--robot", &cmd.plan.robot),
         ("--recorded", &cmd.plan.recorded),
     ]);
+    inputs.extend(robot_meshes(&cmd.plan.robot));
     output_paths::check(&as_refs(&outputs), &as_refs(&inputs), &["--moni"]).map_err(Failure::Input)
+}
+
+/// The meshes a robot file's `[meshes]` names, as inputs no output may replace (a bad
+/// robot file gives none here: its own load says what is wrong with it).
+pub(super) fn robot_meshes(robot: &Option<PathBuf>) -> Vec<(&'static str, PathBuf)> {
+    const LABELS: [&str; 7] = [
+        "--robot's [meshes] base",
+        "--robot's [meshes] link1",
+        "--robot's [meshes] link2",
+        "--robot's [meshes] link3",
+        "--robot's [meshes] link4",
+        "--robot's [meshes] link5",
+        "--robot's [meshes] link6",
+    ];
+    let Some(Ok(r)) = robot.as_deref().map(crate::io::robot_file::load) else {
+        return Vec::new();
+    };
+    r.meshes
+        .files()
+        .iter()
+        .zip(LABELS)
+        .filter_map(|((_, f), label)| f.map(|f| (label, PathBuf::from(f))))
+        .collect()
 }
 
 pub(super) fn as_refs<'a>(

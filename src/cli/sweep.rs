@@ -112,10 +112,12 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
         .into_iter()
         .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
         .collect();
-    let inputs: Vec<(&'static str, PathBuf)> = [("--points", &cmd.points), ("--robot", &cmd.robot)]
-        .into_iter()
-        .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
-        .collect();
+    let mut inputs: Vec<(&'static str, PathBuf)> =
+        [("--points", &cmd.points), ("--robot", &cmd.robot)]
+            .into_iter()
+            .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
+            .collect();
+    inputs.extend(super::robot_meshes(&cmd.robot));
     output_paths::check(&as_refs(&named), &as_refs(&inputs), &[]).map_err(Failure::Input)?;
     for (_, p) in &named {
         if !output_paths::is_stdout(p) {

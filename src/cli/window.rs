@@ -146,6 +146,11 @@ pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
     .into_iter()
     .filter_map(|(f, p)| p.as_deref().map(|p| (f, p)))
     .collect();
+    let meshes = super::robot_meshes(&cmd.plan.robot);
+    let inputs: Vec<(&str, &std::path::Path)> = inputs
+        .into_iter()
+        .chain(meshes.iter().map(|(f, p)| (*f, p.as_path())))
+        .collect();
     output_paths::check(&[("--out", cmd.out.as_path())], &inputs, &["--out"])
         .map_err(Failure::Input)?;
     // A folder (or a file that cannot be) refused before the render's work.

@@ -62,7 +62,8 @@ pub fn describe(name: &str, bytes: &[u8], log: &MoniLog) -> String {
     let step_ms = f64::from(log.period_ms) * f64::from(log.decimation.max(1));
     out += &format!(
         "  records: {n}, duration {:.3} s, one every {} ms (period {} ms x decimation {})\n",
-        n as f64 * step_ms / 1000.0,
+        // From the first record to the last, as the plan's total time counts its samples.
+        n.saturating_sub(1) as f64 * step_ms / 1000.0,
         step_ms,
         log.period_ms,
         log.decimation

@@ -62,6 +62,15 @@ pub fn load(path: &Path) -> Result<TriMesh, MeshError> {
             ));
         }
     };
+    if ext.as_deref() == Some("stl")
+        && let Some(n) = binary_stl_count(path).filter(|n| *n > MAX_TRIANGLES)
+    {
+        // Refused by its header before the file is read.
+        return Err(err(format!(
+            "its header (bytes 80-83) gives {n} triangles, more than the {MAX_TRIANGLES} \
+             the view draws: decimate the mesh"
+        )));
+    }
     let bytes =
         super::input_file::read_binary_capped(path, super::input_file::MESH_CAP).map_err(err)?;
     let triangles = parse(&bytes).map_err(err)?;
@@ -71,6 +80,18 @@ pub fn load(path: &Path) -> Result<TriMesh, MeshError> {
             .map_or(file.clone(), |n| n.to_string_lossy().into_owned()),
         triangles,
     })
+}
+
+/// The triangle count of a binary STL file from its header, read alone (84 bytes), where
+/// the file's length is what that count says; None for any other file.
+pub fn binary_stl_count(path: &Path) -> Option<usize> {
+    use std::io::Read;
+    let mut file = std::fs::File::open(path).ok()?;
+    let len = file.metadata().ok()?.len();
+    let mut head = [0u8; STL_HEAD];
+    file.read_exact(&mut head).ok()?;
+    let n = u32::from_le_bytes(head[80..84].try_into().expect("4 bytes")) as u64;
+    (len == STL_HEAD as u64 + STL_RECORD as u64 * n).then_some(n as usize)
 }
 
 /// The most triangles a mesh may have: 3 million, whose vertices (84 bytes a triangle as

@@ -37,13 +37,35 @@ pub fn load(path: &Path) -> Result<Robot, RobotError> {
 /// names none; an error names the key and the mesh file's own error.
 pub fn link_meshes(robot: &Robot) -> Result<[Option<super::mesh::TriMesh>; 7], String> {
     let mut out: [Option<super::mesh::TriMesh>; 7] = Default::default();
+    let mut total = 0;
+    let over = |total: usize, key: &str| {
+        format!(
+            "meshes.{key}: {total} triangles in the arm's meshes so far, more than the \
+             {MAX_ARM_TRIANGLES} an arm may have (the frame redraws it at every pose): \
+             decimate them"
+        )
+    };
     for (o, (key, file)) in out.iter_mut().zip(robot.meshes.files()) {
         if let Some(f) = file {
-            *o = Some(super::mesh::load(Path::new(f)).map_err(|e| format!("meshes.{key}: {e}"))?);
+            // A binary STL's header alone says its count: refused before it is read.
+            let told = super::mesh::binary_stl_count(Path::new(f)).unwrap_or(0);
+            if total + told > MAX_ARM_TRIANGLES {
+                return Err(over(total + told, key));
+            }
+            let mesh = super::mesh::load(Path::new(f)).map_err(|e| format!("meshes.{key}: {e}"))?;
+            total += mesh.triangles.len();
+            if total > MAX_ARM_TRIANGLES {
+                return Err(over(total, key));
+            }
+            *o = Some(mesh);
         }
     }
     Ok(out)
 }
+
+/// The most triangles a robot's meshes may have in all (README, "The robot and the part in
+/// the view").
+pub const MAX_ARM_TRIANGLES: usize = 1_000_000;
 
 /// Parses and checks a robot description; errors name the file and the field.
 pub fn parse(file: &str, text: &str) -> Result<Robot, RobotError> {

@@ -79,11 +79,12 @@ impl Placement {
         }
     }
 
-    /// The `[uframe]` block to paste into a robot file.
+    /// The `[uframe]` block to paste into a robot file, at the export's 0.001 mm and deg
+    /// (pasted back, it is the frame the plan was checked and exported with).
     pub fn toml(&self) -> String {
         let [x, y, z] = self.uframe.xyz_mm;
         let [a, e, r] = self.uframe.zyz_deg;
-        format!("[uframe]\nxyz_mm = [{x:.1}, {y:.1}, {z:.1}]\nzyz_deg = [{a:.1}, {e:.1}, {r:.1}]\n")
+        format!("[uframe]\nxyz_mm = [{x:.3}, {y:.3}, {z:.3}]\nzyz_deg = [{a:.3}, {e:.3}, {r:.3}]\n")
     }
 }
 
