@@ -186,16 +186,23 @@ fn three(words: &mut std::str::SplitAsciiWhitespace<'_>, what: &str) -> Result<[
 
 /// `bytes` as text, or where it stops being text: its line and byte.
 fn text(bytes: &[u8]) -> Result<&str, (usize, usize)> {
-    std::str::from_utf8(bytes).map_err(|e| {
+    let line_of = |at: usize| 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+    let text = std::str::from_utf8(bytes).map_err(|e| {
         let at = e.valid_up_to();
-        (1 + bytes[..at].iter().filter(|&&b| b == b'\n').count(), at)
-    })
+        (line_of(at), at)
+    })?;
+    // A NUL byte is no text either (a binary file that happens to be valid UTF-8).
+    if let Some(at) = text.find('\0') {
+        return Err((line_of(at), at));
+    }
+    // Editors on Windows begin UTF-8 text with a byte-order mark: not the first word.
+    Ok(text.strip_prefix('\u{feff}').unwrap_or(text))
 }
 
 fn parse_stl_ascii(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
     let text = text(bytes).map_err(|(line, at)| {
         format!(
-            "line {line}: not text (invalid UTF-8 at byte {at}); an ASCII STL is text, a \
+            "line {line}: not text at byte {at} (invalid UTF-8, or a NUL byte); an ASCII STL is text, a \
              binary one's length is 84 + 50 bytes a triangle"
         )
     })?;
@@ -276,6 +283,35 @@ fn nonempty(triangles: Vec<[[f32; 3]; 3]>) -> Result<Vec<[[f32; 3]; 3]>, String>
     if triangles.is_empty() {
         return Err("no triangles in the file".into());
     }
+    let most = crate::planner::via_points::MAX_COORDINATE_MM as f32;
+    if let Some((k, v)) = triangles
+        .iter()
+        .enumerate()
+        .find_map(|(k, t)| t.iter().flatten().find(|v| v.abs() > most).map(|v| (k, *v)))
+    {
+        return Err(format!(
+            "triangle {}: a coordinate of {v:e} mm is beyond any robot cell (at most {most} \
+             mm: is the mesh in mm?)",
+            k + 1
+        ));
+    }
+    let area2 = |t: &[[f32; 3]; 3]| {
+        let (a, b, c) = (t[0], t[1], t[2]);
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let x = [
+            u[1] * w[2] - u[2] * w[1],
+            u[2] * w[0] - u[0] * w[2],
+            u[0] * w[1] - u[1] * w[0],
+        ];
+        x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
+    };
+    if triangles.iter().all(|t| area2(t) == 0.0) {
+        return Err(format!(
+            "all {} triangles have zero area: the mesh draws nothing",
+            triangles.len()
+        ));
+    }
     if triangles.len() > MAX_TRIANGLES {
         return Err(format!(
             "{} triangles, more than the {MAX_TRIANGLES} the view draws: decimate the mesh",
@@ -291,7 +327,9 @@ fn nonempty(triangles: Vec<[[f32; 3]; 3]>) -> Result<Vec<[[f32; 3]; 3]>, String>
 /// are passed over.
 pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
     let text = text(bytes).map_err(|(line, at)| {
-        format!("line {line}: not text (invalid UTF-8 at byte {at}): an OBJ file is text")
+        format!(
+            "line {line}: not text at byte {at} (invalid UTF-8, or a NUL byte): an OBJ file is text"
+        )
     })?;
     let mut vertices: Vec<[f32; 3]> = Vec::new();
     let mut triangles = Vec::new();
@@ -332,9 +370,24 @@ pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
     nonempty(triangles)
 }
 
-/// A face corner's vertex index (0-based) among the `count` read so far.
+/// A face corner's vertex index (0-based) among the `count` read so far: `v`, `v/vt`,
+/// `v/vt/vn` or `v//vn`, each index an integer (a trailing `/` or a word is refused).
 fn obj_index(word: &str, count: usize) -> Result<usize, String> {
-    let v = word.split('/').next().unwrap_or_default();
+    let parts: Vec<&str> = word.split('/').collect();
+    let int = |p: &str| p.parse::<i64>().is_ok();
+    let well_formed = match parts.as_slice() {
+        [_] => true,
+        [_, vt] => int(vt),
+        [_, vt, vn] => (vt.is_empty() || int(vt)) && int(vn),
+        _ => false,
+    };
+    if !well_formed {
+        return Err(format!(
+            "face corner \"{}\" is not v, v/vt, v/vt/vn or v//vn",
+            clip(word)
+        ));
+    }
+    let v = parts[0];
     let k: i64 = v
         .parse()
         .map_err(|_| format!("face corner \"{}\" is not a vertex index", clip(word)))?;
@@ -476,5 +529,46 @@ mod tests {
         assert!(e.contains("part.ply: not a mesh this reads"), "{e}");
         let e = load(&dir.path().join("none.obj")).unwrap_err().to_string();
         assert!(e.contains("none.obj: cannot read"), "{e}");
+    }
+
+    #[test]
+    fn the_obj_reader_is_as_strict_as_the_others() {
+        let tri = "v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3\n";
+        // A byte-order mark is not the first word: the first vertex is kept.
+        let bom = format!("\u{feff}{tri}");
+        assert_eq!(
+            parse_obj(bom.as_bytes()).unwrap(),
+            parse_obj(tri.as_bytes()).unwrap()
+        );
+        for (text, want) in [
+            (
+                "v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1/ 2/x 3//\n",
+                "line 4: face corner \"1/\"",
+            ),
+            (
+                "v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3//\n",
+                "face corner \"3//\"",
+            ),
+            (
+                "v 0 0 0\nv 1\u{0}0 0 0\nv 0 10 0\nf 1 2 3\n",
+                "line 2: not text",
+            ),
+            ("v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n", "zero area"),
+            (
+                "v 0 0 0\nv 3e38 0 0\nv 0 10 0\nf 1 2 3\n",
+                "beyond any robot cell",
+            ),
+        ] {
+            let e = parse_obj(text.as_bytes()).unwrap_err();
+            assert!(e.contains(want), "{text:?}: {e}");
+        }
+        for ok in [
+            "f 1/1 2/2 3/3\n",
+            "f 1/1/1 2/2/2 3/3/3\n",
+            "f 1//1 2//2 3//3\n",
+        ] {
+            let text = format!("v 0 0 0\nv 10 0 0\nv 0 10 0\nvt 0 0\nvn 0 0 1\n{ok}");
+            assert!(parse_obj(text.as_bytes()).is_ok(), "{ok}");
+        }
     }
 }

@@ -45,13 +45,18 @@ pub fn link_meshes(robot: &Robot) -> Result<[Option<super::mesh::TriMesh>; 7], S
              decimate them"
         )
     };
+    // A binary STL's header alone says its count: the meshes refused before any is read.
+    let mut told = 0;
+    for (key, file) in robot.meshes.files() {
+        told += file.map_or(0, |f| {
+            super::mesh::binary_stl_count(Path::new(f)).unwrap_or(0)
+        });
+        if told > MAX_ARM_TRIANGLES {
+            return Err(over(told, key));
+        }
+    }
     for (o, (key, file)) in out.iter_mut().zip(robot.meshes.files()) {
         if let Some(f) = file {
-            // A binary STL's header alone says its count: refused before it is read.
-            let told = super::mesh::binary_stl_count(Path::new(f)).unwrap_or(0);
-            if total + told > MAX_ARM_TRIANGLES {
-                return Err(over(total + told, key));
-            }
             let mesh = super::mesh::load(Path::new(f)).map_err(|e| format!("meshes.{key}: {e}"))?;
             total += mesh.triangles.len();
             if total > MAX_ARM_TRIANGLES {
@@ -113,10 +118,7 @@ fn array_lengths(text: &str) -> Result<(), String> {
             } else {
                 format!("{table}.{key}")
             };
-            let line = text
-                .lines()
-                .position(|l| l.trim_start().starts_with(key))
-                .map_or(String::new(), |i| format!("line {}: ", i + 1));
+            let line = key_line(text, table, key).map_or(String::new(), |i| format!("line {i}: "));
             return Err(format!(
                 "{line}{name}: {} values given, it takes {len}",
                 items.len()
@@ -124,6 +126,26 @@ fn array_lengths(text: &str) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// The line (1-based) of `key` in `table` of a TOML text (`table` empty: before any
+/// table header); the same key in another table is not it.
+fn key_line(text: &str, table: &str, key: &str) -> Option<usize> {
+    let mut current = String::new();
+    for (i, l) in text.lines().enumerate() {
+        let l = l.trim();
+        if let Some(name) = l.strip_prefix('[').and_then(|r| r.split(']').next()) {
+            current = name.trim().to_string();
+            continue;
+        }
+        let named = l
+            .strip_prefix(key)
+            .is_some_and(|rest| rest.trim_start().starts_with('='));
+        if current == table && named {
+            return Some(i + 1);
+        }
+    }
+    None
 }
 
 /// A bad robot file.
@@ -206,5 +228,34 @@ mod tests {
             + "\n[uframe]\nxyz_mm = [1550.0, 0.0, 0.0]\nzyz_deg = [0.0, 0.0, 0.0]\n[tool]\nxyz_mm = [0.0, 0.0, 250.0]\nzyz_deg = [0.0, 0.0, 0.0]\n";
         let e = parse("r.toml", &five).unwrap_err().to_string();
         assert!(e.contains("joints: 5 axes"), "{e}");
+    }
+
+    #[test]
+    fn an_over_long_array_is_named_at_its_own_table_s_line() {
+        for table in ["tool", "base", "uframe"] {
+            let text = NJ130_TOML.replace(
+                &format!("[{table}]\nxyz_mm = ["),
+                &format!("[{table}]\nxyz_mm = [1.0, "),
+            );
+            let text = if text.contains(&format!("[{table}]")) {
+                text
+            } else {
+                format!(
+                    "{NJ130_TOML}\n[{table}]\nxyz_mm = [1.0, 0.0, 0.0, 0.0]\nzyz_deg = [0.0, 0.0, 0.0]\n"
+                )
+            };
+            let e = parse("r.toml", &text).unwrap_err().to_string();
+            let want = key_line(&text, table, "xyz_mm").unwrap();
+            let header = text
+                .lines()
+                .position(|l| l.trim() == format!("[{table}]"))
+                .unwrap()
+                + 1;
+            assert_eq!(want, header + 1, "{table}");
+            assert!(
+                e.contains(&format!("line {want}: {table}.xyz_mm: 4 values given")),
+                "{table}: {e}"
+            );
+        }
     }
 }
