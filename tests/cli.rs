@@ -365,6 +365,19 @@ fn render_can_leave_out_the_arrows_and_the_frames() {
     let without = dir.path().join("without.png");
     let o = pathtune(&["render", "--out", with.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // An existing picture is replaced with --force only, as plan's and sweep's outputs.
+    let before = std::fs::read(&with).unwrap();
+    let o = pathtune(&[
+        "render",
+        "--out",
+        with.to_str().unwrap(),
+        "--acc-pos",
+        "0.2",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&with).unwrap(), before);
+    let o = pathtune(&["render", "--out", with.to_str().unwrap(), "--force"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = pathtune(&[
         "render",
         "--out",
@@ -437,4 +450,29 @@ fn the_command_line_wins_over_the_speed_column_and_raw_refuses_what_it_cannot_ho
         "{}",
         stderr(&o)
     );
+}
+
+#[test]
+fn every_process_speed_never_reached_is_warned_about_with_what_to_change() {
+    let dir = tempfile::tempdir().unwrap();
+    // 300 mm at 100 mm/s, then 3000 mm/s for the last 30 mm: never reached there.
+    let mut text = String::from("x,y,z,qw,qx,qy,qz,speed_mm_s\n");
+    for i in 0..=33 {
+        let speed = match i {
+            0 => "100",
+            30 => "3000",
+            _ => "",
+        };
+        text += &format!("{},0,0,0,1,0,0,{speed}\n", i * 10);
+    }
+    let part = write(dir.path(), "s.csv", text.as_bytes());
+    let o = pathtune(&["plan", "--points", &part]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("never reaches the process speed 3.0000 m/s asked from t ="),
+        "{err}"
+    );
+    assert!(err.contains("lower the part's speed_mm_s there"), "{err}");
+    assert!(!err.contains("0.1000 m/s asked"), "{err}");
 }

@@ -412,6 +412,7 @@ fn mesh_files_survive_mutation() {
                     p.into(),
                     "--out".into(),
                     png.clone(),
+                    "--force".into(),
                 ]
             });
         }

@@ -646,7 +646,10 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         .warnings
         .iter()
         .cloned()
-        .chain(report::unreached_speed(plan.metrics(), plan.params()))
+        .chain(report::unreached_speeds(
+            &plan,
+            !part.via.speeds().is_empty(),
+        ))
     {
         warn(&w);
     }

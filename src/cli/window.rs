@@ -41,6 +41,9 @@ pub struct RenderCmd {
     /// The PNG to write.
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
+    /// Replace the PNG if it exists, as plan and sweep replace their outputs.
+    #[arg(long)]
+    pub force: bool,
     /// Width in pixels.
     #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(320..=7680))]
     pub width: u32,
@@ -154,7 +157,7 @@ pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
     output_paths::check(&[("--out", cmd.out.as_path())], &inputs, &["--out"])
         .map_err(Failure::Input)?;
     // A folder (or a file that cannot be) refused before the render's work.
-    atomic_write::check(&cmd.out, true)?;
+    atomic_write::check(&cmd.out, cmd.force)?;
     let start = StartOptions {
         plot_tab: Some(cmd.plot),
         show_arrows: Some(!cmd.no_arrows),

@@ -334,25 +334,45 @@ pub fn range_lines(j: &JointMetrics, plan: &Plan, line: &dyn Fn(usize) -> usize)
         .collect()
 }
 
-/// A warning when the tool never reaches the process speed on the technological path:
-/// the part is too short for it within the tool's acceleration (the thesis's (3.28)
-/// cruise on sparse via-points can be metres a second).
-pub fn unreached_speed(m: &Metrics, params: &Params) -> Option<String> {
-    let asked = m.process_speed_m_s;
-    (asked > 0.0 && m.max_velocity_tech_m_s < 0.99 * asked).then(|| {
-        let how = if params.speed_mm_s.is_some() {
+/// A warning for each process speed the tool never reaches on the technological path
+/// within its own stretch (the first, `--speed`'s or the thesis's cruise, and each a
+/// `speed_mm_s` column sets from a via-point on), saying what to change: the speed asked
+/// where it was asked in mm/s, `--speed` where the thesis's Velocity set it.
+pub fn unreached_speeds(plan: &Plan, column: bool) -> Vec<String> {
+    let speeds = plan.process_speeds();
+    let samples = plan.samples();
+    let params = plan.params();
+    let mut out = Vec::new();
+    for (i, (from, asked)) in speeds.iter().enumerate() {
+        let to = speeds.get(i + 1).map_or(f64::INFINITY, |(t, _)| *t);
+        let most = samples
+            .iter()
+            .filter(|s| s.region == crate::planner::Region::Tech && s.t_s >= *from && s.t_s < to)
+            .fold(0.0_f64, |m, s| m.max(s.speed_m_s));
+        if *asked <= 0.0 || most >= 0.99 * asked {
+            continue;
+        }
+        let how = if i > 0 || (column && params.speed_mm_s.is_none()) {
+            "lower the part's speed_mm_s there or raise --max-tool-accel"
+        } else if params.speed_mm_s.is_some() {
             "lower --speed or raise --max-tool-accel"
         } else {
             "the thesis's Velocity sets it from the closest pair of via-points: ask a speed in \
              mm/s with --speed"
         };
-        format!(
-            "the tool never reaches the process speed {:.4} m/s (at most {:.4} m/s on the \
-             technological path): the part is too short for it within the tool's \
-             acceleration; {how}",
-            asked, m.max_velocity_tech_m_s
-        )
-    })
+        let stretch = if speeds.len() > 1 {
+            format!(" asked from t = {from:.2} s")
+        } else {
+            String::new()
+        };
+        out.push(format!(
+            "the tool never reaches the process speed {:.4} m/s{stretch} (at most {:.4} m/s on \
+             the technological path there): the stretch is too short for it within the \
+             tool's acceleration; {how}",
+            asked, most
+        ));
+    }
+    out
 }
 
 /// The comparison with a recorded log as (label, value) rows, for the table and the window.
