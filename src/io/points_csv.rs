@@ -168,17 +168,7 @@ impl LoadedPoints {
                     .collect()
             }
         };
-        let points = self
-            .via
-            .points()
-            .iter()
-            .zip(spun)
-            .map(|(p, quat)| ViaPoint { quat, ..*p })
-            .collect();
-        let via = self
-            .via
-            .with_points(points)
-            .expect("only the spins changed");
+        let via = self.via.with_quats(spun).expect("only the spins changed");
         LoadedPoints {
             via,
             ..self.clone()
@@ -198,16 +188,9 @@ impl LoadedPoints {
         };
         let pos: Vec<[f64; 3]> = self.via.points().iter().map(|p| p.pos_mm).collect();
         let quats = tool_from_normals(&pos, normals, tip).map_err(|(i, m)| at(i, m))?;
-        let points = self
-            .via
-            .points()
-            .iter()
-            .zip(quats)
-            .map(|(p, quat)| ViaPoint { quat, ..*p })
-            .collect();
         let via = self
             .via
-            .with_points(points)
+            .with_quats(quats)
             .map_err(|e| error_at(&self.name, &self.lines, e))?;
         Ok(LoadedPoints {
             via,

@@ -144,6 +144,17 @@ impl ViaPoints {
             .with_blends(self.blends.clone())
     }
 
+    /// The same part with the tool quaternions `quats`, one a via-point.
+    pub fn with_quats(&self, quats: impl IntoIterator<Item = [f64; 4]>) -> Result<Self, PlanError> {
+        let points = self
+            .points
+            .iter()
+            .zip(quats)
+            .map(|(p, quat)| ViaPoint { quat, ..*p })
+            .collect();
+        self.with_points(points)
+    }
+
     /// The same points reached by `moves`, one a via-point (an empty list: all smooth);
     /// the lines and arcs are checked ([`Geometry::of`]: a `C` pairs with the next, an
     /// arc's points are not on one line).
@@ -167,34 +178,7 @@ impl ViaPoints {
     /// The same points with a blend at some of them, mm (`None`: the planner's rounding),
     /// one entry a via-point; each within [`BLEND_RANGE_MM`].
     pub fn with_blends(self, blends: Vec<Option<f64>>) -> Result<Self, PlanError> {
-        if !blends.is_empty() && blends.len() != self.points.len() {
-            return Err(PlanError::Param {
-                field: "blend_mm",
-                message: format!(
-                    "{} blends for {} via-points",
-                    blends.len(),
-                    self.points.len()
-                ),
-            });
-        }
-        let (lo, hi) = BLEND_RANGE_MM;
-        if let Some(index) = blends
-            .iter()
-            .position(|v| v.is_some_and(|v| !(v.is_finite() && (lo..=hi).contains(&v))))
-        {
-            return Err(PlanError::ViaPoint {
-                index,
-                message: format!(
-                    "blend_mm {} is outside its valid range {lo}..{hi} mm",
-                    blends[index].unwrap_or_default()
-                ),
-            });
-        }
-        let blends = if blends.iter().all(Option::is_none) {
-            Vec::new()
-        } else {
-            blends
-        };
+        let blends = self.per_point(blends, ("blend_mm", "blends", "mm"), BLEND_RANGE_MM)?;
         Ok(Self { blends, ..self })
     }
 
@@ -219,35 +203,44 @@ impl ViaPoints {
     /// each within [`super::params::SPEED_RANGE_MM_S`].
     /// An empty list sets none.
     pub fn with_speeds(self, speeds: Vec<Option<f64>>) -> Result<Self, PlanError> {
-        if !speeds.is_empty() && speeds.len() != self.points.len() {
+        let range = super::params::SPEED_RANGE_MM_S;
+        let speeds = self.per_point(speeds, ("speed_mm_s", "speeds", "mm/s"), range)?;
+        Ok(Self { speeds, ..self })
+    }
+
+    /// `values`, one a via-point or none, each within `(lo, hi)`; an empty list where every
+    /// one is `None`. `(field, plural, unit)` name them in errors.
+    fn per_point(
+        &self,
+        values: Vec<Option<f64>>,
+        (field, plural, unit): (&'static str, &str, &str),
+        (lo, hi): (f64, f64),
+    ) -> Result<Vec<Option<f64>>, PlanError> {
+        if !values.is_empty() && values.len() != self.points.len() {
             return Err(PlanError::Param {
-                field: "speed_mm_s",
+                field,
                 message: format!(
-                    "{} speeds for {} via-points",
-                    speeds.len(),
+                    "{} {plural} for {} via-points",
+                    values.len(),
                     self.points.len()
                 ),
             });
         }
-        let (lo, hi) = super::params::SPEED_RANGE_MM_S;
-        if let Some(index) = speeds
-            .iter()
-            .position(|v| v.is_some_and(|v| !(v.is_finite() && (lo..=hi).contains(&v))))
-        {
+        let bad = |v: &Option<f64>| v.is_some_and(|v| !(v.is_finite() && (lo..=hi).contains(&v)));
+        if let Some(index) = values.iter().position(bad) {
             return Err(PlanError::ViaPoint {
                 index,
                 message: format!(
-                    "speed_mm_s {} is outside its valid range {lo}..{hi} mm/s",
-                    speeds[index].unwrap_or_default()
+                    "{field} {} is outside its valid range {lo}..{hi} {unit}",
+                    values[index].unwrap_or_default()
                 ),
             });
         }
-        let speeds = if speeds.iter().all(Option::is_none) {
+        Ok(if values.iter().all(Option::is_none) {
             Vec::new()
         } else {
-            speeds
-        };
-        Ok(Self { speeds, ..self })
+            values
+        })
     }
 
     pub fn points(&self) -> &[ViaPoint] {

@@ -13,7 +13,7 @@
 use rayon::prelude::*;
 
 use super::{Robot, joint_path};
-use crate::planner::{Params, PlanError, ViaPoint, ViaPoints, plan};
+use crate::planner::{Params, PlanError, ViaPoints, plan};
 
 /// The step in which the joints' use and margin are compared (2 %).
 pub const FIGURE_STEP: f64 = 0.02;
@@ -65,17 +65,11 @@ impl Chosen {
 /// Every quaternion of `via` turned by `spin_deg` about its own z axis: q Rz(psi).
 pub fn spun(via: &ViaPoints, spin_deg: f64) -> Result<ViaPoints, PlanError> {
     let (s, c) = (0.5 * spin_deg.to_radians()).sin_cos();
-    let points = via
-        .points()
-        .iter()
-        .map(|p| {
-            let [w, x, y, z] = p.quat;
-            // (w, x, y, z) (c, 0, 0, s)
-            let quat = [w * c - z * s, x * c + y * s, y * c - x * s, z * c + w * s];
-            ViaPoint { quat, ..*p }
-        })
-        .collect();
-    via.with_points(points)
+    // (w, x, y, z) (c, 0, 0, s)
+    via.with_quats(via.points().iter().map(|p| {
+        let [w, x, y, z] = p.quat;
+        [w * c - z * s, x * c + y * s, y * c - x * s, z * c + w * s]
+    }))
 }
 
 /// The figures of `via` spun by `spin_deg`, planned with `params` on `robot`.
@@ -143,7 +137,7 @@ pub fn choose(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::Region;
+    use crate::planner::{Region, ViaPoint};
 
     #[test]
     fn a_spin_keeps_the_z_axis_and_turns_x_about_it() {
