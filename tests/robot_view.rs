@@ -444,3 +444,42 @@ fn a_robot_file_s_link_mesh_is_drawn_in_the_window() {
         .count();
     assert!(inside > 2_000, "{inside} pixels of the view changed");
 }
+
+/// The Spin control's `robot`: on the zig-zag where the NJ130 stands, the window turns the
+/// steady torch by the spin the search chooses, says so, and the joint path it shows uses
+/// the joints less than the steady frame's.
+#[test]
+fn the_window_chooses_the_robot_s_spin_when_asked() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/programs/gcode_waam_zigzag.csv");
+    let part = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
+    let params = pathtune::planner::Params {
+        speed_mm_s: Some(150.0),
+        ..Default::default()
+    };
+    let mut h = harness(StartOptions {
+        params: Some(params.clone()),
+        ..start(part.clone())
+    });
+    let use_of = |h: &Harness| {
+        let m = &h.state().joints().unwrap().metrics;
+        m.max_joint_speed_ratio.max(m.max_joint_accel_ratio)
+    };
+    let steady_use = use_of(&h);
+    h.state_mut().settings.tip.spin = pathtune::frames::normal::Spin::Robot;
+    h.run_steps(3);
+    headless::settle(&mut h, std::time::Duration::from_secs(120)).unwrap();
+    h.run_steps(3);
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    let notice = h.state().notice().unwrap_or_default().to_string();
+    assert!(notice.starts_with("Spin chosen for the robot"), "{notice}");
+    let robot = pathtune::io::robot_file::nj130().unwrap();
+    let (best, _) = pathtune::robot::spin::choose(&part.via, &params, &robot).unwrap();
+    let want = pathtune::robot::spin::spun(&part.via, best.spin_deg).unwrap();
+    assert_eq!(h.state().part().via, want);
+    assert!(
+        use_of(&h) < steady_use,
+        "{} against {steady_use}",
+        use_of(&h)
+    );
+}

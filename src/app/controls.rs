@@ -557,6 +557,11 @@ fn part_ui(ui: &mut egui::Ui, settings: &mut Settings, part: &PartInfo, actions:
                 );
             ui.radio_value(&mut tip.spin, Spin::Tangent, "tangent")
                 .on_hover_text("x along the path: a fan nozzle, a knife, a laser line");
+            ui.radio_value(&mut tip.spin, Spin::Robot, "robot")
+                .on_hover_text(
+                    "steady, turned about z by the one angle that keeps the robot's joints \
+                 furthest within their limits (chosen when picked, at the parameters then)",
+                );
         });
     }
 }

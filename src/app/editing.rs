@@ -119,7 +119,10 @@ impl App {
     pub(super) fn settle_edits(&mut self, ctx: &egui::Context) {
         if self.part.normals.is_some() && self.settings.tip != self.part.tip {
             match self.part.tipped(self.settings.tip) {
-                Ok(part) => self.set_part(part),
+                Ok(part) => {
+                    let part = self.robot_spun(part);
+                    self.set_part(part)
+                }
                 Err(e) => {
                     self.error = Some(e.to_string());
                     self.settings.tip = self.part.tip;
@@ -133,6 +136,34 @@ impl App {
                 .is_current(&self.settings.params, regions, self.settings.tip)
         {
             self.history.record(self.edit_state());
+        }
+    }
+
+    /// With the robot's spin asked (`Spin::Robot`) and a robot loaded, `part`'s steady
+    /// frame turned by the spin [`crate::robot::spin::choose`] finds for it at the current
+    /// parameters, and a notice that says which; else `part` as it is (the steady frame).
+    pub(super) fn robot_spun(&mut self, part: LoadedPoints) -> LoadedPoints {
+        let Some(robot) = self.robot.clone() else {
+            return part;
+        };
+        if part.tip.spin != crate::frames::normal::Spin::Robot {
+            return part;
+        }
+        let spin = crate::robot::spin::choose(&part.via, &self.settings.params, &robot).and_then(
+            |(best, steady)| {
+                let via = crate::robot::spin::spun(&part.via, best.spin_deg)?;
+                Ok((via, best.describe(&steady)))
+            },
+        );
+        match spin {
+            Ok((via, note)) => {
+                self.notice = Some(note.trim_end().to_string());
+                LoadedPoints { via, ..part }
+            }
+            Err(e) => {
+                self.error = Some(part.describe(&e));
+                part
+            }
         }
     }
 

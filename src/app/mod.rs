@@ -432,6 +432,7 @@ impl App {
     pub fn load(&mut self, path: &Path) {
         match points_csv::load(path, self.settings.tip) {
             Ok(part) => {
+                let part = self.robot_spun(part);
                 self.set_part(part);
                 // A new part: its log's lag is searched afresh.
                 self.comparison = None;

@@ -687,7 +687,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
 /// `--spin robot` on a part whose spin is free (normals, or `--free-spin`): its steady
 /// frame turned by the angle [`robot::spin::choose`] finds for `robot` as placed; the part
 /// as it is otherwise.
-fn robot_spin(
+pub(super) fn robot_spin(
     part: LoadedPoints,
     args: &PlanArgs,
     params: &Params,

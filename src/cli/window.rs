@@ -96,9 +96,14 @@ fn start_options(
         warn(w);
     }
     let params = check_plan_args(args, &part)?;
+    let robot = args.load_robot()?;
+    let (part, spin_note) = super::robot_spin(part, args, &params, &robot)?;
+    if let Some(note) = spin_note {
+        eprint!("{note}");
+    }
     // The window keeps the remembered parameters unless the command line changed one.
     let params = (ephemeral || params != Params::default()).then_some(params);
-    let robot = Some(args.load_robot()?);
+    let robot = Some(robot);
     Ok(StartOptions {
         part,
         params,
