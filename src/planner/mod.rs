@@ -193,11 +193,7 @@ fn against_program(
     let dev: Vec<f32> = program::deviations(points, &pre.program, &line_arc)
         .map(|d| d as f32)
         .collect();
-    // The via-points' arcs on the samples' scale (the cascade shortens the curve a little).
-    let curve = pre.via_arc_mm.last().copied().unwrap_or(0.0);
-    let length = samples.last().map_or(0.0, |s| s.arc_mm);
-    let scale = if curve > 0.0 { length / curve } else { 0.0 };
-    let via_arc: Vec<f64> = pre.via_arc_mm.iter().map(|a| a * scale).collect();
+    let via_arc = pre.via_arc_on(samples.last().map_or(0.0, |s| s.arc_mm));
     let allow = program::allowance(
         samples.iter().map(|s| s.arc_mm),
         &via_arc,
@@ -306,6 +302,16 @@ struct PreElaborated {
     /// The program's geometry as a dense polyline ([`redistribution::dense_polyline`] of
     /// its lines, arcs and unit-weight spline): what the deviation is measured against.
     program: Vec<[f64; 3]>,
+}
+
+impl PreElaborated {
+    /// Each via-point's arc scaled to a path of `length_mm` (the base's or the samples':
+    /// the cascade shortens the curve by a few parts in a thousand).
+    fn via_arc_on(&self, length_mm: f64) -> Vec<f64> {
+        let curve = self.arc_mm.last().copied().unwrap_or(0.0);
+        let scale = if curve > 0.0 { length_mm / curve } else { 0.0 };
+        self.via_arc_mm.iter().map(|a| a * scale).collect()
+    }
 }
 
 /// The widest spacing of the resampled points, mm, unless that would need more than
@@ -683,24 +689,12 @@ fn round_shifts(
     let mid: Vec<f64> = arc.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
     let mut shifts = vec![default; mid.len()];
     if !input.blends.is_empty() {
-        let curve = pre.via_arc_mm.last().copied().unwrap_or(0.0);
-        let scale = if curve > 0.0 {
-            arc[arc.len() - 1] / curve
-        } else {
-            0.0
-        };
-        let via_arc: Vec<f64> = pre.via_arc_mm.iter().map(|a| a * scale).collect();
-        let mut i = 0;
-        for (j, s) in mid.iter().enumerate() {
-            while i + 1 < via_arc.len() && via_arc[i + 1] <= *s {
-                i += 1;
-            }
-            let near = if i + 1 < via_arc.len() && via_arc[i + 1] - s < s - via_arc[i] {
-                i + 1
-            } else {
-                i
-            };
-            shifts[j] = match input.blends.get(near).copied().flatten() {
+        let via_arc = pre.via_arc_on(arc[arc.len() - 1]);
+        for (shift, (near, _)) in shifts
+            .iter_mut()
+            .zip(program::nearest_via(mid.iter().copied(), &via_arc))
+        {
+            *shift = match input.blends.get(near).copied().flatten() {
                 None => default,
                 Some(b) if b > 0.0 => b,
                 Some(_) => params.blend_fine_mm,
@@ -851,15 +845,10 @@ fn sections(
         from_mm: 0.0,
         speed_mm_s: first,
     }];
-    let curve_length = pre.arc_mm.last().copied().unwrap_or(0.0);
-    let scale = if curve_length > 0.0 {
-        length_mm / curve_length
-    } else {
-        0.0
-    };
+    let via_arc = pre.via_arc_on(length_mm);
     for (i, v) in input.speeds.iter().enumerate() {
         let Some(v) = v else { continue };
-        let from_mm = (pre.via_arc_mm[i] * scale).clamp(0.0, length_mm);
+        let from_mm = via_arc[i].clamp(0.0, length_mm);
         match out.last_mut() {
             Some(last) if last.from_mm >= from_mm => last.speed_mm_s = *v,
             Some(last) if last.speed_mm_s == *v => {}

@@ -373,9 +373,22 @@ pub fn allowance(
     blends: &[Option<f64>],
     tolerance_mm: f64,
 ) -> impl Iterator<Item = (f64, usize)> {
+    nearest_via(sample_arc, via_arc).map(move |(nearest, segment)| {
+        let blend = blends.get(nearest).copied().flatten().unwrap_or(0.0);
+        (tolerance_mm.max(blend), segment)
+    })
+}
+
+/// For each of `arcs` (increasing, mm), the via-point nearest it by arc and the via-point
+/// segment it lies in (`via_arc`: each via-point's arc on the same scale); one pointer
+/// walks both.
+pub fn nearest_via(
+    arcs: impl Iterator<Item = f64>,
+    via_arc: &[f64],
+) -> impl Iterator<Item = (usize, usize)> {
     let mut i = 0;
     let n = via_arc.len();
-    sample_arc.map(move |s| {
+    arcs.map(move |s| {
         while i + 1 < n && via_arc[i + 1] <= s {
             i += 1;
         }
@@ -384,8 +397,7 @@ pub fn allowance(
         } else {
             i
         };
-        let blend = blends.get(nearest).copied().flatten().unwrap_or(0.0);
-        (tolerance_mm.max(blend), i.min(n.saturating_sub(2)))
+        (nearest, i.min(n.saturating_sub(2)))
     })
 }
 
