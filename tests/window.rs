@@ -707,3 +707,57 @@ fn the_trade_offs_tab_sweeps_draws_the_front_and_applies_a_point() {
     settle(&mut h);
     assert_eq!(h.state().settings.params, Params::default());
 }
+
+/// A robot program opened in the window (as Open part... and a drop do) plans as read, its
+/// tool becomes the robot's, and the status bar says whence; a broken one keeps the last
+/// good part and shows the file, line and column.
+#[test]
+fn a_robot_program_opens_with_its_frames_and_a_broken_one_keeps_the_part() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = common::robot_programs::part(
+        5,
+        12,
+        common::robot_programs::Can {
+            splines: false,
+            any_plane: true,
+            no_blend: false,
+            orientation: true,
+            blends: true,
+        },
+    );
+    let path = dir.path().join("seam.mod");
+    std::fs::write(&path, common::robot_programs::rapid(&rows)).unwrap();
+    let rs = headless::render_state().unwrap();
+    let start = StartOptions {
+        robot: Some(pathtune::io::robot_file::nj130().unwrap()),
+        ..start(Params::default())
+    };
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    h.state_mut().load(&path);
+    settle(&mut h);
+    assert_eq!(h.state().error(), None);
+    assert_eq!(h.state().part().via.len(), rows.len());
+    assert!(h.state().plan().is_some());
+    assert_eq!(h.state().robot().unwrap().tool.xyz_mm, [0.0, 0.0, 200.0]);
+    let notice = h.state().notice().unwrap_or_default().to_string();
+    assert!(
+        notice.contains("the program's frames: $TOOL    from "),
+        "{notice}"
+    );
+    let broken = dir.path().join("broken.mod");
+    std::fs::write(
+        &broken,
+        "MODULE m\n  PROC main()\n    MoveL [[1,2,3]], v100, fine;\n",
+    )
+    .unwrap();
+    h.state_mut().load(&broken);
+    settle(&mut h);
+    let e = h.state().error().unwrap_or_default().to_string();
+    assert!(e.contains("broken.mod"), "{e}");
+    assert_eq!(
+        h.state().part().via.len(),
+        rows.len(),
+        "the last good part kept"
+    );
+}

@@ -109,7 +109,10 @@ fn file_buttons_ui(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         if ui
             .button("Open part...")
-            .on_hover_text("Open a via-point CSV (or drop one on the window)")
+            .on_hover_text(
+                "Open a via-point CSV or a robot program: PDL2, RAPID, KRL, Fanuc TP, G-code \
+                 (or drop one on the window)",
+            )
             .clicked()
         {
             actions.push(Action::OpenFile);

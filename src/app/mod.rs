@@ -31,7 +31,7 @@ pub mod view3d;
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::io::points_csv::{self, LoadedPoints};
+use crate::io::points_csv::LoadedPoints;
 use crate::planner::{Params, Plan, PlanError, ViaPoints};
 use crate::recorded::{Comparison, Recorded};
 use crate::render::{LineRenderer, OrbitCamera, Segment};
@@ -282,6 +282,11 @@ impl App {
         self.plan.as_deref()
     }
 
+    /// The robot the joint space is checked on, with the frames in force.
+    pub fn robot(&self) -> Option<&crate::robot::Robot> {
+        self.robot.as_deref()
+    }
+
     /// The message shown for the last failure (bad file or parameters), if any.
     pub fn error(&self) -> Option<&str> {
         self.error.as_deref()
@@ -430,8 +435,10 @@ impl App {
 
     /// Loads a via-point file; a bad one leaves the current part and shows why.
     pub fn load(&mut self, path: &Path) {
-        match points_csv::load(path, self.settings.tip) {
+        let read = crate::io::program::ReadOptions::default();
+        match crate::io::program::load(path, self.settings.tip, &read) {
             Ok(part) => {
+                let framed = self.framed_robot(&part);
                 let part = self.robot_spun(part);
                 self.set_part(part);
                 // A new part: its log's lag is searched afresh.
@@ -442,6 +449,7 @@ impl App {
                 self.baseline = None;
                 self.error = None;
                 let mut notes = self.part.warnings.clone();
+                notes.extend(framed);
                 // A part that gives no speed runs at the named default, not the thesis's
                 // cruise, which follows its closest pair of via-points.
                 if self.part.via.speeds().is_empty() && self.settings.params.speed_mm_s.is_none() {
@@ -460,6 +468,21 @@ impl App {
             }
             Err(e) => self.error = Some(e.to_string()),
         }
+    }
+
+    /// The robot with the frames a robot program gives (its tool, work object, base); a
+    /// note that says which, none for a part that gives none.
+    fn framed_robot(&mut self, part: &LoadedPoints) -> Option<String> {
+        let robot = self.robot.as_ref()?;
+        if part.frames.tool.is_none() && part.frames.uframe.is_none() && part.frames.base.is_none()
+        {
+            return None;
+        }
+        let mut framed = (**robot).clone();
+        part.frames.apply(&mut framed);
+        self.robot = Some(Arc::new(framed));
+        let given = part.frames.lines(&|_| None);
+        Some(format!("the program's frames: {}", given.join("; ")))
     }
 
     /// Loads a robot description; a bad one keeps the current robot and shows why.
@@ -484,10 +507,11 @@ impl App {
     fn apply(&mut self, action: Action) {
         match action {
             Action::OpenFile => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("via-point CSV", &["csv", "txt"])
-                    .pick_file()
-                {
+                let mut dialog = rfd::FileDialog::new();
+                for f in crate::io::program::Format::ALL {
+                    dialog = dialog.add_filter(f.label(), f.extensions());
+                }
+                if let Some(path) = dialog.pick_file() {
                     self.load(&path);
                 }
             }

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 
+mod import;
 mod sweep;
 #[cfg(feature = "gui")]
 mod window;
@@ -15,7 +16,7 @@ mod window;
 use crate::export::{self, AngleUnit, ExportOptions};
 use crate::frames::{JointPose, Pos, normal};
 use crate::io::points_csv::{self, LoadedPoints};
-use crate::io::{atomic_write, hood, output_paths};
+use crate::io::{atomic_write, hood, output_paths, program};
 use crate::planner::{self, Params, Plan};
 use crate::robot::{self, Robot};
 use crate::words::counted;
@@ -51,6 +52,9 @@ pub enum Command {
     /// Plan the part over a grid of parameters (ranges LO..HI:N): every plan's figures as
     /// CSV and JSON, and the Pareto front of cycle time, path error and the joints' use.
     Sweep(sweep::SweepCmd),
+    /// Read a robot program (PDL2, RAPID, KRL, Fanuc TP, G-code) and write what pathtune
+    /// understood as a via-point CSV: its moves, speeds, blends and frames.
+    Import(import::ImportCmd),
     /// Decode and check a moni log; print its header and a summary of its records.
     MoniInfo {
         /// The moni log.
@@ -170,6 +174,89 @@ pub struct PlanArgs {
     /// plan after the best time alignment (lag, deviation, speed error).
     #[arg(long, value_name = "FILE.log")]
     pub recorded: Option<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// How a part file is read: its language, a program's routine, a G-code tool's axis.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ReadArgs {
+    /// The part file's language (default: from its extension; a via-point CSV otherwise).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub format: Option<program::Format>,
+    /// The routine of a robot program to plan (default: main, else the first with
+    /// Cartesian moves).
+    #[arg(long, value_name = "NAME")]
+    pub routine: Option<String>,
+    /// A G-code program's outward surface normal nx,ny,nz: the tool points along minus it
+    /// (default 0,0,1: pointing down).
+    #[arg(long, value_name = "NX,NY,NZ", allow_hyphen_values = true, value_parser = parse_normal)]
+    pub normal: Option<[f64; 3]>,
+}
+
+impl ReadArgs {
+    pub fn options(&self) -> program::ReadOptions {
+        program::ReadOptions {
+            format: self.format,
+            routine: self.routine.clone(),
+            normal: self.normal,
+        }
+    }
+
+    /// The part at `path`, read in its language.
+    pub fn load(
+        &self,
+        path: &std::path::Path,
+        tip: points_csv::ToolTip,
+    ) -> Result<LoadedPoints, Failure> {
+        let format = self.format.or_else(|| program::Format::of_path(path));
+        if self.normal.is_some() && format != Some(program::Format::Gcode) {
+            return Err(Failure::Input(format!(
+                "--normal sets the tool of a G-code program, and {} is read as {}",
+                path.display(),
+                format.unwrap_or(program::Format::Csv).name()
+            )));
+        }
+        program::load(path, tip, &self.options()).map_err(|e| Failure::Input(e.to_string()))
+    }
+}
+
+/// `--normal`: three numbers, not all zero, made unit.
+fn parse_normal(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{p}` is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    let [x, y, z] = v[..] else {
+        return Err(format!("expected nx,ny,nz (3 numbers), got {}", v.len()));
+    };
+    let n = (x * x + y * y + z * z).sqrt();
+    if !(n.is_finite() && n > 1e-9) {
+        return Err("the normal must be a finite, non-zero vector".into());
+    }
+    Ok([x / n, y / n, z / n])
+}
+
+impl clap::ValueEnum for program::Format {
+    fn value_variants<'a>() -> &'a [Self] {
+        &program::Format::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            program::Format::Csv => "the via-point CSV",
+            program::Format::Pdl2 => "Comau PDL2 (.pdl, its .var beside it)",
+            program::Format::Rapid => "ABB RAPID (.mod, .prg, .modx, .sys)",
+            program::Format::Krl => "KUKA KRL (.src, its .dat beside it)",
+            program::Format::Tp => "Fanuc TP text (.ls)",
+            program::Format::Gcode => "G-code (.nc, .gcode, .ngc, .tap)",
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
+    }
 }
 
 impl PlanArgs {
@@ -223,7 +310,7 @@ impl PlanArgs {
         let tip = self.tip();
         tip.check().map_err(Failure::Input)?;
         let part = match &self.points {
-            Some(p) => points_csv::load(p, tip).map_err(|e| Failure::Input(e.to_string()))?,
+            Some(p) => self.read.load(p, tip)?,
             None => hood::hood()
                 .map_err(|e| Failure::Other(format!("the embedded hood is broken: {e}")))?,
         };
@@ -317,6 +404,10 @@ pub struct PlanCmd {
     /// Write the joint path, one row a sample: t_s,a1_deg..a6_deg (the controller's axes).
     #[arg(long, value_name = "FILE.csv")]
     pub joints: Option<PathBuf>,
+    /// The plan alone, without its joint path (the robot file's frames still go to the
+    /// export).
+    #[arg(long, conflicts_with_all = ["joints", "place", "auto_reorient"])]
+    pub no_robot: bool,
     /// Write the C5G moni log the controller replays.
     #[arg(long, value_name = "FILE.log")]
     pub moni: Option<PathBuf>,
@@ -540,7 +631,7 @@ fn place(part: &LoadedPoints, params: &Params, robot: &mut Robot) -> Result<Stri
 fn write_outputs(
     cmd: &PlanCmd,
     plan: &Plan,
-    (robot, joints): (&Robot, &robot::JointPath),
+    (robot, joints): (&Robot, Option<&robot::JointPath>),
     json: Option<Vec<u8>>,
 ) -> Result<Option<Vec<u8>>, Failure> {
     let targets = export::Targets {
@@ -550,13 +641,12 @@ fn write_outputs(
         joints: cmd.joints.clone(),
     };
     let options = cmd.export.options(robot);
-    let files =
-        export::file_bytes(plan, Some(joints), &options, export::now(), &targets).map_err(|e| {
-            match e {
-                export::ExportError::Options(m) => Failure::Input(m),
-                other => Failure::Other(other.to_string()),
-            }
-        })?;
+    let files = export::file_bytes(plan, joints, &options, export::now(), &targets).map_err(
+        |e| match e {
+            export::ExportError::Options(m) => Failure::Input(m),
+            other => Failure::Other(other.to_string()),
+        },
+    )?;
     // At most one output is "-" (checked up front): it goes to standard output instead of
     // the table.
     let (mut stdout, mut files): (Vec<_>, Vec<_>) = files
@@ -604,12 +694,20 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     check_outputs(cmd)?;
     let part = cmd.plan.load()?;
     let mut robot = cmd.plan.load_robot()?;
+    part.frames.apply(&mut robot);
     cmd.export.frame(&mut robot);
     robot
         .check_pose("--safe-pose", &cmd.export.safe_pose.0)
         .map_err(Failure::Input)?;
     if cmd.moni.is_some() {
         crate::io::moni::period_ms(cmd.plan.ts).map_err(Failure::Input)?;
+    }
+    if cmd.no_robot && cmd.plan.spin == normal::Spin::Robot {
+        return Err(Failure::Input(
+            "--spin robot turns the tool for the robot's joints, and --no-robot leaves them \
+             out: give one or the other"
+                .into(),
+        ));
     }
     let mut params = check_plan_args(&cmd.plan, &part)?;
     let recorded = cmd.plan.load_recorded()?;
@@ -628,14 +726,15 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     let (plan, joints) = match shaped {
         Some(s) => {
             let joints = robot::joint_path::with_bound(&s.plan, s.joints, &robot);
-            (s.plan, joints)
+            (s.plan, Some(joints))
         }
         None => {
             let plan = plan_part(&part, &params)?;
-            let joints = robot::joint_path::solve_bounded(&plan, &robot);
+            let joints = (!cmd.no_robot).then(|| robot::joint_path::solve_bounded(&plan, &robot));
             (plan, joints)
         }
     };
+    let joints = joints.as_ref();
     let comparison = recorded
         .as_ref()
         .map(|r| {
@@ -659,29 +758,51 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         report::json(
             plan.metrics(),
             &corners,
-            Some(&joints.metrics),
+            joints.map(|j| &j.metrics),
             comparison.as_ref(),
         )
         .into_bytes()
     });
-    if let Some(stdout) = write_outputs(cmd, &plan, (&robot, &joints), json)? {
+    if let Some(stdout) = write_outputs(cmd, &plan, (&robot, joints), json)? {
         return to_stdout(&stdout);
     }
     let mut text = report::table(&part.name, plan.params(), plan.metrics());
     text += &report::corner_lines(&corners, 8);
     text += &report::off_program_lines(&plan, &line, 8);
-    text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);
-    text += &report::range_lines(&joints.metrics, &plan, &line);
+    if let Some(joints) = joints {
+        text += &report::joint_table(&robot.name, &joints.metrics, plan.params().ts_s);
+        text += &report::range_lines(&joints.metrics, &plan, &line);
+    }
+    text += &frames_note(&part, &cmd.export, cmd.place.is_some());
     if let (Some(r), Some(c)) = (&recorded, &comparison) {
         text += &report::recorded_table(r, c);
     }
     for note in [spin_note, auto_note, place_note].into_iter().flatten() {
         text += &note;
     }
-    if joints.metrics.unreachable_samples > 0 {
-        text += &unreachable_note(&part, &plan, &joints);
+    if let Some(joints) = joints.filter(|j| j.metrics.unreachable_samples > 0) {
+        text += &unreachable_note(&part, &plan, joints);
     }
     to_stdout(text.as_bytes())
+}
+
+/// Which frames a robot program's plan used and whence (nothing for a via-point CSV):
+/// the program's, the command line's flags over them, the robot file's where neither.
+fn frames_note(part: &LoadedPoints, flags: &ExportArgs, placed: bool) -> String {
+    if part.frames.is_empty() {
+        return String::new();
+    }
+    let otherwise = |name: &str| match name {
+        "$TOOL" => flags.tool.map(|_| "--tool".to_string()),
+        "$UFRAME" if placed => Some("--place auto".into()),
+        "$UFRAME" => flags.uframe.map(|_| "--uframe".to_string()),
+        _ => flags.base.map(|_| "--base".to_string()),
+    };
+    let mut text = String::from("\nFrames (the joint check's and the export's):\n");
+    for l in part.frames.lines(&otherwise) {
+        text += &format!("  {l}\n");
+    }
+    text
 }
 
 /// `--spin robot` on a part whose spin is free (normals, or `--free-spin`): its steady
@@ -747,8 +868,12 @@ fn check_outputs(cmd: &PlanCmd) -> Result<(), Failure> {
         ("--moni", &cmd.moni),
         ("--pdl", &cmd.pdl),
     ]);
+    let companions = |ext: &str| cmd.plan.points.as_ref().map(|p| p.with_extension(ext));
+    let (dat, var) = (companions("dat"), companions("var"));
     let mut inputs = named(vec![
         ("--points", &cmd.plan.points),
+        ("the program's .dat", &dat),
+        ("the program's .var", &var),
         ("--robot", &cmd.plan.robot),
         ("--recorded", &cmd.plan.recorded),
     ]);
@@ -881,6 +1006,7 @@ pub fn main() -> ExitCode {
         #[cfg(feature = "gui")]
         Some(Command::Render(cmd)) => window::run_render(cmd),
         Some(Command::MoniInfo { file }) => run_moni_info(file),
+        Some(Command::Import(cmd)) => import::run_import(cmd),
         Some(Command::Sweep(cmd)) => sweep::run_sweep(cmd),
         #[cfg(feature = "gui")]
         None => window::run_window(&cli.plan, &cli.view),

@@ -133,7 +133,9 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     let robot = if cmd.no_robot {
         None
     } else {
-        Some(args.load_robot()?)
+        let mut robot = args.load_robot()?;
+        part.frames.apply(&mut robot);
+        Some(robot)
     };
     let zones = part.via.zones().len();
     let axes = cmd.axes(zones)?;

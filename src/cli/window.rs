@@ -96,7 +96,8 @@ fn start_options(
         warn(w);
     }
     let params = check_plan_args(args, &part)?;
-    let robot = args.load_robot()?;
+    let mut robot = args.load_robot()?;
+    part.frames.apply(&mut robot);
     let (part, spin_note) = super::robot_spin(part, args, &params, &robot)?;
     if let Some(note) = spin_note {
         eprint!("{note}");

@@ -15,5 +15,6 @@ pub mod mesh;
 pub mod moni;
 pub mod output_paths;
 pub mod points_csv;
+pub mod program;
 pub mod robot_file;
 pub mod trajectory_csv;

@@ -93,6 +93,9 @@ pub struct LoadedPoints {
     /// made from them with `tip`.
     pub normals: Option<Vec<[f64; 3]>>,
     pub tip: ToolTip,
+    /// The frames a robot program gives (its tool, work object, base), with their source;
+    /// none for a via-point CSV.
+    pub frames: crate::io::program::Frames,
 }
 
 impl LoadedPoints {
@@ -386,13 +389,15 @@ impl Layout {
     }
 }
 
-/// One data line: the numbers before the optional columns, the region and the speed.
-struct Row {
-    values: Vec<f64>,
-    region: Region,
-    speed_mm_s: Option<f64>,
-    moves: Move,
-    blend_mm: Option<f64>,
+/// One data line: the numbers before the optional columns (x, y, z and the quaternion or
+/// the normal), the region, the speed, the move and the blend; the program readers
+/// ([`crate::io::program`]) make these too.
+pub struct Row {
+    pub values: Vec<f64>,
+    pub region: Region,
+    pub speed_mm_s: Option<f64>,
+    pub moves: Move,
+    pub blend_mm: Option<f64>,
 }
 
 /// `bytes` as text, or the line of the first byte that is not.
@@ -589,6 +594,18 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
             message: "empty: no header and no via-points".into(),
         });
     };
+    assemble(file, rows, lines, layout.normal(), tip)
+}
+
+/// The part of `rows` (each read at its line of `file`; in the normal form when `normals`):
+/// repeats dropped, the via-points checked, the tool tipped by `tip` from normals.
+pub fn assemble(
+    file: &str,
+    mut rows: Vec<Row>,
+    mut lines: Vec<usize>,
+    normals: bool,
+    tip: ToolTip,
+) -> Result<LoadedPoints, PointsError> {
     let mut warnings = drop_repeats(file, &mut rows, &mut lines);
     warnings.extend(size_warning(file, &rows));
     let speeds: Vec<Option<f64>> = rows.iter().map(|r| r.speed_mm_s).collect();
@@ -599,7 +616,7 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
         quat,
         region: r.region,
     };
-    let (quats, normals) = if layout.normal() {
+    let (quats, normals) = if normals {
         // Identity for now: the positions are checked (count, spacing, range) first, as
         // the tangents need them; `tipped` then sets the tool from the normals.
         let normals = rows.iter().map(|r| [r.values[3], r.values[4], r.values[5]]);
@@ -626,6 +643,7 @@ pub fn parse(file: &str, bytes: &[u8], tip: ToolTip) -> Result<LoadedPoints, Poi
         lines,
         normals,
         tip: ToolTip::default(),
+        frames: crate::io::program::Frames::default(),
     };
     part.tipped(tip)
 }

@@ -58,6 +58,7 @@ pub fn seed_and_cases(default_cases: usize) -> (u64, usize) {
 }
 pub mod mesh;
 pub mod programs;
+pub mod robot_programs;
 pub mod seal;
 
 /// The plan's moni log as if recorded on the controller: `delay` records late (waiting at

@@ -181,12 +181,15 @@ pub struct Tally {
 /// than the process speed. Panics naming `ctx`; adds the plan's figures to `tally`.
 pub fn check(p: &Plan, params: &Params, ctx: &str, tally: &mut Tally) {
     let m = p.metrics();
-    let asked = params.speed_mm_s.unwrap() / 1000.0;
-    assert!(
-        (m.process_speed_m_s - asked).abs() <= 1e-12 * asked,
-        "{ctx}: process speed {}",
-        m.process_speed_m_s
-    );
+    // One speed asked, or the part's own speeds (a program's feeds), sample by sample.
+    let asked = params.speed_mm_s.map(|v| v / 1000.0);
+    if let Some(asked) = asked {
+        assert!(
+            (m.process_speed_m_s - asked).abs() <= 1e-12 * asked,
+            "{ctx}: process speed {}",
+            m.process_speed_m_s
+        );
+    }
     let mut worst = (0.0_f64, 0.0);
     for s in p.samples() {
         if s.region == Region::Tech && !p.departs_at(s.t_s) {
@@ -198,7 +201,7 @@ pub fn check(p: &Plan, params: &Params, ctx: &str, tally: &mut Tally) {
     }
     assert!(
         worst.0 <= 0.01,
-        "{ctx}: speed {:.3} % off the {asked} m/s asked at t = {:.3} s",
+        "{ctx}: speed {:.3} % off the speed asked at t = {:.3} s",
         100.0 * worst.0,
         worst.1
     );
@@ -216,7 +219,10 @@ pub fn check(p: &Plan, params: &Params, ctx: &str, tally: &mut Tally) {
     let corners: Vec<_> = p.corner_slowdowns().collect();
     for c in &corners {
         assert!(
-            c.lowest_mm_s < asked * 1000.0 && c.lost_s >= 0.0 && c.to_s > c.from_s,
+            c.lowest_mm_s
+                < 1000.0 * asked.unwrap_or(p.process_speed_m_s(0.5 * (c.from_s + c.to_s)))
+                && c.lost_s >= 0.0
+                && c.to_s > c.from_s,
             "{ctx}: corner {c:?}"
         );
     }
