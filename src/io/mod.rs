@@ -14,6 +14,7 @@ pub mod joint_csv;
 pub mod mesh;
 pub mod moni;
 pub mod output_paths;
+pub mod part_frames;
 pub mod points_csv;
 pub mod program;
 pub mod robot_file;

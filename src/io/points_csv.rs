@@ -95,7 +95,7 @@ pub struct LoadedPoints {
     pub tip: ToolTip,
     /// The frames a robot program gives (its tool, work object, base), with their source;
     /// none for a via-point CSV.
-    pub frames: crate::io::program::Frames,
+    pub frames: crate::io::part_frames::Frames,
 }
 
 impl LoadedPoints {
@@ -643,7 +643,7 @@ pub fn assemble(
         lines,
         normals,
         tip: ToolTip::default(),
-        frames: crate::io::program::Frames::default(),
+        frames: crate::io::part_frames::Frames::default(),
     };
     part.tipped(tip)
 }
