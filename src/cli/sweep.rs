@@ -10,8 +10,10 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{Failure, PlanArgs, as_refs, to_stdout};
+use crate::io::points_csv::LoadedPoints;
 use crate::io::{atomic_write, output_paths};
 use crate::planner::Params;
+use crate::robot::Robot;
 use crate::sweep::{self, Axis, Knob, Row};
 use crate::words::counted;
 
@@ -107,6 +109,24 @@ impl SweepCmd {
 }
 
 /// Runs the sweep: checks every option and output first, then plans on both cores.
+impl SweepCmd {
+    /// The part and, unless --no-robot, the robot with the frames a program gives.
+    fn load(&self) -> Result<(LoadedPoints, Option<Robot>), Failure> {
+        let args = PlanArgs {
+            points: self.points.clone(),
+            robot: self.robot.clone(),
+            ..PlanArgs::default()
+        };
+        let part = args.load()?;
+        if self.no_robot {
+            return Ok((part, None));
+        }
+        let mut robot = args.load_robot()?;
+        part.frames.apply(&mut robot);
+        Ok((part, Some(robot)))
+    }
+}
+
 pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     let named: Vec<(&'static str, PathBuf)> = [("--csv", &cmd.csv), ("--json", &cmd.json)]
         .into_iter()
@@ -124,19 +144,7 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
             atomic_write::check(p, cmd.force)?;
         }
     }
-    let args = PlanArgs {
-        points: cmd.points.clone(),
-        robot: cmd.robot.clone(),
-        ..PlanArgs::default()
-    };
-    let part = args.load()?;
-    let robot = if cmd.no_robot {
-        None
-    } else {
-        let mut robot = args.load_robot()?;
-        part.frames.apply(&mut robot);
-        Some(robot)
-    };
+    let (part, robot) = cmd.load()?;
     let zones = part.via.zones().len();
     let axes = cmd.axes(zones)?;
     let grid = sweep::grid(&Params::default(), &axes).map_err(|e| Failure::Input(e.0))?;

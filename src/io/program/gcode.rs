@@ -27,6 +27,71 @@ struct State {
     feed_mm_s: Option<f64>,
 }
 
+/// What one line asks: the axes' targets (mm, as written), an arc's centre offsets or
+/// radius, and whether it moves.
+struct Block {
+    target: [Option<f64>; 3],
+    centre: [Option<f64>; 3],
+    radius: Option<f64>,
+    moved: bool,
+}
+
+impl State {
+    /// A line's words: the modal state changed, its targets returned; words not read are
+    /// added to `unread`.
+    fn block(
+        &mut self,
+        file: &str,
+        line: usize,
+        words: &[(char, f64, usize)],
+        unread: &mut Vec<String>,
+    ) -> Result<Block, PointsError> {
+        let mut b = Block {
+            target: [None; 3],
+            centre: [None; 3],
+            radius: None,
+            moved: false,
+        };
+        for &(letter, v, col) in words {
+            match letter {
+                'G' => match g_code(v) {
+                    Some(0..=3) => {
+                        self.motion = v as u8;
+                        b.moved = true;
+                    }
+                    Some(17) => self.plane = [0, 1, 2],
+                    Some(18) => self.plane = [2, 0, 1],
+                    Some(19) => self.plane = [1, 2, 0],
+                    Some(20) => self.scale = 25.4,
+                    Some(21) => self.scale = 1.0,
+                    Some(90) => self.absolute = true,
+                    Some(91) => self.absolute = false,
+                    Some(4 | 40 | 49 | 54..=59 | 61 | 64 | 80 | 94 | 97) => {}
+                    _ => unread.push(format!("line {line}: G{v}")),
+                },
+                'X' | 'Y' | 'Z' => {
+                    b.target[(letter as u8 - b'X') as usize] = Some(v * self.scale);
+                    b.moved = true;
+                }
+                'I' | 'J' | 'K' => b.centre[(letter as u8 - b'I') as usize] = Some(v * self.scale),
+                'R' => b.radius = Some(v * self.scale),
+                'F' if v <= 0.0 => {
+                    return Err(super::syntax(
+                        file,
+                        line,
+                        col,
+                        format!("F{v}: a feed must be positive"),
+                    ));
+                }
+                'F' => self.feed_mm_s = Some(v * self.scale / 60.0),
+                'N' | 'S' | 'T' | 'M' | 'D' | 'H' | 'P' | 'E' | 'A' | 'B' | 'C' | 'O' => {}
+                other => unread.push(format!("line {line}: {other}{v}")),
+            }
+        }
+        Ok(b)
+    }
+}
+
 /// Reads a G-code program.
 pub fn read(file: &str, text: &str, opts: &ReadOptions) -> Result<Program, PointsError> {
     let normal = opts.normal.unwrap_or([0.0, 0.0, 1.0]);
@@ -44,48 +109,12 @@ pub fn read(file: &str, text: &str, opts: &ReadOptions) -> Result<Program, Point
     let mut unread: Vec<String> = Vec::new();
     for (index, raw) in text.lines().enumerate() {
         let line = index + 1;
-        let words = words(file, line, raw)?;
-        let mut target: [Option<f64>; 3] = [None; 3];
-        let (mut centre, mut radius): ([Option<f64>; 3], Option<f64>) = ([None; 3], None);
-        let mut moved = false;
-        for (letter, v, col) in words {
-            match letter {
-                'G' => match g_code(v) {
-                    Some(0..=3) => {
-                        s.motion = v as u8;
-                        moved = true;
-                    }
-                    Some(17) => s.plane = [0, 1, 2],
-                    Some(18) => s.plane = [2, 0, 1],
-                    Some(19) => s.plane = [1, 2, 0],
-                    Some(20) => s.scale = 25.4,
-                    Some(21) => s.scale = 1.0,
-                    Some(90) => s.absolute = true,
-                    Some(91) => s.absolute = false,
-                    Some(4 | 40 | 49 | 54..=59 | 61 | 64 | 80 | 94 | 97) => {}
-                    _ => unread.push(format!("line {line}: G{v}")),
-                },
-                'X' | 'Y' | 'Z' => {
-                    target[(letter as u8 - b'X') as usize] = Some(v * s.scale);
-                    moved = true;
-                }
-                'I' | 'J' | 'K' => centre[(letter as u8 - b'I') as usize] = Some(v * s.scale),
-                'R' => radius = Some(v * s.scale),
-                'F' => {
-                    if v <= 0.0 {
-                        return Err(super::syntax(
-                            file,
-                            line,
-                            col,
-                            format!("F{v}: a feed must be positive"),
-                        ));
-                    }
-                    s.feed_mm_s = Some(v * s.scale / 60.0);
-                }
-                'N' | 'S' | 'T' | 'M' | 'D' | 'H' | 'P' | 'E' | 'A' | 'B' | 'C' | 'O' => {}
-                other => unread.push(format!("line {line}: {other}{v}")),
-            }
-        }
+        let Block {
+            target,
+            centre,
+            radius,
+            moved,
+        } = s.block(file, line, &words(file, line, raw)?, &mut unread)?;
         if !moved || target.iter().all(Option::is_none) {
             continue;
         }
