@@ -2,7 +2,7 @@
 //! program families of lines and arcs, measured against the program's own geometry at every
 //! sample, with that geometry computed here, independently of the planner's: rasters with
 //! `fine` and `zN` corners, arcs of 2-500 mm radius, mixed lines and arcs, lifts of 5-15 mm
-//! between seams, out-and-back seams, at 5-1000 mm/s.
+//! between seams, out-and-back seams, stars of short strokes, at 5-1000 mm/s.
 
 mod common;
 
@@ -220,6 +220,28 @@ fn out_and_back(rng: &mut StdRng) -> Program {
     prog
 }
 
+/// Short strokes out from one point and back, each to its own tip 5-25 mm away (a KUKA
+/// job that only turns the tool, a dab pattern): the path revisits the centre between
+/// every pair of tips.
+fn star(rng: &mut StdRng) -> Program {
+    let mut prog = Program::start([0.0, 0.0, 100.0]);
+    prog.line([0.0, 0.0, 0.0], Some(0.0));
+    for _ in 0..rng.random_range(3..7) {
+        let (l, a, e): (f64, f64, f64) = (
+            rng.random_range(5.0..25.0),
+            rng.random_range(0.0..std::f64::consts::TAU),
+            rng.random_range(0.3..1.4),
+        );
+        prog.line(
+            [l * e.cos() * a.cos(), l * e.cos() * a.sin(), l * e.sin()],
+            Some(0.0),
+        );
+        prog.line([0.0, 0.0, 0.0], Some(0.0));
+    }
+    prog.line([0.0, 0.0, 100.0], Some(0.0));
+    prog
+}
+
 #[test]
 fn seeded_programs_of_lines_and_arcs_stay_on_them_within_the_tolerance() {
     let (seed, cases) = common::seed_and_cases(120);
@@ -245,8 +267,12 @@ fn seeded_programs_of_lines_and_arcs_stay_on_them_within_the_tolerance() {
         let (excess, at) = worst_excess(&p, &prog, tol);
         assert!(
             excess <= 1e-6,
-            "{ctx}: sample {at} at {:?} is {excess:.4} mm beyond what the program allows",
-            p.samples()[at].pos_mm
+            "{ctx}: sample {at} at {:?} is {excess:.4} mm beyond what the program allows \
+             (the planner measured {:.4} mm there); the program: {:?}, blends {:?}",
+            p.samples()[at].pos_mm,
+            p.program_deviation_mm()[at],
+            prog.pos,
+            prog.blends
         );
         assert_eq!(p.metrics().samples_off_program, 0, "{ctx}");
         worst_share = worst_share.max(p.metrics().max_program_deviation_mm / tol);
@@ -262,6 +288,39 @@ fn seeded_programs_of_lines_and_arcs_stay_on_them_within_the_tolerance() {
         100.0 * tally.worst_speed_error,
         tally.worst_accel_share
     );
+}
+
+/// Stars of short strokes from one point: the path revisits the centre between every pair
+/// of tips, and each sample is measured against its own stroke, each via-point found on
+/// its own pass (both searches once followed the nearest pass, which carried them a
+/// stroke ahead: 7 mm of via-point error and 15 mm off the program reported on a path
+/// that reached every tip within 0.02 mm).
+#[test]
+fn stars_of_short_strokes_are_measured_on_their_own_strokes() {
+    let (seed, cases) = common::seed_and_cases(40);
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x57a2);
+    let mut tally = Tally::default();
+    for case in 0..cases {
+        let tol = [0.5, 1.0, 2.0][case % 3];
+        let prog = star(&mut rng);
+        let speed = [5.0, 30.0, 100.0, 300.0, 1000.0][case % 5];
+        let params = Params {
+            speed_mm_s: Some(speed),
+            tolerance_mm: tol,
+            ..Params::default()
+        };
+        let ctx = format!("star {case} (seed {seed}) at {speed} mm/s, tolerance {tol} mm");
+        let p = plan(&prog.via(), &params).unwrap_or_else(|e| panic!("{ctx}: {e}"));
+        let (excess, at) = worst_excess(&p, &prog, tol);
+        assert!(excess <= 1e-6, "{ctx}: sample {at} {excess:.4} mm beyond");
+        assert_eq!(
+            p.metrics().samples_off_program,
+            0,
+            "{ctx}: {:?}",
+            p.off_program()
+        );
+        check(&p, &params, &ctx, &mut tally);
+    }
 }
 
 #[test]

@@ -190,7 +190,15 @@ fn via_errors(samples: &[Sample], via: &[[f64; 3]], via_arc_mm: &[f64]) -> Vec<f
         } else {
             f64::INFINITY
         };
-        matched = k;
+        // The next window follows the pass nearest where this via-point was expected, not
+        // a later one that happens to come closer: on a path that revisits a point (an
+        // out-and-back stroke) that would carry every window one stroke ahead.
+        let (near, near_d2) = local_minimum(samples, *p, guess.clamp(lo, hi - 1), lo, hi);
+        matched = if near_d2.sqrt() <= d2.sqrt() + REVISIT_SLACK_MM {
+            near
+        } else {
+            k
+        };
         out.push(before.min(after).min(d2.sqrt()));
     }
     out
@@ -280,6 +288,37 @@ fn gallop(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> bool) -> us
 /// sample less than e - b of arc further on can be nearer than b: the scan jumps there.
 /// It starts from `guess`'s distance, so away from `p` it jumps at once and only the
 /// samples within the best distance plus a spacing of `p` are read one by one.
+/// How much farther than the nearest pass in the window a pass nearer the expected arc
+/// may be and still be taken for the via-point's own, mm.
+const REVISIT_SLACK_MM: f64 = 0.5;
+
+/// The sample where the distance to `p` stops falling, walking from `start` within
+/// `lo..hi`: the pass of the path nearest `start` (index, squared distance).
+fn local_minimum(
+    samples: &[Sample],
+    p: [f64; 3],
+    start: usize,
+    lo: usize,
+    hi: usize,
+) -> (usize, f64) {
+    let d2 = |k: usize| {
+        let q = samples[k].pos_mm;
+        (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)
+    };
+    let mut k = start;
+    let mut here = d2(k);
+    loop {
+        if k + 1 < hi && d2(k + 1) < here {
+            k += 1;
+        } else if k > lo && d2(k - 1) < here {
+            k -= 1;
+        } else {
+            return (k, here);
+        }
+        here = d2(k);
+    }
+}
+
 fn nearest_sample(
     samples: &[Sample],
     p: [f64; 3],

@@ -189,7 +189,16 @@ fn against_program(
     params: &Params,
 ) -> (Vec<f32>, Vec<program::OffProgram>) {
     let line_arc = arc::polygonal_arc(&pre.program);
-    let points = samples.iter().map(|s| &s.pos_mm);
+    let (line_mm, path_mm) = (
+        line_arc.last().copied().unwrap_or(0.0),
+        samples.last().map_or(0.0, |s| s.arc_mm),
+    );
+    let scale = if path_mm > 0.0 {
+        line_mm / path_mm
+    } else {
+        0.0
+    };
+    let points = samples.iter().map(|s| (s.pos_mm, s.arc_mm * scale));
     let dev: Vec<f32> = program::deviations(points, &pre.program, &line_arc)
         .map(|d| d as f32)
         .collect();

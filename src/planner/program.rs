@@ -253,26 +253,36 @@ impl Geometry {
     }
 }
 
-/// Distance, mm, of each of `points` (in path order) from the polyline `line` (arc
-/// `line_arc`, mm): the program's geometry as the planner drew it densely.
+/// Distance, mm, of each of `points` (in path order, each with the arc on `line_arc`'s
+/// scale where it is expected) from the polyline `line` (arc `line_arc`, mm): the
+/// program's geometry as the planner drew it densely.
 ///
-/// A cursor follows the points along the polyline; each point's nearest segment is searched
-/// within [`DEVIATION_WINDOW_MM`] of arc around the cursor (plus twice the distance found
-/// there), skipping ahead by the distance bound: the polyline is 1-Lipschitz in its arc, so
-/// from a vertex at distance d, no segment within d - best of arc comes nearer than `best`.
+/// Each point's nearest segment is searched within [`DEVIATION_WINDOW_MM`] of arc around
+/// where it is expected (plus twice the distance found there), skipping ahead by the
+/// distance bound: the polyline is 1-Lipschitz in its arc, so from a vertex at distance d,
+/// no segment within d - best of arc comes nearer than `best`. Anchored to the expected
+/// arc, not to the last point's match, the search cannot be carried onto a later pass of
+/// the program through the same place (a star of strokes from one point, an out-and-back
+/// seam) and measure the strokes that follow against the wrong one. A point farther than
+/// half the window from everything there is measured against the whole polyline.
 pub fn deviations<'a>(
-    points: impl Iterator<Item = &'a [f64; 3]> + 'a,
+    points: impl Iterator<Item = ([f64; 3], f64)> + 'a,
     line: &'a [[f64; 3]],
     line_arc: &'a [f64],
 ) -> impl Iterator<Item = f64> + 'a {
     let mut cursor = 0usize;
-    points.map(move |p| {
-        let (mut d, mut j) = nearest(*p, line, line_arc, cursor);
-        if d > 0.5 * DEVIATION_WINDOW_MM {
-            // Far from the cursor's stretch: the whole polyline, by the same jumps.
-            (d, j) = nearest_from(*p, line, line_arc, 0, f64::INFINITY, (d, j));
+    points.map(move |(p, expected)| {
+        while cursor + 1 < line_arc.len() && line_arc[cursor + 1] <= expected {
+            cursor += 1;
         }
-        cursor = j;
+        while cursor > 0 && line_arc[cursor] > expected {
+            cursor -= 1;
+        }
+        let (mut d, j) = nearest(p, line, line_arc, cursor);
+        if d > 0.5 * DEVIATION_WINDOW_MM {
+            // Far from the expected stretch: the whole polyline, by the same jumps.
+            (d, _) = nearest_from(p, line, line_arc, 0, f64::INFINITY, (d, j));
+        }
         d
     })
 }
@@ -513,7 +523,15 @@ mod tests {
                 [x, (x * 0.3).sin() * 2.0, 0.0]
             })
             .collect();
-        let d: Vec<f64> = deviations(pts.iter(), &line, &arc).collect();
+        let along = |pts: &[[f64; 3]]| -> Vec<([f64; 3], f64)> {
+            // Expected where they are, spread evenly along the line's 100 mm.
+            let n = pts.len().max(2) - 1;
+            pts.iter()
+                .enumerate()
+                .map(|(k, p)| (*p, 100.0 * k as f64 / n as f64))
+                .collect()
+        };
+        let d: Vec<f64> = deviations(along(&pts).into_iter(), &line, &arc).collect();
         for (p, d) in pts.iter().zip(&d) {
             assert!((d - p[1].abs()).abs() < 1e-9, "{p:?}: {d}");
         }
@@ -522,10 +540,11 @@ mod tests {
             .chain((0..=100).rev())
             .map(|i| [i as f64, 1.0, 0.0])
             .collect();
-        assert!(deviations(back.iter(), &line, &arc).all(|d| (d - 1.0).abs() < 1e-9));
+        assert!(deviations(along(&back).into_iter(), &line, &arc).all(|d| (d - 1.0).abs() < 1e-9));
         // A point far from where the cursor stands is still measured.
         let two = [[0.0, 0.0, 0.0], [90.0, 40.0, 0.0]];
-        let far: Vec<f64> = deviations(two.iter(), &line, &arc).collect();
+        let far: Vec<f64> =
+            deviations([(two[0], 0.0), (two[1], 0.0)].into_iter(), &line, &arc).collect();
         assert!((far[1] - 40.0).abs() < 1e-9, "{far:?}");
     }
 }
