@@ -384,6 +384,18 @@ fn a_fine_corner_is_passed_through_and_a_zone_rounds_it_within_the_zone() {
             ..Params::default()
         };
         let p = plan(&prog.via(), &params).unwrap();
+        // A zone the program gives is what the corner may be missed by: not counted out
+        // of tolerance within it.
+        assert_eq!(
+            p.metrics().via_points_out_of_tolerance,
+            0,
+            "{b:?}, --blend-fine {fine}"
+        );
+        assert_eq!(
+            p.metrics().samples_off_program,
+            0,
+            "{b:?}, --blend-fine {fine}"
+        );
         (p.via()[1].error_mm, p.metrics().total_time_s)
     };
     let (fine_error, fine_time) = corner(Some(0.0), 0.0);

@@ -44,7 +44,8 @@ pub struct Metrics {
     pub max_angular_velocity_deg_s: f64,
     pub n_samp: usize,
     pub resampled_points: usize,
-    /// Via-points farther than the tolerance from the trajectory.
+    /// Via-points farther from the trajectory than the tolerance, or than their own blend
+    /// where that is larger (a program's zone).
     pub via_points_out_of_tolerance: usize,
     /// The largest distance of any sample from the program's own geometry (its lines, arcs
     /// and spline through the points, [`super::program`]), mm.
@@ -415,6 +416,9 @@ pub struct Context<'a> {
     pub ts: f64,
     pub via_regions: &'a [Region],
     pub tolerance_mm: f64,
+    /// How far each via-point may be missed by its blend, mm (empty: none given;
+    /// [`super::program::blend_allowances`]), where that is larger than the tolerance.
+    pub via_blends: &'a [f64],
     pub max_quat_norm_error: f64,
     pub n_samp: usize,
     pub resampled_points: usize,
@@ -467,7 +471,11 @@ pub fn compute(samples: &[Sample], derived: &Derived, ctx: &Context<'_>) -> Metr
         resampled_points: ctx.resampled_points,
         via_points_out_of_tolerance: via_error_mm
             .iter()
-            .filter(|e| **e > ctx.tolerance_mm)
+            .enumerate()
+            .filter(|(i, e)| {
+                let blend = ctx.via_blends.get(*i).copied().unwrap_or(0.0);
+                **e > ctx.tolerance_mm.max(blend)
+            })
             .count(),
         max_program_deviation_mm: 0.0,
         samples_off_program: 0,

@@ -132,6 +132,7 @@ pub fn plan_limited(
             ts,
             via_regions: &input.regions,
             tolerance_mm: params.tolerance_mm,
+            via_blends: &program::blend_allowances(&input.blends, params.blend_fine_mm),
             max_quat_norm_error,
             n_samp: input.n_samp,
             resampled_points: pre.points.len(),
@@ -203,10 +204,11 @@ fn against_program(
         .map(|d| d as f32)
         .collect();
     let via_arc = pre.via_arc_on(samples.last().map_or(0.0, |s| s.arc_mm));
+    let blends = program::blend_allowances(&input.blends, params.blend_fine_mm);
     let allow = program::allowance(
         samples.iter().map(|s| s.arc_mm),
         &via_arc,
-        &input.blends,
+        &blends,
         params.tolerance_mm,
     );
     let off = program::off_program(&dev, allow);

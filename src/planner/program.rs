@@ -380,13 +380,27 @@ pub struct OffProgram {
 pub fn allowance(
     sample_arc: impl Iterator<Item = f64>,
     via_arc: &[f64],
-    blends: &[Option<f64>],
+    blends: &[f64],
     tolerance_mm: f64,
 ) -> impl Iterator<Item = (f64, usize)> {
     nearest_via(sample_arc, via_arc).map(move |(nearest, segment)| {
-        let blend = blends.get(nearest).copied().flatten().unwrap_or(0.0);
+        let blend = blends.get(nearest).copied().unwrap_or(0.0);
         (tolerance_mm.max(blend), segment)
     })
+}
+
+/// How far the path may pass from each via-point by its blend, mm (empty: none given):
+/// its blend, `blend_fine_mm` for a `fine` one (0), none (0) where the planner's own
+/// rounding, within half the tolerance, applies.
+pub fn blend_allowances(blends: &[Option<f64>], blend_fine_mm: f64) -> Vec<f64> {
+    blends
+        .iter()
+        .map(|b| match b {
+            Some(b) if *b > 0.0 => *b,
+            Some(_) => blend_fine_mm,
+            None => 0.0,
+        })
+        .collect()
 }
 
 /// For each of `arcs` (increasing, mm), the via-point nearest it by arc and the via-point
