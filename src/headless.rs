@@ -2,8 +2,6 @@
 //! drawn by egui-wgpu on whatever adapter wgpu finds (lavapipe or llvmpipe here), 3-D view
 //! included. Used by `pathtune render`, the snapshot tests and the frame benchmark.
 
-use std::path::Path;
-
 use egui_kittest::Harness;
 
 use crate::app::{App, StartOptions};
@@ -121,16 +119,4 @@ pub fn render_png(start: StartOptions, width: u32, height: u32) -> Result<Vec<u8
         )
         .map_err(|e| HeadlessError::Render(e.to_string()))?;
     Ok(bytes)
-}
-
-/// Renders the window to `path` (written whole or not at all).
-pub fn render_to_file(
-    start: StartOptions,
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), HeadlessError> {
-    let bytes = render_png(start, width, height)?;
-    crate::io::atomic_write::write(path, &bytes, true)?;
-    Ok(())
 }

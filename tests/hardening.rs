@@ -805,3 +805,47 @@ fn the_meshes_caps_hold_for_a_robot_and_a_part() {
     );
     assert_eq!(pathtune::io::mesh::binary_stl_count(&part), Some(3_000_001));
 }
+
+/// Ctrl-C ends `plan` at once with 130, even where SIGINT came ignored (a background job
+/// of a non-interactive shell, where it once ran on for 34 s), and leaves no output, half
+/// made or whole.
+#[test]
+fn ctrl_c_ends_a_long_plan_at_once_leaving_nothing() {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_pathtune"));
+    // Some 10 s uninterrupted (the debug build, two cores).
+    cmd.args([
+        "plan",
+        "--speed",
+        "1",
+        "--auto-reorient",
+        "--csv",
+        csv.to_str().unwrap(),
+    ])
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped());
+    // SAFETY: signal(2) is async-signal-safe, called between fork and exec.
+    unsafe {
+        cmd.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_IGN);
+            Ok(())
+        });
+    }
+    let child = cmd.spawn().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let sent = std::time::Instant::now();
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let took = sent.elapsed().as_secs_f64();
+    assert_eq!(out.status.code(), Some(130), "{}", err(&out));
+    assert!(err(&out).contains("interrupted"), "{}", err(&out));
+    assert!(took < 5.0, "ended {took:.1} s after Ctrl-C");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert!(left.is_empty(), "{left:?}");
+}

@@ -281,6 +281,37 @@ fn what_cannot_be_read_statically_is_named_and_the_rest_planned() {
         );
         assert_eq!(part.via.len(), rows.len() - 1);
     }
+    // Calls are followed, but not into a routine already being read, nor beyond a budget
+    // however they unfold (each routine calling the next twice, twenty deep).
+    let looped = "PROGRAM p\nROUTINE r\nBEGIN\n  r\n  MOVE LINEAR TO POS(10, 0, 0, 0, 180, 0, '')\nEND r\n\
+                  BEGIN\n  MOVE LINEAR TO POS(0, 0, 0, 0, 180, 0, '')\n  r\n  MOVE LINEAR TO POS(10, 10, 0, 0, 180, 0, '')\nEND p\n";
+    let part = read("p.pdl", looped, None).unwrap();
+    assert!(
+        part.warnings.iter().any(|w| w.contains("R calls itself")),
+        "{:?}",
+        part.warnings
+    );
+    assert_eq!(part.via.len(), 3);
+    let mut module = String::from("MODULE m\n");
+    for k in 0..20 {
+        module += &format!(
+            "  PROC r{k}()\n    r{};\n    r{};\n  ENDPROC\n",
+            k + 1,
+            k + 1
+        );
+    }
+    module += "  PROC r20()\n    MoveL [[1,2,3],[1,0,0,0],[0,0,0,0],[9E9,9E9,9E9,9E9,9E9,9E9]], v100, fine, tool0;\n  ENDPROC\nENDMODULE\n";
+    let asked = ReadOptions {
+        routine: Some("r0".into()),
+        ..ReadOptions::default()
+    };
+    let e = program::parse("m.mod", &module, None, ToolTip::default(), &asked)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("calls unfold into more than 200000 statements"),
+        "{e}"
+    );
     // A syntax error names file, line and column and what was expected.
     let e = read("s.mod", "MODULE m\n  PROC main()\n    MoveL [[1,2,3],[1,0,0,0]]], v100, fine, tool0;\n  ENDPROC\nENDMODULE\n", None).unwrap_err();
     assert!(e.starts_with("s.mod:3: column "), "{e}");

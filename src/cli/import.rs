@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{Failure, ReadArgs, to_stdout, warn};
+use super::{Failure, ReadArgs, interrupt, to_stdout, warn};
 use crate::io::{atomic_write, output_paths, points_csv};
 
 #[derive(Args, Debug)]
@@ -24,6 +24,7 @@ pub struct ImportCmd {
 }
 
 pub fn run_import(cmd: &ImportCmd) -> Result<(), Failure> {
+    interrupt::exit_on_interrupt();
     let outputs = [("--out", cmd.out.as_path())];
     let (dat, var) = (
         cmd.program.with_extension("dat"),
@@ -48,7 +49,7 @@ pub fn run_import(cmd: &ImportCmd) -> Result<(), Failure> {
     if output_paths::is_stdout(&cmd.out) {
         return to_stdout(text.as_bytes());
     }
-    atomic_write::write(&cmd.out, text.as_bytes(), cmd.force)?;
+    interrupt::while_writing(|| atomic_write::write(&cmd.out, text.as_bytes(), cmd.force))?;
     let (lines, arcs) = count_moves(&part);
     let summary = format!(
         "{}: {} via-points ({lines} reached by lines, {arcs} arc rows) written to {}\n",

@@ -9,6 +9,7 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 
 mod import;
+mod interrupt;
 mod sweep;
 #[cfg(feature = "gui")]
 mod window;
@@ -662,7 +663,7 @@ fn write_outputs(
             files.push((path.clone(), json));
         }
     }
-    atomic_write::write_all(&files, true)?;
+    interrupt::while_writing(|| atomic_write::write_all(&files, true))?;
     Ok(stdout.pop().map(|(_, bytes)| bytes))
 }
 
@@ -691,6 +692,7 @@ fn auto_reorient(
 }
 
 fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
+    interrupt::exit_on_interrupt();
     check_outputs(cmd)?;
     let part = cmd.plan.load()?;
     let mut robot = cmd.plan.load_robot()?;

@@ -140,6 +140,7 @@ fn check_at(at: f64, start: &StartOptions) -> Result<(), Failure> {
 }
 
 pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
+    super::interrupt::exit_on_interrupt();
     // Mesa's Vulkan driver prints "XDG_RUNTIME_DIR is invalid or not set" twice when it
     // probes for a Wayland display it will not use; any value quiets it.
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
@@ -175,8 +176,9 @@ pub(super) fn run_render(cmd: &RenderCmd) -> Result<(), Failure> {
     if let Some(at) = cmd.at {
         check_at(at, &start)?;
     }
-    headless::render_to_file(start, cmd.width, cmd.height, &cmd.out)
+    let png = headless::render_png(start, cmd.width, cmd.height)
         .map_err(|e| Failure::Other(e.to_string()))?;
+    super::interrupt::while_writing(|| atomic_write::write(&cmd.out, &png, true))?;
     to_stdout(format!("wrote {}\n", cmd.out.display()).as_bytes())
 }
 

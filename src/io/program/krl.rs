@@ -302,6 +302,7 @@ struct Reader<'a> {
     vel_mm_s: Option<f64>,
     cdis_mm: Option<f64>,
     last: [f64; 6],
+    calls: super::Calls,
 }
 
 impl<'a> Reader<'a> {
@@ -323,6 +324,7 @@ impl<'a> Reader<'a> {
             vel_mm_s: None,
             cdis_mm: None,
             last: [0.0; 6],
+            calls: super::Calls::default(),
         }
     }
 
@@ -330,9 +332,16 @@ impl<'a> Reader<'a> {
         if depth > MAX_DEPTH {
             return Ok(());
         }
+        if !self.calls.enter(i) {
+            let name = &self.routines[i].name;
+            self.warnings.push(super::recursion(self.file, name));
+            return Ok(());
+        }
         for &(s, e) in &self.routines[i].body {
+            self.calls.count(self.file)?;
             self.statement(&self.toks[s..e], depth)?;
         }
+        self.calls.leave();
         Ok(())
     }
 

@@ -532,6 +532,53 @@ pub fn unit(q: [f64; 4]) -> [f64; 4] {
     }
 }
 
+/// The most statements a routine's calls may unfold into.
+pub const MAX_STATEMENTS: usize = 200_000;
+
+/// The calls a reader follows: none into a routine already being read (recursion is not
+/// static), and at most [`MAX_STATEMENTS`] statements in all however the calls unfold (a
+/// routine that calls another twice, sixteen deep, is 65 536 calls).
+#[derive(Clone, Debug, Default)]
+pub struct Calls {
+    stack: Vec<usize>,
+    statements: usize,
+}
+
+impl Calls {
+    /// Enters routine `i`: false where it is already being read.
+    pub fn enter(&mut self, i: usize) -> bool {
+        if self.stack.contains(&i) {
+            return false;
+        }
+        self.stack.push(i);
+        true
+    }
+
+    pub fn leave(&mut self) {
+        self.stack.pop();
+    }
+
+    /// Counts a statement read; an error once the calls unfold into too many.
+    pub fn count(&mut self, file: &str) -> Result<(), PointsError> {
+        self.statements += 1;
+        if self.statements > MAX_STATEMENTS {
+            return Err(whole(
+                file,
+                format!(
+                    "the routine's calls unfold into more than {MAX_STATEMENTS} statements: \
+                     too many to read statically"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The warning for a call of a routine already being read.
+pub fn recursion(file: &str, name: &str) -> String {
+    format!("{file}: {name} calls itself (through its calls): the inner call is not followed")
+}
+
 /// Whether `steps` hold something to plan: a Cartesian move from a known point.
 pub fn plannable(steps: &[Step]) -> bool {
     steps.len() >= 2 && steps.iter().skip(1).any(|s| s.kind != Kind::Joint)

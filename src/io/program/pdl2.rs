@@ -191,6 +191,7 @@ struct Reader<'a> {
     warnings: Vec<String>,
     called: Vec<usize>,
     set: Settings,
+    calls: super::Calls,
 }
 
 impl<'a> Reader<'a> {
@@ -217,11 +218,17 @@ impl<'a> Reader<'a> {
                 fly_per: 100.0,
                 joint_default: true,
             },
+            calls: super::Calls::default(),
         }
     }
 
     fn routine(&mut self, i: usize, depth: usize) -> Result<(), PointsError> {
         if depth > MAX_DEPTH {
+            return Ok(());
+        }
+        if !self.calls.enter(i) {
+            let name = &self.routines[i].name;
+            self.warnings.push(super::recursion(self.file, name));
             return Ok(());
         }
         let body = &self.routines[i].body;
@@ -234,9 +241,11 @@ impl<'a> Reader<'a> {
                 k += 1;
                 e = body[k].1;
             }
+            self.calls.count(self.file)?;
             self.statement(s, e, depth)?;
             k += 1;
         }
+        self.calls.leave();
         if depth == 0 {
             self.blend_shares();
         }

@@ -333,6 +333,7 @@ struct Reader<'a> {
     burning: Option<Option<f64>>,
     tool_name: Option<String>,
     wobj_name: Option<String>,
+    calls: super::Calls,
 }
 
 /// An instruction's arguments: positional values and the optional `\Name[:=value]` ones.
@@ -360,6 +361,7 @@ impl<'a> Reader<'a> {
             burning: None,
             tool_name: None,
             wobj_name: None,
+            calls: super::Calls::default(),
         }
     }
 
@@ -372,9 +374,15 @@ impl<'a> Reader<'a> {
             ));
             return Ok(());
         }
+        if !self.calls.enter(index) {
+            self.warnings.push(super::recursion(self.file, &r.name));
+            return Ok(());
+        }
         for &(start, end) in &r.body {
+            self.calls.count(self.file)?;
             self.statement(&self.toks[start..end], depth)?;
         }
+        self.calls.leave();
         Ok(())
     }
 
