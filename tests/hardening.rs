@@ -849,3 +849,60 @@ fn ctrl_c_ends_a_long_plan_at_once_leaving_nothing() {
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// A named pipe that nobody writes to, as the part's mesh or the via-points, is refused
+/// after a bounded wait instead of blocking forever; one with a writer is read.
+#[test]
+fn a_named_pipe_without_a_writer_is_refused_not_waited_on_forever() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("p.csv");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let f = fifo.to_str().unwrap();
+    let started = std::time::Instant::now();
+    let out = pathtune(&["plan", "--points", f, "--no-robot"]);
+    assert_eq!(out.status.code(), Some(2), "{}", err(&out));
+    assert!(
+        err(&out).contains("a named pipe that nothing wrote to in 10 s"),
+        "{}",
+        err(&out)
+    );
+    assert!(started.elapsed().as_secs() < 60);
+    let mesh = dir.path().join("m.stl");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&mesh)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let png = dir.path().join("r.png");
+    let out = pathtune(&[
+        "render",
+        "--part",
+        mesh.to_str().unwrap(),
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", err(&out));
+    assert!(
+        err(&out).contains("a named pipe that nothing wrote to"),
+        "{}",
+        err(&out)
+    );
+    // With a writer, the pipe is read as a file.
+    let hood = format!("{}/assets/hood.csv", env!("CARGO_MANIFEST_DIR"));
+    let mut writer = Command::new("sh")
+        .arg("-c")
+        .arg(format!("sleep 1; cat {hood} > {f}"))
+        .spawn()
+        .unwrap();
+    let out = pathtune(&["plan", "--points", f, "--no-robot"]);
+    assert!(out.status.success(), "{}", err(&out));
+    let _ = writer.wait();
+}

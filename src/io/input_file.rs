@@ -61,10 +61,59 @@ fn too_big(cap: u64) -> String {
     )
 }
 
+/// How long a named pipe given as an input may wait for its writer, s.
+pub const PIPE_WAIT_S: u64 = 10;
+
+/// `path` opened for reading. A named pipe (FIFO) waits at most [`PIPE_WAIT_S`] for a
+/// writer: opened as the default does, one that nobody writes to would block forever.
+#[cfg(target_os = "linux")]
+fn open(path: &Path) -> Result<std::fs::File, String> {
+    use std::os::fd::AsRawFd;
+    use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+    let cannot = |e: std::io::Error| format!("cannot read: {e}");
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)
+        .map_err(cannot)?;
+    let fd = file.as_raw_fd();
+    if file.metadata().map_err(cannot)?.file_type().is_fifo() {
+        let mut poll = libc::pollfd {
+            fd,
+            events: libc::POLLIN,
+            revents: 0,
+        };
+        let ms = (PIPE_WAIT_S * 1000) as libc::c_int;
+        // SAFETY: one valid pollfd for an open descriptor, for the length given.
+        let ready = unsafe { libc::poll(&mut poll, 1, ms) };
+        if ready == 0 {
+            return Err(format!(
+                "a named pipe that nothing wrote to in {PIPE_WAIT_S} s: give a file, or \
+                 start its writer first"
+            ));
+        }
+    }
+    // Blocking reads from here on.
+    // SAFETY: fcntl on an open descriptor with flags read from it.
+    let cleared = unsafe {
+        let flags = libc::fcntl(fd, libc::F_GETFL);
+        flags >= 0 && libc::fcntl(fd, libc::F_SETFL, flags & !libc::O_NONBLOCK) == 0
+    };
+    if !cleared {
+        return Err(cannot(std::io::Error::last_os_error()));
+    }
+    Ok(file)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn open(path: &Path) -> Result<std::fs::File, String> {
+    std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))
+}
+
 /// `path` opened for reading: not a folder, and a regular file not over `cap` by its
 /// length (a stream's length is not known: its reader stops at the cap).
 fn open_capped(path: &Path, cap: u64) -> Result<std::fs::File, String> {
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let file = open(path)?;
     let meta = file.metadata().map_err(|e| format!("cannot read: {e}"))?;
     if meta.is_dir() {
         return Err("is a folder, not a file".into());
@@ -97,7 +146,7 @@ const CHUNK: usize = 64 << 10;
 /// over `cap`.
 pub fn read_moni(path: &Path, cap: u64) -> Result<Vec<u8>, String> {
     use crate::io::moni;
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let file = open(path)?;
     if file.metadata().is_ok_and(|m| m.is_dir()) {
         return Err("is a folder, not a file".into());
     }

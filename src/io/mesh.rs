@@ -86,8 +86,10 @@ pub fn load(path: &Path) -> Result<TriMesh, MeshError> {
 /// the file's length is what that count says; None for any other file.
 pub fn binary_stl_count(path: &Path) -> Option<usize> {
     use std::io::Read;
+    // A regular file only: opening a named pipe would wait for its writer.
+    let meta = std::fs::metadata(path).ok().filter(|m| m.is_file())?;
     let mut file = std::fs::File::open(path).ok()?;
-    let len = file.metadata().ok()?.len();
+    let len = meta.len();
     let mut head = [0u8; STL_HEAD];
     file.read_exact(&mut head).ok()?;
     let n = u32::from_le_bytes(head[80..84].try_into().expect("4 bytes")) as u64;
@@ -119,8 +121,10 @@ pub fn parse_stl(bytes: &[u8]) -> Result<Vec<[[f32; 3]; 3]>, String> {
         }
         return nonempty(parse_stl_binary(&bytes[STL_HEAD..])?);
     }
-    let text_start = bytes.iter().position(|b| !b.is_ascii_whitespace());
-    let solid = text_start.is_some_and(|i| bytes[i..].starts_with(b"solid"));
+    // Editors on Windows start a UTF-8 text with a byte-order mark.
+    let body = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    let text_start = body.iter().position(|b| !b.is_ascii_whitespace());
+    let solid = text_start.is_some_and(|i| body[i..].starts_with(b"solid"));
     // A binary file cut short may begin with "solid" too: text decides.
     let not_text = text(bytes).err();
     if solid && (not_text.is_none() || count.is_none()) {
@@ -462,6 +466,9 @@ mod tests {
         let text = "solid part\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   \
                     vertex 10 0 0\n   vertex 0 10 1.5\n  endloop\n endfacet\nendsolid part\n";
         assert_eq!(parse_stl(text.as_bytes()).unwrap(), vec![TRI]);
+        // A byte-order mark before "solid" (a Windows editor's) is not a binary file.
+        let bom = format!("\u{feff}{text}");
+        assert_eq!(parse_stl(bom.as_bytes()).unwrap(), vec![TRI]);
         let bad = text.replace("vertex 10 0 0", "vertex 10 zero 0");
         assert_eq!(
             parse_stl(bad.as_bytes()).unwrap_err(),
