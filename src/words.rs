@@ -19,9 +19,27 @@ pub fn counted(n: usize, noun: &str) -> String {
     format!("{n} {noun}{}", if sibilant { "es" } else { "s" })
 }
 
+/// A duration in the largest unit that keeps it readable: `42 s`, `7.5 min`, `20.3 h`.
+pub fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn durations_read_in_their_unit() {
+        assert_eq!(duration(42.4), "42 s");
+        assert_eq!(duration(450.0), "7.5 min");
+        assert_eq!(duration(73_080.0), "20.3 h");
+    }
 
     #[test]
     fn a_count_is_singular_for_one_alone() {

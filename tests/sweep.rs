@@ -334,3 +334,32 @@ fn a_zone_swept_twice_is_refused() {
         assert!(err.contains("swept already"), "{twice:?}: {err}");
     }
 }
+
+/// A sweep that would take long says so before it starts, from the cost of one of its
+/// plans (100 000 plans were once accepted in silence), and Ctrl-C still stops it.
+#[test]
+fn a_long_sweep_says_how_long_before_it_starts() {
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(["sweep", "--acc-pos", "0.1..1:400", "--acc-or", "0.1..1:250"])
+        .args(["--no-robot", "--quiet"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let first = std::io::BufReader::new(stderr).lines().next();
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    let line = first.expect("a line on stderr").unwrap();
+    assert!(
+        line.contains("100000 plans of hood (embedded) take about ")
+            && line.contains("Ctrl-C stops the sweep"),
+        "{line}"
+    );
+    assert_eq!(status.code(), Some(130));
+}

@@ -63,6 +63,34 @@ pub struct SweepCmd {
     pub quiet: bool,
 }
 
+/// Sweeps at least this large are timed by one plan first.
+const PROBED_GRID: usize = 50;
+/// A sweep estimated to take longer than this, s, is said to, before it starts.
+const LONG_SWEEP_S: f64 = 300.0;
+
+/// The sweep's cost estimated from one plan of it (the grid cap counts plans, not what
+/// they cost: 100 000 plans of 0.7 s each are some 20 hours), where that is long.
+fn cost_warning(part: &LoadedPoints, grid: &[Params], robot: Option<&Robot>) -> Option<String> {
+    if grid.len() < PROBED_GRID {
+        return None;
+    }
+    let start = Instant::now();
+    sweep::measure(&part.via, &grid[0], robot, 0);
+    let one = start.elapsed().as_secs_f64();
+    let threads = rayon::current_num_threads().max(1);
+    let total = one * grid.len() as f64 / threads as f64;
+    (total > LONG_SWEEP_S).then(|| {
+        format!(
+            "{} of {} take about {} here (the first took {one:.2} s, on {}); Ctrl-C \
+             stops the sweep and writes the rows done",
+            counted(grid.len(), "plan"),
+            part.name,
+            crate::words::duration(total),
+            counted(threads, "thread")
+        )
+    })
+}
+
 impl SweepCmd {
     /// The axes, each value checked against its parameter's range; `zones`: the part's.
     fn axes(&self, zones: usize) -> Result<Vec<Axis>, Failure> {
@@ -148,6 +176,9 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     let zones = part.via.zones().len();
     let axes = cmd.axes(zones)?;
     let grid = sweep::grid(&Params::default(), &axes).map_err(|e| Failure::Input(e.0))?;
+    if let Some(w) = cost_warning(&part, &grid, robot.as_ref()) {
+        super::warn(&w);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
