@@ -68,12 +68,14 @@ const PROBED_GRID: usize = 50;
 /// A sweep estimated to take longer than this, s, is said to, before it starts.
 const LONG_SWEEP_S: f64 = 300.0;
 
-/// The sweep's cost estimated from one plan of it (the grid cap counts plans, not what
+/// The sweep's cost estimated from a plan of it (the grid cap counts plans, not what
 /// they cost: 100 000 plans of 0.7 s each are some 20 hours), where that is long.
 fn cost_warning(part: &LoadedPoints, grid: &[Params], robot: Option<&Robot>) -> Option<String> {
     if grid.len() < PROBED_GRID {
         return None;
     }
+    // Timed the second time: the first pays for the pages and the pool it warms.
+    sweep::measure(&part.via, &grid[0], robot, 0);
     let start = Instant::now();
     sweep::measure(&part.via, &grid[0], robot, 0);
     let one = start.elapsed().as_secs_f64();
@@ -81,7 +83,7 @@ fn cost_warning(part: &LoadedPoints, grid: &[Params], robot: Option<&Robot>) -> 
     let total = one * grid.len() as f64 / threads as f64;
     (total > LONG_SWEEP_S).then(|| {
         format!(
-            "{} of {} take about {} here (the first took {one:.2} s, on {}); Ctrl-C \
+            "{} of {} take about {} here (one takes {one:.3} s, on {}); Ctrl-C \
              stops the sweep and writes the rows done",
             counted(grid.len(), "plan"),
             part.name,
