@@ -137,8 +137,16 @@ pub fn evenly(lo: f64, hi: f64, n: usize) -> Vec<f64> {
             0 => lo,
             i if i + 1 == n => hi,
             i => {
-                let v = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-                format!("{v:.11e}").parse().unwrap_or(v)
+                // (hi - lo) * i overflowed to infinity for 0.1..1e308:10.
+                let f = i as f64 / (n - 1) as f64;
+                let v = if (hi - lo).is_finite() {
+                    lo + (hi - lo) * f
+                } else {
+                    lo * (1.0 - f) + hi * f
+                };
+                // Rounded, kept within the ends (a 13-digit end could round past).
+                let short: f64 = format!("{v:.11e}").parse().unwrap_or(v);
+                short.clamp(lo, hi)
             }
         })
         .collect()

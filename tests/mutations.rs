@@ -165,6 +165,160 @@ fn via_point_csv_survives_mutation() {
     });
 }
 
+/// The hood with every optional column: a speed a via-point on (some empty), move types
+/// (lines, arcs, splines) and blends (some `fine`, 0, some empty).
+fn hood_with_speeds_moves_and_blends() -> String {
+    let mut out = String::new();
+    let mut row = 0;
+    let rows = pathtune::io::hood::HOOD_CSV
+        .lines()
+        .filter(|l| !(l.starts_with('#') || l.starts_with('x') || l.trim().is_empty()))
+        .count();
+    for line in pathtune::io::hood::HOOD_CSV.lines() {
+        if line.starts_with('#') || line.trim().is_empty() {
+            out += line;
+        } else if line.starts_with('x') {
+            out += &format!("{line},speed_mm_s,move,blend_mm");
+        } else {
+            let speed = ["120", "", "300", "", "45.5"][row % 5];
+            // An arc's two rows never split by the end.
+            let mv = match ["S", "L", "L", "", "S", "C", "C", "S"][row % 8] {
+                "C" if row % 8 == 5 && row + 1 >= rows => "L",
+                m => m,
+            };
+            let blend = ["", "0", "2.5", "", "12"][row % 5];
+            out += &format!("{line},{speed},{mv},{blend}");
+            row += 1;
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn speed_move_and_blend_columns_survive_mutation() {
+    let seed = hood_with_speeds_moves_and_blends();
+    let params = Params::default();
+    let first = pathtune::io::points_csv::parse("s.csv", seed.as_bytes(), Default::default())
+        .expect("the seed reads");
+    assert!(plan(&first.via, &params).is_ok(), "the seed plans");
+    let (mut read, mut planned, mut tried) = (0, 0, 0);
+    let kept = fuzz("speed columns", seed.as_bytes(), &mut |b, case| {
+        let Ok(p) = pathtune::io::points_csv::parse("s.csv", b, Default::default()) else {
+            return;
+        };
+        read += 1;
+        // Every speed read is one the planner takes, and a plan honours it.
+        for v in p.via.speeds().iter().flatten() {
+            assert!(v.is_finite() && *v > 0.0, "case {case}: speed {v}");
+        }
+        if case % 50 == 0 {
+            tried += 1;
+            planned += usize::from(plan(&p.via, &params).is_ok());
+        }
+    });
+    eprintln!("speed columns: {read} parsed, {planned} of {tried} planned");
+    assert!(
+        read > 100 && planned * 2 > tried,
+        "{read} parsed, {planned} of {tried} planned"
+    );
+    through_the_command_line(&kept, "s.csv", &|p| {
+        vec![
+            "plan".into(),
+            "--points".into(),
+            p.into(),
+            "--speed".into(),
+            "200".into(),
+            "--json".into(),
+            "-".into(),
+        ]
+    });
+}
+
+/// Ranges as the sweep writes them, mutated: a range read has 1 or 2..=1000 values, both
+/// ends exact, in order, finite; none panics. A sample goes through `pathtune sweep`.
+#[test]
+fn sweep_ranges_survive_mutation() {
+    use pathtune::sweep::{MAX_STEPS, parse_range};
+    let seeds = [
+        "0.1..1:10",
+        "10..100:6",
+        "0.4..1:4",
+        "150..1000:999",
+        "1e-3..2.5e1:7",
+    ];
+    let mut read = 0;
+    let (mut kept, mut readable) = (Vec::new(), Vec::new());
+    for seed in seeds {
+        kept.extend(fuzz(seed, seed.as_bytes(), &mut |b, case| {
+            let Ok(text) = std::str::from_utf8(b) else {
+                return;
+            };
+            let Ok(values) = parse_range(text) else {
+                return;
+            };
+            read += 1;
+            if values.len() <= 20 && readable.len() < 1000 {
+                readable.push(text.to_string());
+            }
+            let n = values.len();
+            assert!(
+                n == 1 || (2..=MAX_STEPS).contains(&n),
+                "case {case}: {text:?} gave {n} values"
+            );
+            assert!(values.iter().all(|v| v.is_finite()), "{text:?}: {values:?}");
+            assert!(
+                values.windows(2).all(|w| w[0] <= w[1]),
+                "{text:?}: out of order"
+            );
+            if let Some((span, _)) = text.split_once(':') {
+                let (lo, hi) = span.split_once("..").unwrap();
+                let (lo, hi): (f64, f64) = (lo.trim().parse().unwrap(), hi.trim().parse().unwrap());
+                assert_eq!((values[0], values[n - 1]), (lo, hi), "{text:?}: the ends");
+            }
+        }));
+    }
+    eprintln!("sweep ranges: {read} read");
+    assert!(read > 1000, "{read} ranges read");
+    // The command line, a range at a time on --acc-pos (each value checked against the
+    // parameter's range): exit 0 or 2, never a panic; at most 20 small grids.
+    let dir = tempfile::tempdir().unwrap();
+    // Ten of the mutations kept (most refused) and ten that read, of at most 20 values.
+    let small = |t: &str| parse_range(t).map_or(true, |v| v.len() <= 20);
+    let refused: Vec<String> = kept
+        .iter()
+        .map(|b| String::from_utf8_lossy(b).into_owned())
+        .filter(|t| small(t))
+        .collect();
+    let sample = |v: &[String]| {
+        let step = v.len().div_ceil(10).max(1);
+        v.iter().step_by(step).cloned().collect::<Vec<_>>()
+    };
+    let texts = [sample(&refused), sample(&readable)].concat();
+    let mut swept = 0;
+    for (i, text) in texts.iter().enumerate() {
+        let csv = dir.path().join(format!("{i}.csv"));
+        let a = [
+            "sweep",
+            "--acc-pos",
+            text,
+            "--no-robot",
+            "--csv",
+            csv.to_str().unwrap(),
+        ];
+        let o = common::pathtune(&a);
+        assert!(
+            matches!(o.status.code(), Some(0 | 2)),
+            "{a:?}: exit {:?}: {}",
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        swept += usize::from(o.status.success());
+    }
+    eprintln!("sweep ranges: {swept} of the command-line sample swept");
+    assert!(swept > 0, "no range of the sample was swept");
+}
+
 #[test]
 fn robot_toml_survives_mutation() {
     let (mut read, mut refused) = (0, 0);
