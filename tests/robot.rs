@@ -446,6 +446,46 @@ fn joints_csv_place_auto_and_the_tool_acceleration_limit_from_the_command_line()
 }
 
 #[test]
+fn auto_reorientation_at_a_process_speed_says_what_passes_within_the_sample_cap() {
+    // The search for a passing speed started at the bottom of the range, 0.1 mm/s: on the
+    // hood a plan of 11 hours, past the 3 000 000 samples a plan may have, and the whole
+    // search failed with "raise the frequency or Velocity" (exit 2 on the command line).
+    let slow = pathtune::io::robot_file::NJ130_TOML
+        .replace("max_speed_deg_s = 230.0", "max_speed_deg_s = 35.0");
+    let robot = pathtune::io::robot_file::parse("very-slow.toml", &slow).unwrap();
+    let hood = pathtune::io::hood::hood().unwrap();
+    let params = Params {
+        speed_mm_s: Some(150.0),
+        ..Params::default()
+    };
+    let auto = auto_reorient::search(&hood.via, &params, &robot).unwrap();
+    assert!(auto.violations_outside_zones > 0, "{auto:?}");
+    let v = auto
+        .passing_speed_mm_s
+        .expect("a slower process speed passes");
+    assert!(v > 0.1 && v < 150.0, "{v}");
+    let text = pathtune::report::zones::zone_search(&auto, &|i| hood.lines[i]);
+    assert!(
+        text.contains(&format!("what would pass: a process speed of {v:.1} mm/s")),
+        "{text}"
+    );
+    // What is said to pass passes.
+    let passing = Params {
+        speed_mm_s: Some(v),
+        ..auto.params.clone()
+    };
+    let plan = pathtune::planner::plan(&hood.via, &passing).unwrap();
+    let jp = joint_path::solve(&plan, &robot);
+    assert_eq!(
+        *auto_reorient::violations_by_zone(&plan, &jp)
+            .last()
+            .unwrap(),
+        0,
+        "{v} mm/s was said to pass"
+    );
+}
+
+#[test]
 fn auto_reorientation_leaves_no_violation_or_says_where_the_technological_path_breaks() {
     // A wrist so slow that the technological path itself breaks it: auto must say where
     // and what Velocity would pass, and that Velocity must pass.

@@ -1,7 +1,7 @@
 //! The zone search's result in words ([`crate::robot::auto_reorient`]): the command line's
 //! table and the window's status.
 
-use crate::planner::DepartureKind;
+use crate::planner::{self, DepartureKind};
 use crate::robot::auto_reorient::{AutoReorient, TECH_FLOOR_HZ};
 use crate::robot::shaping::Shaped;
 use crate::words::counted;
@@ -55,6 +55,14 @@ pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String
             a.total_time_s,
             counted(a.plans_evaluated, "plan")
         );
+    } else if saved.is_nan() {
+        out += &format!(
+            "  cycle time {:.2} s (every zone at {} Hz would pass the {} samples a plan may have); {} tried\n",
+            a.total_time_s,
+            TECH_FLOOR_HZ,
+            planner::MAX_SAMPLES,
+            counted(a.plans_evaluated, "plan")
+        );
     } else {
         out += &format!(
             "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} tried\n",
@@ -64,6 +72,12 @@ pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String
             TECH_FLOOR_HZ,
             a.thesis_setting_total_time_s,
             counted(a.plans_evaluated, "plan")
+        );
+    }
+    if let Some(f) = a.sample_cap_floor_hz {
+        out += &format!(
+            "  no zone went slower than {f:.2} Hz: slower zones would pass the {} samples a plan may have\n",
+            planner::MAX_SAMPLES
         );
     }
     out += &format!(
@@ -181,6 +195,7 @@ mod tests {
             passing_freq_hz: None,
             passing_speed_mm_s: None,
             plans_evaluated: 4,
+            sample_cap_floor_hz: None,
             tool_accel_lowered: None,
             end_ramp_accel_lowered: None,
         }

@@ -112,6 +112,10 @@ pub struct AutoReorient {
     /// in place of a Velocity and a frequency (which no longer set the speed).
     pub passing_speed_mm_s: Option<f64>,
     pub plans_evaluated: usize,
+    /// The slowest zone frequency the search could try, Hz, where the sample cap set it
+    /// above [`FLOOR_HZ`]: slower zones would make a plan of more than
+    /// [`planner::MAX_SAMPLES`] samples.
+    pub sample_cap_floor_hz: Option<f64>,
     /// Where the search chose a lower tool acceleration for the zones' ramps
     /// (`params.max_tool_accel_m_s2`).
     pub tool_accel_lowered: Option<AccelLowered>,
@@ -299,6 +303,8 @@ struct Search<'a> {
     evaluated: usize,
     /// The zones' N of every plan made, in order.
     trials: Vec<Vec<usize>>,
+    /// Whether the floor was lowered by the sample cap ([`Search::eval`]).
+    capped: bool,
 }
 
 impl Search<'_> {
@@ -306,13 +312,29 @@ impl Search<'_> {
         n.iter().map(|n| freq_of(*n, self.p.ts_s)).collect()
     }
 
-    /// Plans with zone z at `n[z]` samples a knot.
+    /// Plans with zone z at `n[z]` samples a knot (at most the floor). A trial that would
+    /// pass the samples a plan may have ([`planner::MAX_SAMPLES`]: slow zones lengthen the
+    /// plan) lowers the floor, by the share of the cap it asked, until the plan fits: the
+    /// search then goes no slower, and a zone still over a limit there is reported so.
     fn eval(&mut self, n: Vec<usize>) -> Result<Evaluation, PlanError> {
-        self.p.reorient_freq_hz = self.freqs(&n);
-        self.evaluated += 1;
-        self.trials.push(n.clone());
-        let (plan, jp, by) = evaluate(self.via, &self.p, self.robot)?;
-        Ok(Evaluation { n, plan, jp, by })
+        loop {
+            let n: Vec<usize> = n.iter().map(|v| (*v).min(self.n_floor)).collect();
+            self.p.reorient_freq_hz = self.freqs(&n);
+            self.evaluated += 1;
+            self.trials.push(n.clone());
+            let top = n.iter().copied().max().unwrap_or(self.n_fast);
+            match evaluate(self.via, &self.p, self.robot) {
+                Err(PlanError::TooLong { samples, max, .. }) if top > self.n_fast => {
+                    let share = (max as f64 / samples as f64).min(0.9);
+                    self.n_floor = ((top as f64 * share) as usize).clamp(self.n_fast, top - 1);
+                    self.capped = true;
+                }
+                result => {
+                    let (plan, jp, by) = result?;
+                    return Ok(Evaluation { n, plan, jp, by });
+                }
+            }
+        }
     }
 
     /// Rounds of one plan with every open zone at its trial, until every bracket closes;
@@ -337,6 +359,9 @@ impl Search<'_> {
                 })
                 .collect();
             last = self.eval(try_n)?;
+            for b in brackets.iter_mut() {
+                b.trial = b.trial.min(self.n_floor);
+            }
             let this_plan = self.trials.len() - 1;
             let used = use_by_zone(&last.plan, &last.jp, self.robot);
             for (z, b) in brackets.iter_mut().enumerate() {
@@ -542,11 +567,12 @@ pub fn search(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReo
         let n_tech_floor =
             planner::samples_per_knot(TECH_FLOOR_HZ.min(params.freq_hz), params.ts_s);
         if let Some(speed) = best.params.speed_mm_s {
-            let (v, n) = passing_speed(via, &best.params, robot, speed)?;
+            let (v, n) = passing_speed(via, &best.params, robot, (speed, best.total_time_s))?;
             best.passing_speed_mm_s = v;
             plans += n;
         } else {
-            let (v, f, n) = what_passes(via, &best.params, robot, n_tech_floor)?;
+            let (v, f, n) =
+                what_passes(via, &best.params, robot, (n_tech_floor, best.total_time_s))?;
             (best.passing_velocity, best.passing_freq_hz) = (v, f);
             plans += n;
         }
@@ -607,6 +633,7 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         n_floor: planner::samples_per_knot(FLOOR_HZ.min(params.freq_hz), ts).max(n_fast),
         evaluated: 0,
         trials: Vec::new(),
+        capped: false,
     };
     let first = s.eval(vec![n_fast; zones])?;
     let fast = first.by.clone();
@@ -633,7 +660,11 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         reorient_freq_hz: vec![freq_of(n_tech_floor, ts); zones],
         ..p.clone()
     };
-    let thesis_setting_total_time_s = planner::duration_s(via, &thesis_setting)?;
+    // Every zone at 10 Hz may itself pass the sample cap (thousands of zones): no figure.
+    let thesis_setting_total_time_s = match planner::duration_s(via, &thesis_setting) {
+        Err(PlanError::TooLong { .. }) => f64::NAN,
+        other => other?,
+    };
     let plans = s.evaluated + 1;
     Ok(AutoReorient {
         zones: (0..zones)
@@ -656,6 +687,7 @@ fn search_at(via: &ViaPoints, params: &Params, robot: &Robot) -> Result<AutoReor
         passing_freq_hz: None,
         passing_speed_mm_s: None,
         plans_evaluated: plans,
+        sample_cap_floor_hz: s.capped.then(|| freq_of(s.n_floor, ts)),
         tool_accel_lowered: None,
         end_ramp_accel_lowered: None,
     })
@@ -693,13 +725,33 @@ fn stretches(plan: &Plan, jp: &joint_path::JointPath, robot: &Robot) -> Vec<Stre
         .collect()
 }
 
-/// The highest process speed, from the lowest in range up to `asked` (mm/s), with no
-/// violation outside the zones: bisection on a log scale, with the plans it took.
+/// Whether the plan at `q` leaves no violation outside the zones; a plan past the samples
+/// a plan may have passes nothing (it cannot be made).
+fn passes_outside(via: &ViaPoints, q: &Params, robot: &Robot) -> Result<bool, PlanError> {
+    match evaluate(via, q, robot) {
+        Ok((_, _, counts)) => Ok(counts[counts.len() - 1] == 0),
+        Err(PlanError::TooLong { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
+}
+
+/// The lowest value worth trying of a parameter the cycle time falls with in proportion
+/// (a speed, the Velocity), from the bottom of its range `range_lo`: where a plan that takes
+/// `time_s` at `value` keeps within 90 % of [`planner::MAX_SAMPLES`] samples of `ts` s.
+/// At 0.1 mm/s the hood's plan would take 5 hours: past the cap, the search failed.
+fn lowest_within_cap(range_lo: f64, (value, time_s): (f64, f64), ts: f64) -> f64 {
+    let cap_s = 0.9 * planner::MAX_SAMPLES as f64 * ts;
+    range_lo.max(value * time_s / cap_s).min(value)
+}
+
+/// The highest process speed, from the lowest in range (or that the sample cap allows) up
+/// to `asked` (mm/s, with the plan's time there, s), with no violation outside the zones:
+/// bisection on a log scale, with the plans it took.
 fn passing_speed(
     via: &ViaPoints,
     p: &Params,
     robot: &Robot,
-    asked: f64,
+    (asked, time_s): (f64, f64),
 ) -> Result<(Option<f64>, usize), PlanError> {
     let mut plans = 0;
     let mut outside = |v: f64| -> Result<bool, PlanError> {
@@ -708,10 +760,9 @@ fn passing_speed(
             speed_mm_s: Some(v),
             ..p.clone()
         };
-        let (_, _, counts) = evaluate(via, &q, robot)?;
-        Ok(counts[counts.len() - 1] == 0)
+        passes_outside(via, &q, robot)
     };
-    let lowest = planner::params::SPEED_RANGE_MM_S.0;
+    let lowest = lowest_within_cap(planner::params::SPEED_RANGE_MM_S.0, (asked, time_s), p.ts_s);
     if !outside(lowest)? {
         return Ok((None, plans));
     }
@@ -734,16 +785,16 @@ fn what_passes(
     via: &ViaPoints,
     p: &Params,
     robot: &Robot,
-    n_tech_floor: usize,
+    (n_tech_floor, time_s): (usize, f64),
 ) -> Result<(Option<f64>, Option<f64>, usize), PlanError> {
     let mut plans = 0;
     let mut outside = |q: &Params| -> Result<bool, PlanError> {
         plans += 1;
-        let (_, _, v) = evaluate(via, q, robot)?;
-        Ok(v[v.len() - 1] == 0)
+        passes_outside(via, q, robot)
     };
     let velocity = {
-        let (mut bad, mut good) = (p.velocity, VELOCITY_RANGE.0);
+        let lowest = lowest_within_cap(VELOCITY_RANGE.0, (p.velocity, time_s), p.ts_s);
+        let (mut bad, mut good) = (p.velocity, lowest);
         let at = |v: f64| Params {
             velocity: v,
             ..p.clone()
