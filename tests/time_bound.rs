@@ -248,3 +248,56 @@ fn the_bound_agrees_with_a_dynamic_programme_on_seeded_parts() {
     }
     assert!(checked >= 3, "{checked} parts placed");
 }
+
+/// A straight seam of `zones` re-orientation zones 2 mm apart, each turning the tool half
+/// a radian about its axis within 0.6 mm and back, in the NJ130's base frame.
+fn spinning_seam(zones: usize) -> pathtune::planner::ViaPoints {
+    use pathtune::planner::{Region, ViaPoint, ViaPoints};
+    // The tool pointing down, turned by `yaw` about the base z: Rz(yaw) Rx(pi).
+    let q = |yaw: f64| [0.0, (yaw / 2.0).cos(), (yaw / 2.0).sin(), 0.0];
+    let at = |y: f64, yaw: f64, region| ViaPoint {
+        pos_mm: [1500.0, y, 400.0],
+        quat: q(yaw),
+        region,
+    };
+    let y0 = -(zones as f64);
+    let mut points = Vec::new();
+    for i in 0..zones {
+        let y = y0 + 2.0 * i as f64;
+        points.push(at(y, 0.0, Region::Tech));
+        points.push(at(y + 0.7, 0.5, Region::Reorient));
+        points.push(at(y + 1.3, 0.5, Region::Reorient));
+    }
+    points.push(at(-y0, 0.0, Region::Tech));
+    ViaPoints::new(points).unwrap()
+}
+
+#[test]
+fn the_bound_of_a_thousand_spinning_zones_is_the_bound_on_every_sample() {
+    // 2 000 grid points by arc laid each zone's spin between two of them: the bound came
+    // out 24 % under the bound on every sample.
+    let robot = common::base_frame_nj130();
+    let via = spinning_seam(1000);
+    let mut bounds = Vec::new();
+    for speed in [30.0, 60.0] {
+        let params = Params {
+            speed_mm_s: Some(speed),
+            ..Params::default()
+        };
+        let p = plan(&via, &params).unwrap();
+        assert_eq!(p.zones().len(), 1000);
+        let j = joint_path::solve(&p, &robot);
+        let reported = bound::time_optimal(&p, &j, &robot).unwrap();
+        let every = bound::grid_with(&p, &j, &robot, usize::MAX).unwrap();
+        let all = bound::duration(&every.lambda, &bound::fastest(&every).unwrap());
+        let b = reported.time_optimal_bound_s;
+        // Within 3 %: the differences over every sample see a little more of each spin.
+        assert!(
+            (b - all).abs() / all < 0.03,
+            "{speed} mm/s: bound {b:.2} s, on every sample {all:.2} s"
+        );
+        bounds.push(b);
+    }
+    // The same geometry with a higher speed allowed: no slower bound.
+    assert!(bounds[1] <= bounds[0] * 1.01, "{bounds:?}");
+}

@@ -31,9 +31,19 @@ use crate::planner::via_points::dist;
 
 /// Length given to a radian of the tool's turn in the path parameter, mm.
 pub const TURN_LENGTH_MM: f64 = 100.0;
-/// Most grid points: the plan's samples are taken no closer than the path over this. On
-/// the hood, 2 000 points give the bound within 0.02 % of 12 000 (28.892 s against 28.896 s).
+/// Most grid points by arc: the plan's samples are taken no closer than the path over
+/// this. On the hood, 2 000 points give the bound within 0.02 % of 12 000 (28.892 s
+/// against 28.896 s).
 pub const MAX_GRID: usize = 2000;
+/// The most a joint turns between two grid points, rad (a tenth of a degree): where the
+/// path turns the wrist within a few millimetres, points by arc alone lay a spin between
+/// two of them, and the differences no longer see it. A part of 1 000 small zones, each
+/// spinning the tool half a radian within 0.6 mm, had its bound 22 % under the bound on
+/// every sample (287 s against 368 s) at 2 000 points by arc; 9 % under at half a degree
+/// a point, 0.06 % at a tenth.
+pub const MAX_JOINT_STEP_RAD: f64 = 0.001_745_329_251_994_329_6;
+/// Most grid points in all: past it the joint step is doubled until the grid fits.
+pub const MAX_GRID_POINTS: usize = 60_000;
 /// Bisection steps for the largest speed at a grid point (2^-36 of its range).
 const BISECTIONS: usize = 36;
 
@@ -131,7 +141,8 @@ fn zone_time_over(plan: &Plan, g: &Grid, x: &[f64]) -> Vec<f64> {
 }
 
 /// The grid of a plan: its samples no closer than the path over [`MAX_GRID`] (nor than
-/// 0.05 mm), their derivatives by the differences of the non-uniform grid.
+/// 0.05 mm), and closer where a joint turns [`MAX_JOINT_STEP_RAD`] ([`kept_points`]),
+/// their derivatives by the differences of the non-uniform grid.
 pub fn grid(plan: &Plan, joints: &JointPath, robot: &Robot) -> Option<Grid> {
     grid_with(plan, joints, robot, MAX_GRID)
 }
@@ -156,11 +167,11 @@ pub fn grid_with(
         lambda_all.push(total);
     }
     let step = (total / max_points.max(3) as f64).max(0.05);
-    let mut keep = vec![0];
-    for (k, l) in lambda_all.iter().enumerate().skip(1) {
-        if l - lambda_all[*keep.last()?] >= step {
-            keep.push(k);
-        }
+    let mut dq = MAX_JOINT_STEP_RAD;
+    let mut keep = kept_points(&lambda_all, &joints.q, (step, dq));
+    while keep.len() > MAX_GRID_POINTS.max(max_points) {
+        dq *= 2.0;
+        keep = kept_points(&lambda_all, &joints.q, (step, dq));
     }
     let last = samples.len().checked_sub(1)?;
     if *keep.last()? != last {
@@ -195,6 +206,26 @@ pub fn grid_with(
         accel_mm_s2: 1000.0 * params.max_tool_accel_m_s2,
     })
 }
+
+/// The samples a grid keeps: the first, then each one `step` of the parameter past the
+/// last kept, or where a joint has turned `dq` rad since it (at least
+/// [`MIN_JOINT_STEP_MM`] of the parameter on).
+fn kept_points(lambda: &[f64], q: &[[f64; 6]], (step, dq): (f64, f64)) -> Vec<usize> {
+    let mut keep = vec![0];
+    let mut last = 0;
+    for k in 1..lambda.len() {
+        let dl = lambda[k] - lambda[last];
+        let turned = || (0..6).any(|a| (q[k][a] - q[last][a]).abs() >= dq);
+        if dl >= step || (dl >= MIN_JOINT_STEP_MM && turned()) {
+            keep.push(k);
+            last = k;
+        }
+    }
+    keep
+}
+
+/// The closest two grid points the joint rule may lay, mm of the parameter.
+const MIN_JOINT_STEP_MM: f64 = 0.01;
 
 /// First and second derivatives of `f` over the non-uniform grid `lambda` (central
 /// differences inside, the neighbour's at the ends).
