@@ -192,8 +192,14 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                 for (z, over) in j.zone_time_over_bound_s.iter().enumerate() {
                     ui.label(format!("  zone {}", z + 1))
                         .on_hover_text("The plan's time across the zone over the bound's across it: what slowing the zone whole costs");
-                    let text = crate::report::zone_over_bound(*over).replace(" across it", "");
-                    ui.label(RichText::new(text).monospace());
+                    // Short, so that the panel keeps its width: the words are the hover's.
+                    let words = crate::report::zone_over_bound(*over);
+                    let text = if *over < -0.005 {
+                        format!("under by {:.2} s", -over)
+                    } else {
+                        words.replace(" across it", "")
+                    };
+                    ui.label(RichText::new(text).monospace()).on_hover_text(words);
                     ui.end_row();
                 }
             }
