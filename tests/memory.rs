@@ -1,6 +1,7 @@
-//! The memory a run takes, asserted: the largest part the planner's bounds let through and
-//! a moni log at the reader's cap each stay under 1 GB (the peak resident size of the
-//! `pathtune` process, from the kernel's account of this test's children).
+//! The memory a run takes, asserted: the largest part the planner's bounds let through, a
+//! moni log at the reader's cap and a plan of 1.4 million samples writing its trajectory
+//! and joint CSVs each stay under 1 GB (the peak resident size of the `pathtune` process,
+//! from the kernel's account of this test's children).
 
 mod common;
 
@@ -83,6 +84,31 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("records: {records}")));
+    // The hood at 0.66 mm/s, 1.4 million samples, with its trajectory and joint CSVs
+    // (350 and 225 MB): written row by row into their files, not held whole (the run took
+    // 1.4 GB when they were).
+    let (csv, joints) = (dir.path().join("t.csv"), dir.path().join("j.csv"));
+    let o = common::pathtune(&[
+        "plan",
+        "--speed",
+        "0.66",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--joints",
+        joints.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let rows = |p: &std::path::Path| {
+        std::io::BufRead::lines(std::io::BufReader::new(std::fs::File::open(p).unwrap())).count()
+    };
+    let samples = rows(&csv) - 1;
+    assert!(samples > 1_000_000, "{samples} samples");
+    assert_eq!(rows(&joints) - 1, samples);
     let peak = children_peak_bytes();
     eprintln!("peak resident size of a run: {:.0} MB", peak as f64 / 1e6);
     assert!(

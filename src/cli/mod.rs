@@ -642,7 +642,7 @@ fn write_outputs(
         joints: cmd.joints.clone(),
     };
     let options = cmd.export.options(robot);
-    let files = export::file_bytes(plan, joints, &options, export::now(), &targets).map_err(
+    let files = export::file_writers(plan, joints, &options, export::now(), &targets).map_err(
         |e| match e {
             export::ExportError::Options(m) => Failure::Input(m),
             other => Failure::Other(other.to_string()),
@@ -650,21 +650,28 @@ fn write_outputs(
     )?;
     // At most one output is "-" (checked up front): it goes to standard output instead of
     // the table.
-    let (mut stdout, mut files): (Vec<_>, Vec<_>) = files
+    let (stdout, mut files): (Vec<_>, Vec<_>) = files
         .into_iter()
         .partition(|(p, _)| output_paths::is_stdout(p));
     for (p, _) in &files {
         atomic_write::check(p, cmd.force)?;
     }
+    let mut to_stdout = None;
+    if let Some((path, write)) = stdout.first() {
+        let mut bytes = Vec::new();
+        write(&mut bytes).map_err(|e| Failure::Other(format!("{}: {e}", path.display())))?;
+        to_stdout = Some(bytes);
+    }
     if let (Some(path), Some(json)) = (&cmd.json, json) {
         if output_paths::is_stdout(path) {
-            stdout.push((path.clone(), json));
+            to_stdout = Some(json);
         } else {
-            files.push((path.clone(), json));
+            let write = move |w: &mut dyn std::io::Write| w.write_all(&json);
+            files.push((path.clone(), Box::new(write)));
         }
     }
-    interrupt::while_writing(|| atomic_write::write_all(&files, true))?;
-    Ok(stdout.pop().map(|(_, bytes)| bytes))
+    interrupt::while_writing(|| atomic_write::write_streams(&files, true))?;
+    Ok(to_stdout)
 }
 
 /// `--auto-reorient`: the zone search, then the zones shaped by the robot

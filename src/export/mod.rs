@@ -7,11 +7,12 @@ pub mod pdl;
 use crate::frames::{JointPose, Pos};
 use std::path::{Path, PathBuf};
 
-use crate::io::atomic_write::{self, WriteError};
+use crate::io::atomic_write::{self, WriteError, Writer};
 use crate::io::moni;
 pub use crate::io::moni::{AngleUnit, MoniLog, Stamp};
 use crate::planner::Plan;
 use crate::robot::JointPath;
+use std::io::Write;
 
 /// Default replay directory of listing 4.1.
 pub const DEFAULT_RPL_DIR: &str = "UD:\\\\usr\\\\Prova_1";
@@ -60,8 +61,6 @@ pub enum ExportError {
     Options(String),
     #[error(transparent)]
     Write(#[from] WriteError),
-    #[error("{path}: {message}")]
-    Encode { path: PathBuf, message: String },
 }
 
 impl ExportOptions {
@@ -218,21 +217,24 @@ pub struct Targets {
     pub joints: Option<PathBuf>,
 }
 
-/// The bytes of every target; `joints` is the plan's joint path, needed for the joint CSV.
-pub fn file_bytes(
-    plan: &Plan,
-    joints: Option<&JointPath>,
-    opts: &ExportOptions,
+/// A writer of every target ([`atomic_write::Writer`]: each file made as it is written);
+/// `joints` is the plan's joint path, needed for the joint CSV. Every option is checked
+/// here, before anything is written.
+pub fn file_writers<'a>(
+    plan: &'a Plan,
+    joints: Option<&'a JointPath>,
+    opts: &'a ExportOptions,
     stamp: Stamp,
     targets: &Targets,
-) -> Result<Vec<(PathBuf, Vec<u8>)>, ExportError> {
+) -> Result<Vec<(PathBuf, Writer<'a>)>, ExportError> {
     opts.validate()?;
     let mut files = Vec::new();
     if targets.moni.is_some() {
         moni::period_ms(plan.params().ts_s).map_err(ExportError::Options)?;
     }
     if let Some(p) = &targets.moni {
-        files.push((p.clone(), moni::encode(&moni_log(plan, opts, stamp))));
+        let write = move |w: &mut dyn Write| moni::encode_to(&moni_log(plan, opts, stamp), w);
+        files.push((p.clone(), Box::new(write) as Writer));
     }
     if let Some(p) = &targets.pdl {
         let Some(log) = &targets.moni else {
@@ -260,27 +262,24 @@ pub fn file_bytes(
         let first_deg =
             crate::frames::euler::zyz_sequence(&[plan.samples()[0].quat])[0].map(f64::to_degrees);
         let first = pose_at(plan, &[first_deg], 0);
-        files.push((
-            p.clone(),
-            pdl::program(opts, &first, &log_name).into_bytes(),
-        ));
+        let text = pdl::program(opts, &first, &log_name);
+        let write = move |w: &mut dyn Write| w.write_all(text.as_bytes());
+        files.push((p.clone(), Box::new(write) as Writer));
     }
     if let Some(p) = &targets.csv {
-        let bytes = crate::io::trajectory_csv::to_bytes(plan).map_err(|e| ExportError::Encode {
-            path: p.clone(),
-            message: e.to_string(),
-        })?;
-        files.push((p.clone(), bytes));
+        let write = move |w: &mut dyn Write| {
+            crate::io::trajectory_csv::write_to(plan, w).map_err(std::io::Error::other)
+        };
+        files.push((p.clone(), Box::new(write) as Writer));
     }
     if let Some(p) = &targets.joints {
         let jp = joints.ok_or_else(|| {
             ExportError::Options("the joint CSV needs the plan's joint path (a robot)".into())
         })?;
-        let bytes = crate::io::joint_csv::to_bytes(plan, jp).map_err(|e| ExportError::Encode {
-            path: p.clone(),
-            message: e.to_string(),
-        })?;
-        files.push((p.clone(), bytes));
+        let write = move |w: &mut dyn Write| {
+            crate::io::joint_csv::write_to(plan, jp, w).map_err(std::io::Error::other)
+        };
+        files.push((p.clone(), Box::new(write) as Writer));
     }
     Ok(files)
 }
@@ -295,12 +294,9 @@ pub fn export(
     targets: &Targets,
     overwrite: bool,
 ) -> Result<Vec<(PathBuf, u64)>, ExportError> {
-    let files = file_bytes(plan, joints, opts, stamp, targets)?;
-    atomic_write::write_all(&files, overwrite)?;
-    Ok(files
-        .iter()
-        .map(|(p, b)| (p.clone(), b.len() as u64))
-        .collect())
+    let files = file_writers(plan, joints, opts, stamp, targets)?;
+    let sizes = atomic_write::write_streams(&files, overwrite)?;
+    Ok(files.into_iter().map(|(p, _)| p).zip(sizes).collect())
 }
 
 /// The stamp of now, UTC.

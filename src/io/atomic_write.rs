@@ -80,25 +80,79 @@ pub fn check(path: &Path, overwrite: bool) -> Result<(), WriteError> {
     }
 }
 
-/// Writes every `(path, bytes)` atomically. All temporary files are written, then the
-/// devices and pipes, then the temporary files renamed; existing targets are refused up
-/// front unless `overwrite`, and the rename without it never replaces a file made since
-/// (a no-replace link). A failure before the renames leaves every target untouched and no
-/// temporary file behind.
+/// Writes every `(path, bytes)` atomically ([`write_streams`]).
 pub fn write_all(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<(), WriteError> {
+    let streams: Vec<(PathBuf, Writer<'_>)> = files
+        .iter()
+        .map(|(p, b)| {
+            (
+                p.clone(),
+                Box::new(move |w: &mut dyn Write| w.write_all(b)) as Writer,
+            )
+        })
+        .collect();
+    write_streams(&streams, overwrite).map(|_| ())
+}
+
+/// What writes one output's bytes into the writer it is given, in order (a large output
+/// goes out row by row, never whole in memory: a long seam's trajectory and joint CSVs
+/// and its moni log were 700 MB held at once).
+pub type Writer<'a> = Box<dyn Fn(&mut dyn Write) -> std::io::Result<()> + 'a>;
+
+/// Writes every `(path, writer)` atomically, and returns the bytes each wrote. All
+/// temporary files are written, then the devices and pipes, then the temporary files
+/// renamed; existing targets are refused up front unless `overwrite`, and the rename
+/// without it never replaces a file made since (a no-replace link). A failure before the
+/// renames leaves every target untouched and no temporary file behind.
+pub fn write_streams(
+    files: &[(PathBuf, Writer<'_>)],
+    overwrite: bool,
+) -> Result<Vec<u64>, WriteError> {
     prepare(files, overwrite)?.commit()
 }
 
+/// Counts the bytes that pass through it.
+struct Counting<W> {
+    inner: W,
+    bytes: u64,
+}
+
+impl<W: Write> Write for Counting<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+/// Runs `write` into `file` through a buffer; the bytes written.
+fn stream_into(file: &mut std::fs::File, write: &Writer<'_>) -> std::io::Result<u64> {
+    let mut out = Counting {
+        inner: std::io::BufWriter::with_capacity(1 << 16, file),
+        bytes: 0,
+    };
+    write(&mut out)?;
+    out.flush()?;
+    Ok(out.bytes)
+}
+
 /// A run's outputs made ready: their temporary files written, the devices and pipes still
-/// to write, nothing committed ([`write_all`] in two steps).
+/// to write, nothing committed ([`write_streams`] in two steps). `sizes` in the order given.
 struct Prepared<'a> {
     temps: Vec<(tempfile::NamedTempFile, PathBuf, &'a PathBuf)>,
-    in_place: Vec<(PathBuf, &'a PathBuf, &'a [u8])>,
+    in_place: Vec<(usize, PathBuf, &'a PathBuf, &'a Writer<'a>)>,
+    sizes: Vec<u64>,
     overwrite: bool,
 }
 
 /// Checks every target and writes the temporary files of the regular ones.
-fn prepare(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<Prepared<'_>, WriteError> {
+fn prepare<'a>(
+    files: &'a [(PathBuf, Writer<'a>)],
+    overwrite: bool,
+) -> Result<Prepared<'a>, WriteError> {
     let mut targets = Vec::with_capacity(files.len());
     for (path, _) in files {
         check(path, overwrite)?;
@@ -106,14 +160,15 @@ fn prepare(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<Prepared<'_>
     }
     let mut temps = Vec::with_capacity(files.len());
     let mut in_place = Vec::new();
-    for ((path, bytes), target) in files.iter().zip(targets) {
+    let mut sizes = vec![0; files.len()];
+    for (i, ((path, write), target)) in files.iter().zip(targets).enumerate() {
         let io = |source| WriteError::Io {
             path: path.clone(),
             source,
         };
         let real = match target {
             Target::InPlace(p) => {
-                in_place.push((p, path, bytes.as_slice()));
+                in_place.push((i, p, path, write));
                 continue;
             }
             Target::Replace(p) => p,
@@ -128,7 +183,7 @@ fn prepare(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<Prepared<'_>
             .suffix(".tmp")
             .tempfile_in(&dir)
             .map_err(io)?;
-        tmp.write_all(bytes).map_err(io)?;
+        sizes[i] = stream_into(tmp.as_file_mut(), write).map_err(io)?;
         // Temporary files are private (0600); outputs are ordinary files.
         #[cfg(unix)]
         {
@@ -143,6 +198,7 @@ fn prepare(files: &[(PathBuf, Vec<u8>)], overwrite: bool) -> Result<Prepared<'_>
     Ok(Prepared {
         temps,
         in_place,
+        sizes,
         overwrite,
     })
 }
@@ -151,12 +207,12 @@ impl Prepared<'_> {
     /// Writes the devices and pipes, then renames the temporary files over their targets:
     /// without `overwrite` by a no-replace link, so that a file made since the check is
     /// never replaced.
-    fn commit(self) -> Result<(), WriteError> {
-        for (real, path, bytes) in self.in_place {
-            std::fs::OpenOptions::new()
+    fn commit(mut self) -> Result<Vec<u64>, WriteError> {
+        for (i, real, path, write) in self.in_place {
+            self.sizes[i] = std::fs::OpenOptions::new()
                 .write(true)
                 .open(&real)
-                .and_then(|mut f| f.write_all(bytes).and_then(|_| f.flush()))
+                .and_then(|mut f| stream_into(&mut f, write))
                 .map_err(|source| WriteError::Io {
                     path: path.clone(),
                     source,
@@ -173,7 +229,7 @@ impl Prepared<'_> {
                 source: e.error,
             })?;
         }
-        Ok(())
+        Ok(self.sizes)
     }
 }
 
@@ -261,7 +317,8 @@ mod tests {
     fn a_file_made_after_the_check_is_not_replaced_without_force() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("out.csv");
-        let files = [(p.clone(), b"ours".to_vec())];
+        let ours = |w: &mut dyn Write| w.write_all(b"ours");
+        let files = [(p.clone(), Box::new(ours) as Writer)];
         let ready = prepare(&files, false).unwrap();
         // Another program writes the file between the check and the rename.
         std::fs::write(&p, b"theirs").unwrap();
@@ -281,6 +338,34 @@ mod tests {
         let ready = prepare(&files, true).unwrap();
         ready.commit().unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"ours");
+    }
+
+    #[test]
+    fn a_writer_that_fails_half_way_leaves_every_target_as_it_was() {
+        let dir = tempfile::tempdir().unwrap();
+        let (good, bad) = (dir.path().join("good.csv"), dir.path().join("bad.csv"));
+        std::fs::write(&bad, b"before").unwrap();
+        let whole = |w: &mut dyn Write| w.write_all(&[b'x'; 100_000]);
+        let broken = |w: &mut dyn Write| {
+            w.write_all(&[b'y'; 70_000])?;
+            Err(std::io::Error::other("the encoder gave up"))
+        };
+        let files = [
+            (good.clone(), Box::new(whole) as Writer),
+            (bad.clone(), Box::new(broken) as Writer),
+        ];
+        assert!(write_streams(&files, true).is_err());
+        assert!(!good.exists());
+        assert_eq!(std::fs::read(&bad).unwrap(), b"before");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "a temporary left"
+        );
+        // Whole, each file's size comes back in order.
+        let files = [(good.clone(), Box::new(whole) as Writer)];
+        assert_eq!(write_streams(&files, true).unwrap(), vec![100_000]);
+        assert_eq!(std::fs::read(&good).unwrap().len(), 100_000);
     }
 
     #[test]

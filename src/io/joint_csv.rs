@@ -18,9 +18,14 @@ pub const HEADER: [&str; 8] = [
     "reachable",
 ];
 
-/// The whole file as bytes; `joints` must be the joint path of `plan`.
-pub fn to_bytes(plan: &Plan, joints: &JointPath) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples().len() * 80));
+/// The whole file, written into `out` row by row; `joints` must be the joint path of
+/// `plan`.
+pub fn write_to(
+    plan: &Plan,
+    joints: &JointPath,
+    out: &mut dyn std::io::Write,
+) -> Result<(), csv::Error> {
+    let mut w = csv::Writer::from_writer(out);
     w.write_record(HEADER)?;
     for ((s, q), ok) in plan.samples().iter().zip(&joints.q).zip(&joints.reachable) {
         let mut row = Vec::with_capacity(HEADER.len());
@@ -33,5 +38,6 @@ pub fn to_bytes(plan: &Plan, joints: &JointPath) -> Result<Vec<u8>, csv::Error> 
         row.push(u8::from(*ok).to_string());
         w.write_record(&row)?;
     }
-    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+    w.flush()?;
+    Ok(())
 }

@@ -150,17 +150,40 @@ fn put_pos(out: &mut Vec<u8>, p: &Pos, config: i32) {
 
 /// Encodes a log; the record count and checksum are computed from `log.records`.
 pub fn encode(log: &MoniLog) -> Vec<u8> {
-    let mut records = Vec::with_capacity(log.records.len() * RECORD_LEN);
-    for r in &log.records {
-        for v in r.xyz_mm.iter().chain(&r.angles) {
-            records.extend_from_slice(&v.to_le_bytes());
-        }
-        records.extend_from_slice(&r.config.to_le_bytes());
-        records.extend_from_slice(&r.digital_inputs);
-        records.extend_from_slice(&r.general_override.to_le_bytes());
-        records.extend_from_slice(&r.speed_m_s.to_le_bytes());
+    let mut out = Vec::with_capacity(PREAMBLE_LEN + HEADER_LEN + log.records.len() * RECORD_LEN);
+    // Writing into a Vec cannot fail.
+    let _ = encode_to(log, &mut out);
+    out
+}
+
+/// One record's bytes.
+fn record_bytes(r: &Record) -> [u8; RECORD_LEN] {
+    let mut b = [0u8; RECORD_LEN];
+    let words = r
+        .xyz_mm
+        .iter()
+        .chain(&r.angles)
+        .map(|v| v.to_le_bytes())
+        .chain([
+            r.config.to_le_bytes(),
+            r.digital_inputs,
+            r.general_override.to_le_bytes(),
+            r.speed_m_s.to_le_bytes(),
+        ]);
+    for (chunk, w) in b.chunks_exact_mut(4).zip(words) {
+        chunk.copy_from_slice(&w);
     }
-    let mut out = Vec::with_capacity(PREAMBLE_LEN + HEADER_LEN + records.len());
+    b
+}
+
+/// [`encode`] into `w`, a record at a time: the checksum first from the records (a sum of
+/// 4-byte words, so record by record), then the preamble and the header, then the records.
+/// A log of 1.4 million records is 56 MB: it goes out without a copy of it in memory.
+pub fn encode_to(log: &MoniLog, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let sum = log.records.iter().fold(0u32, |s, r| {
+        s.wrapping_add(checksum(&record_bytes(r)) as u32)
+    }) as i32;
+    let mut out = Vec::with_capacity(PREAMBLE_LEN + HEADER_LEN);
     out.push(log.period_ms as u8);
     out.extend_from_slice(&log.axis_mask.to_le_bytes());
     out.extend_from_slice(&log.mode.to_le_bytes());
@@ -179,7 +202,7 @@ pub fn encode(log: &MoniLog) -> Vec<u8> {
         out.extend_from_slice(&v.to_le_bytes());
     }
     out.extend_from_slice(&(log.records.len() as i32).to_le_bytes());
-    out.extend_from_slice(&checksum(&records).to_le_bytes());
+    out.extend_from_slice(&sum.to_le_bytes());
     out.extend_from_slice(&256i32.to_le_bytes());
     let name = log.robot_name.as_bytes();
     let name = &name[..name.len().min(NAME_LEN)];
@@ -188,8 +211,11 @@ pub fn encode(log: &MoniLog) -> Vec<u8> {
     out.extend(std::iter::repeat_n(0u8, NAME_LEN - name.len()));
     out.extend(std::iter::repeat_n(0u8, 40));
     debug_assert_eq!(out.len() - header_start, HEADER_LEN);
-    out.extend_from_slice(&records);
-    out
+    w.write_all(&out)?;
+    for r in &log.records {
+        w.write_all(&record_bytes(r))?;
+    }
+    Ok(())
 }
 
 struct Reader<'a> {

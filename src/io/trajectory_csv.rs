@@ -17,9 +17,9 @@ pub const HEADER: [&str; 10] = [
     "region",
 ];
 
-/// The whole file as bytes.
-pub fn to_bytes(plan: &Plan) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::with_capacity(plan.samples().len() * 96));
+/// The whole file, written into `out` row by row (a long seam's file is hundreds of MB).
+pub fn write_to(plan: &Plan, out: &mut dyn std::io::Write) -> Result<(), csv::Error> {
+    let mut w = csv::Writer::from_writer(out);
     w.write_record(HEADER)?;
     for s in plan.samples() {
         w.write_record([
@@ -35,5 +35,6 @@ pub fn to_bytes(plan: &Plan) -> Result<Vec<u8>, csv::Error> {
             s.region.as_str().to_string(),
         ])?;
     }
-    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+    w.flush()?;
+    Ok(())
 }
