@@ -157,3 +157,37 @@ fn a_speed_column_changes_the_speed_from_its_via_point_on_within_the_tool_accele
         "{step}"
     );
 }
+
+#[test]
+fn a_corner_near_an_end_is_reported_apart_from_the_start_and_stop_ramps() {
+    // At 1000 mm/s with the zone at 10 Hz the hood's last corner ran on into the stop
+    // ramp: "lines 57-73, 1.221 s lost (t = 3.93-6.33 s)", to the whole plan's end. (A
+    // corner may lie inside a long end ramp; it ends where the ramp takes over.)
+    let hood = pathtune::io::hood::hood().unwrap().via;
+    let raster = common::programs::program(0, 4, 1000.0, 6.0).via;
+    for (name, via, speed, zone_hz) in [
+        ("hood", &hood, 1000.0, vec![10.0]),
+        ("hood", &hood, 2000.0, vec![]),
+        ("raster", &raster, 1000.0, vec![]),
+    ] {
+        let params = Params {
+            speed_mm_s: Some(speed),
+            reorient_freq_hz: zone_hz,
+            ..Params::default()
+        };
+        let p = plan(via, &params).unwrap();
+        let (total, ramp) = (p.metrics().total_time_s, p.end_ramp_s());
+        assert!(
+            p.corner_slowdowns().count() > 0,
+            "{name} at {speed}: no corner"
+        );
+        for d in p.corner_slowdowns() {
+            assert!(
+                d.from_s > 0.1 * ramp && d.to_s < total - 0.1 * ramp,
+                "{name} at {speed} mm/s: a corner at {:.2}-{:.2} s of {total:.2} s (end ramps {ramp:.2} s)",
+                d.from_s,
+                d.to_s
+            );
+        }
+    }
+}

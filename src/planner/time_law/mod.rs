@@ -314,10 +314,12 @@ fn departures(profile: &Profile<'_>, nodes: &Nodes<'_>) -> Vec<Departure> {
     }
     let (s, v) = (nodes.s, nodes.v);
     let mut cur = Cursor::default();
+    // Below what the path asks and the end ramps allow: the stop ramp is the Stop's, not a
+    // corner's (a corner near the end ran on into it, reported as 1.2 s lost to the end).
     let below: Vec<bool> = s
         .iter()
         .zip(v)
-        .map(|(x, v)| *v < (1.0 - 1e-3) * profile.level(*x, &mut cur))
+        .map(|(x, v)| *v < (1.0 - 1e-3) * profile.ends(*x, profile.level(*x, &mut cur)))
         .collect();
     let last = s.len() - 1;
     let mut runs: Vec<(f64, f64)> = Vec::new();
