@@ -178,9 +178,9 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     let zones = part.via.zones().len();
     let axes = cmd.axes(zones)?;
     let grid = sweep::grid(&Params::default(), &axes).map_err(|e| Failure::Input(e.0))?;
-    if let Some(w) = cost_warning(&part, &grid, robot.as_ref()) {
-        super::warn(&w);
-    }
+    // Ctrl-C is taken before the estimate is said, so that it stops the sweep from the
+    // moment the user reads how long it would take (it was taken after, and a Ctrl-C at
+    // once killed the process outright on a loaded machine).
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -190,6 +190,9 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
                 std::process::exit(130);
             }
         });
+    }
+    if let Some(w) = cost_warning(&part, &grid, robot.as_ref()) {
+        super::warn(&w);
     }
     let bar = if cmd.quiet {
         indicatif::ProgressBar::hidden()
