@@ -123,14 +123,20 @@ fn through_the_command_line(kept: &[Vec<u8>], file: &str, args: &dyn Fn(&str) ->
         std::fs::write(&path, input).unwrap();
         let a = args(path.to_str().unwrap());
         let a: Vec<&str> = a.iter().map(String::as_str).collect();
-        let o = common::pathtune(&a);
-        assert!(
-            matches!(o.status.code(), Some(0 | 2)),
-            "{a:?}: exit {:?}: {}",
-            o.status.code(),
-            String::from_utf8_lossy(&o.stderr)
-        );
+        exits_0_or_2(&a);
     }
+}
+
+/// Runs the command line with `a`: it must exit 0 or 2, never panic; whether it succeeded.
+fn exits_0_or_2(a: &[&str]) -> bool {
+    let o = common::pathtune(a);
+    assert!(
+        matches!(o.status.code(), Some(0 | 2)),
+        "{a:?}: exit {:?}: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o.status.success()
 }
 
 #[test]
@@ -306,14 +312,7 @@ fn sweep_ranges_survive_mutation() {
             "--csv",
             csv.to_str().unwrap(),
         ];
-        let o = common::pathtune(&a);
-        assert!(
-            matches!(o.status.code(), Some(0 | 2)),
-            "{a:?}: exit {:?}: {}",
-            o.status.code(),
-            String::from_utf8_lossy(&o.stderr)
-        );
-        swept += usize::from(o.status.success());
+        swept += usize::from(exits_0_or_2(&a));
     }
     eprintln!("sweep ranges: {swept} of the command-line sample swept");
     assert!(swept > 0, "no range of the sample was swept");

@@ -282,13 +282,11 @@ fn gallop(samples: &[Sample], hint: usize, pred: impl Fn(&Sample) -> bool) -> us
     }
 }
 
-/// The sample of `lo..hi` nearest to `p` and its squared distance, exactly as a scan of
-/// every sample would find it (the first of equally near ones), evaluating few of them.
-/// The distance from `p` is 1-Lipschitz in arc length along the samples (a chord is no
-/// longer than the arc), so after a sample at distance e, with b the best so far, no
-/// sample less than e - b of arc further on can be nearer than b: the scan jumps there.
-/// It starts from `guess`'s distance, so away from `p` it jumps at once and only the
-/// samples within the best distance plus a spacing of `p` are read one by one.
+/// The squared distance between two points, mm^2.
+fn squared_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
 /// How much farther than the nearest pass in the window a pass nearer the expected arc
 /// may be and still be taken for the via-point's own, mm.
 const REVISIT_SLACK_MM: f64 = 0.5;
@@ -302,10 +300,7 @@ fn local_minimum(
     lo: usize,
     hi: usize,
 ) -> (usize, f64) {
-    let d2 = |k: usize| {
-        let q = samples[k].pos_mm;
-        (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)
-    };
+    let d2 = |k: usize| squared_distance(samples[k].pos_mm, p);
     let mut k = start;
     let mut here = d2(k);
     loop {
@@ -320,6 +315,13 @@ fn local_minimum(
     }
 }
 
+/// The sample of `lo..hi` nearest to `p` and its squared distance, exactly as a scan of
+/// every sample would find it (the first of equally near ones), evaluating few of them.
+/// The distance from `p` is 1-Lipschitz in arc length along the samples (a chord is no
+/// longer than the arc), so after a sample at distance e, with b the best so far, no
+/// sample less than e - b of arc further on can be nearer than b: the scan jumps there.
+/// It starts from `guess`'s distance, so away from `p` it jumps at once and only the
+/// samples within the best distance plus a spacing of `p` are read one by one.
 fn nearest_sample(
     samples: &[Sample],
     p: [f64; 3],
@@ -327,10 +329,7 @@ fn nearest_sample(
     hi: usize,
     guess: usize,
 ) -> (usize, f64) {
-    let d2 = |k: usize| {
-        let q = samples[k].pos_mm;
-        (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)
-    };
+    let d2 = |k: usize| squared_distance(samples[k].pos_mm, p);
     // Less than any rounding of the arcs and distances could make up, mm.
     const MARGIN_MM: f64 = 1e-9;
     let g = guess.clamp(lo, hi - 1);
