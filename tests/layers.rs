@@ -6,6 +6,9 @@
 //! `use crate::{NAME, ...}` groups, and `super::NAME` between files of one folder. A file's
 //! unit tests (from `#[cfg(test)] mod` to its end) may reach higher: the planner's tests
 //! plan the embedded hood.
+//!
+//! And the length of every function in `src/`: under [`MAX_FN_LINES`] lines each, so that
+//! each reads on one screen.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -315,4 +318,91 @@ fn the_check_sees_what_it_is_for() {
     let c = circle(&siblings).expect("a -> b -> a");
     assert_eq!(c.first(), c.last());
     assert!(c.len() == 3, "{c:?}");
+}
+
+/// The most lines a function of `src/` may take, from its `fn` line to its closing brace.
+const MAX_FN_LINES: usize = 99;
+
+/// Each function of a file as (its name, its first line, its length in lines). The code is
+/// rustfmt's, so a body closes on a line that is its `fn` line's indentation and `}`; a
+/// declaration without a body (a trait's) and a one-line function are skipped.
+fn function_lengths(text: &str) -> Vec<(String, usize, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let trimmed = line.trim_start();
+        let indent = &line[..line.len() - trimmed.len()];
+        let Some(at) = trimmed.find("fn ") else {
+            continue;
+        };
+        let before = &trimmed[..at];
+        let qualifiers = before.split_whitespace().all(|w| {
+            w == "pub"
+                || w.starts_with("pub(")
+                || ["const", "async", "unsafe", "extern", "\"C\""].contains(&w)
+        });
+        if !qualifiers || trimmed.starts_with("//") {
+            continue;
+        }
+        let name: String = trimmed[at + 3..]
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        if name.is_empty() {
+            continue;
+        }
+        // The signature's last line: where the body opens, or a `;` or `}` on one line.
+        let Some(open) = (i..lines.len()).find(|&j| {
+            let l = lines[j].trim_end();
+            l.ends_with('{') || l.ends_with(';') || l.ends_with('}')
+        }) else {
+            continue;
+        };
+        if !lines[open].trim_end().ends_with('{') {
+            continue;
+        }
+        let close = format!("{indent}}}");
+        if let Some(end) = (open + 1..lines.len()).find(|&j| lines[j] == close) {
+            out.push((name, i + 1, end - i + 1));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_function_in_src_is_under_the_line_limit() {
+    let files = src();
+    let mut long = Vec::new();
+    let mut counted = 0;
+    for f in &files {
+        for (name, line, len) in function_lengths(&f.text) {
+            counted += 1;
+            if len > MAX_FN_LINES {
+                long.push(format!("src/{}:{line} {name}: {len} lines", f.rel));
+            }
+        }
+    }
+    // The check reads the tree: far fewer functions than `src/` holds means it read none.
+    assert!(counted > 1000, "only {counted} functions found in src/");
+    assert!(
+        long.is_empty(),
+        "over {MAX_FN_LINES} lines (split them by what they do):\n{}",
+        long.join("\n")
+    );
+}
+
+/// The measure itself: a body's lines from `fn` to its brace, a method indented, a trait's
+/// declaration and a one-line function skipped, a `fn` in a comment or a string ignored.
+#[test]
+fn the_function_measure_counts_from_fn_to_its_brace() {
+    let text = "pub fn a(\n    x: u8,\n) -> u8 {\n    x\n}\n\
+                // fn not_one() {\n\
+                impl T {\n    pub(crate) fn b(&self) {\n        if x {\n        }\n    }\n}\n\
+                trait U {\n    fn c(&self);\n}\n\
+                fn d() { 1 }\n\
+                const unsafe fn e() {\n}\n";
+    let got = function_lengths(text);
+    let want = [("a", 1, 5), ("b", 8, 4), ("e", 17, 2)];
+    let got: Vec<(&str, usize, usize)> = got.iter().map(|(n, l, c)| (n.as_str(), *l, *c)).collect();
+    assert_eq!(got, want);
 }

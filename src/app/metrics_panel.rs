@@ -132,112 +132,113 @@ pub const MAX_CORNER_ROWS: usize = 40;
 
 /// The joint-space figures: speed and acceleration use, violations, reachability.
 pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
-    let normal = ui.visuals().text_color();
-    let warn = |bad: bool| {
-        if bad {
-            Color32::from_rgb(255, 90, 90)
-        } else {
-            normal
-        }
-    };
     egui::Grid::new("joint_metrics")
         .num_columns(2)
         .striped(true)
         .spacing([8.0, 3.0])
         .show(ui, |ui| {
-            ui.label("Max joint speed / limit");
-            ui.label(
-                RichText::new(if j.worst_axis == 0 {
-                    "no reachable sample".to_string()
-                } else {
-                    format!(
-                        "{:.0}% (axis {})",
-                        100.0 * j.max_joint_speed_ratio,
-                        j.worst_axis
-                    )
-                })
-                .monospace()
-                .color(warn(j.max_joint_speed_ratio > 1.0)),
+            let speed = if j.worst_axis == 0 {
+                "no reachable sample".to_string()
+            } else {
+                format!(
+                    "{:.0}% (axis {})",
+                    100.0 * j.max_joint_speed_ratio,
+                    j.worst_axis
+                )
+            };
+            flagged_row(
+                ui,
+                "Max joint speed / limit",
+                speed,
+                j.max_joint_speed_ratio > 1.0,
             );
-            ui.end_row();
-            ui.label("Max joint accel. / limit");
-            ui.label(
-                RichText::new(format!("{:.0}%", 100.0 * j.max_joint_accel_ratio))
-                    .monospace()
-                    .color(warn(j.max_joint_accel_ratio > 1.0)),
+            flagged_row(
+                ui,
+                "Max joint accel. / limit",
+                format!("{:.0}%", 100.0 * j.max_joint_accel_ratio),
+                j.max_joint_accel_ratio > 1.0,
             );
-            ui.end_row();
-            ui.label("Samples over a limit");
             let first = j.first_violation.map_or(String::new(), |(k, _)| {
                 format!(" (from {:.2} s)", k as f64 * ts_s)
             });
-            ui.label(
-                RichText::new(format!("{}{first}", j.joint_limit_violations))
-                    .monospace()
-                    .color(warn(j.joint_limit_violations > 0)),
+            flagged_row(
+                ui,
+                "Samples over a limit",
+                format!("{}{first}", j.joint_limit_violations),
+                j.joint_limit_violations > 0,
             );
-            ui.end_row();
-            ui.label("Unreachable samples");
-            ui.label(
-                RichText::new(j.unreachable_samples.to_string())
-                    .monospace()
-                    .color(warn(j.unreachable_samples > 0)),
+            flagged_row(
+                ui,
+                "Unreachable samples",
+                j.unreachable_samples.to_string(),
+                j.unreachable_samples > 0,
             );
-            ui.end_row();
-            if let (Some(b), Some(r)) = (j.time_optimal_bound_s, j.time_optimal_ratio) {
-                ui.label("Time-optimal bound")
-                    .on_hover_text("The least cycle time along this path within the joints' speed and acceleration limits, the process speed and the tool's acceleration (TOPP-RA); the plan's time over it");
-                ui.label(RichText::new(format!("{b:.2} s (plan {r:.3}x)")).monospace());
-                ui.end_row();
-                for (z, over) in j.zone_time_over_bound_s.iter().enumerate() {
-                    ui.label(format!("  zone {}", z + 1))
-                        .on_hover_text("The plan's time across the zone over the bound's across it: what slowing the zone whole costs");
-                    // Short, so that the panel keeps its width: the words are the hover's.
-                    let words = crate::report::zone_over_bound(*over);
-                    let text = if *over < -0.005 {
-                        format!("under by {:.2} s", -over)
-                    } else {
-                        words.replace(" across it", "")
-                    };
-                    ui.label(RichText::new(text).monospace()).on_hover_text(words);
-                    ui.end_row();
-                }
-            }
-            ui.label("Wrist-singular samples");
-            ui.label(
-                RichText::new(j.wrist_singular_samples.to_string())
-                    .monospace()
-                    .color(warn(j.wrist_singular_samples > 0)),
+            bound_rows(ui, j);
+            flagged_row(
+                ui,
+                "Wrist-singular samples",
+                j.wrist_singular_samples.to_string(),
+                j.wrist_singular_samples > 0,
             );
-            ui.end_row();
-            // Two short rows a breach: one long row widened the panel past the window,
-            // and the panels laid out after it with it.
-            for b in &j.range_breaches {
-                ui.label(format!("Axis {} out of range", b.axis));
-                ui.label(
-                    RichText::new(format!(
-                        "{:.1}° ({}..{})",
-                        b.worst_deg,
-                        crate::words::bounded(b.min_deg),
-                        crate::words::bounded(b.max_deg),
-                    ))
-                    .monospace()
-                    .color(warn(true)),
-                );
-                ui.end_row();
-                ui.label("");
-                ui.label(
-                    RichText::new(format!(
-                        "{:.2}-{:.2} s",
-                        b.first_sample as f64 * ts_s,
-                        b.last_sample as f64 * ts_s
-                    ))
-                    .monospace()
-                    .color(warn(true)),
-                );
-                ui.end_row();
-            }
+            breach_rows(ui, j, ts_s);
         });
+}
+
+/// One row of a grid: its label and its value in monospace, red when `bad`.
+fn flagged_row(ui: &mut egui::Ui, label: &str, value: String, bad: bool) {
+    ui.label(label);
+    let text = RichText::new(value).monospace();
+    ui.label(if bad {
+        text.color(Color32::from_rgb(255, 90, 90))
+    } else {
+        text
+    });
+    ui.end_row();
+}
+
+/// The time-optimal bound and, a row a zone, the plan's time over it across the zone.
+fn bound_rows(ui: &mut egui::Ui, j: &crate::robot::JointMetrics) {
+    let (Some(b), Some(r)) = (j.time_optimal_bound_s, j.time_optimal_ratio) else {
+        return;
+    };
+    ui.label("Time-optimal bound")
+        .on_hover_text("The least cycle time along this path within the joints' speed and acceleration limits, the process speed and the tool's acceleration (TOPP-RA); the plan's time over it");
+    ui.label(RichText::new(format!("{b:.2} s (plan {r:.3}x)")).monospace());
+    ui.end_row();
+    for (z, over) in j.zone_time_over_bound_s.iter().enumerate() {
+        ui.label(format!("  zone {}", z + 1))
+            .on_hover_text("The plan's time across the zone over the bound's across it: what slowing the zone whole costs");
+        // Short, so that the panel keeps its width: the words are the hover's.
+        let words = crate::report::zone_over_bound(*over);
+        let text = if *over < -0.005 {
+            format!("under by {:.2} s", -over)
+        } else {
+            words.replace(" across it", "")
+        };
+        ui.label(RichText::new(text).monospace())
+            .on_hover_text(words);
+        ui.end_row();
+    }
+}
+
+/// Two short rows a joint range breach: one long row widened the panel past the window,
+/// and the panels laid out after it with it.
+fn breach_rows(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
+    for b in &j.range_breaches {
+        let range = format!(
+            "{:.1}° ({}..{})",
+            b.worst_deg,
+            crate::words::bounded(b.min_deg),
+            crate::words::bounded(b.max_deg),
+        );
+        flagged_row(ui, &format!("Axis {} out of range", b.axis), range, true);
+        let when = format!(
+            "{:.2}-{:.2} s",
+            b.first_sample as f64 * ts_s,
+            b.last_sample as f64 * ts_s
+        );
+        flagged_row(ui, "", when, true);
+    }
 }
 
 /// The recorded log against the plan: lag, deviation, offset, speed error.

@@ -180,36 +180,7 @@ impl App {
             }
             None => false,
         };
-        let (mut settings, mut notes) = if start.ephemeral {
-            (Settings::default(), Vec::new())
-        } else {
-            native::saved_settings(cc.storage)
-        };
-        // egui's own saved zoom: 0 (or NaN) would break every layout.
-        let zoom = cc.egui_ctx.zoom_factor();
-        if !(zoom.is_finite() && (0.25..=5.0).contains(&zoom)) {
-            cc.egui_ctx.set_zoom_factor(1.0);
-            notes.push(format!("zoom factor {zoom}"));
-        }
-        if let Some(p) = start.params {
-            settings.params = p;
-        }
-        if let Some(t) = start.plot_tab {
-            settings.plot_tab = t;
-        }
-        if let Some(a) = start.show_arrows {
-            settings.show_arrows = a;
-        }
-        if let Some(f) = start.show_frames {
-            settings.show_frames = f;
-        }
-        if let Some(r) = start.show_robot {
-            settings.show_robot = r;
-        }
-        // A part given by normals arrives tipped as the command line asked.
-        if start.part.normals.is_some() {
-            settings.tip = start.part.tip;
-        }
+        let (settings, notes) = start_settings(cc, &start);
         let mut app = Self {
             camera: OrbitCamera::default(),
             via: Arc::new(start.part.via.clone()),
@@ -611,4 +582,44 @@ impl App {
             self.scene_key = Some(key);
         }
     }
+}
+
+/// The settings a window starts on: the saved ones (the defaults for an ephemeral window),
+/// with what the command line gave over them, and the names of the saved settings that
+/// could not be used.
+fn start_settings(
+    cc: &eframe::CreationContext<'_>,
+    start: &StartOptions,
+) -> (Settings, Vec<String>) {
+    let (mut settings, mut notes) = if start.ephemeral {
+        (Settings::default(), Vec::new())
+    } else {
+        native::saved_settings(cc.storage)
+    };
+    // egui's own saved zoom: 0 (or NaN) would break every layout.
+    let zoom = cc.egui_ctx.zoom_factor();
+    if !(zoom.is_finite() && (0.25..=5.0).contains(&zoom)) {
+        cc.egui_ctx.set_zoom_factor(1.0);
+        notes.push(format!("zoom factor {zoom}"));
+    }
+    if let Some(p) = start.params.clone() {
+        settings.params = p;
+    }
+    if let Some(t) = start.plot_tab {
+        settings.plot_tab = t;
+    }
+    if let Some(a) = start.show_arrows {
+        settings.show_arrows = a;
+    }
+    if let Some(f) = start.show_frames {
+        settings.show_frames = f;
+    }
+    if let Some(r) = start.show_robot {
+        settings.show_robot = r;
+    }
+    // A part given by normals arrives tipped as the command line asked.
+    if start.part.normals.is_some() {
+        settings.tip = start.part.tip;
+    }
+    (settings, notes)
 }

@@ -154,6 +154,39 @@ const FRONT: Color32 = Color32::from_gray(220);
 
 /// The tab: its buttons, then the plot; pushes what was asked for onto `actions`.
 pub fn tradeoffs_ui(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action>) {
+    sweep_buttons(ui, view, actions);
+    let Some(rows) = view.rows else {
+        ui.label("No sweep yet.");
+        ui.allocate_space(ui.available_size());
+        return;
+    };
+    let ok: Vec<&Row> = rows.iter().filter(|r| r.error.is_none()).collect();
+    let response = front_plot(ui, &ok, view.current_figures);
+    // The point nearest the pointer, within 12 points on screen.
+    let nearest = response.response.hover_pos().and_then(|at| {
+        ok.iter()
+            .map(|r| {
+                let pos = response
+                    .transform
+                    .position_from_point(&PlotPoint::new(r.total_time_s, r.max_path_error_mm));
+                (pos.distance(at), *r)
+            })
+            .filter(|(d, _)| *d < 12.0)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, r)| r)
+    });
+    let Some(row) = nearest else { return };
+    let clicked = response.response.clicked();
+    response
+        .response
+        .on_hover_text_at_pointer(describe(row, view.current));
+    if clicked {
+        actions.push(Action::ApplyTradeoff(row.index));
+    }
+}
+
+/// Run sweep, or the progress of the one running with its Cancel.
+fn sweep_buttons(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| match view.progress {
         Some((done, total)) => {
             ui.add(
@@ -179,18 +212,21 @@ pub fn tradeoffs_ui(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action
             ui.label("click a point to apply its parameters");
         }
     });
-    let Some(rows) = view.rows else {
-        ui.label("No sweep yet.");
-        ui.allocate_space(ui.available_size());
-        return;
-    };
-    let ok: Vec<&Row> = rows.iter().filter(|r| r.error.is_none()).collect();
+}
+
+/// The plans as points on cycle time against path error, coloured by the joints' use,
+/// the front ringed and joined, the current plan a diamond.
+fn front_plot(
+    ui: &mut egui::Ui,
+    ok: &[&Row],
+    current: Option<[f64; 3]>,
+) -> egui_plot::PlotResponse<()> {
     // Room right of the points for the legend.
     let top = ok.iter().map(|r| r.max_path_error_mm).fold(0.0, f64::max);
     let (fastest, slowest) = ok.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| {
         (a.min(r.total_time_s), b.max(r.total_time_s))
     });
-    let response = Plot::new("trade-offs")
+    Plot::new("trade-offs")
         .legend(Legend::default())
         .include_y(0.0)
         .include_y(top * 1.15 + 1e-3)
@@ -241,7 +277,7 @@ pub fn tradeoffs_ui(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action
                     .color(FRONT)
                     .allow_band(false),
             );
-            if let Some([t, e, _]) = view.current_figures {
+            if let Some([t, e, _]) = current {
                 p.points(
                     Points::new("current plan", vec![[t, e]])
                         .shape(MarkerShape::Diamond)
@@ -250,28 +286,7 @@ pub fn tradeoffs_ui(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action
                         .color(Color32::WHITE),
                 );
             }
-        });
-    // The point nearest the pointer, within 12 points on screen.
-    let nearest = response.response.hover_pos().and_then(|at| {
-        ok.iter()
-            .map(|r| {
-                let pos = response
-                    .transform
-                    .position_from_point(&PlotPoint::new(r.total_time_s, r.max_path_error_mm));
-                (pos.distance(at), *r)
-            })
-            .filter(|(d, _)| *d < 12.0)
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, r)| r)
-    });
-    let Some(row) = nearest else { return };
-    let clicked = response.response.clicked();
-    response
-        .response
-        .on_hover_text_at_pointer(describe(row, view.current));
-    if clicked {
-        actions.push(Action::ApplyTradeoff(row.index));
-    }
+        })
 }
 
 /// A row's parameters and figures, for its tooltip.

@@ -8,7 +8,8 @@
 //! for 34 s after Ctrl-C. (`sweep` has its own handler: it stops between plans and writes
 //! the rows done.)
 
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// Held while outputs are written; the handler takes it before ending the process.
 static GATE: Mutex<()> = Mutex::new(());
@@ -27,4 +28,17 @@ pub fn exit_on_interrupt() {
 pub fn while_writing<T>(write: impl FnOnce() -> T) -> T {
     let _held = GATE.lock();
     write()
+}
+
+/// For `sweep`: Ctrl-C raises the flag returned, which the sweep reads between plans; a
+/// second Ctrl-C while the first is handled ends the process as usual.
+pub fn stop_flag_on_interrupt() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    stop
 }

@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand};
 
 mod import;
 mod interrupt;
+pub mod reference;
 mod sweep;
 #[cfg(feature = "gui")]
 mod window;
@@ -66,7 +67,8 @@ pub enum Command {
 /// The plan options shared by every command.
 #[derive(Args, Debug, Clone, Default)]
 pub struct PlanArgs {
-    /// Via-point CSV (default: the embedded hood).
+    /// Via-point CSV or robot program: .pdl, .mod/.prg/.modx/.sys, .src, .ls,
+    /// .nc/.gcode/.ngc/.tap (default: the embedded hood).
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
     /// The thesis's unitless Velocity, 1..5 (default 1.2): the cruise of equation (3.28),

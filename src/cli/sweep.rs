@@ -3,8 +3,6 @@
 //! ending the sweep with what is done written.
 
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use clap::Args;
@@ -21,7 +19,8 @@ use crate::words::counted;
 /// or one value.
 #[derive(Args, Debug, Clone)]
 pub struct SweepCmd {
-    /// Via-point CSV (default: the embedded hood).
+    /// Via-point CSV or robot program: .pdl, .mod/.prg/.modx/.sys, .src, .ls,
+    /// .nc/.gcode/.ngc/.tap (default: the embedded hood).
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
     /// Robot description (TOML) for the joints' figures (default: the NJ130-2.6).
@@ -157,7 +156,8 @@ impl SweepCmd {
     }
 }
 
-pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
+/// The outputs named: none of them an input or each other, each one free to write.
+fn check_outputs(cmd: &SweepCmd) -> Result<(), Failure> {
     let named: Vec<(&'static str, PathBuf)> = [("--csv", &cmd.csv), ("--json", &cmd.json)]
         .into_iter()
         .filter_map(|(f, p)| p.clone().map(|p| (f, p)))
@@ -174,6 +174,11 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
             atomic_write::check(p, cmd.force)?;
         }
     }
+    Ok(())
+}
+
+pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
+    check_outputs(cmd)?;
     let (part, robot) = cmd.load()?;
     let zones = part.via.zones().len();
     let axes = cmd.axes(zones)?;
@@ -181,16 +186,7 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     // Ctrl-C is taken before the estimate is said, so that it stops the sweep from the
     // moment the user reads how long it would take (it was taken after, and a Ctrl-C at
     // once killed the process outright on a loaded machine).
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        // A second Ctrl-C while the first is handled ends the process as usual.
-        let _ = ctrlc::set_handler(move || {
-            if stop.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-        });
-    }
+    let stop = super::interrupt::stop_flag_on_interrupt();
     if let Some(w) = cost_warning(&part, &grid, robot.as_ref()) {
         super::warn(&w);
     }

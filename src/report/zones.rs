@@ -10,6 +10,29 @@ use crate::words::counted;
 /// `line_of` turns a via-point index into its line in the part's file.
 pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String {
     let mut out = String::from("Automatic re-orientation frequency:\n");
+    out += &zone_lines(a);
+    out += &lowered_lines(a);
+    out += &cycle_line(a);
+    if let Some(f) = a.sample_cap_floor_hz {
+        out += &format!(
+            "  no zone went slower than {f:.2} Hz: slower zones would pass the {} samples a plan may have\n",
+            planner::MAX_SAMPLES
+        );
+    }
+    out += &format!(
+        "  samples over a joint limit: {} before, {} after\n",
+        a.violations_before, a.violations
+    );
+    if a.violations_outside_zones > 0 {
+        out += &outside_lines(a, line_of);
+        out += &what_would_pass(a);
+    }
+    out
+}
+
+/// One line a zone: its frequency, and why it is still over a limit if it is.
+fn zone_lines(a: &AutoReorient) -> String {
+    let mut out = String::new();
     for z in &a.zones {
         out += &format!(
             "  zone {}: {:.1} Hz{}\n",
@@ -24,6 +47,12 @@ pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String
             }
         );
     }
+    out
+}
+
+/// The accelerations the search lowered: the tool's for the zones' ramps, the end ramps'.
+fn lowered_lines(a: &AutoReorient) -> String {
+    let mut out = String::new();
     if let Some(l) = &a.tool_accel_lowered {
         let zones: Vec<String> = l.zones.iter().map(|z| (z + 1).to_string()).collect();
         let (noun, its) = if zones.len() == 1 {
@@ -47,24 +76,29 @@ pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String
             a.violations_on_end_ramps
         );
     }
+    out
+}
+
+/// The cycle time, against every zone at the technological floor where that is known.
+fn cycle_line(a: &AutoReorient) -> String {
     let saved = a.thesis_setting_total_time_s - a.total_time_s;
     if a.zones.is_empty() {
         // Nothing to compare with: the part has no zone to slow.
-        out += &format!(
+        format!(
             "  no re-orientation zone: cycle time {:.2} s; {} tried\n",
             a.total_time_s,
             counted(a.plans_evaluated, "plan")
-        );
+        )
     } else if saved.is_nan() {
-        out += &format!(
+        format!(
             "  cycle time {:.2} s (every zone at {} Hz would pass the {} samples a plan may have); {} tried\n",
             a.total_time_s,
             TECH_FLOOR_HZ,
             planner::MAX_SAMPLES,
             counted(a.plans_evaluated, "plan")
-        );
+        )
     } else {
-        out += &format!(
+        format!(
             "  cycle time {:.2} s, {:.2} s {} than with every zone at {} Hz ({:.2} s); {} tried\n",
             a.total_time_s,
             saved.abs(),
@@ -72,62 +106,57 @@ pub fn zone_search(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String
             TECH_FLOOR_HZ,
             a.thesis_setting_total_time_s,
             counted(a.plans_evaluated, "plan")
-        );
+        )
     }
-    if let Some(f) = a.sample_cap_floor_hz {
-        out += &format!(
-            "  no zone went slower than {f:.2} Hz: slower zones would pass the {} samples a plan may have\n",
-            planner::MAX_SAMPLES
-        );
-    }
-    out += &format!(
-        "  samples over a joint limit: {} before, {} after\n",
-        a.violations_before, a.violations
+}
+
+/// The stretches of the technological path still over a limit, with their lines.
+fn outside_lines(a: &AutoReorient, line_of: &dyn Fn(usize) -> usize) -> String {
+    let (remain, them) = if a.violations_outside_zones == 1 {
+        ("remains", "it")
+    } else {
+        ("remain", "them")
+    };
+    let mut out = format!(
+        "  {} over a joint limit {remain} on the technological path (no zone frequency changes {them}):\n",
+        counted(a.violations_outside_zones, "sample"),
     );
-    if a.violations_outside_zones > 0 {
-        let (remain, them) = if a.violations_outside_zones == 1 {
-            ("remains", "it")
-        } else {
-            ("remain", "them")
-        };
+    for s in a.outside.iter().take(8) {
         out += &format!(
-            "  {} over a joint limit {remain} on the technological path (no zone frequency changes {them}):\n",
-            counted(a.violations_outside_zones, "sample"),
+            "    {:.3}-{:.3} s, via-point lines {}-{}: {}\n",
+            s.from_s,
+            s.to_s,
+            line_of(s.first_via),
+            line_of(s.last_via),
+            s.limit
         );
-        for s in a.outside.iter().take(8) {
-            out += &format!(
-                "    {:.3}-{:.3} s, via-point lines {}-{}: {}\n",
-                s.from_s,
-                s.to_s,
-                line_of(s.first_via),
-                line_of(s.last_via),
-                s.limit
-            );
-        }
-        if a.outside.len() > 8 {
-            out += &format!(
-                "    ... and {}\n",
-                counted(a.outside.len() - 8, "more stretch")
-            );
-        }
-        if a.params.speed_mm_s.is_some() {
-            match a.passing_speed_mm_s {
-                Some(v) => {
-                    out += &format!("  what would pass: a process speed of {v:.1} mm/s or lower\n")
-                }
-                None => out += "  no process speed in range passes\n",
-            }
-            return out;
-        }
-        match a.passing_velocity {
-            Some(v) => out += &format!("  what would pass: Velocity {v:.2} or lower\n"),
-            None => out += "  no Velocity in range passes at this frequency\n",
-        }
-        match a.passing_freq_hz {
-            Some(f) => out += &format!("  or: the technological frequency at {f:.1} Hz or lower\n"),
-            None => out += "  no technological frequency down to the floor passes\n",
-        }
     }
+    if a.outside.len() > 8 {
+        out += &format!(
+            "    ... and {}\n",
+            counted(a.outside.len() - 8, "more stretch")
+        );
+    }
+    out
+}
+
+/// What would clear the technological path: a lower process speed when one was asked,
+/// else a lower Velocity or technological frequency.
+fn what_would_pass(a: &AutoReorient) -> String {
+    if a.params.speed_mm_s.is_some() {
+        return match a.passing_speed_mm_s {
+            Some(v) => format!("  what would pass: a process speed of {v:.1} mm/s or lower\n"),
+            None => "  no process speed in range passes\n".into(),
+        };
+    }
+    let mut out = match a.passing_velocity {
+        Some(v) => format!("  what would pass: Velocity {v:.2} or lower\n"),
+        None => "  no Velocity in range passes at this frequency\n".into(),
+    };
+    out += &match a.passing_freq_hz {
+        Some(f) => format!("  or: the technological frequency at {f:.1} Hz or lower\n"),
+        None => "  no technological frequency down to the floor passes\n".into(),
+    };
     out
 }
 

@@ -173,19 +173,7 @@ pub fn read(file: &str, text: &str, opts: &ReadOptions) -> Result<Program, Point
             }
         }
     }
-    if !unread.is_empty() {
-        let shown: Vec<&String> = unread.iter().take(8).collect();
-        warnings.push(format!(
-            "{file}: {} not read (cutter compensation, canned cycles and the like): {}{}",
-            crate::words::counted(unread.len(), "word"),
-            shown
-                .iter()
-                .map(|s| s.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
-            if unread.len() > 8 { ", ..." } else { "" }
-        ));
-    }
+    warnings.extend(unread_warning(file, &unread));
     Ok(Program {
         file: file.into(),
         steps,
@@ -193,6 +181,20 @@ pub fn read(file: &str, text: &str, opts: &ReadOptions) -> Result<Program, Point
         warnings,
         ..Program::default()
     })
+}
+
+/// One warning naming the words no move takes (the first eight of them), if any.
+fn unread_warning(file: &str, unread: &[String]) -> Option<String> {
+    if unread.is_empty() {
+        return None;
+    }
+    let shown: Vec<&str> = unread.iter().take(8).map(String::as_str).collect();
+    Some(format!(
+        "{file}: {} not read (cutter compensation, canned cycles and the like): {}{}",
+        crate::words::counted(unread.len(), "word"),
+        shown.join(", "),
+        if unread.len() > 8 { ", ..." } else { "" }
+    ))
 }
 
 /// The integer of a G word (`G1`, `G01`, `G1.0`); none for a fraction (`G64.1`).
