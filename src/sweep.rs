@@ -188,9 +188,12 @@ pub struct Row {
     pub max_path_error_mm: f64,
     pub via_points_out_of_tolerance: usize,
     pub corner_slowdowns: usize,
-    /// The largest joint speed and acceleration over their limits (0 without a robot).
+    /// The tool's largest jerk, m/s^3 (the third difference of its positions).
+    pub max_jerk_m_s3: f64,
+    /// The largest joint speed, acceleration and jerk over their limits (0 without a robot).
     pub max_joint_speed_ratio: f64,
     pub max_joint_accel_ratio: f64,
+    pub max_joint_jerk_ratio: f64,
     /// Samples over a joint limit (0 without a robot).
     pub joint_limit_violations: usize,
     /// On the Pareto front ([`pareto`]).
@@ -252,8 +255,10 @@ pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize)
         max_path_error_mm: f64::NAN,
         via_points_out_of_tolerance: 0,
         corner_slowdowns: 0,
+        max_jerk_m_s3: f64::NAN,
         max_joint_speed_ratio: 0.0,
         max_joint_accel_ratio: 0.0,
+        max_joint_jerk_ratio: 0.0,
         joint_limit_violations: 0,
         pareto: false,
     };
@@ -269,10 +274,12 @@ pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize)
     row.max_path_error_mm = m.max_path_error_mm;
     row.via_points_out_of_tolerance = m.via_points_out_of_tolerance;
     row.corner_slowdowns = m.corner_slowdown_count;
+    row.max_jerk_m_s3 = m.max_jerk_m_s3;
     if let Some(r) = robot {
         let j = joint_path::solve(&plan, r).metrics;
         row.max_joint_speed_ratio = j.max_joint_speed_ratio;
         row.max_joint_accel_ratio = j.max_joint_accel_ratio;
+        row.max_joint_jerk_ratio = j.max_joint_jerk_ratio;
         row.joint_limit_violations = j.joint_limit_violations;
     }
     row

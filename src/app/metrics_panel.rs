@@ -158,6 +158,12 @@ pub fn joints_ui(ui: &mut egui::Ui, j: &crate::robot::JointMetrics, ts_s: f64) {
                 format!("{:.0}%", 100.0 * j.max_joint_accel_ratio),
                 j.max_joint_accel_ratio > 1.0,
             );
+            flagged_row(
+                ui,
+                "Max joint jerk / limit",
+                format!("{:.0}%", 100.0 * j.max_joint_jerk_ratio),
+                j.max_joint_jerk_ratio > 1.0,
+            );
             let first = j.first_violation.map_or(String::new(), |(k, _)| {
                 format!(" (from {:.2} s)", k as f64 * ts_s)
             });

@@ -1,4 +1,4 @@
-//! The metrics as the thesis's tables 3.5 and 3.7 (text) and as the metrics JSON (README, "Outputs").
+//! The metrics as the thesis's tables 3.5 and 3.7 (text) and as the metrics JSON (docs/files.md, "Outputs").
 
 use crate::planner::{Metrics, Params, Plan};
 use crate::recorded::{Comparison, Recorded};
@@ -250,6 +250,15 @@ pub fn joint_table(robot: &str, j: &JointMetrics, ts_s: f64) -> String {
     out += &format!(
         "  Max joint acceleration / limit      {:.0}%\n",
         j.max_joint_accel_ratio * 100.0
+    );
+    let jerks: Vec<String> = j
+        .max_joint_jerk_ratio_per_axis
+        .iter()
+        .map(|r| format!("{:.0}%", r * 100.0))
+        .collect();
+    out += &format!(
+        "  Max joint jerk / limit (axes 1-6)   {}\n",
+        jerks.join(" ")
     );
     out += &format!(
         "  Samples over a joint limit          {}",

@@ -41,6 +41,12 @@ pub struct JointMetrics {
     pub max_joint_speed_ratio_per_axis: [f64; 6],
     /// Largest |q ddot| / limit over all axes and samples.
     pub max_joint_accel_ratio: f64,
+    /// Largest |q dddot| / limit over all axes and samples, the jerk taken as the third
+    /// difference (q[i+1] - 3 q[i] + 3 q[i-1] - q[i-2]) / Ts^3 (the change of the
+    /// acceleration's central second difference over one period), where the four samples
+    /// are reachable: the same differencing as the tool's `max_jerk_m_s3`.
+    pub max_joint_jerk_ratio: f64,
+    pub max_joint_jerk_ratio_per_axis: [f64; 6],
     /// Samples where some axis exceeds its speed, acceleration or position limit.
     pub joint_limit_violations: usize,
     pub unreachable_samples: usize,
@@ -592,6 +598,8 @@ fn against_limits(
     let c = columns(&q, &reachable, &scale);
     metrics.max_joint_speed_ratio_per_axis = c.top_speed;
     metrics.max_joint_accel_ratio = c.top_accel.into_iter().fold(0.0, f64::max);
+    metrics.max_joint_jerk_ratio_per_axis = c.top_jerk;
+    metrics.max_joint_jerk_ratio = c.top_jerk.into_iter().fold(0.0, f64::max);
     // The first sample over a limit, with its first axis over (0 where unreachable).
     metrics.first_violation = c.violation.iter().position(|v| *v).map(|i| {
         let over = scale.over(&scale.speed(&c.speed[i]), &scale.accel(&c.accel[i]), &q[i]);
@@ -631,9 +639,11 @@ fn against_limits(
 struct Scale {
     inv_speed: [f64; 6],
     inv_accel: [f64; 6],
+    inv_jerk: [f64; 6],
     range: [(f64, f64); 6],
     inv_ts: f64,
     inv_ts2: f64,
+    inv_ts3: f64,
 }
 
 impl Scale {
@@ -641,6 +651,7 @@ impl Scale {
         Self {
             inv_speed: std::array::from_fn(|a| 1.0 / limits[a].max_speed_deg_s.to_radians()),
             inv_accel: std::array::from_fn(|a| 1.0 / limits[a].max_accel_deg_s2.to_radians()),
+            inv_jerk: std::array::from_fn(|a| 1.0 / limits[a].max_jerk_deg_s3.to_radians()),
             range: std::array::from_fn(|a| {
                 (
                     limits[a].min_deg.to_radians(),
@@ -649,6 +660,7 @@ impl Scale {
             }),
             inv_ts: 1.0 / ts,
             inv_ts2: 1.0 / (ts * ts),
+            inv_ts3: 1.0 / (ts * ts * ts),
         }
     }
 
@@ -679,6 +691,7 @@ struct Columns {
     violation: Vec<bool>,
     top_speed: [f64; 6],
     top_accel: [f64; 6],
+    top_jerk: [f64; 6],
 }
 
 /// One pass writing every output at its index, so the samples are read once while in
@@ -701,7 +714,7 @@ fn columns(q: &[[f64; 6]], reachable: &[bool], scale: &Scale) -> Columns {
         .map(|(((s, a), r), v)| (s, a, r, v))
         .collect();
     let tops = on_threads(runs, |(mut s, mut a, mut r, mut v)| {
-        let (mut top_speed, mut top_accel) = ([0.0f64; 6], [0.0f64; 6]);
+        let (mut top_speed, mut top_accel, mut top_jerk) = ([0.0f64; 6], [0.0f64; 6], [0.0f64; 6]);
         for i in s.first()..s.first() + s.len() {
             let qd: [f64; 6] = match i {
                 0 => [0.0; 6],
@@ -724,19 +737,29 @@ fn columns(q: &[[f64; 6]], reachable: &[bool], scale: &Scale) -> Columns {
             v.push(!reachable[i] | over);
             top_speed = std::array::from_fn(|x| top_speed[x].max(rs[x]));
             top_accel = std::array::from_fn(|x| top_accel[x].max(ra[x]));
+            if i >= 2
+                && i + 1 < n
+                && reachable[i + 1] & reachable[i] & reachable[i - 1] & reachable[i - 2]
+            {
+                top_jerk = std::array::from_fn(|x| {
+                    let d3 = q[i + 1][x] - 3.0 * q[i][x] + 3.0 * q[i - 1][x] - q[i - 2][x];
+                    top_jerk[x].max(d3.abs() * scale.inv_ts3 * scale.inv_jerk[x])
+                });
+            }
         }
-        (top_speed, top_accel)
+        (top_speed, top_accel, top_jerk)
     });
     // The larger of the halves' maxima: the maxima of the whole, whatever the order.
     let larger = |m: [f64; 6], t: [f64; 6]| -> [f64; 6] { std::array::from_fn(|x| m[x].max(t[x])) };
-    let (top_speed, top_accel) = tops
+    let (top_speed, top_accel, top_jerk) = tops
         .into_iter()
-        .fold(([0.0; 6], [0.0; 6]), |(s, a), (ts, ta)| {
-            (larger(s, ts), larger(a, ta))
+        .fold(([0.0; 6], [0.0; 6], [0.0; 6]), |(s, a, j), (ts, ta, tj)| {
+            (larger(s, ts), larger(a, ta), larger(j, tj))
         });
     Columns {
         top_speed,
         top_accel,
+        top_jerk,
         speed: speed.finish("joint speeds"),
         accel: accel.finish("joint accelerations"),
         speed_ratio: speed_ratio.finish("joint speed ratios"),
@@ -787,6 +810,14 @@ mod tests {
                     (m.max_joint_speed_ratio, m.worst_axis, m.worst_sample) = (r, a + 1, i);
                 }
                 m.max_joint_accel_ratio = m.max_joint_accel_ratio.max(ra);
+                if i >= 2 && i + 1 < n && (i - 2..=i + 1).all(|k| reachable[k]) {
+                    let jerk = q[i + 1][a] - 3.0 * q[i][a] + 3.0 * q[i - 1][a] - q[i - 2][a];
+                    let rj = jerk.abs()
+                        * (1.0 / (ts * ts * ts))
+                        * (1.0 / l.max_jerk_deg_s3.to_radians());
+                    m.max_joint_jerk_ratio_per_axis[a] = m.max_joint_jerk_ratio_per_axis[a].max(rj);
+                    m.max_joint_jerk_ratio = m.max_joint_jerk_ratio.max(rj);
+                }
                 ratio = ratio.max(r);
             }
             speed_ratio.push(ratio);
