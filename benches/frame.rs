@@ -4,7 +4,7 @@
 //! render) beside the floor of an empty window; the window's panels are tessellated within
 //! its step, by the plugin that hands them to `render::ui_meshes`. `LP_NUM_THREADS=1|2|4` and
 //! `WGPU_BACKEND=gl` (llvmpipe through GL) run the same bench on the other configurations
-//! the README's breakdown compares.
+//! docs/performance.md's breakdown compares.
 
 /// The binary's allocator (see src/main.rs).
 #[global_allocator]

@@ -1,5 +1,5 @@
 //! Replan cost: the hood at the defaults and with a 20 Hz zone (goals 0.3 and 0.6 ms; the
-//! README's figures say where they stand), and synthetic parts of 1 000, 10 000 and
+//! figures of docs/performance.md say where they stand), and synthetic parts of 1 000, 10 000 and
 //! 100 000 via-points, whose throughput criterion prints (goal 30 M samples/s).
 
 /// The binary's allocator (see src/main.rs).

@@ -1,4 +1,4 @@
-//! What the program means (README, "Move types, blends and the tool's spin"): seeded
+//! What the program means (docs/speed-and-corners.md): seeded
 //! program families of lines and arcs, measured against the program's own geometry at every
 //! sample, with that geometry computed here, independently of the planner's: rasters with
 //! `fine` and `zN` corners, arcs of 2-500 mm radius, mixed lines and arcs, lifts of 5-15 mm

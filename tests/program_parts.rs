@@ -4,7 +4,8 @@
 //! technological sample away from the plan's departures (the start and stop ramps and the
 //! corners it reports) within 1 % of the speed asked, no sample's acceleration (tangential
 //! and centripetal) over the tool's limit, every via-point within the tolerance.
-//! `PATHTUNE_SEED` / `PATHTUNE_CASES` (default 400 parts a family) choose the parts.
+//! `PATHTUNE_SEED` / `PATHTUNE_CASES` (default 400 parts a family) choose the parts, which
+//! are planned on every core (each part's plan and checks alone; one tally a family).
 
 mod common;
 
@@ -12,13 +13,13 @@ use common::programs::{FAMILIES, Tally, check, program};
 use pathtune::planner::{Params, plan};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
 
 #[test]
 fn program_like_parts_hold_the_process_speed_within_the_tool_acceleration() {
     let (seed, cases) = common::seed_and_cases(400);
     for (family, name) in FAMILIES.iter().enumerate() {
-        let mut tally = Tally::default();
-        for case in 0..cases as u64 {
+        let tally = (0..cases as u64).into_par_iter().map(|case| {
             let s = seed
                 .wrapping_add(case)
                 .wrapping_add(1_000_003 * family as u64);
@@ -38,8 +39,11 @@ fn program_like_parts_hold_the_process_speed_within_the_tool_acceleration() {
                 part.via.len()
             );
             let p = plan(&part.via, &params).unwrap_or_else(|e| panic!("{ctx}: {e}"));
+            let mut tally = Tally::default();
             check(&p, &params, &ctx, &mut tally);
-        }
+            tally
+        });
+        let tally = tally.reduce(Tally::default, Tally::merged);
         eprintln!(
             "{name}: {} parts, {} with corners slowed for ({} corners); worst speed error \
              {:.3} %, acceleration {:.4} of the limit, via-point error {:.3} of the tolerance",

@@ -1,4 +1,4 @@
-//! The command line (README, "The command line"): parses into plain structs and calls the library.
+//! The command line (docs/command-line.md, docs/cli.md): parses into plain structs and calls the library.
 //! Exit status: 0 done, 2 bad input or parameter, 1 any other failure.
 
 use std::io::Write;

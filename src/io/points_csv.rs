@@ -1,4 +1,4 @@
-//! The via-point CSV (README, "Via-point CSV"), in two forms, positions in mm, `#` starts a
+//! The via-point CSV (docs/files.md, "The via-point CSV"), in two forms, positions in mm, `#` starts a
 //! comment line, the region column optional (default `tech`):
 //!
 //! - `x,y,z,qw,qx,qy,qz[,region]`: the tool quaternion at each via-point;

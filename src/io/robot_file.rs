@@ -68,8 +68,7 @@ pub fn link_meshes(robot: &Robot) -> Result<[Option<super::mesh::TriMesh>; 7], S
     Ok(out)
 }
 
-/// The most triangles a robot's meshes may have in all (README, "The robot and the part in
-/// the view").
+/// The most triangles a robot's meshes may have in all (docs/files.md, "Meshes").
 pub const MAX_ARM_TRIANGLES: usize = 1_000_000;
 
 /// Parses and checks a robot description; errors name the file and the field.

@@ -1,4 +1,4 @@
-//! The trajectory CSV (README, "Outputs"): `t_s,x_mm,y_mm,z_mm,qw,qx,qy,qz,speed_m_s,region`, one row
+//! The trajectory CSV (docs/files.md, "Outputs"): `t_s,x_mm,y_mm,z_mm,qw,qx,qy,qz,speed_m_s,region`, one row
 //! every Ts.
 
 use crate::planner::Plan;

@@ -19,7 +19,7 @@ pub const ERROR_WINDOW_MM: f64 = 30.0;
 /// comparing two plans whose arc lengths drift apart.
 pub const ERROR_WINDOW_FRACTION: f64 = 0.02;
 
-/// The figures of a plan. Keys are the stable metrics-JSON interface (README, "Outputs").
+/// The figures of a plan. Keys are the stable metrics-JSON interface (docs/files.md, "Outputs").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct Metrics {
     pub samples: usize,

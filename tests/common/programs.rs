@@ -175,6 +175,20 @@ pub struct Tally {
     pub worst_error_share: f64,
 }
 
+impl Tally {
+    /// Both tallies together: counts added, the worst of each figure kept.
+    pub fn merged(self, o: Tally) -> Tally {
+        Tally {
+            parts: self.parts + o.parts,
+            with_corners: self.with_corners + o.with_corners,
+            corners: self.corners + o.corners,
+            worst_speed_error: self.worst_speed_error.max(o.worst_speed_error),
+            worst_accel_share: self.worst_accel_share.max(o.worst_accel_share),
+            worst_error_share: self.worst_error_share.max(o.worst_error_share),
+        }
+    }
+}
+
 /// The promises on one plan at its asked speed: every technological sample away from the
 /// plan's departures within 1 % of the process speed, no sample over the tool's
 /// acceleration, every via-point within the tolerance, the corners reported as slower

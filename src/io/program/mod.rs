@@ -1,4 +1,4 @@
-//! Robot programs in (README, "Bringing a robot program in"): Comau PDL2, ABB RAPID, KUKA
+//! Robot programs in (docs/programs.md): Comau PDL2, ABB RAPID, KUKA
 //! KRL, Fanuc TP and G-code, each read statically by its own module into one [`Program`],
 //! which [`Program::into_part`] turns into via-points exactly as a via-point CSV says them:
 //! a move type, a speed and a blend a point.
