@@ -370,7 +370,9 @@ fn on_real_programs_the_arm_s_tool_tip_is_on_the_path() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("tests/programs")
             .join(name);
-        let part = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
+        let mut part = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
+        // The status bar names the part: not the checkout's folder, in a snapshot.
+        part.name = name.into();
         let mut h = harness(start(part));
         let end = h.state().plan().unwrap().samples().last().unwrap().t_s;
         for t in [0.25 * end, 0.5 * end, 0.75 * end] {
@@ -386,6 +388,40 @@ fn on_real_programs_the_arm_s_tool_tip_is_on_the_path() {
                 off < 0.01,
                 "{name} at {t} s: the tool tip is {off} mm off the path"
             );
+            // The arm is the NJ130's own meshes: the flange's (link_7) corners, posed by
+            // the chain at this sample, are among the vertices drawn.
+            let chain = robot.chain.as_ref().unwrap();
+            let meshes = pathtune::io::robot_file::link_meshes(&robot).unwrap();
+            let (link, flange) = meshes.chained.last().unwrap();
+            let at = part_from_base(&robot) * chain.poses(pose.q_rad)[*link];
+            let c = flange.triangles[0][0];
+            let corner = at * nalgebra::Point3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+            let drawn = h.state().arm_vertices().unwrap();
+            assert!(
+                drawn.iter().any(|v| {
+                    (nalgebra::Point3::new(v.pos[0], v.pos[1], v.pos[2]).cast::<f64>() - corner)
+                        .norm()
+                        < 0.05
+                }),
+                "{name} at {t} s: the flange's mesh is not drawn where the chain puts it"
+            );
+        }
+        if name == "gcode_waam_zigzag.csv" {
+            // The zig-zag is framed alone (the arm would make it a dot): zoomed out to show
+            // the arm over it.
+            h.state_mut().seek(0.5 * end);
+            let view = h.state().view_rect().unwrap();
+            h.hover_at(view.center());
+            h.event(egui::Event::MouseWheel {
+                unit: egui::MouseWheelUnit::Point,
+                delta: egui::vec2(0.0, -1500.0),
+                phase: egui::TouchPhase::Move,
+                source: egui::MouseWheelSource::Wheel,
+                modifiers: Default::default(),
+            });
+            headless::settle(&mut h, std::time::Duration::from_secs(120)).unwrap();
+            let img = headless::image(&mut h).unwrap();
+            egui_kittest::image_snapshot_options(&img, "zigzag_arm_meshes", &options());
         }
     }
 }

@@ -179,16 +179,26 @@ fn across(dir: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (u, dir.cross(&u))
 }
 
-/// The base's and the links' meshes from the robot file, None where it names none.
-pub type LinkMeshes = [Option<crate::io::mesh::TriMesh>; 7];
+/// The arm's meshes from the robot file: `[meshes]` and `[chain]`.
+pub type LinkMeshes = crate::io::robot_file::ArmMeshes;
 
 /// The arm at `pose` as triangles in the part's frame: the base and axis 1's column, the
 /// shoulder and elbow housings about axis 2, the upper arm, the forearm (axis 3's part to
 /// the offset a2, axis 4's beyond), the wrist about axis 5, the flange and the tool as a
 /// cone along its z to the tool centre point. Each link takes its axis's tint. A link the
 /// robot file gives a mesh for is drawn with it instead, moved from the zero pose by
-/// [`crate::robot::Opw::link_poses`].
+/// [`crate::robot::Opw::link_poses`]; a robot file with a chain of meshes is drawn with
+/// them alone ([`chain_solids`]), and the tool.
 pub fn solids(robot: &Robot, pose: &ArmPose, meshes: &LinkMeshes) -> Vec<SolidVertex> {
+    if let Some(chain) = robot.chain.as_ref().filter(|_| !meshes.chained.is_empty()) {
+        let mut s = Solids {
+            to_part: part_from_base(robot),
+            out: Vec::with_capacity(40_000),
+        };
+        chain_solids(&mut s, chain, pose, meshes);
+        tool_solid(&mut s, robot, pose);
+        return s.out;
+    }
     let k = &robot.kinematics;
     let (p, _) = k.skeleton(pose.q_rad);
     let links = k.link_poses(pose.q_rad);
@@ -202,7 +212,7 @@ pub fn solids(robot: &Robot, pose: &ArmPose, meshes: &LinkMeshes) -> Vec<SolidVe
     };
     // Link i's mesh, if given, drawn where axes 1..i have moved it (the base: fixed).
     let mesh = |s: &mut Solids, i: usize| -> bool {
-        let Some(m) = &meshes[i] else {
+        let Some(m) = &meshes.fixed[i] else {
             return false;
         };
         let moved = if i == 0 {
@@ -259,18 +269,48 @@ pub fn solids(robot: &Robot, pose: &ArmPose, meshes: &LinkMeshes) -> Vec<SolidVe
     if !mesh(&mut s, 6) {
         s.cylinder(v(5), v(6), 0.04 * size, 0.04 * size, link(5));
     }
-    // The tool: a cone along its z to the tool centre point, as long as the tool reaches
-    // along z; a rod from the flange to the cone where the tool is bent (a torch's neck).
+    tool_solid(&mut s, robot, pose);
+    s.out
+}
+
+/// The chain's meshes, each moved by its link's frame at the pose and tinted by the
+/// highest axis that moves it (the base's: the housing's colour).
+fn chain_solids(
+    s: &mut Solids,
+    chain: &crate::robot::chain::Chain,
+    pose: &ArmPose,
+    meshes: &LinkMeshes,
+) {
+    let frames = chain.poses(pose.q_rad);
+    let moved_by = chain.moved_by();
+    for (i, m) in &meshes.chained {
+        let colour = match moved_by[*i] {
+            0 => HOUSING_COLOUR,
+            a => tint(pose.standing[a - 1], LINK_COLOUR),
+        };
+        let at = frames[*i];
+        for t in &m.triangles {
+            let [a, b, c] = t.map(|c| at * Point3::new(c[0] as f64, c[1] as f64, c[2] as f64));
+            s.tri(a.coords, b.coords, c.coords, colour);
+        }
+    }
+}
+
+/// The tool: a cone along its z to the tool centre point, as long as the tool reaches
+/// along z; a rod from the flange to the cone where the tool is bent (a torch's neck).
+fn tool_solid(s: &mut Solids, robot: &Robot, pose: &ArmPose) {
+    let k = &robot.kinematics;
+    let size = k.c2;
+    let flange = k.forward(pose.q_rad).translation.vector;
     let tcp = tool_in_base(robot, pose.q_rad);
     let tip = tcp.translation.vector;
     let tool_z = tcp.rotation * Vector3::z();
-    let along = (tip - v(6)).dot(&tool_z).max(0.1 * size);
+    let along = (tip - flange).dot(&tool_z).max(0.1 * size);
     let cone_base = tip - tool_z * along;
-    if (cone_base - v(6)).norm() > 1.0 {
-        s.capsule(v(6), cone_base, 0.015 * size, TOOL_COLOUR);
+    if (cone_base - flange).norm() > 1.0 {
+        s.capsule(flange, cone_base, 0.015 * size, TOOL_COLOUR);
     }
     s.cylinder(cone_base, tip, 0.03 * size, 0.0, TOOL_COLOUR);
-    s.out
 }
 
 /// The tool centre point's frame in the base frame at joint values `q` (rad): the flange's
@@ -423,7 +463,7 @@ mod tests {
             [f0[0], f0[1] + 10.0, f0[2]],
         ];
         let mut meshes: LinkMeshes = Default::default();
-        meshes[6] = Some(crate::io::mesh::TriMesh {
+        meshes.fixed[6] = Some(crate::io::mesh::TriMesh {
             name: "flange".into(),
             triangles: vec![tri],
         });

@@ -23,7 +23,12 @@ pub(super) struct Surface {
 
 /// The robot's link meshes, loaded once for the files its robot file names (a placement
 /// found makes a new robot with the same files: they are not read again).
-pub(super) type LoadedLinks = (crate::robot::LinkMeshes, Arc<arm::LinkMeshes>);
+/// The arm's meshes loaded, with what they were loaded for: the robot file's `[meshes]`
+/// and `[chain]`.
+pub(super) type LoadedLinks = (
+    (crate::robot::LinkMeshes, Option<crate::robot::chain::Chain>),
+    Arc<arm::LinkMeshes>,
+);
 
 /// The arm as drawn: the pose, the robot it is of, its triangles.
 pub(super) struct ArmSolids {
@@ -190,7 +195,7 @@ impl App {
         if self
             .link_meshes
             .as_ref()
-            .is_none_or(|(files, _)| *files != robot.meshes)
+            .is_none_or(|((files, chain), _)| *files != robot.meshes || *chain != robot.chain)
         {
             // Checked when the robot file was read; one gone since is said, and the arm
             // drawn from the kinematics.
@@ -198,7 +203,10 @@ impl App {
                 self.error = Some(format!("{}: {e}", robot.name));
                 Default::default()
             });
-            self.link_meshes = Some((robot.meshes.clone(), Arc::new(meshes)));
+            self.link_meshes = Some((
+                (robot.meshes.clone(), robot.chain.clone()),
+                Arc::new(meshes),
+            ));
         }
         let meshes = self
             .link_meshes

@@ -4,14 +4,111 @@
 
 use std::path::Path;
 
+use super::mesh::TriMesh;
 use crate::robot::Robot;
+use crate::robot::chain::ChainLink;
 
 /// The default robot description, compiled in.
 pub const NJ130_TOML: &str = include_str!("../../assets/nj130-2.6.toml");
 
-/// The default NJ130-2.6.
+/// The NJ130-2.6's links as a chain with its meshes (assets/nj130/README.md), apart from
+/// [`NJ130_TOML`] so that a copy of that file drawn elsewhere needs no meshes beside it.
+pub const NJ130_CHAIN_TOML: &str = include_str!("../../assets/nj130/chain.toml");
+
+/// The default NJ130-2.6, drawn with its own meshes.
 pub fn nj130() -> Result<Robot, RobotError> {
-    parse("nj130-2.6 (embedded)", NJ130_TOML)
+    let text = format!("{NJ130_TOML}\n{NJ130_CHAIN_TOML}");
+    let mut robot = parse("nj130-2.6 (embedded)", &text)?;
+    if let Some(c) = &mut robot.chain {
+        for l in &mut c.links {
+            l.mesh = l.mesh.take().map(|f| format!("{EMBEDDED}{f}"));
+        }
+    }
+    Ok(robot)
+}
+
+/// The prefix of a mesh the binary embeds: a robot file's own paths are joined to its
+/// folder, so none begins with it.
+const EMBEDDED: &str = "embedded:";
+
+/// The NJ130-2.6's meshes (assets/nj130/README.md: their source and licence).
+const EMBEDDED_MESHES: [(&str, &[u8]); 15] = [
+    (
+        "link_0.stl",
+        include_bytes!("../../assets/nj130/link_0.stl"),
+    ),
+    (
+        "link_1.stl",
+        include_bytes!("../../assets/nj130/link_1.stl"),
+    ),
+    (
+        "link_2.stl",
+        include_bytes!("../../assets/nj130/link_2.stl"),
+    ),
+    (
+        "link_3.stl",
+        include_bytes!("../../assets/nj130/link_3.stl"),
+    ),
+    (
+        "link_4.stl",
+        include_bytes!("../../assets/nj130/link_4.stl"),
+    ),
+    (
+        "link_5.stl",
+        include_bytes!("../../assets/nj130/link_5.stl"),
+    ),
+    (
+        "link_6.stl",
+        include_bytes!("../../assets/nj130/link_6.stl"),
+    ),
+    (
+        "link_7.stl",
+        include_bytes!("../../assets/nj130/link_7.stl"),
+    ),
+    (
+        "link_8.stl",
+        include_bytes!("../../assets/nj130/link_8.stl"),
+    ),
+    (
+        "link_9.stl",
+        include_bytes!("../../assets/nj130/link_9.stl"),
+    ),
+    (
+        "motor_bottom.stl",
+        include_bytes!("../../assets/nj130/motor_bottom.stl"),
+    ),
+    (
+        "motor_left.stl",
+        include_bytes!("../../assets/nj130/motor_left.stl"),
+    ),
+    (
+        "motor_right.stl",
+        include_bytes!("../../assets/nj130/motor_right.stl"),
+    ),
+    (
+        "motor_top.stl",
+        include_bytes!("../../assets/nj130/motor_top.stl"),
+    ),
+    (
+        "motor_wrist.stl",
+        include_bytes!("../../assets/nj130/motor_wrist.stl"),
+    ),
+];
+
+/// A mesh file or, for the `embedded:` prefix, one the binary embeds.
+fn load_mesh(file: &str) -> Result<TriMesh, String> {
+    let Some(name) = file.strip_prefix(EMBEDDED) else {
+        return super::mesh::load(Path::new(file)).map_err(|e| e.to_string());
+    };
+    let bytes = EMBEDDED_MESHES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, b)| *b)
+        .ok_or_else(|| format!("{name}: no such embedded mesh"))?;
+    Ok(TriMesh {
+        name: name.into(),
+        triangles: super::mesh::parse_stl(bytes).map_err(|e| format!("{name}: {e}"))?,
+    })
 }
 
 /// Reads a robot file.
@@ -29,43 +126,109 @@ pub fn load(path: &Path) -> Result<Robot, RobotError> {
     // with the robot file.
     let dir = path.parent().unwrap_or(Path::new("."));
     robot.meshes = robot.meshes.map(|f| dir.join(f).display().to_string());
+    if let Some(c) = &mut robot.chain {
+        for l in &mut c.links {
+            l.mesh = l.mesh.take().map(|f| dir.join(f).display().to_string());
+        }
+    }
     link_meshes(&robot).map_err(err)?;
     Ok(robot)
 }
 
-/// The base's and the links' meshes the robot file names (`[meshes]`), each None where it
-/// names none; an error names the key and the mesh file's own error.
-pub fn link_meshes(robot: &Robot) -> Result<[Option<super::mesh::TriMesh>; 7], String> {
-    let mut out: [Option<super::mesh::TriMesh>; 7] = Default::default();
+/// The meshes of an arm as drawn: the `[meshes]` table's (the base and links 1-6, each in
+/// the base frame at the model's zero pose), and the chain's, each with its link's index
+/// and in that link's frame, mm.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ArmMeshes {
+    pub fixed: [Option<TriMesh>; 7],
+    pub chained: Vec<(usize, TriMesh)>,
+}
+
+impl ArmMeshes {
+    /// Whether any mesh is given.
+    pub fn is_empty(&self) -> bool {
+        self.fixed.iter().all(Option::is_none) && self.chained.is_empty()
+    }
+}
+
+/// A mesh a robot file names: its key, its file, and the chain link that carries it (none
+/// for a `[meshes]` key).
+type Named<'a> = (String, &'a str, Option<(usize, &'a ChainLink)>);
+
+/// The meshes the robot file names (`[meshes]` and `[chain]`); an error names the key or
+/// the link, and the mesh file's own error.
+pub fn link_meshes(robot: &Robot) -> Result<ArmMeshes, String> {
+    let mut out = ArmMeshes::default();
     let mut total = 0;
     let over = |total: usize, key: &str| {
         format!(
-            "meshes.{key}: {total} triangles in the arm's meshes so far, more than the \
+            "{key}: {total} triangles in the arm's meshes so far, more than the \
              {MAX_ARM_TRIANGLES} an arm may have (the frame redraws it at every pose): \
              decimate them"
         )
     };
+    let chained = robot.chain.iter().flat_map(|c| {
+        c.links.iter().enumerate().filter_map(|(i, l)| {
+            l.mesh.as_deref().map(|f| {
+                (
+                    format!("chain.links[{}] ({}).mesh", i + 1, l.name),
+                    f,
+                    Some((i, l)),
+                )
+            })
+        })
+    });
+    let named: Vec<Named> = robot
+        .meshes
+        .files()
+        .into_iter()
+        .filter_map(|(key, f)| f.map(|f| (format!("meshes.{key}"), f, None)))
+        .chain(chained)
+        .collect();
     // A binary STL's header alone says its count: the meshes refused before any is read.
     let mut told = 0;
-    for (key, file) in robot.meshes.files() {
-        told += file.map_or(0, |f| {
-            super::mesh::binary_stl_count(Path::new(f)).unwrap_or(0)
-        });
+    for (key, file, _) in &named {
+        told += super::mesh::binary_stl_count(Path::new(file)).unwrap_or(0);
         if told > MAX_ARM_TRIANGLES {
             return Err(over(told, key));
         }
     }
-    for (o, (key, file)) in out.iter_mut().zip(robot.meshes.files()) {
-        if let Some(f) = file {
-            let mesh = super::mesh::load(Path::new(f)).map_err(|e| format!("meshes.{key}: {e}"))?;
-            total += mesh.triangles.len();
-            if total > MAX_ARM_TRIANGLES {
-                return Err(over(total, key));
+    let fixed_keys: Vec<&str> = robot.meshes.files().iter().map(|(k, _)| *k).collect();
+    for (key, file, link) in named {
+        let mut mesh = load_mesh(file).map_err(|e| format!("{key}: {e}"))?;
+        total += mesh.triangles.len();
+        if total > MAX_ARM_TRIANGLES {
+            return Err(over(total, &key));
+        }
+        match link {
+            Some((i, l)) => {
+                place(&mut mesh, l);
+                out.chained.push((i, mesh));
             }
-            *o = Some(mesh);
+            None => {
+                let k = key.trim_start_matches("meshes.");
+                let slot = fixed_keys
+                    .iter()
+                    .position(|f| *f == k)
+                    .expect("a [meshes] key");
+                out.fixed[slot] = Some(mesh);
+            }
         }
     }
     Ok(out)
+}
+
+/// A chain link's mesh moved into its link's frame: scaled to mm, then placed by its
+/// origin.
+fn place(mesh: &mut TriMesh, l: &ChainLink) {
+    let at = crate::robot::chain::origin(l.mesh_xyz_mm, l.mesh_rpy_deg);
+    let k = l.mesh_scale;
+    for t in &mut mesh.triangles {
+        for c in t.iter_mut() {
+            let p = at * nalgebra::Point3::new(k * c[0] as f64, k * c[1] as f64, k * c[2] as f64);
+            *c = [p.x as f32, p.y as f32, p.z as f32];
+        }
+    }
 }
 
 /// The most triangles a robot's meshes may have in all (docs/files.md, "Meshes").
@@ -124,6 +287,45 @@ fn array_lengths(text: &str) -> Result<(), String> {
             ));
         }
     }
+    chain_array_lengths(&value)
+}
+
+/// [`array_lengths`] for the chain: its flange's origin and each link's arrays, named by
+/// the link (an array of tables has no single line to give).
+fn chain_array_lengths(value: &toml::Table) -> Result<(), String> {
+    let Some(chain) = value.get("chain").and_then(|c| c.as_table()) else {
+        return Ok(());
+    };
+    let wrong = |holder: &toml::Table, key: &str, len: usize| {
+        matches!(holder.get(key), Some(toml::Value::Array(a)) if a.len() != len)
+            .then(|| holder[key].as_array().map_or(0, Vec::len))
+    };
+    for key in ["flange_xyz_mm", "flange_rpy_deg"] {
+        if let Some(n) = wrong(chain, key, 3) {
+            return Err(format!("chain.{key}: {n} values given, it takes 3"));
+        }
+    }
+    let links = chain.get("links").and_then(|l| l.as_array());
+    for (i, link) in links.into_iter().flatten().enumerate() {
+        let Some(link) = link.as_table() else {
+            continue;
+        };
+        for (key, len) in [
+            ("xyz_mm", 3),
+            ("rpy_deg", 3),
+            ("turn", 6),
+            ("mesh_xyz_mm", 3),
+            ("mesh_rpy_deg", 3),
+        ] {
+            if let Some(n) = wrong(link, key, len) {
+                let name = link.get("name").and_then(|n| n.as_str()).unwrap_or("?");
+                return Err(format!(
+                    "chain.links[{}] ({name}).{key}: {n} values given, it takes {len}",
+                    i + 1
+                ));
+            }
+        }
+    }
     Ok(())
 }
 
@@ -172,9 +374,11 @@ mod tests {
         std::fs::write(&p, &text).unwrap();
         let r = load(&p).unwrap();
         let meshes = link_meshes(&r).unwrap();
-        assert_eq!(meshes[2].as_ref().unwrap().triangles.len(), 1);
+        assert_eq!(meshes.fixed[2].as_ref().unwrap().triangles.len(), 1);
+        assert!(meshes.chained.is_empty());
         assert!(
             meshes
+                .fixed
                 .iter()
                 .enumerate()
                 .all(|(i, m)| i == 2 || m.is_none())

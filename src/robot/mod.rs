@@ -7,6 +7,7 @@
 
 pub mod auto_reorient;
 pub mod bound;
+pub mod chain;
 pub mod joint_path;
 pub mod lanes;
 pub mod opw;
@@ -51,6 +52,10 @@ pub struct Robot {
     /// Meshes to draw the links with; none given: solids made from the kinematics.
     #[serde(default, skip_serializing_if = "LinkMeshes::is_empty")]
     pub meshes: LinkMeshes,
+    /// The links as a chain of frames with their meshes ([`chain`]): an arm whose links
+    /// do not each follow one axis (a parallelogram), drawn as its own meshes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<chain::Chain>,
 }
 
 /// The `[meshes]` table of a robot file: a triangle mesh (STL or OBJ) for the base and for
@@ -189,6 +194,11 @@ impl Robot {
                     ));
                 }
             }
+        }
+        if let Some(c) = &self.chain {
+            let ranges: Vec<(f64, f64)> =
+                self.joints.iter().map(|j| (j.min_deg, j.max_deg)).collect();
+            c.check(k, &ranges)?;
         }
         self.uframe.check().map_err(|e| format!("uframe: {e}"))?;
         self.tool.check().map_err(|e| format!("tool: {e}"))?;
