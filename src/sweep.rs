@@ -30,6 +30,18 @@ pub enum Knob {
     FreqZone,
     /// One zone's frequency (0-based), Hz, the others as they are.
     FreqOneZone(usize),
+    /// The path tolerance, mm.
+    Tolerance,
+    /// The tool's acceleration limit, m/s^2.
+    MaxToolAccel,
+    /// The start and stop ramps' acceleration, m/s^2.
+    EndRampAccel,
+    /// The sampling time, s.
+    Ts,
+    /// The abscissa's low-pass span, s.
+    AbscissaSmoothing,
+    /// How far a fine corner may be rounded, mm.
+    BlendFine,
 }
 
 impl Knob {
@@ -43,6 +55,12 @@ impl Knob {
             Knob::FreqTech => "freq_hz".into(),
             Knob::FreqZone => "zone_freq_hz".into(),
             Knob::FreqOneZone(z) => format!("zone{}_freq_hz", z + 1),
+            Knob::Tolerance => "tolerance_mm".into(),
+            Knob::MaxToolAccel => "max_tool_accel_m_s2".into(),
+            Knob::EndRampAccel => "end_ramp_accel_m_s2".into(),
+            Knob::Ts => "ts_s".into(),
+            Knob::AbscissaSmoothing => "abscissa_smoothing_s".into(),
+            Knob::BlendFine => "blend_fine_mm".into(),
         }
     }
 
@@ -56,6 +74,12 @@ impl Knob {
             Knob::FreqTech => p.freq_hz,
             Knob::FreqZone => p.zone_freq_hz(0),
             Knob::FreqOneZone(z) => p.zone_freq_hz(z),
+            Knob::Tolerance => p.tolerance_mm,
+            Knob::MaxToolAccel => p.max_tool_accel_m_s2,
+            Knob::EndRampAccel => p.end_ramp_accel_m_s2.unwrap_or(f64::NAN),
+            Knob::Ts => p.ts_s,
+            Knob::AbscissaSmoothing => p.abscissa_smoothing_s,
+            Knob::BlendFine => p.blend_fine_mm,
         }
     }
 
@@ -77,6 +101,12 @@ impl Knob {
                 f[z] = v;
                 p.reorient_freq_hz = f;
             }
+            Knob::Tolerance => p.tolerance_mm = v,
+            Knob::MaxToolAccel => p.max_tool_accel_m_s2 = v,
+            Knob::EndRampAccel => p.end_ramp_accel_m_s2 = Some(v),
+            Knob::Ts => p.ts_s = v,
+            Knob::AbscissaSmoothing => p.abscissa_smoothing_s = v,
+            Knob::BlendFine => p.blend_fine_mm = v,
         }
     }
 }
@@ -187,15 +217,21 @@ pub struct Row {
     pub total_time_s: f64,
     pub max_path_error_mm: f64,
     pub via_points_out_of_tolerance: usize,
+    /// The largest distance of a sample from the program's own geometry, mm.
+    pub max_program_deviation_mm: f64,
     pub corner_slowdowns: usize,
+    pub corner_time_lost_s: f64,
     /// The tool's largest jerk, m/s^3 (the third difference of its positions).
     pub max_jerk_m_s3: f64,
     /// The largest joint speed, acceleration and jerk over their limits (0 without a robot).
     pub max_joint_speed_ratio: f64,
     pub max_joint_accel_ratio: f64,
     pub max_joint_jerk_ratio: f64,
-    /// Samples over a joint limit (0 without a robot).
+    /// Samples over a joint limit, out of reach and near the wrist singularity (0 without a
+    /// robot).
     pub joint_limit_violations: usize,
+    pub unreachable_samples: usize,
+    pub wrist_singular_samples: usize,
     /// On the Pareto front ([`pareto`]).
     pub pareto: bool,
 }
@@ -254,12 +290,16 @@ pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize)
         total_time_s: f64::NAN,
         max_path_error_mm: f64::NAN,
         via_points_out_of_tolerance: 0,
+        max_program_deviation_mm: f64::NAN,
         corner_slowdowns: 0,
+        corner_time_lost_s: f64::NAN,
         max_jerk_m_s3: f64::NAN,
         max_joint_speed_ratio: 0.0,
         max_joint_accel_ratio: 0.0,
         max_joint_jerk_ratio: 0.0,
         joint_limit_violations: 0,
+        unreachable_samples: 0,
+        wrist_singular_samples: 0,
         pareto: false,
     };
     let plan = match planner::plan(via, p) {
@@ -273,7 +313,9 @@ pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize)
     row.total_time_s = m.total_time_s;
     row.max_path_error_mm = m.max_path_error_mm;
     row.via_points_out_of_tolerance = m.via_points_out_of_tolerance;
+    row.max_program_deviation_mm = m.max_program_deviation_mm;
     row.corner_slowdowns = m.corner_slowdown_count;
+    row.corner_time_lost_s = m.corner_time_lost_s;
     row.max_jerk_m_s3 = m.max_jerk_m_s3;
     if let Some(r) = robot {
         let j = joint_path::solve(&plan, r).metrics;
@@ -281,6 +323,8 @@ pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize)
         row.max_joint_accel_ratio = j.max_joint_accel_ratio;
         row.max_joint_jerk_ratio = j.max_joint_jerk_ratio;
         row.joint_limit_violations = j.joint_limit_violations;
+        row.unreachable_samples = j.unreachable_samples;
+        row.wrist_singular_samples = j.wrist_singular_samples;
     }
     row
 }

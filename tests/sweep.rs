@@ -363,3 +363,114 @@ fn a_long_sweep_says_how_long_before_it_starts() {
     );
     assert_eq!(status.code(), Some(130));
 }
+
+/// `pathtune sweep` over the options beyond the thesis's four (the tolerance, the tool's
+/// acceleration, the end ramps', the sampling time, the fine corners' blend, the process
+/// speed), with fixed ones beside them (--moves, --keep-corners, a frame): each row is
+/// what `plan` with the same options gives, its time, errors and joint figures bit for
+/// bit, on the hood and on a real program (the wire-arc zig-zag).
+#[test]
+fn a_sweep_over_any_planner_option_is_plan_row_by_row() {
+    let zigzag = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/programs/gcode_waam_zigzag.csv"
+    );
+    let cases: [(&[&str], &[&str]); 2] = [
+        (
+            &[
+                "--tolerance",
+                "1..5:2",
+                "--max-tool-accel",
+                "1..3:2",
+                "--speed",
+                "100..200:2",
+            ],
+            &[],
+        ),
+        (
+            &[
+                "--end-ramp-accel",
+                "0.5..2:2",
+                "--ts",
+                "0.002..0.004:2",
+                "--blend-fine",
+                "0..2:2",
+            ],
+            &[
+                "--points",
+                zigzag,
+                "--moves",
+                "L",
+                "--speed",
+                "150",
+                "--keep-corners",
+                "--tool",
+                "0,0,240,0,0,0",
+            ],
+        ),
+    ];
+    for (swept, fixed) in cases {
+        let mut args = vec!["sweep", "--quiet", "--csv", "-"];
+        args.extend(swept);
+        args.extend(fixed);
+        let out = common::pathtune(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut csv = csv::Reader::from_reader(&out.stdout[..]);
+        let head: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+        let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+        let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+        assert_eq!(rows.len(), 8, "{args:?}");
+        for row in &rows {
+            // The row's parameters as `plan` options: the swept ones from the row itself.
+            let mut plan = vec!["plan".to_string(), "--json".into(), "-".into()];
+            for (flag, column) in [
+                ("--tolerance", "tolerance_mm"),
+                ("--max-tool-accel", "max_tool_accel_m_s2"),
+                ("--end-ramp-accel", "end_ramp_accel_m_s2"),
+                ("--ts", "ts_s"),
+                ("--blend-fine", "blend_fine_mm"),
+                ("--speed", "speed_mm_s"),
+            ] {
+                let v = &row[col(column)];
+                if !v.is_empty() && swept.contains(&flag) {
+                    plan.extend([flag.to_string(), v.to_string()]);
+                }
+            }
+            plan.extend(fixed.iter().map(|s| s.to_string()));
+            let refs: Vec<&str> = plan.iter().map(String::as_str).collect();
+            let out = common::pathtune(&refs);
+            assert!(
+                out.status.success(),
+                "{refs:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            for key in [
+                "total_time_s",
+                "max_path_error_mm",
+                "via_points_out_of_tolerance",
+                "max_program_deviation_mm",
+                "corner_time_lost_s",
+                "max_jerk_m_s3",
+                "max_joint_speed_ratio",
+                "max_joint_accel_ratio",
+                "max_joint_jerk_ratio",
+                "joint_limit_violations",
+                "unreachable_samples",
+                "wrist_singular_samples",
+            ] {
+                let swept_value: f64 = row[col(key)].parse().unwrap();
+                let planned = json[key].as_f64().unwrap();
+                assert_eq!(
+                    swept_value.to_bits(),
+                    planned.to_bits(),
+                    "{key}: the sweep's {swept_value}, plan's {planned} ({refs:?})"
+                );
+            }
+        }
+    }
+}

@@ -224,6 +224,24 @@ impl ReadArgs {
     }
 }
 
+/// `part` without its speed column, where it has one, and a warning that `flag` replaces it.
+fn without_speed_column(mut part: LoadedPoints, flag: &str) -> LoadedPoints {
+    if part.via.speeds().is_empty() {
+        return part;
+    }
+    part.via = part
+        .via
+        .clone()
+        .with_speeds(Vec::new())
+        .expect("no speeds are valid");
+    part.warnings.push(format!(
+        "{}: {flag} replaces the part's {} column (leave it out to run the column's speeds)",
+        part.name,
+        points_csv::SPEED_COLUMN
+    ));
+    part
+}
+
 /// `--normal`: three numbers, not all zero, made unit.
 fn parse_normal(s: &str) -> Result<[f64; 3], String> {
     let v: Vec<f64> = s
@@ -335,26 +353,13 @@ impl PlanArgs {
     /// The command line wins over the part's `speed_mm_s` column, as it does over a
     /// file's other settings: `--speed` (or `--velocity`, the thesis's law) replaces it,
     /// with a warning that says so.
-    fn over_the_column(&self, mut part: LoadedPoints) -> LoadedPoints {
+    fn over_the_column(&self, part: LoadedPoints) -> LoadedPoints {
         let flag = match (self.speed, self.velocity) {
             (Some(v), _) => format!("--speed {v}"),
             (None, Some(v)) => format!("--velocity {v}"),
             (None, None) => return part,
         };
-        if part.via.speeds().is_empty() {
-            return part;
-        }
-        part.via = part
-            .via
-            .clone()
-            .with_speeds(Vec::new())
-            .expect("no speeds are valid");
-        part.warnings.push(format!(
-            "{}: {flag} replaces the part's {} column (leave it out to run the column's speeds)",
-            part.name,
-            points_csv::SPEED_COLUMN
-        ));
-        part
+        without_speed_column(part, &flag)
     }
 
     /// The part with `--moves` for every via-point, where it gives no `move` column.
@@ -445,18 +450,8 @@ pub enum PlaceMode {
 /// The export's options (thesis listing 4.1 values by default; the frames the robot's).
 #[derive(Args, Debug, Clone)]
 pub struct ExportArgs {
-    /// $TOOL as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [tool] in the
-    /// joint-space check and in the export alike.
-    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
-    pub tool: Option<Pos>,
-    /// $UFRAME as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [uframe], in
-    /// the check and the export.
-    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
-    pub uframe: Option<Pos>,
-    /// $BASE as x,y,z,a,e,r (mm, ZYZ degrees): the robot's base in the world (default
-    /// the robot file's [base], or none), in the check and the export.
-    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
-    pub base: Option<Pos>,
+    #[command(flatten)]
+    pub frames: FrameArgs,
     /// $RPL_DIR_PATH, where the controller finds the log.
     #[arg(long, value_name = "DIR", default_value = export::DEFAULT_RPL_DIR)]
     pub rpl_dir: String,
@@ -494,6 +489,30 @@ impl ExportArgs {
     }
 
     /// `robot` with the frames given on the command line in place of its file's.
+    pub fn frame(&self, robot: &mut Robot) {
+        self.frames.frame(robot);
+    }
+}
+
+/// The frames given on the command line in place of the robot file's.
+#[derive(Args, Debug, Clone, Default)]
+pub struct FrameArgs {
+    /// $TOOL as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [tool] in the
+    /// joint-space check and in the export alike.
+    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
+    pub tool: Option<Pos>,
+    /// $UFRAME as x,y,z,a,e,r (mm, ZYZ degrees): replaces the robot file's [uframe], in
+    /// the check and the export.
+    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
+    pub uframe: Option<Pos>,
+    /// $BASE as x,y,z,a,e,r (mm, ZYZ degrees): the robot's base in the world (default
+    /// the robot file's [base], or none), in the check and the export.
+    #[arg(long, value_name = "POS", allow_hyphen_values = true)]
+    pub base: Option<Pos>,
+}
+
+impl FrameArgs {
+    /// `robot` with these frames in place of its file's.
     pub fn frame(&self, robot: &mut Robot) {
         if let Some(t) = self.tool {
             robot.tool = t;
@@ -804,10 +823,10 @@ fn frames_note(part: &LoadedPoints, flags: &ExportArgs, placed: bool) -> String 
         return String::new();
     }
     let otherwise = |name: &str| match name {
-        "$TOOL" => flags.tool.map(|_| "--tool".to_string()),
+        "$TOOL" => flags.frames.tool.map(|_| "--tool".to_string()),
         "$UFRAME" if placed => Some("--place auto".into()),
-        "$UFRAME" => flags.uframe.map(|_| "--uframe".to_string()),
-        _ => flags.base.map(|_| "--base".to_string()),
+        "$UFRAME" => flags.frames.uframe.map(|_| "--uframe".to_string()),
+        _ => flags.frames.base.map(|_| "--base".to_string()),
     };
     let mut text = String::from("\nFrames (the joint check's and the export's):\n");
     for l in part.frames.lines(&otherwise) {

@@ -8,6 +8,7 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{Failure, PlanArgs, as_refs, to_stdout};
+use crate::frames::normal;
 use crate::io::points_csv::LoadedPoints;
 use crate::io::{atomic_write, output_paths};
 use crate::planner::Params;
@@ -48,6 +49,28 @@ pub struct SweepCmd {
     /// zone, or N=RANGE for zone N alone (1-based); repeat for more zones, each once.
     #[arg(long, value_name = "[N=]RANGE")]
     pub zone_freq: Vec<String>,
+    /// The path tolerance, mm, 0.01..100.
+    #[arg(long, value_name = "RANGE", default_value = "5")]
+    pub tolerance: String,
+    /// The tool's acceleration limit, tangential and centripetal together, m/s^2, 0.05..50.
+    #[arg(long, value_name = "RANGE", default_value = "2")]
+    pub max_tool_accel: String,
+    /// The start and stop ramps' acceleration alone, m/s^2, 0.05..50 (default
+    /// --max-tool-accel).
+    #[arg(long, value_name = "RANGE")]
+    pub end_ramp_accel: Option<String>,
+    /// The sampling time, s, 0.0005..0.02.
+    #[arg(long, value_name = "RANGE", default_value = "0.002")]
+    pub ts: String,
+    /// The abscissa's zero-phase low-pass span, s, 0..2 (0 = off).
+    #[arg(long, value_name = "RANGE", default_value = "0")]
+    pub abscissa_smoothing: String,
+    /// How far the path may round a fine corner, mm, 0..100.
+    #[arg(long, value_name = "RANGE", default_value = "0")]
+    pub blend_fine: String,
+    /// The options that take one value for every plan, as `plan` takes them.
+    #[command(flatten)]
+    pub fixed: FixedArgs,
     /// Every plan's parameters and figures, and whether it is on the Pareto front, as CSV.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -60,6 +83,49 @@ pub struct SweepCmd {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// The options of `plan` a sweep holds at one value: how the part is read and the tool
+/// set, the core alone or the corners kept, and the frames.
+#[derive(Args, Debug, Clone, Default)]
+pub struct FixedArgs {
+    /// The core alone: via-points straight into the solver and the cascade (not with a
+    /// --speed, --max-tool-accel or --end-ramp-accel range).
+    #[arg(long)]
+    pub raw: bool,
+    /// Keep the geometry at corners: slow for them only, rounding none.
+    #[arg(long)]
+    pub keep_corners: bool,
+    /// Lead of a tool set from surface normals, degrees about its y axis (-80..80).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
+    pub lead_deg: f64,
+    /// Tilt of a tool set from surface normals, degrees about its x axis (-80..80).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
+    pub tilt_deg: f64,
+    /// How the tool spins where the part fixes only its z axis: steady or tangent (robot,
+    /// chosen plan by plan by `plan`, is not swept).
+    #[arg(long, value_enum, value_name = "SPIN", default_value_t = normal::Spin::Steady)]
+    pub spin: normal::Spin,
+    /// A quaternion part's spin is free too, chosen by --spin.
+    #[arg(long)]
+    pub free_spin: bool,
+    /// How a part without a move column is reached: S (the spline) or L (lines).
+    #[arg(long, value_enum, value_name = "S|L", ignore_case = true)]
+    pub moves: Option<super::MovesArg>,
+    #[command(flatten)]
+    pub read: super::ReadArgs,
+    #[command(flatten)]
+    pub frames: super::FrameArgs,
 }
 
 /// Sweeps at least this large are timed by one plan first.
@@ -102,6 +168,28 @@ impl SweepCmd {
             (Knob::Velocity, self.velocity.clone(), "--velocity"),
             (Knob::Speed, self.speed.clone(), "--speed"),
             (Knob::FreqTech, Some(self.freq.clone()), "--freq"),
+            (Knob::Tolerance, Some(self.tolerance.clone()), "--tolerance"),
+            (
+                Knob::MaxToolAccel,
+                Some(self.max_tool_accel.clone()),
+                "--max-tool-accel",
+            ),
+            (
+                Knob::EndRampAccel,
+                self.end_ramp_accel.clone(),
+                "--end-ramp-accel",
+            ),
+            (Knob::Ts, Some(self.ts.clone()), "--ts"),
+            (
+                Knob::AbscissaSmoothing,
+                Some(self.abscissa_smoothing.clone()),
+                "--abscissa-smoothing",
+            ),
+            (
+                Knob::BlendFine,
+                Some(self.blend_fine.clone()),
+                "--blend-fine",
+            ),
         ];
         for text in &self.zone_freq {
             let (knob, range) = zone_knob(text, zones)?;
@@ -126,7 +214,7 @@ impl SweepCmd {
             let values =
                 sweep::parse_range(text).map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
             for v in &values {
-                let mut p = Params::default();
+                let mut p = self.base_params();
                 knob.set(&mut p, *v);
                 p.validate()
                     .map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
@@ -141,18 +229,61 @@ impl SweepCmd {
 impl SweepCmd {
     /// The part and, unless --no-robot, the robot with the frames a program gives.
     fn load(&self) -> Result<(LoadedPoints, Option<Robot>), Failure> {
-        let args = PlanArgs {
-            points: self.points.clone(),
-            robot: self.robot.clone(),
-            ..PlanArgs::default()
-        };
-        let part = args.load()?;
+        if self.fixed.spin == normal::Spin::Robot {
+            return Err(Failure::Input(
+                "--spin robot: `plan` chooses the spin for each plan's joints, which a sweep \
+                 does not; sweep with steady or tangent"
+                    .into(),
+            ));
+        }
+        let args = self.plan_args();
+        let part = self.over_the_column(args.load()?);
         if self.no_robot {
             return Ok((part, None));
         }
         let mut robot = args.load_robot()?;
         part.frames.apply(&mut robot);
+        self.fixed.frames.frame(&mut robot);
         Ok((part, Some(robot)))
+    }
+
+    /// A swept --speed or --velocity replaces the part's speed column, as `plan`'s does:
+    /// the column would hold every plan at its own speeds whatever the axis says.
+    fn over_the_column(&self, part: LoadedPoints) -> LoadedPoints {
+        let flag = match (&self.speed, &self.velocity) {
+            (Some(r), _) => format!("--speed {r}"),
+            (None, Some(r)) => format!("--velocity {r}"),
+            (None, None) => return part,
+        };
+        super::without_speed_column(part, &flag)
+    }
+
+    /// The part's and the robot's options as `plan` takes them.
+    fn plan_args(&self) -> PlanArgs {
+        let f = &self.fixed;
+        PlanArgs {
+            points: self.points.clone(),
+            robot: self.robot.clone(),
+            raw: f.raw,
+            keep_corners: f.keep_corners,
+            lead_deg: f.lead_deg,
+            tilt_deg: f.tilt_deg,
+            spin: f.spin,
+            free_spin: f.free_spin,
+            moves: f.moves,
+            read: f.read.clone(),
+            ..PlanArgs::default()
+        }
+    }
+
+    /// The parameters every plan starts from, the axes then set over them: `plan`'s
+    /// defaults with the fixed options.
+    fn base_params(&self) -> Params {
+        Params {
+            raw: self.fixed.raw,
+            round_corners: !self.fixed.keep_corners,
+            ..Params::default()
+        }
     }
 }
 
@@ -182,11 +313,14 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     let (part, robot) = cmd.load()?;
     let zones = part.via.zones().len();
     let axes = cmd.axes(zones)?;
-    let grid = sweep::grid(&Params::default(), &axes).map_err(|e| Failure::Input(e.0))?;
+    let grid = sweep::grid(&cmd.base_params(), &axes).map_err(|e| Failure::Input(e.0))?;
     // Ctrl-C is taken before the estimate is said, so that it stops the sweep from the
     // moment the user reads how long it would take (it was taken after, and a Ctrl-C at
     // once killed the process outright on a loaded machine).
     let stop = super::interrupt::stop_flag_on_interrupt();
+    for w in &part.warnings {
+        super::warn(w);
+    }
     if let Some(w) = cost_warning(&part, &grid, robot.as_ref()) {
         super::warn(&w);
     }
@@ -309,58 +443,85 @@ fn zone_knob(text: &str, zones: usize) -> Result<(Knob, String), Failure> {
     }
 }
 
-/// Every row as CSV: the parameters a sweep sets, the figures, the front, the error; the
-/// zones' frequencies (of the part's `zones`) joined by ";".
+/// The CSV's columns: the parameters a sweep sets (the zones' frequencies joined by ";"),
+/// every figure of a plan, whether it is on the front, and its error.
+const CSV_HEAD: [&str; 28] = [
+    "index",
+    "acc_pos",
+    "acc_or",
+    "velocity",
+    "speed_mm_s",
+    "freq_hz",
+    "zone_freq_hz",
+    "tolerance_mm",
+    "max_tool_accel_m_s2",
+    "end_ramp_accel_m_s2",
+    "ts_s",
+    "abscissa_smoothing_s",
+    "blend_fine_mm",
+    "total_time_s",
+    "max_path_error_mm",
+    "via_points_out_of_tolerance",
+    "max_program_deviation_mm",
+    "corner_slowdowns",
+    "corner_time_lost_s",
+    "max_jerk_m_s3",
+    "max_joint_speed_ratio",
+    "max_joint_accel_ratio",
+    "max_joint_jerk_ratio",
+    "joint_limit_violations",
+    "unreachable_samples",
+    "wrist_singular_samples",
+    "pareto",
+    "error",
+];
+
+/// One row's cells, in [`CSV_HEAD`]'s order; `zones`: the part's.
+fn csv_cells(r: &Row, zones: usize) -> [String; 28] {
+    let p = &r.params;
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    [
+        r.index.to_string(),
+        p.acc_pos.to_string(),
+        p.acc_or.to_string(),
+        p.velocity.to_string(),
+        opt(p.speed_mm_s),
+        p.freq_hz.to_string(),
+        (0..zones.max(1))
+            .map(|z| p.zone_freq_hz(z).to_string())
+            .collect::<Vec<_>>()
+            .join(";"),
+        p.tolerance_mm.to_string(),
+        p.max_tool_accel_m_s2.to_string(),
+        opt(p.end_ramp_accel_m_s2),
+        p.ts_s.to_string(),
+        p.abscissa_smoothing_s.to_string(),
+        p.blend_fine_mm.to_string(),
+        r.total_time_s.to_string(),
+        r.max_path_error_mm.to_string(),
+        r.via_points_out_of_tolerance.to_string(),
+        r.max_program_deviation_mm.to_string(),
+        r.corner_slowdowns.to_string(),
+        r.corner_time_lost_s.to_string(),
+        r.max_jerk_m_s3.to_string(),
+        r.max_joint_speed_ratio.to_string(),
+        r.max_joint_accel_ratio.to_string(),
+        r.max_joint_jerk_ratio.to_string(),
+        r.joint_limit_violations.to_string(),
+        r.unreachable_samples.to_string(),
+        r.wrist_singular_samples.to_string(),
+        r.pareto.to_string(),
+        r.error.clone().unwrap_or_default(),
+    ]
+}
+
+/// Every row as CSV, [`CSV_HEAD`] first.
 fn csv_bytes(rows: &[Row], zones: usize) -> Result<Vec<u8>, Failure> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let head = [
-        "index",
-        "acc_pos",
-        "acc_or",
-        "velocity",
-        "speed_mm_s",
-        "freq_hz",
-        "zone_freq_hz",
-        "total_time_s",
-        "max_path_error_mm",
-        "via_points_out_of_tolerance",
-        "corner_slowdowns",
-        "max_jerk_m_s3",
-        "max_joint_speed_ratio",
-        "max_joint_accel_ratio",
-        "max_joint_jerk_ratio",
-        "joint_limit_violations",
-        "pareto",
-        "error",
-    ];
     let fail = |e: csv::Error| Failure::Other(format!("writing the CSV: {e}"));
-    w.write_record(head).map_err(fail)?;
+    w.write_record(CSV_HEAD).map_err(fail)?;
     for r in rows {
-        let p = &r.params;
-        w.write_record([
-            r.index.to_string(),
-            p.acc_pos.to_string(),
-            p.acc_or.to_string(),
-            p.velocity.to_string(),
-            p.speed_mm_s.map_or(String::new(), |v| v.to_string()),
-            p.freq_hz.to_string(),
-            (0..zones.max(1))
-                .map(|z| p.zone_freq_hz(z).to_string())
-                .collect::<Vec<_>>()
-                .join(";"),
-            r.total_time_s.to_string(),
-            r.max_path_error_mm.to_string(),
-            r.via_points_out_of_tolerance.to_string(),
-            r.corner_slowdowns.to_string(),
-            r.max_jerk_m_s3.to_string(),
-            r.max_joint_speed_ratio.to_string(),
-            r.max_joint_accel_ratio.to_string(),
-            r.max_joint_jerk_ratio.to_string(),
-            r.joint_limit_violations.to_string(),
-            r.pareto.to_string(),
-            r.error.clone().unwrap_or_default(),
-        ])
-        .map_err(fail)?;
+        w.write_record(csv_cells(r, zones)).map_err(fail)?;
     }
     w.into_inner()
         .map_err(|e| Failure::Other(format!("writing the CSV: {e}")))
@@ -388,12 +549,16 @@ mod tests {
             total_time_s: 1.0,
             max_path_error_mm: 0.1,
             via_points_out_of_tolerance: 0,
+            max_program_deviation_mm: 0.1,
             corner_slowdowns: 0,
+            corner_time_lost_s: 0.0,
             max_jerk_m_s3: 1.0,
             max_joint_speed_ratio: 0.0,
             max_joint_accel_ratio: 0.0,
             max_joint_jerk_ratio: 0.0,
             joint_limit_violations: 0,
+            unreachable_samples: 0,
+            wrist_singular_samples: 0,
             pareto: error.is_none(),
         };
         let rows = [row(None), row(Some("too long"))];
