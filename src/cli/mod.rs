@@ -134,6 +134,29 @@ pub struct PlanArgs {
     /// Robot description (TOML) for the joint-space figures (default: the NJ130-2.6).
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
+    #[command(flatten)]
+    pub tip: TipArgs,
+    /// How far the path may round a fine corner (blend_mm 0), mm (0..100; default 0:
+    /// through the point, slowing for it).
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_negative_numbers = true,
+        default_value_t = 0.0
+    )]
+    pub blend_fine: f64,
+    /// A moni log recorded on the controller while it replayed this plan: compared with the
+    /// plan after the best time alignment (lag, deviation, speed error).
+    #[arg(long, value_name = "FILE.log")]
+    pub recorded: Option<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// How the tool is set where the part does not fix it all, and how a part without move
+/// types is reached.
+#[derive(Args, Debug, Clone, Default)]
+pub struct TipArgs {
     /// Lead of a tool set from surface normals: degrees about its y axis, z towards the
     /// travel (-80..80).
     #[arg(
@@ -164,21 +187,6 @@ pub struct PlanArgs {
     /// default), or L, straight lines from point to point.
     #[arg(long, value_enum, value_name = "S|L", ignore_case = true)]
     pub moves: Option<MovesArg>,
-    /// How far the path may round a fine corner (blend_mm 0), mm (0..100; default 0:
-    /// through the point, slowing for it).
-    #[arg(
-        long,
-        value_name = "MM",
-        allow_negative_numbers = true,
-        default_value_t = 0.0
-    )]
-    pub blend_fine: f64,
-    /// A moni log recorded on the controller while it replayed this plan: compared with the
-    /// plan after the best time alignment (lag, deviation, speed error).
-    #[arg(long, value_name = "FILE.log")]
-    pub recorded: Option<PathBuf>,
-    #[command(flatten)]
-    pub read: ReadArgs,
 }
 
 /// How a part file is read: its language, a program's routine, a G-code tool's axis.
@@ -319,9 +327,9 @@ impl PlanArgs {
     /// The lead and tilt of a tool set from normals.
     pub fn tip(&self) -> points_csv::ToolTip {
         points_csv::ToolTip {
-            lead_deg: self.lead_deg,
-            tilt_deg: self.tilt_deg,
-            spin: self.spin,
+            lead_deg: self.tip.lead_deg,
+            tilt_deg: self.tip.tilt_deg,
+            spin: self.tip.spin,
         }
     }
 
@@ -343,8 +351,8 @@ impl PlanArgs {
             )));
         }
         let part = self.over_the_column(self.with_moves(part)?);
-        Ok(if self.free_spin && part.normals.is_none() {
-            part.free_spin(self.spin)
+        Ok(if self.tip.free_spin && part.normals.is_none() {
+            part.free_spin(self.tip.spin)
         } else {
             part
         })
@@ -364,7 +372,7 @@ impl PlanArgs {
 
     /// The part with `--moves` for every via-point, where it gives no `move` column.
     fn with_moves(&self, part: LoadedPoints) -> Result<LoadedPoints, Failure> {
-        let Some(m) = self.moves else {
+        let Some(m) = self.tip.moves else {
             return Ok(part);
         };
         if !part.via.moves().is_empty() {
@@ -732,7 +740,7 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
     if cmd.moni.is_some() {
         crate::io::moni::period_ms(cmd.plan.ts).map_err(Failure::Input)?;
     }
-    if cmd.no_robot && cmd.plan.spin == normal::Spin::Robot {
+    if cmd.no_robot && cmd.plan.tip.spin == normal::Spin::Robot {
         return Err(Failure::Input(
             "--spin robot turns the tool for the robot's joints, and --no-robot leaves them \
              out: give one or the other"
@@ -844,8 +852,8 @@ pub(super) fn robot_spin(
     params: &Params,
     robot: &Robot,
 ) -> Result<(LoadedPoints, Option<String>), Failure> {
-    let free = part.normals.is_some() || args.free_spin;
-    if args.spin != normal::Spin::Robot || !free {
+    let free = part.normals.is_some() || args.tip.free_spin;
+    if args.tip.spin != normal::Spin::Robot || !free {
         return Ok((part, None));
     }
     let (best, steady) = robot::spin::choose(&part.via, params, robot)

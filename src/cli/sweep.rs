@@ -96,32 +96,10 @@ pub struct FixedArgs {
     /// Keep the geometry at corners: slow for them only, rounding none.
     #[arg(long)]
     pub keep_corners: bool,
-    /// Lead of a tool set from surface normals, degrees about its y axis (-80..80).
-    #[arg(
-        long,
-        value_name = "DEG",
-        allow_negative_numbers = true,
-        default_value_t = 0.0
-    )]
-    pub lead_deg: f64,
-    /// Tilt of a tool set from surface normals, degrees about its x axis (-80..80).
-    #[arg(
-        long,
-        value_name = "DEG",
-        allow_negative_numbers = true,
-        default_value_t = 0.0
-    )]
-    pub tilt_deg: f64,
-    /// How the tool spins where the part fixes only its z axis: steady or tangent (robot,
-    /// chosen plan by plan by `plan`, is not swept).
-    #[arg(long, value_enum, value_name = "SPIN", default_value_t = normal::Spin::Steady)]
-    pub spin: normal::Spin,
-    /// A quaternion part's spin is free too, chosen by --spin.
-    #[arg(long)]
-    pub free_spin: bool,
-    /// How a part without a move column is reached: S (the spline) or L (lines).
-    #[arg(long, value_enum, value_name = "S|L", ignore_case = true)]
-    pub moves: Option<super::MovesArg>,
+    /// Lead, tilt and spin of the tool, and the moves of a part without them (`--spin
+    /// robot`, which `plan` chooses plan by plan, is refused).
+    #[command(flatten)]
+    pub tip: super::TipArgs,
     #[command(flatten)]
     pub read: super::ReadArgs,
     #[command(flatten)]
@@ -229,7 +207,7 @@ impl SweepCmd {
 impl SweepCmd {
     /// The part and, unless --no-robot, the robot with the frames a program gives.
     fn load(&self) -> Result<(LoadedPoints, Option<Robot>), Failure> {
-        if self.fixed.spin == normal::Spin::Robot {
+        if self.fixed.tip.spin == normal::Spin::Robot {
             return Err(Failure::Input(
                 "--spin robot: `plan` chooses the spin for each plan's joints, which a sweep \
                  does not; sweep with steady or tangent"
@@ -266,11 +244,7 @@ impl SweepCmd {
             robot: self.robot.clone(),
             raw: f.raw,
             keep_corners: f.keep_corners,
-            lead_deg: f.lead_deg,
-            tilt_deg: f.tilt_deg,
-            spin: f.spin,
-            free_spin: f.free_spin,
-            moves: f.moves,
+            tip: f.tip.clone(),
             read: f.read.clone(),
             ..PlanArgs::default()
         }
