@@ -21,10 +21,8 @@ pub(super) struct Surface {
     generation: u64,
 }
 
-/// The robot's link meshes, loaded once for the files its robot file names (a placement
-/// found makes a new robot with the same files: they are not read again).
-/// The arm's meshes loaded, with what they were loaded for: the robot file's `[meshes]`
-/// and `[chain]`.
+/// The arm's meshes, loaded once for what its robot file names, `[meshes]` and `[chain]`
+/// (a placement found makes a new robot with the same files: they are not read again).
 pub(super) type LoadedLinks = (
     (crate::robot::LinkMeshes, Option<crate::robot::chain::Chain>),
     Arc<arm::LinkMeshes>,

@@ -20,9 +20,7 @@ pub fn nj130() -> Result<Robot, RobotError> {
     let text = format!("{NJ130_TOML}\n{NJ130_CHAIN_TOML}");
     let mut robot = parse("nj130-2.6 (embedded)", &text)?;
     if let Some(c) = &mut robot.chain {
-        for l in &mut c.links {
-            l.mesh = l.mesh.take().map(|f| format!("{EMBEDDED}{f}"));
-        }
+        c.map_meshes(|f| format!("{EMBEDDED}{f}"));
     }
     Ok(robot)
 }
@@ -127,9 +125,7 @@ pub fn load(path: &Path) -> Result<Robot, RobotError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     robot.meshes = robot.meshes.map(|f| dir.join(f).display().to_string());
     if let Some(c) = &mut robot.chain {
-        for l in &mut c.links {
-            l.mesh = l.mesh.take().map(|f| dir.join(f).display().to_string());
-        }
+        c.map_meshes(|f| dir.join(f).display().to_string());
     }
     link_meshes(&robot).map_err(err)?;
     Ok(robot)
@@ -144,16 +140,12 @@ pub struct ArmMeshes {
     pub chained: Vec<(usize, TriMesh)>,
 }
 
-impl ArmMeshes {
-    /// Whether any mesh is given.
-    pub fn is_empty(&self) -> bool {
-        self.fixed.iter().all(Option::is_none) && self.chained.is_empty()
-    }
+/// Where a mesh a robot file names goes: a `[meshes]` slot (0 the base, i link i), or the
+/// chain link (its index) that carries it.
+enum Slot<'a> {
+    Fixed(usize),
+    Chained(usize, &'a ChainLink),
 }
-
-/// A mesh a robot file names: its key, its file, and the chain link that carries it (none
-/// for a `[meshes]` key).
-type Named<'a> = (String, &'a str, Option<(usize, &'a ChainLink)>);
 
 /// The meshes the robot file names (`[meshes]` and `[chain]`); an error names the key or
 /// the link, and the mesh file's own error.
@@ -167,24 +159,21 @@ pub fn link_meshes(robot: &Robot) -> Result<ArmMeshes, String> {
              decimate them"
         )
     };
-    let chained = robot.chain.iter().flat_map(|c| {
-        c.links.iter().enumerate().filter_map(|(i, l)| {
-            l.mesh.as_deref().map(|f| {
-                (
-                    format!("chain.links[{}] ({}).mesh", i + 1, l.name),
-                    f,
-                    Some((i, l)),
-                )
-            })
-        })
-    });
-    let named: Vec<Named> = robot
+    let fixed = robot
         .meshes
         .files()
         .into_iter()
-        .filter_map(|(key, f)| f.map(|f| (format!("meshes.{key}"), f, None)))
-        .chain(chained)
-        .collect();
+        .enumerate()
+        .filter_map(|(i, (key, f))| f.map(|f| (format!("meshes.{key}"), f, Slot::Fixed(i))));
+    let chained = robot.chain.iter().flat_map(|c| {
+        c.links.iter().enumerate().filter_map(|(i, l)| {
+            l.mesh.as_deref().map(|f| {
+                let key = format!("chain.links[{}] ({}).mesh", i + 1, l.name);
+                (key, f, Slot::Chained(i, l))
+            })
+        })
+    });
+    let named: Vec<(String, &str, Slot)> = fixed.chain(chained).collect();
     // A binary STL's header alone says its count: the meshes refused before any is read.
     let mut told = 0;
     for (key, file, _) in &named {
@@ -193,25 +182,17 @@ pub fn link_meshes(robot: &Robot) -> Result<ArmMeshes, String> {
             return Err(over(told, key));
         }
     }
-    let fixed_keys: Vec<&str> = robot.meshes.files().iter().map(|(k, _)| *k).collect();
-    for (key, file, link) in named {
+    for (key, file, slot) in named {
         let mut mesh = load_mesh(file).map_err(|e| format!("{key}: {e}"))?;
         total += mesh.triangles.len();
         if total > MAX_ARM_TRIANGLES {
             return Err(over(total, &key));
         }
-        match link {
-            Some((i, l)) => {
+        match slot {
+            Slot::Fixed(i) => out.fixed[i] = Some(mesh),
+            Slot::Chained(i, l) => {
                 place(&mut mesh, l);
                 out.chained.push((i, mesh));
-            }
-            None => {
-                let k = key.trim_start_matches("meshes.");
-                let slot = fixed_keys
-                    .iter()
-                    .position(|f| *f == k)
-                    .expect("a [meshes] key");
-                out.fixed[slot] = Some(mesh);
             }
         }
     }
@@ -296,9 +277,10 @@ fn chain_array_lengths(value: &toml::Table) -> Result<(), String> {
     let Some(chain) = value.get("chain").and_then(|c| c.as_table()) else {
         return Ok(());
     };
-    let wrong = |holder: &toml::Table, key: &str, len: usize| {
-        matches!(holder.get(key), Some(toml::Value::Array(a)) if a.len() != len)
-            .then(|| holder[key].as_array().map_or(0, Vec::len))
+    // The length of an array of another length than `len`.
+    let wrong = |holder: &toml::Table, key: &str, len: usize| match holder.get(key) {
+        Some(toml::Value::Array(a)) if a.len() != len => Some(a.len()),
+        _ => None,
     };
     for key in ["flange_xyz_mm", "flange_rpy_deg"] {
         if let Some(n) = wrong(chain, key, 3) {

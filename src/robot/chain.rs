@@ -119,6 +119,13 @@ impl Chain {
         at * origin(self.flange_xyz_mm, self.flange_rpy_deg)
     }
 
+    /// Each link's mesh file replaced by `f` of it (joined to the robot file's folder).
+    pub fn map_meshes(&mut self, f: impl Fn(&str) -> String) {
+        for l in &mut self.links {
+            l.mesh = l.mesh.as_deref().map(&f);
+        }
+    }
+
     /// The index of the link named `name`; None for `base` or a name not in the chain.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
