@@ -11,7 +11,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::planner::{self, Params, ViaPoints};
+use crate::planner::{self, Params, Plan, ViaPoints};
+use crate::robot::joint_path::JointMetrics;
 use crate::robot::{Robot, joint_path};
 
 /// A swept parameter.
@@ -61,6 +62,41 @@ impl Knob {
             Knob::Ts => "ts_s".into(),
             Knob::AbscissaSmoothing => "abscissa_smoothing_s".into(),
             Knob::BlendFine => "blend_fine_mm".into(),
+        }
+    }
+
+    /// Its name in the window's table of knobs, with the unit.
+    pub fn label(self) -> String {
+        match self {
+            Knob::AccPos => "Acc_pos".into(),
+            Knob::AccOr => "Acc_or".into(),
+            Knob::Velocity => "Velocity".into(),
+            Knob::Speed => "Process speed [mm/s]".into(),
+            Knob::FreqTech => "F tech [Hz]".into(),
+            Knob::FreqZone => "Every zone [Hz]".into(),
+            Knob::FreqOneZone(z) => format!("Zone {} [Hz]", z + 1),
+            Knob::Tolerance => "Tolerance [mm]".into(),
+            Knob::MaxToolAccel => "Tool accel. [m/s^2]".into(),
+            Knob::EndRampAccel => "End ramps [m/s^2]".into(),
+            Knob::Ts => "Ts [s]".into(),
+            Knob::AbscissaSmoothing => "Abscissa low-pass [s]".into(),
+            Knob::BlendFine => "Corner blend [mm]".into(),
+        }
+    }
+
+    /// The values [`Params::validate`] takes for it.
+    pub fn range(self) -> (f64, f64) {
+        use crate::planner::params as r;
+        match self {
+            Knob::AccPos | Knob::AccOr => r::ACCURACY_RANGE,
+            Knob::Velocity => r::VELOCITY_RANGE,
+            Knob::Speed => r::SPEED_RANGE_MM_S,
+            Knob::FreqTech | Knob::FreqZone | Knob::FreqOneZone(_) => r::FREQ_RANGE_HZ,
+            Knob::Tolerance => r::TOLERANCE_RANGE_MM,
+            Knob::MaxToolAccel | Knob::EndRampAccel => r::TOOL_ACCEL_RANGE_M_S2,
+            Knob::Ts => r::TS_RANGE_S,
+            Knob::AbscissaSmoothing => r::ABSCISSA_SMOOTHING_RANGE_S,
+            Knob::BlendFine => r::BLEND_FINE_RANGE_MM,
         }
     }
 
@@ -232,32 +268,201 @@ pub struct Row {
     pub joint_limit_violations: usize,
     pub unreachable_samples: usize,
     pub wrist_singular_samples: usize,
+    /// The joints' time-optimal bound and the cycle time over it, s (NaN where not asked:
+    /// [`Measures::bound`]).
+    pub time_optimal_bound_s: f64,
+    pub time_over_bound_s: f64,
     /// On the Pareto front ([`pareto`]).
     pub pareto: bool,
 }
 
-impl Row {
-    /// The objectives, each the lower the better: cycle time, path error, and the joints'
-    /// use of their limits (the larger of speed and acceleration).
-    pub fn objectives(&self) -> [f64; 3] {
-        [
-            self.total_time_s,
-            self.max_path_error_mm,
-            self.max_joint_speed_ratio.max(self.max_joint_accel_ratio),
-        ]
+/// A figure of a plan, each the lower the better: what a sweep's front is taken over, and
+/// what the window's plot shows on its axes and in its colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Figure {
+    /// Cycle time, s.
+    Time,
+    /// The cycle time over the joints' time-optimal bound, s (measured only where asked:
+    /// [`Measures::bound`]).
+    OverBound,
+    /// The largest path error at the via-points, mm.
+    Error,
+    /// The largest distance of a sample from the program's own geometry, mm.
+    Deviation,
+    /// The tool's largest jerk, m/s^3.
+    Jerk,
+    /// The joints' use of their limits: the larger of the speed and acceleration ratios.
+    JointUse,
+    /// The largest joint jerk over its limit.
+    JointJerk,
+    /// Samples over a joint limit.
+    OverLimit,
+    /// Time lost to corner slow-downs, s.
+    CornerLost,
+}
+
+/// The front's figures unless others are asked: cycle time, path error and the joints' use.
+pub const DEFAULT_OBJECTIVES: [Figure; 3] = [Figure::Time, Figure::Error, Figure::JointUse];
+
+impl Figure {
+    pub const ALL: [Figure; 9] = [
+        Figure::Time,
+        Figure::OverBound,
+        Figure::Error,
+        Figure::Deviation,
+        Figure::Jerk,
+        Figure::JointUse,
+        Figure::JointJerk,
+        Figure::OverLimit,
+        Figure::CornerLost,
+    ];
+
+    /// Its name in `--objectives` and the front's table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Figure::Time => "time",
+            Figure::OverBound => "over_bound",
+            Figure::Error => "error",
+            Figure::Deviation => "deviation",
+            Figure::Jerk => "jerk",
+            Figure::JointUse => "joint_use",
+            Figure::JointJerk => "joint_jerk",
+            Figure::OverLimit => "over_limit",
+            Figure::CornerLost => "corner_lost",
+        }
     }
+
+    /// Its label on a plot's axis, with the unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            Figure::Time => "cycle time [s]",
+            Figure::OverBound => "time over the time-optimal bound [s]",
+            Figure::Error => "max path error at the via-points [mm]",
+            Figure::Deviation => "deviation from the program [mm]",
+            Figure::Jerk => "max tool jerk [m/s^3]",
+            Figure::JointUse => "joints' use of their speed and accel. limits",
+            Figure::JointJerk => "max joint jerk / limit",
+            Figure::OverLimit => "samples over a joint limit",
+            Figure::CornerLost => "time lost at corners [s]",
+        }
+    }
+
+    /// This figure of `r` (NaN where it was not measured or the plan failed).
+    pub fn of(self, r: &Row) -> f64 {
+        match self {
+            Figure::Time => r.total_time_s,
+            Figure::OverBound => r.time_over_bound_s,
+            Figure::Error => r.max_path_error_mm,
+            Figure::Deviation => r.max_program_deviation_mm,
+            Figure::Jerk => r.max_jerk_m_s3,
+            Figure::JointUse => r.max_joint_speed_ratio.max(r.max_joint_accel_ratio),
+            Figure::JointJerk => r.max_joint_jerk_ratio,
+            Figure::OverLimit => r.joint_limit_violations as f64,
+            Figure::CornerLost => r.corner_time_lost_s,
+        }
+    }
+
+    /// Its name in a short list (the window's pickers).
+    pub fn short(self) -> &'static str {
+        match self {
+            Figure::Time => "cycle time",
+            Figure::OverBound => "time over bound",
+            Figure::Error => "via-point error",
+            Figure::Deviation => "deviation",
+            Figure::Jerk => "tool jerk",
+            Figure::JointUse => "joints' use",
+            Figure::JointJerk => "joint jerk",
+            Figure::OverLimit => "over a limit",
+            Figure::CornerLost => "corner time",
+        }
+    }
+
+    /// `v`, a value of this figure, to the digits that matter.
+    pub fn show(self, v: f64) -> String {
+        match self {
+            Figure::Time | Figure::OverBound | Figure::CornerLost => format!("{v:.3}"),
+            Figure::Error | Figure::Deviation => format!("{v:.4}"),
+            Figure::Jerk => format!("{v:.1}"),
+            Figure::JointUse | Figure::JointJerk => format!("{v:.3}"),
+            Figure::OverLimit => format!("{v:.0}"),
+        }
+    }
+
+    /// Whether it comes from each plan's joint path (a robot).
+    pub fn needs_robot(self) -> bool {
+        matches!(
+            self,
+            Figure::OverBound | Figure::JointUse | Figure::JointJerk | Figure::OverLimit
+        )
+    }
+
+    /// A comma-separated list of names, each once: `time,deviation`.
+    pub fn parse_list(text: &str) -> Result<Vec<Figure>, RangeError> {
+        let names = Figure::ALL.map(Figure::name).join(", ");
+        let mut out = Vec::new();
+        for word in text.split(',').map(str::trim) {
+            let f = Figure::ALL
+                .into_iter()
+                .find(|f| f.name() == word)
+                .ok_or_else(|| RangeError(format!("{word:?} is not a figure (one of {names})")))?;
+            if out.contains(&f) {
+                return Err(RangeError(format!("{word:?} is named twice")));
+            }
+            out.push(f);
+        }
+        Ok(out)
+    }
+}
+
+/// What a sweep measures of each plan beyond the planner's and the joints' own figures, and
+/// over which figures its front is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measures {
+    /// The front's figures ([`DEFAULT_OBJECTIVES`] unless asked).
+    pub objectives: Vec<Figure>,
+    /// Each plan's time-optimal bound on the robot ([`crate::robot::bound`]): a second pass
+    /// over the joint path, so only where asked.
+    pub bound: bool,
+}
+
+impl Default for Measures {
+    fn default() -> Self {
+        Measures::over(&DEFAULT_OBJECTIVES)
+    }
+}
+
+impl Measures {
+    /// Over `objectives`, with the bound measured where one of them is the time over it.
+    pub fn over(objectives: &[Figure]) -> Self {
+        Measures {
+            objectives: objectives.to_vec(),
+            bound: objectives.contains(&Figure::OverBound),
+        }
+    }
+}
+
+/// Whether each of `rows` is on the front of `figures` among them ([`pareto`]).
+pub fn front(rows: &[&Row], figures: &[Figure]) -> Vec<bool> {
+    let values: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| figures.iter().map(|f| f.of(r)).collect())
+        .collect();
+    pareto(&values)
 }
 
 /// Plans `via` at every parameter set of `grid` (with its joint path on `robot`, if
 /// given), on rayon's pool, and marks the Pareto front among the plans that succeeded.
 /// Once `stop` is set, no further plan starts and the rows done so far are returned in
-/// grid order. `done` is called once a plan.
+/// grid order. `done` is given each row as it is made (from the pool's threads, in the
+/// order they finish: a progress bar, or a plot drawn as the rows come).
 pub fn run(
     via: &ViaPoints,
     grid: &[Params],
     robot: Option<&Robot>,
+    measures: &Measures,
     stop: &AtomicBool,
-    done: &(dyn Fn() + Sync),
+    done: &(dyn Fn(&Row) + Sync),
 ) -> Vec<Row> {
     let mut rows: Vec<Row> = grid
         .par_iter()
@@ -266,67 +471,106 @@ pub fn run(
             if stop.load(Ordering::Relaxed) {
                 return None;
             }
-            let row = measure(via, p, robot, index);
-            done();
+            let row = measure(via, p, robot, measures.bound, index);
+            done(&row);
             Some(row)
         })
         .collect();
     let ok: Vec<usize> = (0..rows.len())
         .filter(|&i| rows[i].error.is_none())
         .collect();
-    let figures: Vec<[f64; 3]> = ok.iter().map(|&i| rows[i].objectives()).collect();
-    for (i, on) in ok.iter().zip(pareto(&figures)) {
+    let on = front(
+        &ok.iter().map(|&i| &rows[i]).collect::<Vec<_>>(),
+        &measures.objectives,
+    );
+    for (i, on) in ok.iter().zip(on) {
         rows[*i].pareto = on;
     }
     rows
 }
 
-/// One plan of the sweep, measured; a plan that fails is a row with its error.
-pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize) -> Row {
-    let mut row = Row {
-        index,
-        params: p.clone(),
-        error: None,
-        total_time_s: f64::NAN,
-        max_path_error_mm: f64::NAN,
-        via_points_out_of_tolerance: 0,
-        max_program_deviation_mm: f64::NAN,
-        corner_slowdowns: 0,
-        corner_time_lost_s: f64::NAN,
-        max_jerk_m_s3: f64::NAN,
-        max_joint_speed_ratio: 0.0,
-        max_joint_accel_ratio: 0.0,
-        max_joint_jerk_ratio: 0.0,
-        joint_limit_violations: 0,
-        unreachable_samples: 0,
-        wrist_singular_samples: 0,
-        pareto: false,
-    };
-    let plan = match planner::plan(via, p) {
-        Ok(plan) => plan,
-        Err(e) => {
-            row.error = Some(e.to_string());
-            return row;
+/// One plan of the sweep, measured (with its time-optimal bound if `bound` and a robot); a
+/// plan that fails is a row with its error.
+pub fn measure(
+    via: &ViaPoints,
+    p: &Params,
+    robot: Option<&Robot>,
+    bound: bool,
+    index: usize,
+) -> Row {
+    match planner::plan(via, p) {
+        Ok(plan) => {
+            let joints = robot.map(|r| {
+                let jp = joint_path::solve(&plan, r);
+                if bound {
+                    joint_path::with_bound(&plan, jp, r).metrics
+                } else {
+                    jp.metrics
+                }
+            });
+            Row::of_plan(index, p, &plan, joints.as_ref())
         }
-    };
-    let m = plan.metrics();
-    row.total_time_s = m.total_time_s;
-    row.max_path_error_mm = m.max_path_error_mm;
-    row.via_points_out_of_tolerance = m.via_points_out_of_tolerance;
-    row.max_program_deviation_mm = m.max_program_deviation_mm;
-    row.corner_slowdowns = m.corner_slowdown_count;
-    row.corner_time_lost_s = m.corner_time_lost_s;
-    row.max_jerk_m_s3 = m.max_jerk_m_s3;
-    if let Some(r) = robot {
-        let j = joint_path::solve(&plan, r).metrics;
-        row.max_joint_speed_ratio = j.max_joint_speed_ratio;
-        row.max_joint_accel_ratio = j.max_joint_accel_ratio;
-        row.max_joint_jerk_ratio = j.max_joint_jerk_ratio;
-        row.joint_limit_violations = j.joint_limit_violations;
-        row.unreachable_samples = j.unreachable_samples;
-        row.wrist_singular_samples = j.wrist_singular_samples;
+        Err(e) => Row {
+            error: Some(e.to_string()),
+            ..Row::empty(index, p)
+        },
     }
-    row
+}
+
+impl Row {
+    /// The figures of `plan` (made with `p`) and of its joint path's `joints`, if any; the
+    /// time over the bound where the joints have one.
+    pub fn of_plan(index: usize, p: &Params, plan: &Plan, joints: Option<&JointMetrics>) -> Row {
+        let m = plan.metrics();
+        let mut row = Row {
+            total_time_s: m.total_time_s,
+            max_path_error_mm: m.max_path_error_mm,
+            via_points_out_of_tolerance: m.via_points_out_of_tolerance,
+            max_program_deviation_mm: m.max_program_deviation_mm,
+            corner_slowdowns: m.corner_slowdown_count,
+            corner_time_lost_s: m.corner_time_lost_s,
+            max_jerk_m_s3: m.max_jerk_m_s3,
+            ..Row::empty(index, p)
+        };
+        if let Some(j) = joints {
+            row.max_joint_speed_ratio = j.max_joint_speed_ratio;
+            row.max_joint_accel_ratio = j.max_joint_accel_ratio;
+            row.max_joint_jerk_ratio = j.max_joint_jerk_ratio;
+            row.joint_limit_violations = j.joint_limit_violations;
+            row.unreachable_samples = j.unreachable_samples;
+            row.wrist_singular_samples = j.wrist_singular_samples;
+            if let Some(b) = j.time_optimal_bound_s {
+                row.time_optimal_bound_s = b;
+                row.time_over_bound_s = m.total_time_s - b;
+            }
+        }
+        row
+    }
+
+    /// A row of no figures yet (NaN, or 0 for the counts and the joints' ratios).
+    pub fn empty(index: usize, p: &Params) -> Row {
+        Row {
+            index,
+            params: p.clone(),
+            error: None,
+            total_time_s: f64::NAN,
+            max_path_error_mm: f64::NAN,
+            via_points_out_of_tolerance: 0,
+            max_program_deviation_mm: f64::NAN,
+            corner_slowdowns: 0,
+            corner_time_lost_s: f64::NAN,
+            max_jerk_m_s3: f64::NAN,
+            max_joint_speed_ratio: 0.0,
+            max_joint_accel_ratio: 0.0,
+            max_joint_jerk_ratio: 0.0,
+            joint_limit_violations: 0,
+            unreachable_samples: 0,
+            wrist_singular_samples: 0,
+            time_optimal_bound_s: f64::NAN,
+            time_over_bound_s: f64::NAN,
+            pareto: false,
+        }
+    }
 }
 
 /// Whether each figure set is Pareto-optimal: no other is at most it on every objective
@@ -334,16 +578,21 @@ pub fn measure(via: &ViaPoints, p: &Params, robot: Option<&Robot>, index: usize)
 /// dominates and is dominated by any number. By sorting on the first objective, each set
 /// is compared with those before it only: O(n^2) at worst, which a sweep's few thousand
 /// plans afford (written here: a dozen lines, no crate for it).
-pub fn pareto<const K: usize>(figures: &[[f64; K]]) -> Vec<bool> {
-    let key = |f: &[f64; K]| f.map(|x| if x.is_nan() { f64::INFINITY } else { x });
-    let keyed: Vec<[f64; K]> = figures.iter().map(key).collect();
+pub fn pareto<F: AsRef<[f64]>>(figures: &[F]) -> Vec<bool> {
+    let key = |f: &F| -> Vec<f64> {
+        f.as_ref()
+            .iter()
+            .map(|x| if x.is_nan() { f64::INFINITY } else { *x })
+            .collect()
+    };
+    let keyed: Vec<Vec<f64>> = figures.iter().map(key).collect();
     let mut order: Vec<usize> = (0..keyed.len()).collect();
     order.sort_by(|&a, &b| {
         keyed[a]
             .partial_cmp(&keyed[b])
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let dominates = |a: &[f64; K], b: &[f64; K]| {
+    let dominates = |a: &[f64], b: &[f64]| {
         a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
     };
     let mut on = vec![false; keyed.len()];

@@ -21,7 +21,9 @@ pub fn counted(n: usize, noun: &str) -> String {
 
 /// A duration in the largest unit that keeps it readable: `42 s`, `7.5 min`, `20.3 h`.
 pub fn duration(seconds: f64) -> String {
-    if seconds < 120.0 {
+    if seconds < 0.95 {
+        "under a second".into()
+    } else if seconds < 120.0 {
         format!("{seconds:.0} s")
     } else if seconds < 7200.0 {
         format!("{:.1} min", seconds / 60.0)
@@ -37,6 +39,8 @@ mod tests {
     #[test]
     fn durations_read_in_their_unit() {
         assert_eq!(duration(42.4), "42 s");
+        assert_eq!(duration(0.3), "under a second");
+        assert_eq!(duration(0.96), "1 s");
         assert_eq!(duration(450.0), "7.5 min");
         assert_eq!(duration(73_080.0), "20.3 h");
     }

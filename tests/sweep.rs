@@ -57,8 +57,9 @@ fn every_row_is_the_single_plan_of_its_parameters() {
         &hood.via,
         &grid,
         Some(&robot),
+        &sweep::Measures::default(),
         &AtomicBool::new(false),
-        &|| {
+        &|_| {
             done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         },
     );
@@ -96,7 +97,14 @@ fn a_stopped_sweep_returns_the_rows_done() {
         }],
     )
     .unwrap();
-    let rows = sweep::run(&hood.via, &grid, None, &AtomicBool::new(true), &|| {});
+    let rows = sweep::run(
+        &hood.via,
+        &grid,
+        None,
+        &sweep::Measures::default(),
+        &AtomicBool::new(true),
+        &|_| {},
+    );
     assert!(rows.is_empty());
 }
 
@@ -144,6 +152,18 @@ fn a_bad_range_names_its_option_and_the_valid_range() {
         (vec!["sweep", "--acc-pos", "0..1:3"], "--acc-pos"),
         (vec!["sweep", "--freq", "50..10:3"], "HI is below LO"),
         (vec!["sweep", "--speed", "1..2"], "no :N"),
+        (
+            vec!["sweep", "--objectives", "time,speed"],
+            "\"speed\" is not a figure (one of time, over_bound",
+        ),
+        (
+            vec!["sweep", "--objectives", "time,time"],
+            "\"time\" is named twice",
+        ),
+        (
+            vec!["sweep", "--objectives", "over_bound", "--no-robot"],
+            "leave out --no-robot",
+        ),
     ] {
         let out = common::pathtune(&args);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -364,6 +384,20 @@ fn a_long_sweep_says_how_long_before_it_starts() {
     assert_eq!(status.code(), Some(130));
 }
 
+/// `pathtune sweep ARGS` (writing its CSV to standard output), which must succeed: the
+/// CSV's header and rows.
+fn sweep_csv(args: &[&str]) -> (Vec<String>, Vec<csv::StringRecord>) {
+    let out = common::pathtune(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut csv = csv::Reader::from_reader(&out.stdout[..]);
+    let head = csv.headers().unwrap().iter().map(String::from).collect();
+    (head, csv.records().map(|r| r.unwrap()).collect())
+}
+
 /// `pathtune sweep` over the options beyond the thesis's four (the tolerance, the tool's
 /// acceleration, the end ramps', the sampling time, the fine corners' blend, the process
 /// speed), with fixed ones beside them (--moves, --keep-corners, a frame): each row is
@@ -410,19 +444,11 @@ fn a_sweep_over_any_planner_option_is_plan_row_by_row() {
         ),
     ];
     for (swept, fixed) in cases {
-        let mut args = vec!["sweep", "--quiet", "--csv", "-"];
+        let mut args = vec!["sweep", "--quiet", "--bound", "--csv", "-"];
         args.extend(swept);
         args.extend(fixed);
-        let out = common::pathtune(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let mut csv = csv::Reader::from_reader(&out.stdout[..]);
-        let head: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+        let (head, rows) = sweep_csv(&args);
         let col = |name: &str| head.iter().position(|h| h == name).unwrap();
-        let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
         assert_eq!(rows.len(), 8, "{args:?}");
         for row in &rows {
             // The row's parameters as `plan` options: the swept ones from the row itself.
@@ -462,6 +488,7 @@ fn a_sweep_over_any_planner_option_is_plan_row_by_row() {
                 "joint_limit_violations",
                 "unreachable_samples",
                 "wrist_singular_samples",
+                "time_optimal_bound_s",
             ] {
                 let swept_value: f64 = row[col(key)].parse().unwrap();
                 let planned = json[key].as_f64().unwrap();
@@ -473,4 +500,112 @@ fn a_sweep_over_any_planner_option_is_plan_row_by_row() {
             }
         }
     }
+}
+
+/// `--objectives` names the figures of the front: on the wire-arc zig-zag swept over the
+/// process speed and the tolerance, the rows marked are exactly those no other row beats
+/// on cycle time and the deviation from the program, the table prints those figures, and
+/// the front moves when the objectives do (a bad list is refused, in
+/// `a_bad_range_names_its_option_and_the_valid_range`); the bound's columns are empty unless it is asked, and the time over it is the cycle
+/// time less the bound.
+#[test]
+fn the_front_is_over_the_objectives_named() {
+    let zigzag = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/programs/gcode_waam_zigzag.csv"
+    );
+    let sweep = |objectives: &str| {
+        let (head, rows) = sweep_csv(&[
+            "sweep",
+            "--quiet",
+            "--points",
+            zigzag,
+            "--speed",
+            "50..200:4",
+            "--tolerance",
+            "0.5..5:3",
+            "--objectives",
+            objectives,
+            "--csv",
+            "-",
+        ]);
+        let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+        rows.into_iter()
+            .map(|r| {
+                let f = |name: &str| r[col(name)].parse::<f64>().unwrap();
+                (
+                    [f("total_time_s"), f("max_program_deviation_mm")],
+                    &r[col("pareto")] == "true",
+                    r[col("time_optimal_bound_s")].to_string(),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let rows = sweep("time,deviation");
+    assert_eq!(rows.len(), 12);
+    let two = |a: &[f64; 2], b: &[f64; 2]| {
+        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+    };
+    for (f, on, bound) in &rows {
+        let beaten = rows.iter().any(|(g, _, _)| two(g, f));
+        assert_eq!(*on, !beaten, "{f:?}");
+        assert!(bound.is_empty(), "the bound was not asked: {bound}");
+    }
+    let front: Vec<_> = rows.iter().filter(|r| r.1).map(|r| r.0).collect();
+    assert!(front.len() >= 2, "a trade-off, not one winner: {front:?}");
+    // Over the cycle time alone, only the fastest plans are on the front.
+    let fastest = rows.iter().map(|r| r.0[0]).fold(f64::INFINITY, f64::min);
+    for (f, on, _) in sweep("time") {
+        assert_eq!(on, f[0] == fastest, "{f:?}");
+    }
+    let table = common::pathtune(&[
+        "sweep",
+        "--points",
+        zigzag,
+        "--speed",
+        "50..200:2",
+        "--objectives",
+        "time,deviation,over_bound",
+        "--quiet",
+    ]);
+    let text = String::from_utf8_lossy(&table.stdout);
+    assert!(table.status.success(), "{text}");
+    assert!(
+        text.contains("Pareto front (time, deviation, over_bound)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("speed_mm_s  time  deviation  over_bound  over_limit"),
+        "{text}"
+    );
+}
+
+/// The rows reach the caller as they are made (the window draws them so), one call a
+/// plan, each the row returned.
+#[test]
+fn every_row_is_handed_over_as_it_is_made() {
+    let hood = pathtune::io::hood::hood().unwrap();
+    let grid = sweep::grid(
+        &Params::default(),
+        &[Axis {
+            knob: Knob::Tolerance,
+            values: vec![1.0, 2.0, 5.0],
+        }],
+    )
+    .unwrap();
+    let seen = std::sync::Mutex::new(Vec::new());
+    let rows = sweep::run(
+        &hood.via,
+        &grid,
+        None,
+        &sweep::Measures::over(&[sweep::Figure::Time, sweep::Figure::Deviation]),
+        &AtomicBool::new(false),
+        &|r| seen.lock().unwrap().push(r.clone()),
+    );
+    let mut seen = seen.into_inner().unwrap();
+    seen.sort_by_key(|r| r.index);
+    for (a, b) in seen.iter().zip(&rows) {
+        assert_eq!((a.index, a.total_time_s), (b.index, b.total_time_s));
+    }
+    assert_eq!(seen.len(), 3);
 }

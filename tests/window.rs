@@ -708,6 +708,183 @@ fn the_trade_offs_tab_sweeps_draws_the_front_and_applies_a_point() {
     assert_eq!(h.state().settings.params, Params::default());
 }
 
+/// The Trade-offs tab as an engineer sets it up on a real program (the wire-arc zig-zag):
+/// the process speed and the tolerance switched on in its table with their ranges, Acc_pos
+/// and Acc_or off, cycle time against the deviation from the program on the plot. The
+/// sweep makes exactly the plans the table says, its front is over those two figures, a
+/// faster range of speeds moves the front, and a front point applied is that plan, the
+/// plan it replaced pinned as the baseline.
+#[test]
+fn a_sweep_of_speed_and_tolerance_on_a_real_program_fronts_the_chosen_figures() {
+    use pathtune::app::tradeoffs::PlotAxes;
+    use pathtune::sweep::{Figure, Knob};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/programs/gcode_waam_zigzag.csv");
+    let mut part = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
+    part.name = "gcode_waam_zigzag.csv".into();
+    let start = StartOptions {
+        params: Some(Params {
+            speed_mm_s: Some(100.0),
+            ..Params::default()
+        }),
+        robot: Some(pathtune::io::robot_file::nj130().unwrap()),
+        plot_tab: Some(pathtune::app::settings::PlotTab::TradeOffs),
+        ..StartOptions::ephemeral(part)
+    };
+    let rs = headless::render_state().unwrap();
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    // The table, filled around the settings: Acc_pos and Acc_or on, the others off.
+    h.get_by_label_contains("16 plans, ");
+    let check = egui::accesskit::Role::CheckBox;
+    h.get_by_role_and_label(check, "Process speed [mm/s]")
+        .click();
+    h.get_by_role_and_label(check, "Tolerance [mm]").click();
+    h.run();
+    let set = |h: &mut egui_kittest::Harness<'_, pathtune::app::App>, speeds: (f64, f64, usize)| {
+        for k in &mut h.state_mut().tradeoffs.knobs {
+            match k.knob {
+                Knob::AccPos | Knob::AccOr => k.on = false,
+                Knob::Speed => (k.from, k.to, k.steps) = speeds,
+                Knob::Tolerance => (k.from, k.to, k.steps) = (0.5, 5.0, 3),
+                _ => {}
+            }
+        }
+    };
+    set(&mut h, (50.0, 200.0, 4));
+    let on: Vec<Knob> = h
+        .state()
+        .tradeoffs
+        .knobs
+        .iter()
+        .filter(|k| k.on)
+        .map(|k| k.knob)
+        .collect();
+    assert_eq!(on, vec![Knob::Speed, Knob::Tolerance]);
+    h.state_mut().tradeoffs.axes = PlotAxes {
+        x: Figure::Time,
+        y: Figure::Deviation,
+        colour: Some(Figure::JointUse),
+        front_over_colour: false,
+    };
+    h.run();
+    h.get_by_label_contains("12 plans, ");
+    h.get_by_label("Run sweep").click();
+    settle(&mut h);
+    let rows = h.state().tradeoffs.rows.clone().expect("the sweep's rows");
+    assert_eq!(rows.len(), 12);
+    let two = |r: &pathtune::sweep::Row| [r.total_time_s, r.max_program_deviation_mm];
+    let beats = |a: [f64; 2], b: [f64; 2]| {
+        a.iter().zip(&b).all(|(x, y)| x <= y) && a.iter().zip(&b).any(|(x, y)| x < y)
+    };
+    for r in rows.iter() {
+        let beaten = rows.iter().any(|o| beats(two(o), two(r)));
+        assert_eq!(r.pareto, !beaten, "{:?}", two(r));
+    }
+    let front: Vec<[f64; 2]> = rows.iter().filter(|r| r.pareto).map(two).collect();
+    assert!(front.len() >= 2, "{front:?}");
+    let img = headless::image(&mut h).unwrap();
+    egui_kittest::image_snapshot_options(&img, "zigzag_tradeoffs_speed_tolerance", &options());
+    // Faster speeds: the front moves to shorter cycles.
+    set(&mut h, (150.0, 400.0, 4));
+    h.run();
+    h.get_by_label("Run sweep").click();
+    settle(&mut h);
+    let faster = h.state().tradeoffs.rows.clone().unwrap();
+    let quickest = |rows: &[pathtune::sweep::Row]| {
+        rows.iter()
+            .filter(|r| r.pareto)
+            .map(|r| r.total_time_s)
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(
+        quickest(&faster) < quickest(&rows),
+        "{} {}",
+        quickest(&faster),
+        quickest(&rows)
+    );
+    // The most accurate front point applied: its parameters and figures, the old plan pinned.
+    let pick = faster
+        .iter()
+        .filter(|r| r.pareto)
+        .min_by(|a, b| {
+            a.max_program_deviation_mm
+                .total_cmp(&b.max_program_deviation_mm)
+        })
+        .unwrap();
+    let before = h.state().plan().unwrap().metrics().total_time_s;
+    h.state_mut().apply_tradeoff(pick.index);
+    h.run();
+    settle(&mut h);
+    assert_eq!(h.state().settings.params, pick.params);
+    let m = h.state().plan().unwrap().metrics();
+    assert_eq!(m.total_time_s, pick.total_time_s);
+    assert_eq!(m.max_program_deviation_mm, pick.max_program_deviation_mm);
+    let baseline = h.state().baseline().expect("the replaced plan pinned");
+    assert_eq!(baseline.metrics().total_time_s, before);
+}
+
+/// A sweep of a 4-minute program (the cncjs calibration at 50 mm/s: 240.6 s, 120 307
+/// samples a plan) over 50 tolerances: its rows drawn as they come with the time left,
+/// and Cancel answering in the frame it is clicked with the rows done, the window then
+/// idle and ready for another sweep.
+#[test]
+fn a_long_programs_sweep_shows_its_progress_and_cancels_at_once() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/programs/gcode_cncjs_calibration.csv");
+    let mut part = pathtune::io::points_csv::load(&path, Default::default()).unwrap();
+    part.name = "gcode_cncjs_calibration.csv".into();
+    part.via = part.via.with_speeds(Vec::new()).unwrap();
+    let rs = headless::render_state().unwrap();
+    let start = StartOptions {
+        params: Some(Params {
+            speed_mm_s: Some(50.0),
+            ..Params::default()
+        }),
+        robot: Some(pathtune::io::robot_file::nj130().unwrap()),
+        plot_tab: Some(pathtune::app::settings::PlotTab::TradeOffs),
+        ..StartOptions::ephemeral(part)
+    };
+    let mut h = headless::harness(start, W, H, rs);
+    settle(&mut h);
+    let t = h.state().plan().unwrap().metrics().total_time_s;
+    assert!(t > 240.0, "{t}");
+    for k in &mut h.state_mut().tradeoffs.knobs {
+        let tolerance = k.knob == pathtune::sweep::Knob::Tolerance;
+        (k.on, k.from, k.to, k.steps) = (tolerance, 0.5, 5.0, 20);
+    }
+    h.run();
+    h.get_by_label_contains("20 plans, about");
+    h.get_by_label("Run sweep").click();
+    h.run();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while h.state().tradeoffs.progress().is_some_and(|p| p.done == 0) {
+        assert!(std::time::Instant::now() < deadline);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    let p = h.state().tradeoffs.progress().expect("still running");
+    assert_eq!(p.total, 20);
+    assert!(p.left_s.is_some_and(|s| s > 0.0), "{p:?}");
+    h.run();
+    h.get_by_label_contains(" left");
+    // The first rows are drawn before the sweep ends.
+    let shown = h.state().tradeoffs.shown_rows().unwrap();
+    assert!(!shown.is_empty() && shown.len() < 20, "{}", shown.len());
+    let clicked = std::time::Instant::now();
+    h.get_by_label("Cancel").click();
+    h.run();
+    let answered = clicked.elapsed();
+    assert!(h.state().tradeoffs.progress().is_none());
+    assert!(!h.state().busy());
+    let kept = h.state().tradeoffs.rows.clone().unwrap();
+    assert!(!kept.is_empty() && kept.len() < 20, "{}", kept.len());
+    let notice = h.state().notice().unwrap_or_default().to_string();
+    assert!(notice.contains("cancelled after"), "{notice}");
+    h.get_by_label("Run sweep");
+    eprintln!("cancel answered in {answered:?} with {} rows", kept.len());
+}
+
 /// A robot program opened in the window (as Open part... and a drop do) plans as read, its
 /// tool becomes the robot's, and the status bar says whence; a broken one keeps the last
 /// good part and shows the file, line and column.

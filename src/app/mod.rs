@@ -25,7 +25,9 @@ pub mod selection;
 pub mod settings;
 pub mod shown;
 mod stage;
+pub mod sweep_knobs;
 pub mod tradeoffs;
+mod tradeoffs_plot;
 pub mod view3d;
 
 use std::path::Path;
@@ -129,6 +131,8 @@ pub struct App {
     place_job: Background<Option<Placement>>,
     /// The Trade-offs tab's sweep.
     pub tradeoffs: tradeoffs::Tradeoffs,
+    /// How long the last plan took with its joint path, s (the sweep's estimate).
+    plan_seconds: Option<f64>,
     /// The last placement found, as the `[uframe]` block to paste into the robot file.
     placement_toml: Option<String>,
     /// A log recorded on the controller, and its comparison with the current plan.
@@ -209,6 +213,7 @@ impl App {
             auto_job: Background::default(),
             place_job: Background::default(),
             tradeoffs: tradeoffs::Tradeoffs::default(),
+            plan_seconds: None,
             placement_toml: None,
             recorded: start.recorded,
             comparison: None,
@@ -268,6 +273,11 @@ impl App {
         self.notice.as_deref()
     }
 
+    /// The pinned baseline plan, if any.
+    pub fn baseline(&self) -> Option<&Plan> {
+        self.baseline.as_deref()
+    }
+
     /// The sample under the pointer in a plot, marked on the 3-D path.
     pub fn hovered_sample(&self) -> Option<usize> {
         self.hover
@@ -316,6 +326,7 @@ impl App {
     }
 
     fn accept(&mut self, out: Outcome) {
+        self.plan_seconds = Some(out.elapsed.as_secs_f64());
         match out.result {
             Ok(plan) => {
                 self.joints = out.joints.map(Arc::new);

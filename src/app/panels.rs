@@ -5,7 +5,7 @@ use egui::{Color32, RichText};
 
 use super::controls::{self, Action, PanelInfo};
 use super::settings::PlotTab;
-use super::{App, SPINNER_AFTER, metrics_panel, plots, tradeoffs};
+use super::{App, SPINNER_AFTER, metrics_panel, plots, tradeoffs_plot};
 use crate::planner::ZoneInfo;
 use crate::report;
 
@@ -124,7 +124,7 @@ impl App {
                     playhead,
                 );
                 if self.settings.plot_tab == PlotTab::TradeOffs {
-                    self.tradeoffs_tab_ui(ui, &plan);
+                    self.tradeoffs_tab_ui(ui);
                 }
                 hovered
             })
@@ -132,21 +132,24 @@ impl App {
     }
 
     /// The Trade-offs tab under the plots' tab bar.
-    fn tradeoffs_tab_ui(&mut self, ui: &mut egui::Ui, plan: &crate::planner::Plan) {
-        let m = plan.metrics();
-        let joint_use = self.joints.as_ref().map_or(0.0, |j| {
-            j.metrics
-                .max_joint_speed_ratio
-                .max(j.metrics.max_joint_accel_ratio)
-        });
-        let rows = self.tradeoffs.rows.clone();
-        let view = tradeoffs::View {
+    fn tradeoffs_tab_ui(&mut self, ui: &mut egui::Ui) {
+        let current = self.current_row();
+        let rows = self.tradeoffs.shown_rows();
+        let progress = self.tradeoffs.progress();
+        let zones = self.part.via.zones().len();
+        let base = self.settings.params.clone();
+        let t = &mut self.tradeoffs;
+        t.knobs_for(&base, zones);
+        let mut view = tradeoffs_plot::View {
             rows: rows.as_deref().map(|r| r.as_slice()),
-            progress: self.tradeoffs.progress(),
-            current: &self.settings.params,
-            current_figures: Some([m.total_time_s, m.max_path_error_mm, joint_use]),
+            progress,
+            current: current.as_ref(),
+            base: &base,
+            knobs: &mut t.knobs,
+            axes: &mut t.axes,
+            plan_s: self.plan_seconds,
         };
-        tradeoffs::tradeoffs_ui(ui, &view, &mut self.actions);
+        tradeoffs_plot::tradeoffs_ui(ui, &mut view, &mut self.actions);
     }
 
     /// The part, what runs in the background, and the last error or notice.

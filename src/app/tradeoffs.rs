@@ -1,86 +1,159 @@
-//! The Trade-offs tab: a sweep of the part around its current parameters on a worker
-//! thread ([`crate::sweep`]), with progress and a Cancel button; every plan as a point of
-//! cycle time against path error, coloured by the joints' use of their limits; the Pareto
-//! front as a line; the current plan marked; hovering a point shows its parameters and
-//! figures, clicking it applies them (one undo step; the pinned baseline stays).
+//! The Trade-offs tab: a sweep of the part over the knobs the engineer switched on
+//! ([`super::sweep_knobs`]) on a worker thread ([`crate::sweep`]), with progress, the time
+//! left and a Cancel that answers at once; the rows drawn as they come, on the figures
+//! chosen for the plot's axes and colour, with the Pareto front over them
+//! ([`super::tradeoffs_plot`]); hovering a point explains it against the current plan,
+//! clicking it applies its parameters (one undo step; the current plan is pinned as the
+//! baseline where none is, so the plots show the pick against it).
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-use egui::Color32;
-use egui_plot::{Legend, Line, MarkerShape, Plot, PlotPoint, Points};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 use super::App;
 use super::background::Background;
 use super::controls::Action;
+use super::sweep_knobs::{self, KnobRow};
 use crate::planner::Params;
-use crate::sweep::{self, Axis, Knob, Row};
+use crate::sweep::{self, Figure, Knob, Measures, Row};
 
-/// The sweep under way or done.
+/// The figures the plot shows: on its axes, in its colour, and whether the front is taken
+/// over the colour too.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotAxes {
+    pub x: Figure,
+    pub y: Figure,
+    pub colour: Option<Figure>,
+    pub front_over_colour: bool,
+}
+
+impl Default for PlotAxes {
+    fn default() -> Self {
+        PlotAxes {
+            x: Figure::Time,
+            y: Figure::Error,
+            colour: Some(Figure::JointUse),
+            front_over_colour: true,
+        }
+    }
+}
+
+impl PlotAxes {
+    /// The figures the front is over.
+    pub fn objectives(&self) -> Vec<Figure> {
+        let mut f = vec![self.x, self.y];
+        if let (Some(c), true) = (self.colour, self.front_over_colour)
+            && !f.contains(&c)
+        {
+            f.push(c);
+        }
+        f.dedup();
+        f
+    }
+}
+
+/// The sweep under way or done, and the tab's choices.
 #[derive(Default)]
 pub struct Tradeoffs {
     job: Background<Vec<Row>>,
     stop: Arc<AtomicBool>,
-    done: Arc<AtomicUsize>,
+    /// The rows of the sweep under way, as its plans finish.
+    partial: Arc<Mutex<Vec<Row>>>,
     total: usize,
+    started: Option<Instant>,
+    /// The last sweep's rows, in grid order (a cancelled one keeps the plans it made).
     pub rows: Option<Arc<Vec<Row>>>,
+    /// The table of knobs, filled around the settings for a part of `knobs_for` zones.
+    pub knobs: Vec<KnobRow>,
+    knobs_for: Option<usize>,
+    pub axes: PlotAxes,
+}
+
+/// A sweep's progress: plans done and planned, and the time left at the pace so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    pub done: usize,
+    pub total: usize,
+    pub left_s: Option<f64>,
 }
 
 impl Tradeoffs {
-    /// Plans done and planned, while a sweep runs.
-    pub fn progress(&self) -> Option<(usize, usize)> {
-        self.job
-            .pending()
-            .then(|| (self.done.load(Ordering::Relaxed), self.total))
-    }
-}
-
-/// The axes swept around `p`: Acc_pos and Acc_or from 0.4 to 1 in four steps each and, with
-/// zones, their frequency from 10 Hz to F tech in six (the rest as set): 96 plans with
-/// zones, 16 without.
-pub fn axes_around(p: &Params, zones: usize) -> Vec<Axis> {
-    let steps = sweep::evenly;
-    let mut axes = vec![
-        Axis {
-            knob: Knob::AccPos,
-            values: steps(0.4, 1.0, 4),
-        },
-        Axis {
-            knob: Knob::AccOr,
-            values: steps(0.4, 1.0, 4),
-        },
-    ];
-    if zones > 0 {
-        axes.push(Axis {
-            knob: Knob::FreqZone,
-            values: steps(10.0f64.min(p.freq_hz), p.freq_hz, 6),
+    /// The sweep's progress while one runs.
+    pub fn progress(&self) -> Option<Progress> {
+        if !self.job.pending() {
+            return None;
+        }
+        let done = self.partial.lock().map_or(0, |r| r.len());
+        let left_s = self.started.filter(|_| done > 0).map(|t| {
+            t.elapsed().as_secs_f64() / done as f64 * (self.total - done.min(self.total)) as f64
         });
+        Some(Progress {
+            done,
+            total: self.total,
+            left_s,
+        })
     }
-    axes
+
+    /// The rows to draw: the sweep's under way as they came (in grid order), else the last.
+    pub fn shown_rows(&self) -> Option<Arc<Vec<Row>>> {
+        if self.job.pending() {
+            let mut rows = self.partial.lock().map(|r| r.clone()).unwrap_or_default();
+            rows.sort_by_key(|r| r.index);
+            return Some(Arc::new(rows));
+        }
+        self.rows.clone()
+    }
+
+    /// The table of knobs for a part of `zones` zones around `p`, filled afresh where the
+    /// part's zones changed.
+    pub fn knobs_for(&mut self, p: &Params, zones: usize) -> &mut Vec<KnobRow> {
+        if self.knobs_for != Some(zones) {
+            self.knobs = sweep_knobs::around(p, zones);
+            self.knobs_for = Some(zones);
+        }
+        &mut self.knobs
+    }
 }
 
 impl App {
-    /// Starts the sweep around the current parameters on a worker thread (the joint paths
-    /// on the loaded robot, if any).
+    /// Starts the sweep of the knobs switched on around the current parameters on a worker
+    /// thread (the joint paths and their bound on the loaded robot, if any). A swept process
+    /// speed replaces a speed column of the part, as the command line's does.
     pub fn run_sweep(&mut self) {
         let params = self.settings.params.clone();
-        let axes = axes_around(&params, self.part.via.zones().len());
-        let grid = match sweep::grid(&params, &axes) {
+        let zones = self.part.via.zones().len();
+        let knobs = self.tradeoffs.knobs_for(&params, zones).clone();
+        let grid = sweep_knobs::axes(&knobs, &params)
+            .and_then(|axes| sweep::grid(&params, &axes).map_err(|e| e.0));
+        let grid = match grid {
             Ok(g) => g,
             Err(e) => {
-                self.error = Some(e.0);
+                self.error = Some(format!("the trade-off sweep: {e}"));
                 return;
             }
         };
+        let mut via = self.via.clone();
+        let speed_swept = knobs.iter().any(|k| k.on && k.knob == Knob::Speed);
+        if speed_swept
+            && !via.speeds().is_empty()
+            && let Ok(v) = via.as_ref().clone().with_speeds(Vec::new())
+        {
+            via = Arc::new(v);
+        }
+        let robot = self.robot.clone();
+        let mut measures = Measures::over(&self.tradeoffs.axes.objectives());
+        measures.bound = robot.is_some();
         let t = &mut self.tradeoffs;
         t.stop = Arc::new(AtomicBool::new(false));
-        t.done = Arc::new(AtomicUsize::new(0));
+        t.partial = Arc::new(Mutex::new(Vec::with_capacity(grid.len())));
         t.total = grid.len();
-        let (via, robot) = (self.via.clone(), self.robot.clone());
-        let (stop, done) = (t.stop.clone(), t.done.clone());
+        t.started = Some(Instant::now());
+        let (stop, partial) = (t.stop.clone(), t.partial.clone());
         let started = t.job.start("the trade-off sweep", move || {
-            sweep::run(&via, &grid, robot.as_deref(), &stop, &|| {
-                done.fetch_add(1, Ordering::Relaxed);
+            sweep::run(&via, &grid, robot.as_deref(), &measures, &stop, &|row| {
+                if let Ok(mut rows) = partial.lock() {
+                    rows.push(row.clone());
+                }
             })
         });
         if let Err(e) = started {
@@ -95,18 +168,36 @@ impl App {
     }
 
     /// The parameters of the sweep's row of grid index `index`, now (nothing if there is no
-    /// such row: a cancelled sweep keeps only the plans it made).
+    /// such row: a cancelled sweep keeps only the plans it made). With no baseline pinned,
+    /// the plan it replaces becomes the baseline.
     pub(super) fn take_tradeoff(&mut self, index: usize) {
         let rows = self.tradeoffs.rows.as_ref();
         let row = rows.and_then(|r| r.iter().find(|r| r.index == index));
         if let Some(r) = row {
             self.settings.params = r.params.clone();
+            if self.baseline.is_none() {
+                self.baseline = self.plan.clone();
+            }
         }
     }
 
-    /// Stops the sweep under way; the plans done are shown.
+    /// Stops the sweep under way at once: the rows done are kept and shown, and the plans
+    /// still running on the pool (one a thread at most) finish unseen.
     pub fn cancel_sweep(&mut self) {
-        self.tradeoffs.stop.store(true, Ordering::Relaxed);
+        let t = &mut self.tradeoffs;
+        if !t.job.pending() {
+            return;
+        }
+        t.stop.store(true, Ordering::Relaxed);
+        let mut rows = t.partial.lock().map(|r| r.clone()).unwrap_or_default();
+        rows.sort_by_key(|r| r.index);
+        t.job = Background::default();
+        self.notice = Some(format!(
+            "trade-offs: cancelled after {} of {} plans",
+            rows.len(),
+            t.total
+        ));
+        t.rows = Some(Arc::new(rows));
     }
 
     /// Takes the sweep's rows in once they are there.
@@ -124,195 +215,16 @@ impl App {
             None => {}
         }
     }
-}
 
-/// What the tab shows.
-pub struct View<'a> {
-    pub rows: Option<&'a [Row]>,
-    pub progress: Option<(usize, usize)>,
-    pub current: &'a Params,
-    /// The current plan's cycle time, path error and joint use.
-    pub current_figures: Option<[f64; 3]>,
-}
-
-/// The joints' use of their limits in five bands, each a colour and a name.
-/// (The legend sorts its names: these sort in the bands' order.)
-const BANDS: [(f64, Color32, &str); 5] = [
-    (0.5, Color32::from_rgb(70, 160, 230), "joint use 0-50 %"),
-    (0.8, Color32::from_rgb(90, 200, 120), "joint use 50-80 %"),
-    (1.0, Color32::from_rgb(230, 200, 60), "joint use 80-100 %"),
-    (1.5, Color32::from_rgb(240, 130, 50), "joint use over 100 %"),
-    (
-        f64::INFINITY,
-        Color32::from_rgb(220, 60, 60),
-        "joint use over 150 %",
-    ),
-];
-
-/// The front's rings and line.
-const FRONT: Color32 = Color32::from_gray(220);
-
-/// The tab: its buttons, then the plot; pushes what was asked for onto `actions`.
-pub fn tradeoffs_ui(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action>) {
-    sweep_buttons(ui, view, actions);
-    let Some(rows) = view.rows else {
-        ui.label("No sweep yet.");
-        ui.allocate_space(ui.available_size());
-        return;
-    };
-    let ok: Vec<&Row> = rows.iter().filter(|r| r.error.is_none()).collect();
-    let response = front_plot(ui, &ok, view.current_figures);
-    // The point nearest the pointer, within 12 points on screen.
-    let nearest = response.response.hover_pos().and_then(|at| {
-        ok.iter()
-            .map(|r| {
-                let pos = response
-                    .transform
-                    .position_from_point(&PlotPoint::new(r.total_time_s, r.max_path_error_mm));
-                (pos.distance(at), *r)
-            })
-            .filter(|(d, _)| *d < 12.0)
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, r)| r)
-    });
-    let Some(row) = nearest else { return };
-    let clicked = response.response.clicked();
-    response
-        .response
-        .on_hover_text_at_pointer(describe(row, view.current));
-    if clicked {
-        actions.push(Action::ApplyTradeoff(row.index));
+    /// The current plan's figures, as a sweep's row.
+    pub(super) fn current_row(&self) -> Option<Row> {
+        let plan = self.plan.as_ref()?;
+        let joints = self.joints.as_ref().map(|j| &j.metrics);
+        Some(Row::of_plan(
+            usize::MAX,
+            &self.settings.params,
+            plan,
+            joints,
+        ))
     }
-}
-
-/// Run sweep, or the progress of the one running with its Cancel.
-fn sweep_buttons(ui: &mut egui::Ui, view: &View<'_>, actions: &mut Vec<Action>) {
-    ui.horizontal(|ui| match view.progress {
-        Some((done, total)) => {
-            ui.add(
-                egui::ProgressBar::new(done as f32 / total.max(1) as f32)
-                    .desired_width(240.0)
-                    .text(format!("{done} / {total} plans")),
-            );
-            if ui.button("Cancel").clicked() {
-                actions.push(Action::CancelSweep);
-            }
-        }
-        None => {
-            if ui
-                .button("Run sweep")
-                .on_hover_text(
-                    "Plan the part at Acc_pos and Acc_or 0.4-1 and, with zones, the zones' \
-                     frequency 10 Hz-F tech, around the current settings",
-                )
-                .clicked()
-            {
-                actions.push(Action::RunSweep);
-            }
-            ui.label("click a point to apply its parameters");
-        }
-    });
-}
-
-/// The plans as points on cycle time against path error, coloured by the joints' use,
-/// the front ringed and joined, the current plan a diamond.
-fn front_plot(
-    ui: &mut egui::Ui,
-    ok: &[&Row],
-    current: Option<[f64; 3]>,
-) -> egui_plot::PlotResponse<()> {
-    // Room right of the points for the legend.
-    let top = ok.iter().map(|r| r.max_path_error_mm).fold(0.0, f64::max);
-    let (fastest, slowest) = ok.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| {
-        (a.min(r.total_time_s), b.max(r.total_time_s))
-    });
-    Plot::new("trade-offs")
-        .legend(Legend::default())
-        .include_y(0.0)
-        .include_y(top * 1.15 + 1e-3)
-        .include_x(slowest + 0.45 * (slowest - fastest).max(0.1))
-        .show_background(false)
-        .allow_scroll(false)
-        .x_axis_label("cycle time [s]")
-        .y_axis_label("max path error [mm]")
-        .show(ui, |p| {
-            let mut lower = 0.0;
-            for (top, colour, name) in BANDS {
-                let band: Vec<[f64; 2]> = ok
-                    .iter()
-                    .filter(|r| {
-                        let u = r.objectives()[2];
-                        u >= lower && u < top
-                    })
-                    .map(|r| [r.total_time_s, r.max_path_error_mm])
-                    .collect();
-                lower = top;
-                if !band.is_empty() {
-                    p.points(Points::new(name, band).color(colour).radius(3.0));
-                }
-            }
-            // The front's plans ringed; its line is the front of the two figures drawn, a
-            // staircase from the fastest to the most accurate (the third, the joints' use,
-            // is the colour).
-            let on: Vec<[f64; 2]> = ok
-                .iter()
-                .filter(|r| r.pareto)
-                .map(|r| [r.total_time_s, r.max_path_error_mm])
-                .collect();
-            let mut line: Vec<[f64; 2]> = on
-                .iter()
-                .zip(sweep::pareto(&on))
-                .filter_map(|(f, keep)| keep.then_some(*f))
-                .collect();
-            line.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-            p.points(
-                Points::new("Pareto front", on)
-                    .shape(MarkerShape::Circle)
-                    .radius(6.0)
-                    .filled(false)
-                    .color(FRONT),
-            );
-            p.line(
-                Line::new("Pareto front", line)
-                    .color(FRONT)
-                    .allow_band(false),
-            );
-            if let Some([t, e, _]) = current {
-                p.points(
-                    Points::new("current plan", vec![[t, e]])
-                        .shape(MarkerShape::Diamond)
-                        .radius(7.0)
-                        .filled(false)
-                        .color(Color32::WHITE),
-                );
-            }
-        })
-}
-
-/// A row's parameters and figures, for its tooltip.
-fn describe(r: &Row, current: &Params) -> String {
-    let p = &r.params;
-    format!(
-        "Acc_pos {:.2}, Acc_or {:.2}, F tech {:.0} Hz, zones {:.1} Hz\n\
-         cycle {:.2} s, path error {:.3} mm, joints {:.0} % ({} samples over a limit){}{}\n\
-         click to apply",
-        p.acc_pos,
-        p.acc_or,
-        p.freq_hz,
-        p.zone_freq_hz(0),
-        r.total_time_s,
-        r.max_path_error_mm,
-        100.0 * r.objectives()[2],
-        r.joint_limit_violations,
-        if r.pareto {
-            "\non the Pareto front"
-        } else {
-            ""
-        },
-        if p == current {
-            "\nthe current plan"
-        } else {
-            ""
-        },
-    )
 }

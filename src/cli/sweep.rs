@@ -13,7 +13,7 @@ use crate::io::points_csv::LoadedPoints;
 use crate::io::{atomic_write, output_paths};
 use crate::planner::Params;
 use crate::robot::Robot;
-use crate::sweep::{self, Axis, Knob, Row};
+use crate::sweep::{self, Axis, Figure, Knob, Row};
 use crate::words::counted;
 
 /// The sweep's options. Each parameter takes a range, LO..HI:N (N values from LO to HI),
@@ -71,6 +71,16 @@ pub struct SweepCmd {
     /// The options that take one value for every plan, as `plan` takes them.
     #[command(flatten)]
     pub fixed: FixedArgs,
+    /// The figures the Pareto front is over, comma-separated, each the lower the better:
+    /// time, over_bound (the cycle time over the joints' time-optimal bound), error (at the
+    /// via-points), deviation (from the program), jerk (the tool's), joint_use, joint_jerk,
+    /// over_limit (samples over a joint limit), corner_lost.
+    #[arg(long, value_name = "LIST", default_value = "time,error,joint_use")]
+    pub objectives: String,
+    /// Measure each plan's time-optimal bound on the robot (as over_bound in --objectives
+    /// does): the CSV's time_optimal_bound_s and time_over_bound_s, empty without it.
+    #[arg(long, conflicts_with = "no_robot")]
+    pub bound: bool,
     /// Every plan's parameters and figures, and whether it is on the Pareto front, as CSV.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -113,14 +123,19 @@ const LONG_SWEEP_S: f64 = 300.0;
 
 /// The sweep's cost estimated from a plan of it (the grid cap counts plans, not what
 /// they cost: 100 000 plans of 0.7 s each are some 20 hours), where that is long.
-fn cost_warning(part: &LoadedPoints, grid: &[Params], robot: Option<&Robot>) -> Option<String> {
+fn cost_warning(
+    part: &LoadedPoints,
+    grid: &[Params],
+    robot: Option<&Robot>,
+    bound: bool,
+) -> Option<String> {
     if grid.len() < PROBED_GRID {
         return None;
     }
     // Timed the second time: the first pays for the pages and the pool it warms.
-    sweep::measure(&part.via, &grid[0], robot, 0);
+    sweep::measure(&part.via, &grid[0], robot, bound, 0);
     let start = Instant::now();
-    sweep::measure(&part.via, &grid[0], robot, 0);
+    sweep::measure(&part.via, &grid[0], robot, bound, 0);
     let one = start.elapsed().as_secs_f64();
     let threads = rayon::current_num_threads().max(1);
     let total = one * grid.len() as f64 / threads as f64;
@@ -137,6 +152,20 @@ fn cost_warning(part: &LoadedPoints, grid: &[Params], robot: Option<&Robot>) -> 
 }
 
 impl SweepCmd {
+    /// What each plan is measured by and the front's figures.
+    fn measures(&self) -> Result<sweep::Measures, Failure> {
+        let objectives = sweep::Figure::parse_list(&self.objectives)
+            .map_err(|e| Failure::Input(format!("--objectives: {e}")))?;
+        if self.no_robot && objectives.contains(&sweep::Figure::OverBound) {
+            return Err(Failure::Input(
+                "--objectives over_bound: the bound is the robot's; leave out --no-robot".into(),
+            ));
+        }
+        let mut m = sweep::Measures::over(&objectives);
+        m.bound |= self.bound;
+        Ok(m)
+    }
+
     /// The axes, each value checked against its parameter's range; `zones`: the part's.
     fn axes(&self, zones: usize) -> Result<Vec<Axis>, Failure> {
         let mut out = Vec::new();
@@ -283,6 +312,7 @@ fn check_outputs(cmd: &SweepCmd) -> Result<(), Failure> {
 }
 
 pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
+    let measures = cmd.measures()?;
     check_outputs(cmd)?;
     let (part, robot) = cmd.load()?;
     let zones = part.via.zones().len();
@@ -295,7 +325,7 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     for w in &part.warnings {
         super::warn(w);
     }
-    if let Some(w) = cost_warning(&part, &grid, robot.as_ref()) {
+    if let Some(w) = cost_warning(&part, &grid, robot.as_ref(), measures.bound) {
         super::warn(&w);
     }
     let bar = if cmd.quiet {
@@ -308,7 +338,9 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let start = Instant::now();
-    let rows = sweep::run(&part.via, &grid, robot.as_ref(), &stop, &|| bar.inc(1));
+    let rows = sweep::run(&part.via, &grid, robot.as_ref(), &measures, &stop, &|_| {
+        bar.inc(1)
+    });
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     let stopped = rows.len() < grid.len();
@@ -349,7 +381,7 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
             String::new()
         }
     );
-    text += &front_table(&axes, &rows, cmd.csv.is_some());
+    text += &front_table(&axes, &rows, &measures.objectives, cmd.csv.is_some());
     to_stdout(text.as_bytes())?;
     if stopped {
         // Cut short: what was written says so (the JSON's "stopped"), and so does the exit.
@@ -362,13 +394,16 @@ pub fn run_sweep(cmd: &SweepCmd) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The front's plans, fastest first, with their swept values and figures.
-fn front_table(axes: &[Axis], rows: &[Row], csv: bool) -> String {
+/// The front's plans, by its first figure, with their swept values and the front's figures.
+fn front_table(axes: &[Axis], rows: &[Row], objectives: &[Figure], csv: bool) -> String {
+    let first = objectives.first().copied().unwrap_or(Figure::Time);
     let mut front: Vec<&Row> = rows.iter().filter(|r| r.pareto).collect();
-    front.sort_by(|a, b| a.total_time_s.total_cmp(&b.total_time_s));
+    front.sort_by(|a, b| first.of(a).total_cmp(&first.of(b)));
     let failed = rows.iter().filter(|r| r.error.is_some()).count();
+    let over: Vec<&str> = objectives.iter().map(|f| f.name()).collect();
     let mut out = format!(
-        "Pareto front (cycle time, path error, joints' use): {}{}\n",
+        "Pareto front ({}): {}{}\n",
+        over.join(", "),
         counted(front.len(), "plan"),
         if failed > 0 {
             let see = if csv {
@@ -384,20 +419,20 @@ fn front_table(axes: &[Axis], rows: &[Row], csv: bool) -> String {
     // The parameters swept; those held at one value are in the CSV and JSON.
     let axes: Vec<&Axis> = axes.iter().filter(|a| a.values.len() > 1).collect();
     let mut head: Vec<String> = axes.iter().map(|a| a.knob.name()).collect();
-    head.extend(["time_s", "error_mm", "joint_use", "over_limit"].map(String::from));
+    head.extend(over.iter().map(|s| s.to_string()));
+    if !objectives.contains(&Figure::OverLimit) {
+        head.push(Figure::OverLimit.name().into());
+    }
     out += &format!("  {}\n", head.join("  "));
     for r in front {
         let mut cells: Vec<String> = axes
             .iter()
             .map(|a| format!("{:.4}", a.knob.get(&r.params)))
             .collect();
-        let [t, e, u] = r.objectives();
-        cells.extend([
-            format!("{t:.3}"),
-            format!("{e:.4}"),
-            format!("{u:.3}"),
-            r.joint_limit_violations.to_string(),
-        ]);
+        cells.extend(objectives.iter().map(|f| f.show(f.of(r))));
+        if !objectives.contains(&Figure::OverLimit) {
+            cells.push(r.joint_limit_violations.to_string());
+        }
         out += &format!("  {}\n", cells.join("  "));
     }
     out
@@ -419,7 +454,7 @@ fn zone_knob(text: &str, zones: usize) -> Result<(Knob, String), Failure> {
 
 /// The CSV's columns: the parameters a sweep sets (the zones' frequencies joined by ";"),
 /// every figure of a plan, whether it is on the front, and its error.
-const CSV_HEAD: [&str; 28] = [
+const CSV_HEAD: [&str; 30] = [
     "index",
     "acc_pos",
     "acc_or",
@@ -446,14 +481,17 @@ const CSV_HEAD: [&str; 28] = [
     "joint_limit_violations",
     "unreachable_samples",
     "wrist_singular_samples",
+    "time_optimal_bound_s",
+    "time_over_bound_s",
     "pareto",
     "error",
 ];
 
 /// One row's cells, in [`CSV_HEAD`]'s order; `zones`: the part's.
-fn csv_cells(r: &Row, zones: usize) -> [String; 28] {
+fn csv_cells(r: &Row, zones: usize) -> [String; 30] {
     let p = &r.params;
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    let measured = |v: f64| opt((!v.is_nan()).then_some(v));
     [
         r.index.to_string(),
         p.acc_pos.to_string(),
@@ -484,6 +522,8 @@ fn csv_cells(r: &Row, zones: usize) -> [String; 28] {
         r.joint_limit_violations.to_string(),
         r.unreachable_samples.to_string(),
         r.wrist_singular_samples.to_string(),
+        measured(r.time_optimal_bound_s),
+        measured(r.time_over_bound_s),
         r.pareto.to_string(),
         r.error.clone().unwrap_or_default(),
     ]
@@ -517,27 +557,16 @@ mod tests {
     #[test]
     fn failed_plans_point_to_the_csv_only_when_there_is_one() {
         let row = |error: Option<&str>| Row {
-            index: 0,
-            params: Params::default(),
             error: error.map(String::from),
             total_time_s: 1.0,
             max_path_error_mm: 0.1,
-            via_points_out_of_tolerance: 0,
-            max_program_deviation_mm: 0.1,
-            corner_slowdowns: 0,
-            corner_time_lost_s: 0.0,
-            max_jerk_m_s3: 1.0,
-            max_joint_speed_ratio: 0.0,
-            max_joint_accel_ratio: 0.0,
-            max_joint_jerk_ratio: 0.0,
-            joint_limit_violations: 0,
-            unreachable_samples: 0,
-            wrist_singular_samples: 0,
             pareto: error.is_none(),
+            ..Row::empty(0, &Params::default())
         };
         let rows = [row(None), row(Some("too long"))];
-        let with = front_table(&[], &rows, true);
-        let without = front_table(&[], &rows, false);
+        let o = sweep::DEFAULT_OBJECTIVES;
+        let with = front_table(&[], &rows, &o, true);
+        let without = front_table(&[], &rows, &o, false);
         assert!(with.contains("1 plan failed (see the CSV)"), "{with}");
         assert!(!without.contains("see the CSV"), "{without}");
         assert!(without.contains("1 plan failed (--csv FILE"), "{without}");
