@@ -257,14 +257,13 @@ impl Geometry {
 /// scale where it is expected) from the polyline `line` (arc `line_arc`, mm): the
 /// program's geometry as the planner drew it densely.
 ///
-/// Each point's nearest segment is searched within [`DEVIATION_WINDOW_MM`] of arc around
-/// where it is expected (plus twice the distance found there), skipping ahead by the
-/// distance bound: the polyline is 1-Lipschitz in its arc, so from a vertex at distance d,
-/// no segment within d - best of arc comes nearer than `best`. Anchored to the expected
-/// arc, not to the last point's match, the search cannot be carried onto a later pass of
-/// the program through the same place (a star of strokes from one point, an out-and-back
-/// seam) and measure the strokes that follow against the wrong one. A point farther than
-/// half the window from everything there is measured against the whole polyline.
+/// Each point's nearest segment is searched among the segments within
+/// [`DEVIATION_WINDOW_MM`] of arc around where it is expected (plus twice the distance
+/// found there), by [`nearest_in`]'s bound. Anchored to the expected arc, not to the last
+/// point's match, the search cannot be carried onto a later pass of the program through
+/// the same place (a star of strokes from one point, an out-and-back seam) and measure the
+/// strokes that follow against the wrong one. A point farther than half the window from
+/// everything there is measured against the whole polyline.
 pub fn deviations<'a>(
     points: impl Iterator<Item = ([f64; 3], f64)> + 'a,
     line: &'a [[f64; 3]],
@@ -279,9 +278,11 @@ pub fn deviations<'a>(
             cursor -= 1;
         }
         let (mut d, j) = nearest(p, line, line_arc, cursor);
-        if d > 0.5 * DEVIATION_WINDOW_MM {
-            // Far from the expected stretch: the whole polyline, by the same jumps.
-            (d, _) = nearest_from(p, line, line_arc, 0, f64::INFINITY, (d, j));
+        if d > 0.5 * DEVIATION_WINDOW_MM && line.len() >= 2 {
+            // Far from the expected stretch: the whole polyline.
+            let last = line.len() - 2;
+            let ends = (dist(p, line[0]), dist(p, line[last + 1]));
+            (d, _) = nearest_in(p, line, line_arc, (0, last), ends, (d, j));
         }
         d
     })
@@ -291,74 +292,106 @@ pub fn deviations<'a>(
 /// side of the previous sample's (a sample moves a few tenths of a mm a step).
 pub const DEVIATION_WINDOW_MM: f64 = 30.0;
 
-/// The distance from `p` to the polyline and the segment that gives it, searched around
-/// segment `cursor`.
+/// The distance from `p` to the polyline and the segment that gives it, among the segments
+/// around segment `cursor` that start within the window's reach after it or end within it
+/// before it.
 fn nearest(p: [f64; 3], line: &[[f64; 3]], arc: &[f64], cursor: usize) -> (f64, usize) {
     let m = line.len();
     if m < 2 {
         return (line.first().map_or(0.0, |q| dist(p, *q)), 0);
     }
     let cursor = cursor.min(m - 2);
-    let best = (to_segment(p, line[cursor], line[cursor + 1]), cursor);
+    let mut best = (to_segment(p, line[cursor], line[cursor + 1]), cursor);
     let reach = DEVIATION_WINDOW_MM + 2.0 * best.0;
-    let best = nearest_from(p, line, arc, cursor + 1, arc[cursor + 1] + reach, best);
-    nearest_back(p, line, arc, cursor, arc[cursor] - reach, best)
-}
-
-/// The nearest of `best` and the segments from `from` on whose start lies at arc `hi` or
-/// before, skipping by the distance bound.
-fn nearest_from(
-    p: [f64; 3],
-    line: &[[f64; 3]],
-    arc: &[f64],
-    from: usize,
-    hi: f64,
-    mut best: (f64, usize),
-) -> (f64, usize) {
-    let m = line.len();
-    let mut j = from;
-    while j + 1 < m && arc[j] <= hi {
-        let d = to_segment(p, line[j], line[j + 1]);
-        if d < best.0 {
-            best = (d, j);
-        }
-        let gap = dist(p, line[j + 1]) - best.0;
-        j = if gap > 0.0 {
-            let target = arc[j + 1] + gap;
-            (j + 1).max(arc.partition_point(|a| *a < target).saturating_sub(1))
-        } else {
-            j + 1
-        };
+    let (hi, lo) = (arc[cursor + 1] + reach, arc[cursor] - reach);
+    // After: segments cursor + 1 ..= the last that starts at `hi` or before.
+    let after = (gallop_up(arc, cursor + 1, |a| a <= hi) - 1).min(m - 2);
+    // Before: segments from the first that ends at `lo` or after ..= cursor - 1.
+    let before = gallop_down(arc, cursor, |a| a < lo).max(1) - 1;
+    let at = |k: usize| dist(p, line[k]);
+    if after > cursor {
+        let ends = (at(cursor + 1), at(after + 1));
+        best = nearest_in(p, line, arc, (cursor + 1, after), ends, best);
+    }
+    if before < cursor {
+        let ends = (at(before), at(cursor));
+        best = nearest_in(p, line, arc, (before, cursor - 1), ends, best);
     }
     best
 }
 
-/// The nearest of `best` and the segments before `from` whose end lies at arc `lo` or
-/// after, skipping by the distance bound.
-fn nearest_back(
+/// The nearest of `best` and the segments `first..=last` (segment k joins vertices k and
+/// k + 1), `ends` the distances from `p` to vertices `first` and `last + 1`.
+///
+/// A stretch of the polyline from vertex a to vertex b, of arc L between them, lies
+/// within the ellipsoid of foci a and b and major axis L, so every point q of it has
+/// |pa| + |pb| <= 2 |pq| + L (the triangle inequality twice): no point of it is nearer
+/// than (|pa| + |pb| - L) / 2. Where that is no nearer than `best` the stretch is passed
+/// whole; else it is halved, the half with the nearer end first. On a straight stretch
+/// the bound is the distance to its nearer end, so a point on the path certifies its
+/// window in a few halvings (a search jumping by the distance bound from vertex to vertex
+/// was three quarters of a hood plan's time).
+fn nearest_in(
     p: [f64; 3],
     line: &[[f64; 3]],
     arc: &[f64],
-    from: usize,
-    lo: f64,
+    (first, last): (usize, usize),
+    (d_first, d_end): (f64, f64),
     mut best: (f64, usize),
 ) -> (f64, usize) {
-    let mut j = from;
-    while j > 0 && arc[j] >= lo {
-        let k = j - 1;
-        let d = to_segment(p, line[k], line[k + 1]);
-        if d < best.0 {
-            best = (d, k);
-        }
-        let gap = dist(p, line[k]) - best.0;
-        j = if gap > 0.0 {
-            let target = arc[k] - gap;
-            k.min(arc.partition_point(|a| *a <= target))
-        } else {
-            k
-        };
+    let bound = 0.5 * (d_first + d_end - (arc[last + 1] - arc[first]));
+    if bound >= best.0 {
+        return best;
     }
-    best
+    if last - first < 4 {
+        for k in first..=last {
+            let d = to_segment(p, line[k], line[k + 1]);
+            if d < best.0 {
+                best = (d, k);
+            }
+        }
+        return best;
+    }
+    let mid = (first + last).div_ceil(2);
+    let d_mid = dist(p, line[mid]);
+    let left = ((first, mid - 1), (d_first, d_mid));
+    let right = ((mid, last), (d_mid, d_end));
+    let (near, far) = if d_first <= d_end {
+        (left, right)
+    } else {
+        (right, left)
+    };
+    best = nearest_in(p, line, arc, near.0, near.1, best);
+    nearest_in(p, line, arc, far.0, far.1, best)
+}
+
+/// The first index from `from` on where `before` no longer holds (`arc` ascending and
+/// `before` true up to some index, false after), or `arc.len()`. Found by galloping from
+/// `from`, in the log of the distance moved rather than of the whole array.
+fn gallop_up(arc: &[f64], from: usize, before: impl Fn(f64) -> bool) -> usize {
+    let n = arc.len();
+    let (mut lo, mut hi, mut step) = (from, from, 1);
+    while hi < n && before(arc[hi]) {
+        lo = hi + 1;
+        hi = from + step;
+        step *= 2;
+    }
+    let hi = hi.min(n);
+    lo + arc[lo..hi].partition_point(|a| before(*a))
+}
+
+/// The count of `arc[..=from]` where `before` holds (as [`gallop_up`]'s), galloping down
+/// from `from`.
+fn gallop_down(arc: &[f64], from: usize, before: impl Fn(f64) -> bool) -> usize {
+    let (mut hi, mut step) = (from + 1, 1);
+    loop {
+        let lo = hi.saturating_sub(step);
+        if lo == 0 || before(arc[lo]) {
+            return lo + arc[lo..hi].partition_point(|a| before(*a));
+        }
+        hi = lo;
+        step *= 2;
+    }
 }
 
 /// A stretch of samples farther from the program than it allows.
@@ -528,6 +561,19 @@ mod tests {
     }
 
     #[test]
+    fn galloping_finds_what_the_binary_search_finds() {
+        let arc: Vec<f64> = (0..200).map(|i| (i as f64 * 0.7).floor()).collect();
+        for from in [0, 1, 5, 77, 198, 199] {
+            for t in [-1.0, 0.0, 0.5, 3.0, 20.0, 54.0, 138.0, 139.0, 500.0] {
+                let up = from + arc[from..].partition_point(|a| *a < t);
+                assert_eq!(gallop_up(&arc, from, |a| a < t), up, "up {from} {t}");
+                let down = arc[..=from].partition_point(|a| *a <= t);
+                assert_eq!(gallop_down(&arc, from, |a| a <= t), down, "down {from} {t}");
+            }
+        }
+    }
+
+    #[test]
     fn deviations_are_the_distance_to_the_nearest_segment() {
         let line: Vec<[f64; 3]> = (0..=100).map(|i| [i as f64, 0.0, 0.0]).collect();
         let arc = polygonal_arc(&line);
@@ -560,5 +606,81 @@ mod tests {
         let far: Vec<f64> =
             deviations([(two[0], 0.0), (two[1], 0.0)].into_iter(), &line, &arc).collect();
         assert!((far[1] - 40.0).abs() < 1e-9, "{far:?}");
+    }
+
+    /// The bounded search against every segment of the window, brute force: on a helix,
+    /// a hairpin, a zig-zag of short strokes and a star through one point, with points on,
+    /// near and far from the polyline, and the expected arc off by up to 20 mm.
+    #[test]
+    fn the_bounded_search_finds_the_windows_nearest_segment() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let helix: Vec<[f64; 3]> = (0..400)
+            .map(|i| {
+                let t = i as f64 * 0.05;
+                [30.0 * t.cos(), 30.0 * t.sin(), 2.0 * t]
+            })
+            .collect();
+        let hairpin: Vec<[f64; 3]> = (0..300)
+            .map(|i| {
+                let t = i as f64 * 0.5;
+                if t < 50.0 {
+                    [t, 0.0, 0.0]
+                } else {
+                    [100.0 - t, 0.3, 0.0]
+                }
+            })
+            .collect();
+        let zigzag: Vec<[f64; 3]> = (0..200)
+            .map(|i| [(i % 2) as f64 * 3.0, i as f64 * 0.2, 0.0])
+            .collect();
+        let star: Vec<[f64; 3]> = (0..60)
+            .map(|i| match i % 2 {
+                0 => [0.0, 0.0, 0.0],
+                _ => {
+                    let a = i as f64 * 0.9;
+                    [20.0 * a.cos(), 20.0 * a.sin(), 0.0]
+                }
+            })
+            .collect();
+        for line in [helix, hairpin, zigzag, star] {
+            let arc = polygonal_arc(&line);
+            let m = line.len();
+            for _ in 0..400 {
+                let k = rng.random_range(0..m - 1);
+                let f: f64 = rng.random_range(0.0..1.0);
+                let scale = [0.0, 0.01, 1.0, 10.0][rng.random_range(0..4)];
+                let on: [f64; 3] =
+                    std::array::from_fn(|c| line[k][c] + f * (line[k + 1][c] - line[k][c]));
+                let p: [f64; 3] =
+                    std::array::from_fn(|c| on[c] + scale * rng.random_range(-1.0..1.0));
+                let expected = arc[k] + rng.random_range(-20.0..20.0);
+                let got = deviations([(p, expected)].into_iter(), &line, &arc)
+                    .next()
+                    .unwrap();
+                // The window as the search defines it, brute force.
+                let cursor = arc.partition_point(|a| *a <= expected).clamp(1, m - 1) - 1;
+                let d0 = to_segment(p, line[cursor], line[cursor + 1]);
+                let reach = DEVIATION_WINDOW_MM + 2.0 * d0;
+                let (lo, hi) = (arc[cursor] - reach, arc[cursor + 1] + reach);
+                let mut want = (0..m - 1)
+                    .filter(|&j| {
+                        j == cursor
+                            || (j > cursor && arc[j] <= hi)
+                            || (j < cursor && arc[j + 1] >= lo)
+                    })
+                    .map(|j| to_segment(p, line[j], line[j + 1]))
+                    .fold(f64::INFINITY, f64::min);
+                if want > 0.5 * DEVIATION_WINDOW_MM {
+                    want = (0..m - 1)
+                        .map(|j| to_segment(p, line[j], line[j + 1]))
+                        .fold(want, f64::min);
+                }
+                assert!(
+                    (got - want).abs() <= 1e-12 * (1.0 + want),
+                    "{p:?} at {expected}: {got} against {want}"
+                );
+            }
+        }
     }
 }
