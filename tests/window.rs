@@ -676,11 +676,14 @@ fn the_trade_offs_tab_sweeps_draws_the_front_and_applies_a_point() {
     let start = StartOptions {
         robot: Some(pathtune::io::robot_file::nj130().unwrap()),
         plot_tab: Some(pathtune::app::settings::PlotTab::TradeOffs),
+        // The estimate shown from a set plan time, not the load of the moment.
+        plan_seconds: Some(0.05),
         ..start(Params::default())
     };
     let mut h = headless::harness(start, W, H, rs);
     settle(&mut h);
     h.get_by_label("No sweep yet.");
+    h.get_by_label("96 plans, a few seconds");
     h.get_by_label("Run sweep").click();
     settle(&mut h);
     let rows = h.state().tradeoffs.rows.clone().expect("the sweep's rows");
@@ -729,13 +732,14 @@ fn a_sweep_of_speed_and_tolerance_on_a_real_program_fronts_the_chosen_figures() 
         }),
         robot: Some(pathtune::io::robot_file::nj130().unwrap()),
         plot_tab: Some(pathtune::app::settings::PlotTab::TradeOffs),
+        plan_seconds: Some(0.01),
         ..StartOptions::ephemeral(part)
     };
     let rs = headless::render_state().unwrap();
     let mut h = headless::harness(start, W, H, rs);
     settle(&mut h);
     // The table, filled around the settings: Acc_pos and Acc_or on, the others off.
-    h.get_by_label_contains("16 plans, ");
+    h.get_by_label("16 plans, under a second");
     let check = egui::accesskit::Role::CheckBox;
     h.get_by_role_and_label(check, "Process speed [mm/s]")
         .click();
@@ -768,7 +772,7 @@ fn a_sweep_of_speed_and_tolerance_on_a_real_program_fronts_the_chosen_figures() 
         front_over_colour: false,
     };
     h.run();
-    h.get_by_label_contains("12 plans, ");
+    h.get_by_label("12 plans, under a second");
     h.get_by_label("Run sweep").click();
     settle(&mut h);
     let rows = h.state().tradeoffs.rows.clone().expect("the sweep's rows");
@@ -854,7 +858,7 @@ fn a_long_programs_sweep_shows_its_progress_and_cancels_at_once() {
         (k.on, k.from, k.to, k.steps) = (tolerance, 0.5, 5.0, 20);
     }
     h.run();
-    h.get_by_label_contains("20 plans, about");
+    h.get_by_label_contains("20 plans, ");
     h.get_by_label("Run sweep").click();
     h.run();
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);

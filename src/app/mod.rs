@@ -78,6 +78,9 @@ pub struct StartOptions {
     pub surface: Option<crate::io::mesh::TriMesh>,
     /// The playback's time to start at, s (`pathtune render --at`).
     pub at_s: Option<f64>,
+    /// The time one plan of the part takes, s, for the sweep's estimate, in place of the
+    /// last plan's measured time (a snapshot that does not change with the machine's load).
+    pub plan_seconds: Option<f64>,
 }
 
 impl StartOptions {
@@ -96,6 +99,7 @@ impl StartOptions {
             recorded: None,
             surface: None,
             at_s: None,
+            plan_seconds: None,
         }
     }
 }
@@ -131,8 +135,10 @@ pub struct App {
     place_job: Background<Option<Placement>>,
     /// The Trade-offs tab's sweep.
     pub tradeoffs: tradeoffs::Tradeoffs,
-    /// How long the last plan took with its joint path, s (the sweep's estimate).
+    /// How long the last plan took with its joint path, s (the sweep's estimate), and the
+    /// time given in its place ([`StartOptions::plan_seconds`]).
     plan_seconds: Option<f64>,
+    fixed_plan_seconds: Option<f64>,
     /// The last placement found, as the `[uframe]` block to paste into the robot file.
     placement_toml: Option<String>,
     /// A log recorded on the controller, and its comparison with the current plan.
@@ -214,6 +220,7 @@ impl App {
             place_job: Background::default(),
             tradeoffs: tradeoffs::Tradeoffs::default(),
             plan_seconds: None,
+            fixed_plan_seconds: start.plan_seconds,
             placement_toml: None,
             recorded: start.recorded,
             comparison: None,

@@ -147,7 +147,7 @@ impl App {
             base: &base,
             knobs: &mut t.knobs,
             axes: &mut t.axes,
-            plan_s: self.plan_seconds,
+            plan_s: self.fixed_plan_seconds.or(self.plan_seconds),
         };
         tradeoffs_plot::tradeoffs_ui(ui, &mut view, &mut self.actions);
     }

@@ -117,6 +117,7 @@ fn start_options(
         recorded: args.load_recorded()?,
         surface: view.load_surface()?,
         at_s: None,
+        plan_seconds: None,
     })
 }
 
