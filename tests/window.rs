@@ -826,6 +826,13 @@ fn a_sweep_of_speed_and_tolerance_on_a_real_program_fronts_the_chosen_figures() 
     assert_eq!(m.max_program_deviation_mm, pick.max_program_deviation_mm);
     let baseline = h.state().baseline().expect("the replaced plan pinned");
     assert_eq!(baseline.metrics().total_time_s, before);
+    // The joints of the pick against the baseline's.
+    h.state_mut().settings.plot_tab = pathtune::app::settings::PlotTab::JointSpeed;
+    h.run();
+    h.get_by_label("pinned: most used axis");
+    let img = headless::image(&mut h).unwrap();
+    img.save(std::env::temp_dir().join("pathtune_pick_joints.png"))
+        .unwrap();
 }
 
 /// A sweep of a 4-minute program (the cncjs calibration at 50 mm/s: 240.6 s, 120 307

@@ -115,6 +115,8 @@ pub struct App {
     /// The parameters of the plan shown, and whether its zones were shaped by the robot.
     planned: Option<(Params, bool)>,
     baseline: Option<Arc<Plan>>,
+    /// The baseline's joint path, where it had one.
+    baseline_joints: Option<Arc<JointPath>>,
     error: Option<String>,
     notice: Option<String>,
     replanner: Replanner,
@@ -205,6 +207,7 @@ impl App {
                 .map(Arc::new),
             planned: None,
             baseline: None,
+            baseline_joints: None,
             error: None,
             notice: None,
             replanner: Replanner::new(),
@@ -435,7 +438,7 @@ impl App {
                 self.settings.params.reorient_freq_hz.clear();
                 self.selection.clear();
                 self.history = History::new(self.edit_state());
-                self.baseline = None;
+                self.unpin();
                 self.error = None;
                 let mut notes = self.part.warnings.clone();
                 notes.extend(framed);
@@ -504,8 +507,8 @@ impl App {
                     self.load(&path);
                 }
             }
-            Action::PinBaseline => self.baseline = self.plan.clone(),
-            Action::ClearBaseline => self.baseline = None,
+            Action::PinBaseline => self.pin(),
+            Action::ClearBaseline => self.unpin(),
             Action::ResetView => self.camera = self.framing_camera(),
             Action::ResetParams => self.settings.params = Params::default(),
             Action::OpenExport => self.export.open = true,
@@ -563,11 +566,23 @@ impl App {
         }
     }
 
+    /// The current plan and its joint path become the baseline.
+    fn pin(&mut self) {
+        self.baseline = self.plan.clone();
+        self.baseline_joints = self.joints.clone();
+    }
+
+    fn unpin(&mut self) {
+        self.baseline = None;
+        self.baseline_joints = None;
+    }
+
     /// `plan` with what is drawn with it.
     fn shown(&self, plan: Arc<Plan>) -> Shown {
         Shown {
             plan,
             baseline: self.baseline.clone(),
+            baseline_joints: self.baseline_joints.clone(),
             joints: self.joints.clone(),
             recorded: self.comparison.clone(),
         }

@@ -75,6 +75,7 @@ pub struct LineCache {
 struct Tab<'a> {
     plan: &'a Plan,
     baseline: Option<&'a Plan>,
+    baseline_joints: Option<&'a JointPath>,
     joints: Option<&'a JointPath>,
     recorded: Option<&'a Comparison>,
     /// The hovered sample, and its time.
@@ -160,6 +161,7 @@ pub fn plots_ui(
     let t = Tab {
         plan,
         baseline,
+        baseline_joints: data.baseline_joints.as_deref(),
         joints,
         recorded,
         hover,
@@ -364,6 +366,17 @@ fn joint_speeds(p: &mut PlotUi<'_>, t: &Tab<'_>) -> Option<usize> {
             p.line(Line::new(format!("axis {}", a + 1), pts).color(*colour));
         }
         p.hline(HLine::new("limit", 100.0).color(Color32::from_rgb(255, 60, 60)));
+    }
+    // The pinned baseline's joints: the most used axis at each instant, in grey.
+    if let (Some(b), Some(bj)) = (t.baseline, t.baseline_joints) {
+        let pts = t.line("pinned joints", || {
+            series(b, |k| {
+                (0..6)
+                    .map(|a| 100.0 * bj.speed[k][a].abs() / bj.limits_rad_s[a])
+                    .fold(0.0, f64::max)
+            })
+        });
+        p.line(Line::new("pinned: most used axis", pts).color(Color32::from_gray(140)));
     }
     t.time_hover(p)
 }

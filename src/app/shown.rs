@@ -7,13 +7,15 @@ use crate::planner::Plan;
 use crate::recorded::Comparison;
 use crate::robot::JointPath;
 
-/// The plan, the pinned baseline, the joint path and the recorded log. Compared by identity
+/// The plan, the pinned baseline (with its joint path), the joint path and the recorded
+/// log. Compared by identity
 /// ([`Shown::same`]), which holding the `Arc`s makes sound: compared by address alone, a
 /// freed plan's address could be reused by the next one.
 #[derive(Clone)]
 pub struct Shown {
     pub plan: Arc<Plan>,
     pub baseline: Option<Arc<Plan>>,
+    pub baseline_joints: Option<Arc<JointPath>>,
     pub joints: Option<Arc<JointPath>>,
     pub recorded: Option<Arc<Comparison>>,
 }
@@ -30,6 +32,7 @@ impl Shown {
         }
         Arc::ptr_eq(&self.plan, &o.plan)
             && same(&self.baseline, &o.baseline)
+            && same(&self.baseline_joints, &o.baseline_joints)
             && same(&self.joints, &o.joints)
             && same(&self.recorded, &o.recorded)
     }

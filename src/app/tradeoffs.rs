@@ -176,7 +176,7 @@ impl App {
         if let Some(r) = row {
             self.settings.params = r.params.clone();
             if self.baseline.is_none() {
-                self.baseline = self.plan.clone();
+                self.pin();
             }
         }
     }
