@@ -1,6 +1,6 @@
 //! The memory a run takes, asserted: the largest part the planner's bounds let through, a
 //! moni log at the reader's cap and a plan of 1.4 million samples writing its trajectory
-//! and joint CSVs each stay under 1 GB (the peak resident size of the `pathtune` process,
+//! and joint CSVs, to files and to standard output, each stay under 1 GB (the peak resident size of the `pathtune` process,
 //! from the kernel's account of this test's children).
 
 mod common;
@@ -109,6 +109,18 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
     let samples = rows(&csv) - 1;
     assert!(samples > 1_000_000, "{samples} samples");
     assert_eq!(rows(&joints) - 1, samples);
+    // The same trajectory to standard output, read as it comes: streamed too (held whole
+    // first, the run took 1.42 GB).
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))
+        .args(["plan", "--speed", "0.66", "--csv", "-"])
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let piped = std::io::BufRead::lines(&mut out).count();
+    assert!(child.wait().unwrap().success());
+    assert_eq!(piped - 1, samples);
     let peak = children_peak_bytes();
     eprintln!("peak resident size of a run: {:.0} MB", peak as f64 / 1e6);
     assert!(

@@ -621,7 +621,7 @@ pub(crate) fn to_stdout(text: &[u8]) -> Result<(), Failure> {
     let mut out = std::io::stdout().lock();
     match out.write_all(text).and_then(|_| out.flush()) {
         Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::ClosedStdout),
+        Err(e) if closed_pipe(&e) => Err(Failure::ClosedStdout),
         Err(e) => Err(Failure::Other(format!(
             "cannot write to standard output: {e}"
         ))),
@@ -656,14 +656,15 @@ fn place(part: &LoadedPoints, params: &Params, robot: &mut Robot) -> Result<Stri
     ))
 }
 
-/// Writes every output the command names, whole or not at all; the bytes of the one that
-/// goes to standard output ("-"), if any, in place of the table.
+/// Writes every output the command names, files whole or not at all, then the one that
+/// goes to standard output ("-"), if any, streamed in place of the table (a trajectory of
+/// a million samples was held whole first, 190 MB); whether one did.
 fn write_outputs(
     cmd: &PlanCmd,
     plan: &Plan,
     (robot, joints): (&Robot, Option<&robot::JointPath>),
     json: Option<Vec<u8>>,
-) -> Result<Option<Vec<u8>>, Failure> {
+) -> Result<bool, Failure> {
     let targets = export::Targets {
         moni: cmd.moni.clone(),
         pdl: cmd.pdl.clone(),
@@ -679,28 +680,56 @@ fn write_outputs(
     )?;
     // At most one output is "-" (checked up front): it goes to standard output instead of
     // the table.
-    let (stdout, mut files): (Vec<_>, Vec<_>) = files
+    let (mut stdout, mut files): (Vec<_>, Vec<_>) = files
         .into_iter()
         .partition(|(p, _)| output_paths::is_stdout(p));
     for (p, _) in &files {
         atomic_write::check(p, cmd.force)?;
     }
-    let mut to_stdout = None;
-    if let Some((path, write)) = stdout.first() {
-        let mut bytes = Vec::new();
-        write(&mut bytes).map_err(|e| Failure::Other(format!("{}: {e}", path.display())))?;
-        to_stdout = Some(bytes);
-    }
     if let (Some(path), Some(json)) = (&cmd.json, json) {
+        let write: atomic_write::Writer<'_> =
+            Box::new(move |w: &mut dyn std::io::Write| w.write_all(&json));
         if output_paths::is_stdout(path) {
-            to_stdout = Some(json);
+            stdout.push((path.clone(), write));
         } else {
-            let write = move |w: &mut dyn std::io::Write| w.write_all(&json);
-            files.push((path.clone(), Box::new(write)));
+            files.push((path.clone(), write));
         }
     }
     interrupt::while_writing(|| atomic_write::write_streams(&files, true))?;
-    Ok(to_stdout)
+    let Some((_, write)) = stdout.first() else {
+        return Ok(false);
+    };
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match write(&mut out).and_then(|_| out.flush()) {
+        Ok(()) => Ok(true),
+        Err(e) if closed_pipe(&e) => Err(Failure::ClosedStdout),
+        Err(e) => Err(Failure::Other(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
+}
+
+/// Whether `e`, or an error it wraps (the CSV writers' carry the pipe's inside theirs), is
+/// a closed pipe.
+fn closed_pipe(e: &std::io::Error) -> bool {
+    use std::io::ErrorKind::BrokenPipe;
+    if e.kind() == BrokenPipe {
+        return true;
+    }
+    let mut cause = e.get_ref().map(|c| c as &(dyn std::error::Error + 'static));
+    while let Some(c) = cause {
+        let io = c.downcast_ref::<std::io::Error>().or_else(|| {
+            match c.downcast_ref::<csv::Error>().map(|e| e.kind()) {
+                Some(csv::ErrorKind::Io(io)) => Some(io),
+                _ => None,
+            }
+        });
+        if io.is_some_and(|io| io.kind() == BrokenPipe) {
+            return true;
+        }
+        cause = c.source();
+    }
+    false
 }
 
 /// `--auto-reorient`: the zone search, then the zones shaped by the robot
@@ -801,8 +830,8 @@ fn run_plan(cmd: &PlanCmd) -> Result<(), Failure> {
         )
         .into_bytes()
     });
-    if let Some(stdout) = write_outputs(cmd, &plan, (&robot, joints), json)? {
-        return to_stdout(&stdout);
+    if write_outputs(cmd, &plan, (&robot, joints), json)? {
+        return Ok(());
     }
     let mut text = report::table(&part.name, plan.params(), plan.metrics());
     text += &report::corner_lines(&corners, 8);
