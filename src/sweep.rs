@@ -251,6 +251,8 @@ pub struct Row {
     /// None: the plan failed, and why.
     pub error: Option<String>,
     pub total_time_s: f64,
+    /// Its samples (0 where it failed).
+    pub samples: usize,
     pub max_path_error_mm: f64,
     pub via_points_out_of_tolerance: usize,
     /// The largest distance of a sample from the program's own geometry, mm.
@@ -451,8 +453,15 @@ pub fn front(rows: &[&Row], figures: &[Figure]) -> Vec<bool> {
     pareto(&values)
 }
 
+/// A sweep whose first plan has more samples than this plans one at a time: two plans of
+/// 3 million samples with their joint paths held at once took 1.14 GB on two threads (one,
+/// 0.86 GB). The grid's first plan is its largest where the plans' length is swept (the
+/// lowest speed, Velocity, frequency or Ts comes first).
+pub const ONE_AT_A_TIME_SAMPLES: usize = 1_000_000;
+
 /// Plans `via` at every parameter set of `grid` (with its joint path on `robot`, if
-/// given), on rayon's pool, and marks the Pareto front among the plans that succeeded.
+/// given), on rayon's pool (one at a time after a first plan of more than
+/// [`ONE_AT_A_TIME_SAMPLES`] samples), and marks the Pareto front among the plans that succeeded.
 /// Once `stop` is set, no further plan starts and the rows done so far are returned in
 /// grid order. `done` is given each row as it is made (from the pool's threads, in the
 /// order they finish: a progress bar, or a plot drawn as the rows come).
@@ -464,18 +473,25 @@ pub fn run(
     stop: &AtomicBool,
     done: &(dyn Fn(&Row) + Sync),
 ) -> Vec<Row> {
-    let mut rows: Vec<Row> = grid
-        .par_iter()
-        .enumerate()
-        .filter_map(|(index, p)| {
-            if stop.load(Ordering::Relaxed) {
-                return None;
-            }
-            let row = measure(via, p, robot, measures.bound, index);
-            done(&row);
-            Some(row)
-        })
-        .collect();
+    let one = |(index, p): (usize, &Params)| {
+        if stop.load(Ordering::Relaxed) {
+            return None;
+        }
+        let row = measure(via, p, robot, measures.bound, index);
+        done(&row);
+        Some(row)
+    };
+    // The first plan alone: where it is large, the others follow one at a time.
+    let mut rows: Vec<Row> = grid.iter().enumerate().take(1).filter_map(one).collect();
+    let rest = grid.iter().enumerate().skip(1);
+    if rows
+        .first()
+        .is_some_and(|r| r.samples > ONE_AT_A_TIME_SAMPLES)
+    {
+        rows.extend(rest.filter_map(one));
+    } else {
+        rows.par_extend(grid.par_iter().enumerate().skip(1).filter_map(one));
+    }
     let ok: Vec<usize> = (0..rows.len())
         .filter(|&i| rows[i].error.is_none())
         .collect();
@@ -524,6 +540,7 @@ impl Row {
         let m = plan.metrics();
         let mut row = Row {
             total_time_s: m.total_time_s,
+            samples: plan.samples().len(),
             max_path_error_mm: m.max_path_error_mm,
             via_points_out_of_tolerance: m.via_points_out_of_tolerance,
             max_program_deviation_mm: m.max_program_deviation_mm,
@@ -554,6 +571,7 @@ impl Row {
             params: p.clone(),
             error: None,
             total_time_s: f64::NAN,
+            samples: 0,
             max_path_error_mm: f64::NAN,
             via_points_out_of_tolerance: 0,
             max_program_deviation_mm: f64::NAN,

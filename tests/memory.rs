@@ -1,6 +1,7 @@
 //! The memory a run takes, asserted: the largest part the planner's bounds let through, a
 //! moni log at the reader's cap and a plan of 1.4 million samples writing its trajectory
-//! and joint CSVs, to files and to standard output, each stay under 1 GB (the peak resident size of the `pathtune` process,
+//! and joint CSVs, to files and to standard output, and a sweep of two such plans each
+//! stay under 1 GB (the peak resident size of the `pathtune` process,
 //! from the kernel's account of this test's children).
 
 mod common;
@@ -121,6 +122,17 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
     let piped = std::io::BufRead::lines(&mut out).count();
     assert!(child.wait().unwrap().success());
     assert_eq!(piped - 1, samples);
+    // A sweep of two such plans: one at a time (both at once took 1.14 GB).
+    let rows = dir.path().join("sweep.csv");
+    let o = common::pathtune(&[
+        "sweep",
+        "--speed",
+        "0.66..1:2",
+        "--quiet",
+        "--csv",
+        rows.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let peak = children_peak_bytes();
     eprintln!("peak resident size of a run: {:.0} MB", peak as f64 / 1e6);
     assert!(

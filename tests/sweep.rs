@@ -477,6 +477,7 @@ fn a_sweep_over_any_planner_option_is_plan_row_by_row() {
             let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
             for key in [
                 "total_time_s",
+                "samples",
                 "max_path_error_mm",
                 "via_points_out_of_tolerance",
                 "max_program_deviation_mm",

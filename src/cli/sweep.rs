@@ -454,7 +454,7 @@ fn zone_knob(text: &str, zones: usize) -> Result<(Knob, String), Failure> {
 
 /// The CSV's columns: the parameters a sweep sets (the zones' frequencies joined by ";"),
 /// every figure of a plan, whether it is on the front, and its error.
-const CSV_HEAD: [&str; 30] = [
+const CSV_HEAD: [&str; 31] = [
     "index",
     "acc_pos",
     "acc_or",
@@ -469,6 +469,7 @@ const CSV_HEAD: [&str; 30] = [
     "abscissa_smoothing_s",
     "blend_fine_mm",
     "total_time_s",
+    "samples",
     "max_path_error_mm",
     "via_points_out_of_tolerance",
     "max_program_deviation_mm",
@@ -488,7 +489,7 @@ const CSV_HEAD: [&str; 30] = [
 ];
 
 /// One row's cells, in [`CSV_HEAD`]'s order; `zones`: the part's.
-fn csv_cells(r: &Row, zones: usize) -> [String; 30] {
+fn csv_cells(r: &Row, zones: usize) -> [String; 31] {
     let p = &r.params;
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
     let measured = |v: f64| opt((!v.is_nan()).then_some(v));
@@ -510,6 +511,7 @@ fn csv_cells(r: &Row, zones: usize) -> [String; 30] {
         p.abscissa_smoothing_s.to_string(),
         p.blend_fine_mm.to_string(),
         r.total_time_s.to_string(),
+        r.samples.to_string(),
         r.max_path_error_mm.to_string(),
         r.via_points_out_of_tolerance.to_string(),
         r.max_program_deviation_mm.to_string(),
