@@ -88,6 +88,32 @@ fn moni_round_trip_matches_the_plan_in_f32() {
     }
 }
 
+/// The moni file the export streams (its records made twice, never held) is byte for byte
+/// the log made whole, in both angle units.
+#[test]
+fn the_streamed_moni_file_is_the_log_made_whole() {
+    let plan = common::hood_plan(&Params {
+        acc_or: 0.6,
+        reorient_freq_hz: vec![20.0],
+        ..Params::default()
+    });
+    for unit in [AngleUnit::Rad, AngleUnit::Deg] {
+        let opts = ExportOptions {
+            record_angles: unit,
+            ..ExportOptions::default()
+        };
+        let targets = export::Targets {
+            moni: Some("m.log".into()),
+            ..Default::default()
+        };
+        let files = export::file_writers(&plan, None, &opts, STAMP, &targets).unwrap();
+        let mut streamed = Vec::new();
+        (files[0].1)(&mut streamed).unwrap();
+        let whole = moni::encode(&export::moni_log(&plan, &opts, STAMP));
+        assert!(streamed == whole, "{unit:?}: the streamed file differs");
+    }
+}
+
 #[test]
 fn euler_angles_reproduce_the_rotation_random_and_near_singular() {
     let mut rng = StdRng::seed_from_u64(common::seed_and_cases(0).0);

@@ -1,6 +1,6 @@
 //! The memory a run takes, asserted: the largest part the planner's bounds let through, a
-//! moni log at the reader's cap and a plan of 1.4 million samples writing its trajectory
-//! and joint CSVs, to files and to standard output, and a sweep of two such plans each
+//! moni log at the reader's cap and a plan of 3 million samples writing its trajectory
+//! and joint CSVs and its moni log, to files and to standard output, and a sweep of two such plans each
 //! stay under 1 GB (the peak resident size of the `pathtune` process,
 //! from the kernel's account of this test's children).
 
@@ -85,10 +85,13 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("records: {records}")));
-    // The hood at 0.66 mm/s, 1.4 million samples, with its trajectory and joint CSVs
+    // The hood at 0.66 mm/s, 3 million samples, with its trajectory and joint CSVs
     // (350 and 225 MB): written row by row into their files, not held whole (the run took
     // 1.4 GB when they were).
     let (csv, joints) = (dir.path().join("t.csv"), dir.path().join("j.csv"));
+    // With the moni log and its program too: the log streamed from its records (1.11 GB
+    // when they were held whole with their angles).
+    let (moni_file, pdl_file) = (dir.path().join("m.log"), dir.path().join("p.pdl"));
     let o = common::pathtune(&[
         "plan",
         "--speed",
@@ -97,6 +100,10 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
         csv.to_str().unwrap(),
         "--joints",
         joints.to_str().unwrap(),
+        "--moni",
+        moni_file.to_str().unwrap(),
+        "--pdl",
+        pdl_file.to_str().unwrap(),
     ]);
     assert_eq!(
         o.status.code(),
@@ -110,6 +117,11 @@ fn the_largest_legal_part_and_a_log_at_the_cap_stay_under_a_gigabyte() {
     let samples = rows(&csv) - 1;
     assert!(samples > 1_000_000, "{samples} samples");
     assert_eq!(rows(&joints) - 1, samples);
+    let log_bytes = std::fs::metadata(&moni_file).unwrap().len() as usize;
+    assert_eq!(
+        log_bytes,
+        moni::PREAMBLE_LEN + moni::HEADER_LEN + moni::RECORD_LEN * samples
+    );
     // The same trajectory to standard output, read as it comes: streamed too (held whole
     // first, the run took 1.42 GB).
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_pathtune"))

@@ -121,52 +121,61 @@ impl ExportOptions {
     }
 }
 
-/// Continuous ZYZ angles of every sample, degrees.
-pub fn sample_angles_deg(plan: &Plan) -> Vec<[f64; 3]> {
-    let q: Vec<[f64; 4]> = plan.samples().iter().map(|s| s.quat).collect();
-    crate::frames::euler::zyz_sequence(&q)
-        .into_iter()
-        .map(|a| a.map(f64::to_degrees))
-        .collect()
-}
-
-/// The pose of sample `k` as a POS, from `angles_deg`, angles wrapped into (-180, 180]
+/// The pose of sample `k` as a POS with its angles `zyz_deg`, wrapped into (-180, 180]
 /// (the records keep them unwrapped; a single pose reads better wrapped).
-fn pose_at(plan: &Plan, angles_deg: &[[f64; 3]], k: usize) -> Pos {
+fn pose_at(plan: &Plan, zyz_deg: [f64; 3], k: usize) -> Pos {
     let wrap = |a: f64| {
         let w = a - 360.0 * (a / 360.0).round();
         if w <= -180.0 { w + 360.0 } else { w }
     };
     Pos {
         xyz_mm: plan.samples()[k].pos_mm,
-        zyz_deg: angles_deg[k].map(wrap),
+        zyz_deg: zyz_deg.map(wrap),
     }
 }
 
 /// The moni log of a plan.
 pub fn moni_log(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
-    let angles = sample_angles_deg(plan);
+    MoniLog {
+        records: moni_records(plan, opts).collect(),
+        ..moni_header(plan, opts, stamp)
+    }
+}
+
+/// A plan's moni records as they are made: each sample's position, its continuous ZYZ
+/// angles in the unit the options ask, and its speed.
+pub fn moni_records<'a>(plan: &'a Plan, opts: &ExportOptions) -> moni::Records<'a> {
+    let unit = opts.record_angles;
+    Box::new(
+        plan.samples()
+            .iter()
+            .zip(angles_deg(plan))
+            .map(move |(s, a)| moni::Record {
+                xyz_mm: s.pos_mm.map(|v| v as f32),
+                // From the degrees, as the poses are (a record is an f32 either way).
+                angles: match unit {
+                    AngleUnit::Rad => a.map(|d| d.to_radians() as f32),
+                    AngleUnit::Deg => a.map(|d| d as f32),
+                },
+                config: 0,
+                digital_inputs: [0; 4],
+                general_override: 1.0,
+                speed_m_s: s.speed_m_s as f32,
+            }),
+    )
+}
+
+/// The moni log of a plan without its records: the header, its first and last poses found
+/// in one pass over the angles.
+fn moni_header(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
     let n = plan.samples().len();
+    let mut degrees = angles_deg(plan);
+    let first = degrees.next().unwrap_or_default();
+    let last = degrees.last().unwrap_or(first);
     // Exports check the period first ([`moni::period_ms`]); a log made straight from a plan
     // with another sampling time carries the nearest.
     let period_ms = moni::period_ms(plan.params().ts_s)
         .unwrap_or_else(|_| (plan.params().ts_s * 1000.0).round().clamp(1.0, 127.0) as i8);
-    let records = plan
-        .samples()
-        .iter()
-        .zip(&angles)
-        .map(|(s, a)| moni::Record {
-            xyz_mm: s.pos_mm.map(|v| v as f32),
-            angles: match opts.record_angles {
-                AngleUnit::Rad => a.map(|d| d.to_radians() as f32),
-                AngleUnit::Deg => a.map(|d| d as f32),
-            },
-            config: 0,
-            digital_inputs: [0; 4],
-            general_override: 1.0,
-            speed_m_s: s.speed_m_s as f32,
-        })
-        .collect();
     // Stop time: the start plus the duration.
     let [h, m, sec, hs] = stamp.time.map(u64::from);
     let stop_hs = (h * 360_000
@@ -195,16 +204,22 @@ pub fn moni_log(plan: &Plan, opts: &ExportOptions, stamp: Stamp) -> MoniLog {
             (opts.base, 0),
             (opts.uframe, 0),
             (opts.tool, 0),
-            (pose_at(plan, &angles, 0), 0),
-            (pose_at(plan, &angles, n - 1), 0),
+            (pose_at(plan, first, 0), 0),
+            (pose_at(plan, last, n - 1), 0),
         ],
         start_speed_m_s: plan.samples()[0].speed_m_s as f32,
         max_speed_m_s: plan.metrics().max_velocity_m_s as f32,
         end_speed_m_s: plan.samples()[n - 1].speed_m_s as f32,
         checksum: 0,
         robot_name: opts.robot_name.clone(),
-        records,
+        records: Vec::new(),
     }
+}
+
+/// Each sample's continuous ZYZ angles, degrees, as they are made.
+fn angles_deg(plan: &Plan) -> impl Iterator<Item = [f64; 3]> + '_ {
+    crate::frames::euler::zyz_continuous(plan.samples().iter().map(|s| s.quat))
+        .map(|a| a.map(f64::to_degrees))
 }
 
 /// Files to write; the PDL program names the moni log by its file name.
@@ -233,7 +248,11 @@ pub fn file_writers<'a>(
         moni::period_ms(plan.params().ts_s).map_err(ExportError::Options)?;
     }
     if let Some(p) = &targets.moni {
-        let write = move |w: &mut dyn Write| moni::encode_to(&moni_log(plan, opts, stamp), w);
+        let write = move |w: &mut dyn Write| {
+            let records = || moni_records(plan, opts);
+            let count = plan.samples().len();
+            moni::encode_streamed(&moni_header(plan, opts, stamp), count, &records, w)
+        };
         files.push((p.clone(), Box::new(write) as Writer));
     }
     if let Some(p) = &targets.pdl {
@@ -259,9 +278,8 @@ pub fn file_writers<'a>(
             )));
         }
         // The first sample's angles start the continuous sequence: no need for the rest.
-        let first_deg =
-            crate::frames::euler::zyz_sequence(&[plan.samples()[0].quat])[0].map(f64::to_degrees);
-        let first = pose_at(plan, &[first_deg], 0);
+        let first_deg = angles_deg(plan).next().unwrap_or_default();
+        let first = pose_at(plan, first_deg, 0);
         let text = pdl::program(opts, &first, &log_name);
         let write = move |w: &mut dyn Write| w.write_all(text.as_bytes());
         files.push((p.clone(), Box::new(write) as Writer));

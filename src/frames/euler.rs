@@ -68,14 +68,27 @@ fn unwrap_near(a: f64, reference: f64) -> f64 {
 
 /// Continuous ZYZ angles (radians) along a sequence of unit quaternions.
 pub fn zyz_sequence(quats: &[[f64; 4]]) -> Vec<[f64; 3]> {
-    let mut out: Vec<[f64; 3]> = Vec::with_capacity(quats.len());
-    for q in quats {
-        let r = matrix_from_quat(*q);
-        let prev = out.last().copied();
+    zyz_continuous(quats.iter().copied()).collect()
+}
+
+/// [`zyz_sequence`] as the quaternions come, each set of angles the nearest to the last of
+/// the two that give the same rotation, each angle unwrapped next to the last's (an
+/// export streams a path of millions of samples through it).
+pub fn zyz_continuous(quats: impl Iterator<Item = [f64; 4]>) -> impl Iterator<Item = [f64; 3]> {
+    quats.scan(None::<[f64; 3]>, |prev, q| {
+        let next = zyz_next(q, *prev);
+        *prev = Some(next);
+        Some(next)
+    })
+}
+
+/// The ZYZ angles of `q` continuous with `prev`'s.
+fn zyz_next(q: [f64; 4], prev: Option<[f64; 3]>) -> [f64; 3] {
+    {
+        let r = matrix_from_quat(q);
         let a = zyz_from_matrix(r, prev.map_or(0.0, |p| p[0]));
         let Some(p) = prev else {
-            out.push(a);
-            continue;
+            return a;
         };
         let b = [a[0] + PI, -a[1], a[2] + PI];
         let fit = |c: [f64; 3]| -> ([f64; 3], f64) {
@@ -89,9 +102,8 @@ pub fn zyz_sequence(quats: &[[f64; 4]]) -> Vec<[f64; 3]> {
         };
         let (ua, da) = fit(a);
         let (ub, db) = fit(b);
-        out.push(if db < da { ub } else { ua });
+        if db < da { ub } else { ua }
     }
-    out
 }
 
 #[cfg(test)]

@@ -178,10 +178,26 @@ fn record_bytes(r: &Record) -> [u8; RECORD_LEN] {
 
 /// [`encode`] into `w`, a record at a time: the checksum first from the records (a sum of
 /// 4-byte words, so record by record), then the preamble and the header, then the records.
-/// A log of 1.4 million records is 56 MB: it goes out without a copy of it in memory.
+/// A log of 3 million records is 120 MB: it goes out without a copy of it in memory.
 pub fn encode_to(log: &MoniLog, w: &mut dyn std::io::Write) -> std::io::Result<()> {
-    let sum = log.records.iter().fold(0u32, |s, r| {
-        s.wrapping_add(checksum(&record_bytes(r)) as u32)
+    let records = || Box::new(log.records.iter().copied()) as Records<'_>;
+    encode_streamed(log, log.records.len(), &records, w)
+}
+
+/// A log's records as they are made.
+pub type Records<'a> = Box<dyn Iterator<Item = Record> + 'a>;
+
+/// [`encode_to`] with the `count` records that `records` makes in place of `log`'s (which
+/// it ignores): made twice, once for the header's checksum and once to write, and never
+/// held (a log of 3 million records held whole with its angles cost 250 MB).
+pub fn encode_streamed<'a>(
+    log: &MoniLog,
+    count: usize,
+    records: &dyn Fn() -> Records<'a>,
+    w: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
+    let sum = records().fold(0u32, |s, r| {
+        s.wrapping_add(checksum(&record_bytes(&r)) as u32)
     }) as i32;
     let mut out = Vec::with_capacity(PREAMBLE_LEN + HEADER_LEN);
     out.push(log.period_ms as u8);
@@ -201,7 +217,7 @@ pub fn encode_to(log: &MoniLog, w: &mut dyn std::io::Write) -> std::io::Result<(
     for v in [log.start_speed_m_s, log.max_speed_m_s, log.end_speed_m_s] {
         out.extend_from_slice(&v.to_le_bytes());
     }
-    out.extend_from_slice(&(log.records.len() as i32).to_le_bytes());
+    out.extend_from_slice(&(count as i32).to_le_bytes());
     out.extend_from_slice(&sum.to_le_bytes());
     out.extend_from_slice(&256i32.to_le_bytes());
     let name = log.robot_name.as_bytes();
@@ -212,8 +228,15 @@ pub fn encode_to(log: &MoniLog, w: &mut dyn std::io::Write) -> std::io::Result<(
     out.extend(std::iter::repeat_n(0u8, 40));
     debug_assert_eq!(out.len() - header_start, HEADER_LEN);
     w.write_all(&out)?;
-    for r in &log.records {
-        w.write_all(&record_bytes(r))?;
+    let mut written = 0;
+    for r in records() {
+        w.write_all(&record_bytes(&r))?;
+        written += 1;
+    }
+    if written != count {
+        return Err(std::io::Error::other(format!(
+            "the log's header counts {count} records, {written} were made"
+        )));
     }
     Ok(())
 }
