@@ -39,6 +39,16 @@ fn moni_round_trip_matches_the_plan_in_f32() {
             ..ExportOptions::default()
         };
         let bytes = moni::encode(&export::moni_log(&plan, &opts, STAMP));
+        // The file the export streams (its records made twice, never held) is this log,
+        // byte for byte.
+        let targets = export::Targets {
+            moni: Some("m.log".into()),
+            ..Default::default()
+        };
+        let files = export::file_writers(&plan, None, &opts, STAMP, &targets).unwrap();
+        let mut streamed = Vec::new();
+        (files[0].1)(&mut streamed).unwrap();
+        assert!(streamed == bytes, "{unit:?}: the streamed file differs");
         assert_eq!(
             bytes.len(),
             moni::PREAMBLE_LEN + moni::HEADER_LEN + moni::RECORD_LEN * plan.samples().len()
@@ -85,32 +95,6 @@ fn moni_round_trip_matches_the_plan_in_f32() {
             .flat_map(|w| (0..3).map(move |c| (w[1][c] - w[0][c]).abs()))
             .fold(0.0, f64::max);
         assert!(step < 0.1, "an Euler angle jumps by {step} rad");
-    }
-}
-
-/// The moni file the export streams (its records made twice, never held) is byte for byte
-/// the log made whole, in both angle units.
-#[test]
-fn the_streamed_moni_file_is_the_log_made_whole() {
-    let plan = common::hood_plan(&Params {
-        acc_or: 0.6,
-        reorient_freq_hz: vec![20.0],
-        ..Params::default()
-    });
-    for unit in [AngleUnit::Rad, AngleUnit::Deg] {
-        let opts = ExportOptions {
-            record_angles: unit,
-            ..ExportOptions::default()
-        };
-        let targets = export::Targets {
-            moni: Some("m.log".into()),
-            ..Default::default()
-        };
-        let files = export::file_writers(&plan, None, &opts, STAMP, &targets).unwrap();
-        let mut streamed = Vec::new();
-        (files[0].1)(&mut streamed).unwrap();
-        let whole = moni::encode(&export::moni_log(&plan, &opts, STAMP));
-        assert!(streamed == whole, "{unit:?}: the streamed file differs");
     }
 }
 
