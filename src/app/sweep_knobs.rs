@@ -82,10 +82,22 @@ fn round3(v: f64) -> f64 {
     format!("{v:.2e}").parse().unwrap_or(v)
 }
 
+/// The most plans a sweep in the window makes: the plot redraws every plan and its front
+/// each frame (`pathtune sweep` takes up to [`sweep::MAX_PLANS`]).
+pub const MAX_WINDOW_PLANS: usize = 5000;
+
 /// The grid's axes from the rows switched on, every value checked against its parameter's
-/// range over `base`; an error names the knob and the range. A swept process speed turns
-/// the Velocity off, as it does in the planner.
+/// range over `base`; an error names the knob and the range, or says the grid is larger
+/// than the window takes ([`MAX_WINDOW_PLANS`]).
 pub fn axes(rows: &[KnobRow], base: &Params) -> Result<Vec<Axis>, String> {
+    let n = plans(rows);
+    if n > MAX_WINDOW_PLANS {
+        return Err(format!(
+            "{n} plans: the window sweeps at most {MAX_WINDOW_PLANS} (fewer steps, or \
+             `pathtune sweep`, which takes up to {})",
+            sweep::MAX_PLANS
+        ));
+    }
     let mut out = Vec::new();
     for r in rows.iter().filter(|r| r.on) {
         if r.steps > 1 && r.to < r.from {
@@ -111,12 +123,12 @@ pub fn axes(rows: &[KnobRow], base: &Params) -> Result<Vec<Axis>, String> {
     Ok(out)
 }
 
-/// How many plans the rows switched on make.
+/// How many plans the rows switched on make (saturating: twenty knobs of twenty steps are
+/// more than a `usize` counts).
 pub fn plans(rows: &[KnobRow]) -> usize {
     rows.iter()
         .filter(|r| r.on)
-        .map(|r| r.steps.max(1))
-        .product()
+        .fold(1usize, |n, r| n.saturating_mul(r.steps.max(1)))
 }
 
 /// The table: a row a knob, its switch, from, to and steps.
@@ -198,5 +210,28 @@ mod tests {
         (tol.from, tol.to) = (5.0, 1.0);
         let e = axes(&rows, &p).unwrap_err();
         assert!(e.contains("below"), "{e}");
+    }
+
+    #[test]
+    fn a_grid_larger_than_the_window_takes_is_refused_with_its_size() {
+        let p = Params::default();
+        // Twenty zones, each alone: 30 knobs of 20 steps.
+        let mut rows = around(&p, 20);
+        for r in &mut rows {
+            (r.on, r.steps) = (true, MAX_STEPS);
+        }
+        assert_eq!(plans(&rows), usize::MAX);
+        let e = axes(&rows, &p).unwrap_err();
+        assert!(e.contains("the window sweeps at most 5000"), "{e}");
+        for r in &mut rows {
+            r.on = matches!(r.knob, Knob::AccPos | Knob::AccOr | Knob::Tolerance);
+        }
+        assert_eq!(plans(&rows), 8000);
+        assert!(axes(&rows, &p).is_err());
+        rows.iter_mut()
+            .find(|r| r.knob == Knob::Tolerance)
+            .unwrap()
+            .steps = 12;
+        assert_eq!(axes(&rows, &p).map(|a| a.len()), Ok(3));
     }
 }
