@@ -397,7 +397,7 @@ fn describe(r: &Row, on_front: bool, view: &View<'_>) -> String {
     if on_front {
         lines.push("on the Pareto front".into());
     }
-    lines.push("click to apply (the current plan stays as the baseline)".into());
+    lines.push("click to apply (the current plan becomes the baseline if none is pinned)".into());
     lines.join("\n")
 }
 
