@@ -154,6 +154,23 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
+impl Axis {
+    /// `values` of `knob`, each checked as `base` with it set ([`Params::validate`]); else
+    /// the first value refused and why.
+    pub fn checked(
+        knob: Knob,
+        values: Vec<f64>,
+        base: &Params,
+    ) -> Result<Axis, (f64, planner::PlanError)> {
+        for v in &values {
+            let mut p = base.clone();
+            knob.set(&mut p, *v);
+            p.validate().map_err(|e| (*v, e))?;
+        }
+        Ok(Axis { knob, values })
+    }
+}
+
 /// Why a range could not be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
@@ -391,14 +408,6 @@ impl Figure {
         }
     }
 
-    /// Whether it comes from each plan's joint path (a robot).
-    pub fn needs_robot(self) -> bool {
-        matches!(
-            self,
-            Figure::OverBound | Figure::JointUse | Figure::JointJerk | Figure::OverLimit
-        )
-    }
-
     /// A comma-separated list of names, each once: `time,deviation`.
     pub fn parse_list(text: &str) -> Result<Vec<Figure>, RangeError> {
         let names = Figure::ALL.map(Figure::name).join(", ");
@@ -483,12 +492,11 @@ pub fn run(
     };
     // The first plan alone: where it is large, the others follow one at a time.
     let mut rows: Vec<Row> = grid.iter().enumerate().take(1).filter_map(one).collect();
-    let rest = grid.iter().enumerate().skip(1);
     if rows
         .first()
         .is_some_and(|r| r.samples > ONE_AT_A_TIME_SAMPLES)
     {
-        rows.extend(rest.filter_map(one));
+        rows.extend(grid.iter().enumerate().skip(1).filter_map(one));
     } else {
         rows.par_extend(grid.par_iter().enumerate().skip(1).filter_map(one));
     }

@@ -103,22 +103,11 @@ pub fn axes(rows: &[KnobRow], base: &Params) -> Result<Vec<Axis>, String> {
         if r.steps > 1 && r.to < r.from {
             return Err(format!("{}: \"to\" is below \"from\"", r.knob.label()));
         }
-        let values = r.values();
-        for v in &values {
-            let mut p = base.clone();
-            r.knob.set(&mut p, *v);
-            if let Err(e) = p.validate() {
-                let (lo, hi) = r.knob.range();
-                return Err(format!(
-                    "{}: {v} is outside {lo}..{hi} ({e})",
-                    r.knob.label()
-                ));
-            }
-        }
-        out.push(Axis {
-            knob: r.knob,
-            values,
-        });
+        let axis = Axis::checked(r.knob, r.values(), base).map_err(|(v, e)| {
+            let (lo, hi) = r.knob.range();
+            format!("{}: {v} is outside {lo}..{hi} ({e})", r.knob.label())
+        })?;
+        out.push(axis);
     }
     Ok(out)
 }

@@ -220,13 +220,9 @@ impl SweepCmd {
             let text = text.as_str();
             let values =
                 sweep::parse_range(text).map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
-            for v in &values {
-                let mut p = self.base_params();
-                knob.set(&mut p, *v);
-                p.validate()
-                    .map_err(|e| Failure::Input(format!("{flag}: {e}")))?;
-            }
-            out.push(Axis { knob, values });
+            let axis = Axis::checked(knob, values, &self.base_params())
+                .map_err(|(_, e)| Failure::Input(format!("{flag}: {e}")))?;
+            out.push(axis);
         }
         Ok(out)
     }

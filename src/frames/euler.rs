@@ -84,26 +84,24 @@ pub fn zyz_continuous(quats: impl Iterator<Item = [f64; 4]>) -> impl Iterator<It
 
 /// The ZYZ angles of `q` continuous with `prev`'s.
 fn zyz_next(q: [f64; 4], prev: Option<[f64; 3]>) -> [f64; 3] {
-    {
-        let r = matrix_from_quat(q);
-        let a = zyz_from_matrix(r, prev.map_or(0.0, |p| p[0]));
-        let Some(p) = prev else {
-            return a;
-        };
-        let b = [a[0] + PI, -a[1], a[2] + PI];
-        let fit = |c: [f64; 3]| -> ([f64; 3], f64) {
-            let u = [
-                unwrap_near(c[0], p[0]),
-                unwrap_near(c[1], p[1]),
-                unwrap_near(c[2], p[2]),
-            ];
-            let d = (0..3).map(|i| (u[i] - p[i]).powi(2)).sum::<f64>();
-            (u, d)
-        };
-        let (ua, da) = fit(a);
-        let (ub, db) = fit(b);
-        if db < da { ub } else { ua }
-    }
+    let r = matrix_from_quat(q);
+    let a = zyz_from_matrix(r, prev.map_or(0.0, |p| p[0]));
+    let Some(p) = prev else {
+        return a;
+    };
+    let b = [a[0] + PI, -a[1], a[2] + PI];
+    let fit = |c: [f64; 3]| -> ([f64; 3], f64) {
+        let u = [
+            unwrap_near(c[0], p[0]),
+            unwrap_near(c[1], p[1]),
+            unwrap_near(c[2], p[2]),
+        ];
+        let d = (0..3).map(|i| (u[i] - p[i]).powi(2)).sum::<f64>();
+        (u, d)
+    };
+    let (ua, da) = fit(a);
+    let (ub, db) = fit(b);
+    if db < da { ub } else { ua }
 }
 
 #[cfg(test)]
